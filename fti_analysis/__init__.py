@@ -1,0 +1,47 @@
+"""fti-analysis: the force-tracking impedance controller of Jung, Hsia & Bonitz (2004).
+
+Analysis, design and simulation of the controller of S. Jung, T. C. Hsia and
+R. G. Bonitz, "Force Tracking Impedance Control of Robot Manipulators Under
+Unknown Environment", IEEE Trans. Control Systems Technology 12(3), 2004.
+
+Submodules are imported lazily (PEP 562) so that ``import fti_analysis`` stays
+fast; ``fti_analysis.stability`` and the public names listed in ``__all__``
+load their module on first use.
+"""
+
+from __future__ import annotations
+
+import importlib
+from typing import Any
+
+__version__ = "0.1.0"
+
+# Public name -> private or public submodule that defines it.  Each module adds
+# its own lines here (one line per public name) when it lands.
+_PUBLIC: dict[str, str] = {
+    "taylor_eta_bound": "stability",
+    "DesignPoint": "parameters",
+    "DESIGN_POINTS": "parameters",
+}
+
+# Submodules reachable as attributes, e.g. ``fti_analysis.stability``.
+_SUBMODULES: tuple[str, ...] = (
+    "cli",
+    "parameters",
+    "stability",
+)
+
+__all__ = sorted(_PUBLIC) + list(_SUBMODULES)
+
+
+def __getattr__(name: str) -> Any:
+    if name in _PUBLIC:
+        module = importlib.import_module(f".{_PUBLIC[name]}", __name__)
+        return getattr(module, name)
+    if name in _SUBMODULES:
+        return importlib.import_module(f".{name}", __name__)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+def __dir__() -> list[str]:
+    return sorted(set(globals()) | set(__all__))

@@ -1,0 +1,75 @@
+"""Command-line entry point ``fti-analysis``: bounds now, figures and more as they land."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from collections.abc import Sequence
+
+from .parameters import DESIGN_POINTS, LAM_PAPER, M_SIM
+
+__all__ = ["main", "build_parser"]
+
+_FIG3 = DESIGN_POINTS["fig3"]
+
+
+def _cmd_bounds(args: argparse.Namespace) -> int:
+    from .stability import taylor_eta_bound
+
+    eta = taylor_eta_bound(args.m, args.b, args.lam)
+    print("Taylor bound (32): eta < b*lam/(b*lam + m)")
+    print(f"  m = {args.m:g} kg, b = {args.b:g} N s/m, lam = {args.lam:g} s")
+    print(f"  eta < {eta:.4f}")
+    if args.paper:
+        print()
+        print("Paper design points (m, b, lam) -> Taylor bound, eta used:")
+        for point in DESIGN_POINTS.values():
+            bound = taylor_eta_bound(point.m, point.b, point.lam)
+            etas = ", ".join(f"{e:g}" for e in point.etas) or "-"
+            print(
+                f"  {point.figure:<12} m={point.m:g} b={point.b:g} lam={point.lam:g}"
+                f"  ->  eta < {bound:.4f}   (paper used eta = {etas})"
+            )
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    """Return the argument parser of ``fti-analysis`` with all subcommands."""
+    parser = argparse.ArgumentParser(
+        prog="fti-analysis",
+        description=(
+            "Analysis toolkit for the force-tracking impedance controller of "
+            "Jung, Hsia & Bonitz (IEEE TCST 2004)."
+        ),
+    )
+    sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
+
+    p = sub.add_parser("bounds", help="print the Taylor bound (32) on the update rate eta")
+    p.add_argument("--m", type=float, default=M_SIM, help="target inertia m (default: 1, Fig. 3)")
+    p.add_argument(
+        "--b", type=float, default=_FIG3.b, help="target damping b (default: 600, Fig. 3)"
+    )
+    p.add_argument(
+        "--lam", type=float, default=LAM_PAPER, help="sampling period lambda in s (default: 0.005)"
+    )
+    p.add_argument(
+        "--paper", action="store_true", help="also list the bound for every paper design point"
+    )
+    p.set_defaults(func=_cmd_bounds)
+
+    return parser
+
+
+def main(argv: Sequence[str] | None = None) -> int:
+    """Run the command line; return the exit status."""
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (ValueError, TypeError) as exc:
+        print(f"fti-analysis: error: {exc}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())

@@ -1,0 +1,101 @@
+"""The paper's design points: the force-direction gains, stiffnesses and update rates it used.
+
+Each number carries its source in the paper (equation, figure or section).  These
+are data only; the mechanisms that use them live in other modules.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+__all__ = ["DesignPoint", "DESIGN_POINTS", "LAM_PAPER", "M_SIM"]
+
+#: Sampling period of the controller, Section VII text after (50): "(600*0.005)".
+LAM_PAPER = 0.005
+#: Target inertia in the simulations, Section VII-A: "M = I".
+M_SIM = 1.0
+
+
+@dataclass(frozen=True)
+class DesignPoint:
+    """One force-direction design of the paper.
+
+    Attributes
+    ----------
+    name : str
+        Short key, e.g. ``"fig3"``.
+    figure : str
+        The figure(s) of the paper that use it.
+    m, b : float
+        Target inertia and damping in the force-controlled direction.
+    lam : float
+        Adaptation/sampling period λ in seconds.
+    ke : tuple of float
+        Environment stiffnesses the design meets (N/m): the extremes of the
+        stiffness schedule the paper gives for that figure.
+    etas : tuple of float
+        Update rates η the paper used with this design (empty: no adaptation).
+    paper_verdict : dict
+        What the paper reports for each η in ``etas``: "stable", "oscillatory".
+    source : str
+        Where in the paper the numbers come from.
+    """
+
+    name: str
+    figure: str
+    m: float
+    b: float
+    lam: float
+    ke: tuple[float, ...]
+    etas: tuple[float, ...]
+    paper_verdict: dict
+    source: str
+
+
+DESIGN_POINTS: dict[str, DesignPoint] = {
+    "fig3": DesignPoint(
+        name="fig3",
+        figure="Fig. 3",
+        m=M_SIM,
+        b=600.0,
+        lam=LAM_PAPER,
+        ke=(35_000.0, 45_000.0),
+        etas=(0.75, 0.2, 0.05),
+        paper_verdict={0.75: "oscillatory", 0.2: "stable", 0.05: "stable"},
+        source="Sec. VII-B: B = diag[600, 20, 20], k_e from (50), eta = 0.75, 0.2, 0.05",
+    ),
+    "fig8": DesignPoint(
+        name="fig8",
+        figure="Fig. 8",
+        m=M_SIM,
+        b=440.0,
+        lam=LAM_PAPER,
+        ke=(40_000.0, 80_000.0),
+        etas=(0.3,),
+        paper_verdict={0.3: "stable"},
+        source="Sec. VII-C: B = diag[440, 40, 440], k_e from (51), eta = 0.3 < 0.6875",
+    ),
+    "fig10_b200": DesignPoint(
+        name="fig10_b200",
+        figure="Fig. 10",
+        m=M_SIM,
+        b=200.0,
+        lam=LAM_PAPER,
+        ke=(35_000.0, 45_000.0),
+        etas=(),
+        paper_verdict={},
+        source="Sec. VII-D: b = 200 < 2*sqrt(40000), k_e from (52), no adaptation; 'chattering'",
+    ),
+    "fig11_12": DesignPoint(
+        name="fig11_12",
+        figure="Figs. 10-13",
+        m=M_SIM,
+        b=400.0,
+        lam=LAM_PAPER,
+        ke=(35_000.0, 45_000.0),
+        etas=(0.8, 0.67, 0.2),
+        paper_verdict={0.8: "oscillatory", 0.67: "oscillatory", 0.2: "stable"},
+        source="Sec. VII-D: b = diag[400, 20, 20], k_e from (52), eta = 0.67, 0.8 (Fig. 11), "
+        "0.2 best (Fig. 12)",
+    ),
+}

@@ -1,0 +1,20 @@
+"""The console script: the bounds subcommand prints the paper's numbers; errors are clear."""
+
+from fti_analysis.cli import main
+
+
+def test_bounds_default_prints_fig3_bound(capsys):
+    assert main(["bounds"]) == 0
+    out = capsys.readouterr().out
+    assert "eta < 0.7500" in out
+
+
+def test_bounds_paper_lists_every_design_point(capsys):
+    assert main(["bounds", "--paper"]) == 0
+    out = capsys.readouterr().out
+    assert "eta < 0.6875" in out and "eta < 0.6667" in out
+
+
+def test_bounds_bad_input_exits_2_with_parameter_name(capsys):
+    assert main(["bounds", "--b", "-3"]) == 2
+    assert "b must be positive" in capsys.readouterr().err
