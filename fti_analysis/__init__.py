@@ -22,10 +22,19 @@ _PUBLIC: dict[str, str] = {
     "taylor_eta_bound": "stability",
     "DesignPoint": "parameters",
     "DESIGN_POINTS": "parameters",
+    "routh_array": "routh",
+    "routh_conditions": "routh",
+    "routh_count": "routh",
+    "Arm": "arm",
+    "nominal_arm": "arm",
+    "true_arm": "arm",
 }
 
 # Submodules reachable as attributes, e.g. ``fti_analysis.stability``.
 _SUBMODULES: tuple[str, ...] = (
+    "routh",
+    "arm",
+    "puma560",
     "cli",
     "parameters",
     "stability",

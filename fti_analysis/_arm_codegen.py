@@ -1,0 +1,405 @@
+"""Symbolic derivation of a three-link revolute DH arm and generation of its numeric code.
+
+The model (Eq. (1) of the paper, ``D(q) q'' + C(q, q') q' + g(q) + tau_f = tau - tau_e``)
+is derived by Lagrange's method on the standard DH chain:
+
+* link ``i``'s centre of mass ``p_ci = T_0i r_i`` and its translational Jacobian
+  ``Jv_i = dp_ci/dq``; its body angular-velocity Jacobian ``Jw_i = R_0i^T [z_0 .. z_(i-1), 0]``;
+* ``D = sum_i m_i Jv_i^T Jv_i + Jw_i^T I_i Jw_i + diag(G^2 Jm) + m_t J_t^T J_t`` with a
+  point-mass tool ``m_t`` at ``r_t`` in frame 3 (``J_t`` its Jacobian);
+* ``V = g0 (sum_i m_i z_ci + m_t z_t)``, ``g = dV/dq``;
+* ``C`` from the Christoffel symbols ``c_ijk = (dD_ij/dq_k + dD_ik/dq_j - dD_jk/dq_i)/2``,
+  ``C_ij = sum_k c_ijk q'_k``, so that ``D' - 2C`` is skew-symmetric;
+* the end point (wrist centre) ``X = T_03 (0, 0, d4)``, ``J = dX/dq``,
+  ``J' q' = sum_k (dJ/dq_k q'_k) q'``.
+
+Expressions are kept as polynomials in ``s_i = sin q_i`` and ``c_i = cos q_i`` (exact
+rational link parameters, so that exact zeros and cancellations happen), and emitted
+as plain Python with common-subexpression elimination (``sympy.cse``).  The tool mass
+and location, the armature inertias and ``g0`` stay symbolic, so one generated module
+serves the nominal and the true plant; they are passed at call time as the tuple
+``p = (m_t, tx, ty, tz, im1, im2, im3, g0)``.
+
+This module imports sympy and is only used to (re)generate
+``fti_analysis/_generated/puma560_arm3.py`` (:func:`write_module`) or to derive the
+code for non-default link parameters at run time (:func:`compile_functions`).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from pathlib import Path
+from typing import Any
+
+import sympy as sp
+from sympy.printing.pycode import PythonCodePrinter
+
+from .puma560 import D4, LINKS, DHLink, parameter_digest
+
+__all__ = [
+    "derive",
+    "generate_source",
+    "write_module",
+    "compile_functions",
+    "GENERATED_PATH",
+]
+
+#: Where the cached module for the default PUMA 560 parameters lives.
+GENERATED_PATH = Path(__file__).with_name("_generated") / "puma560_arm3.py"
+
+N = 3  # number of joints
+
+
+def _exact(x: float) -> sp.Expr:
+    """A float parameter as an exact rational (its shortest decimal representation)."""
+    return sp.Rational(repr(float(x)))
+
+
+def _exact_angle(alpha: float) -> tuple[sp.Expr, sp.Expr]:
+    """(cos, sin) of a DH twist, exact when it is a multiple of pi/2."""
+    k = alpha / (math.pi / 2)
+    if abs(k - round(k)) < 1e-12:
+        ang = sp.Rational(round(k), 2) * sp.pi
+        return sp.cos(ang), sp.sin(ang)
+    return _exact(math.cos(alpha)), _exact(math.sin(alpha))
+
+
+class _Symbols:
+    def __init__(self) -> None:
+        self.q = sp.symbols("q1:4", real=True)
+        self.qd = sp.symbols("qd1:4", real=True)
+        self.s = sp.symbols("s1:4", real=True)
+        self.c = sp.symbols("c1:4", real=True)
+        self.mt, self.tx, self.ty, self.tz = sp.symbols("mt tx ty tz", real=True)
+        self.im = sp.symbols("im1:4", real=True)
+        self.g0 = sp.Symbol("g0", real=True)
+
+
+def _reduce(expr: sp.Expr, sym: _Symbols) -> sp.Expr:
+    """Canonical form modulo s_i^2 + c_i^2 = 1: every c_i appears at most to the first power.
+
+    The functions s^k and c s^k are linearly independent, so this form is unique; for
+    example D(q) comes out free of q1, as it must.
+    """
+    expr = sp.expand(expr)
+    rules = {}
+    for s, c in zip(sym.s, sym.c, strict=True):
+        rules[c] = s
+
+    def is_cpow(e: sp.Expr) -> bool:
+        return e.is_Pow and e.base in rules and e.exp.is_Integer and e.exp >= 2
+
+    def repl(e: sp.Expr) -> sp.Expr:
+        k = int(e.exp)
+        return e.base ** (k % 2) * (1 - rules[e.base] ** 2) ** (k // 2)
+
+    return sp.expand(expr.replace(is_cpow, repl))
+
+
+def _dq(expr: sp.Expr, sym: _Symbols, i: int) -> sp.Expr:
+    """d expr / d q_i for a polynomial in s_i = sin q_i, c_i = cos q_i."""
+    return _reduce(sp.diff(expr, sym.s[i]) * sym.c[i] - sp.diff(expr, sym.c[i]) * sym.s[i], sym)
+
+
+def _dh(s: sp.Expr, c: sp.Expr, link: DHLink) -> sp.Matrix:
+    ca, sa = _exact_angle(link.alpha)
+    a, d = _exact(link.a), _exact(link.d)
+    return sp.Matrix(
+        [
+            [c, -s * ca, s * sa, a * c],
+            [s, c * ca, -c * sa, a * s],
+            [0, sa, ca, d],
+            [0, 0, 0, 1],
+        ]
+    )
+
+
+def _point_jacobian(p: sp.Matrix, sym: _Symbols) -> sp.Matrix:
+    return sp.Matrix(3, N, lambda r, k: _dq(p[r], sym, k))
+
+
+def derive(links: Sequence[DHLink] = LINKS, d4: float = D4) -> dict[str, Any]:
+    """Derive the kinematics and dynamics symbolically.
+
+    Parameters
+    ----------
+    links : sequence of DHLink
+        The three links (default: PUMA 560 links 1-3).
+    d4 : float
+        Offset of the end point (wrist centre) along z3 (m).
+
+    Returns
+    -------
+    dict
+        ``symbols`` (a namespace) and the sympy matrices ``X``, ``J``, ``Jdqd``, ``D``,
+        ``Cqd``, ``C``, ``g``, ``T`` (kinetic energy), ``V`` (potential energy),
+        ``Xt`` (tool point), ``Jt`` (tool Jacobian), ``frames`` (origins of frames 0-3
+        and the end point, 5 x 3).
+    """
+    if len(links) != N:
+        raise ValueError(f"links must hold {N} links, got {len(links)}")
+    sym = _Symbols()
+    qd = sp.Matrix(sym.qd)
+    T = sp.eye(4)
+    D = sp.zeros(N, N)
+    V = sp.Integer(0)
+    z_axes = [sp.Matrix([0, 0, 1])]
+    origins = [sp.Matrix([0, 0, 0])]
+    for i, link in enumerate(links):
+        T = (T * _dh(sym.s[i], sym.c[i], link)).applyfunc(lambda e: _reduce(e, sym))
+        R, o = T[:3, :3], T[:3, 3]
+        origins.append(o)
+        r = sp.Matrix([_exact(v) for v in link.r])
+        m = _exact(link.m)
+        Ixx, Iyy, Izz, Ixy, Iyz, Ixz = (_exact(v) for v in link.I)
+        inertia = sp.Matrix([[Ixx, Ixy, Ixz], [Ixy, Iyy, Iyz], [Ixz, Iyz, Izz]])
+        pc = (o + R * r).applyfunc(lambda e: _reduce(e, sym))
+        Jw = sp.zeros(3, N)
+        for j in range(i + 1):
+            Jw[:, j] = (R.T * z_axes[j]).applyfunc(lambda e: _reduce(e, sym))
+        z_axes.append(R[:, 2])
+        if m != 0:
+            Jv = _point_jacobian(pc, sym)
+            D += m * Jv.T * Jv
+            V += m * sym.g0 * pc[2]
+        D += Jw.T * inertia * Jw
+    R3, o3 = T[:3, :3], T[:3, 3]
+    D += sp.diag(*sym.im)
+    D = D.applyfunc(lambda e: _reduce(e, sym))
+    V = _reduce(V, sym)
+    g = sp.Matrix([_dq(V, sym, i) for i in range(N)])
+    dD = [D.applyfunc(lambda e, k=k: _dq(e, sym, k)) for k in range(N)]
+    C = sp.zeros(N, N)
+    for i in range(N):
+        for j in range(N):
+            C[i, j] = _reduce(
+                sum(
+                    sp.Rational(1, 2) * (dD[k][i, j] + dD[j][i, k] - dD[i][j, k]) * sym.qd[k]
+                    for k in range(N)
+                ),
+                sym,
+            )
+    Cqd = (C * qd).applyfunc(lambda e: _reduce(e, sym))
+
+    def point(offset: sp.Matrix) -> tuple[sp.Matrix, sp.Matrix, sp.Matrix, sp.Matrix]:
+        x = (o3 + R3 * offset).applyfunc(lambda e: _reduce(e, sym))
+        jac = _point_jacobian(x, sym)
+        jdot = sp.zeros(3, N)
+        for k in range(N):
+            jdot += jac.applyfunc(lambda e, k=k: _dq(e, sym, k)) * sym.qd[k]
+        jdot = jdot.applyfunc(lambda e: _reduce(e, sym))
+        return x, jac, jdot, (jdot * qd).applyfunc(lambda e: _reduce(e, sym))
+
+    X, J, _, Jdqd = point(sp.Matrix([0, 0, _exact(d4)]))
+    Xt, Jt, Jtdot, Jtdqd = point(sp.Matrix([sym.tx, sym.ty, sym.tz]))
+    frames = sp.Matrix([[o[r] for r in range(3)] for o in origins] + [[X[r] for r in range(3)]])
+    return {
+        "symbols": sym,
+        "X": X,
+        "J": J,
+        "Jdqd": Jdqd,
+        "D": D,
+        "Cqd": Cqd,
+        "C": C,
+        "g": g,
+        "V": V,
+        "Xt": Xt,
+        "Jt": Jt,
+        "Jtdot": Jtdot,
+        "Jtdqd": Jtdqd,
+        "frames": frames,
+    }
+
+
+class _Printer(PythonCodePrinter):
+    """Plain-float Python: rationals as float literals, integer powers as products."""
+
+    def _print_Rational(self, expr: sp.Rational) -> str:
+        return repr(float(expr))
+
+    def _print_Integer(self, expr: sp.Integer) -> str:
+        return repr(float(expr))
+
+    def _print_Pow(self, expr: sp.Pow, rational: bool = False) -> str:
+        base, e = expr.as_base_exp()
+        if e.is_Integer and 1 < int(e) <= 4:
+            b = self.parenthesize(base, 100)
+            return "*".join([b] * int(e))
+        return super()._print_Pow(expr, rational=rational)
+
+
+_PRINTER = _Printer({"standard": "python3", "fully_qualified_modules": False})
+
+_HEADER = '''"""Generated by fti_analysis._arm_codegen.write_module(); DO NOT EDIT.
+
+PUMA 560 links 1-3 kinematics and dynamics (see fti_analysis._arm_codegen for the
+derivation).  Arguments: q = (q1, q2, q3), qd = (qd1, qd2, qd3) as floats, and
+p = (mt, tx, ty, tz, im1, im2, im3, g0): tool mass and its location in frame 3,
+armature inertias G^2 Jm, gravitational acceleration.  Matrices are returned
+row-major as flat tuples.
+"""
+
+from math import cos, sin
+
+PARAMETER_DIGEST = "{digest}"
+SYMPY_VERSION = "{sympy_version}"
+'''
+
+
+def _emit(
+    name: str,
+    uses_qd: bool,
+    stage1: list[tuple[str, sp.Expr]],
+    outputs: list[sp.Expr],
+    sym: _Symbols,
+    doc: str,
+) -> str:
+    """One generated function: CSE'd intermediates ``stage1``, then ``outputs`` of them."""
+    args = "q, qd, p" if uses_qd else "q, p"
+    exprs = [e for _, e in stage1]
+    reps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), order="canonical")
+    body = [f"def {name}({args}):", f'    """{doc}"""', "    q1, q2, q3 = q"]
+    used = set().union(*(e.free_symbols for _, e in reps), *(e.free_symbols for e in reduced))
+    if uses_qd:
+        body.append("    qd1, qd2, qd3 = qd")
+    body.append("    mt, tx, ty, tz, im1, im2, im3, g0 = p")
+    for i in range(N):
+        if sym.s[i] in used:
+            body.append(f"    s{i + 1} = sin(q{i + 1})")
+        if sym.c[i] in used:
+            body.append(f"    c{i + 1} = cos(q{i + 1})")
+    for lhs, rhs in reps:
+        body.append(f"    {lhs} = {_PRINTER.doprint(rhs)}")
+    for (var, _), rhs in zip(stage1, reduced, strict=True):
+        body.append(f"    {var} = {_PRINTER.doprint(rhs)}")
+    out = ", ".join(_PRINTER.doprint(e) for e in outputs)
+    body.append(f"    return ({out},)")
+    return "\n".join(body) + "\n"
+
+
+def _named(prefix: str, mat: sp.Matrix) -> tuple[list[tuple[str, sp.Expr]], sp.Matrix]:
+    """Intermediate variables ``prefix<i><j>`` for the entries of ``mat`` and their matrix."""
+    pairs = []
+    syms = sp.zeros(*mat.shape)
+    for i in range(mat.shape[0]):
+        for j in range(mat.shape[1]):
+            v = f"{prefix}{i + 1}{j + 1}" if mat.shape[1] > 1 else f"{prefix}{i + 1}"
+            pairs.append((v, mat[i, j]))
+            syms[i, j] = sp.Symbol(v, real=True)
+    return pairs, syms
+
+
+def generate_source(links: Sequence[DHLink] = LINKS, d4: float = D4) -> str:
+    """Python source of the compiled model for the given parameters.
+
+    The point-mass tool enters as ``D = D_l + m_t J_t^T J_t``,
+    ``C = C_l + m_t J_t^T J_t'``, ``g = g_l + m_t g0 (row z of J_t)^T``, which is what
+    Lagrange's equations give for a point mass; ``J_t`` and ``J_t'`` are derived with
+    the tool location symbolic.
+
+    Parameters
+    ----------
+    links : sequence of DHLink
+        The three links (default: PUMA 560 links 1-3).
+    d4 : float
+        Offset of the end point along z3 (m).
+
+    Returns
+    -------
+    str
+        A module defining ``fkine``, ``jacobian``, ``jdot_qdot``, ``inertia``,
+        ``coriolis``, ``coriolis_matrix``, ``gravity``, ``energy``, ``tool_position``,
+        ``tool_jacobian``, ``frames`` and ``terms`` (D, h, J, J'q' together).
+    """
+    m = derive(links, d4)
+    sym = m["symbols"]
+    qd = sp.Matrix(sym.qd)
+    mt, g0 = sym.mt, sym.g0
+    dl, Dl = _named("dl", m["D"])
+    jt, Jt = _named("jt", m["Jt"])
+    jtd, Jtdqd = _named("jtd", m["Jtdqd"])
+    cl, Cl = _named("cl", m["C"])
+    jtdot, Jtdot = _named("jtm", m["Jtdot"])
+    hl, Hl = _named("hl", (m["Cqd"] + m["g"]).applyfunc(sp.expand))
+    cql, Cql = _named("cq", m["Cqd"])
+    gl, Gl = _named("gl", m["g"])
+    j, Jm = _named("j", m["J"])
+    jd, Jd = _named("jd", m["Jdqd"])
+    ztool = sp.Matrix(Jt[2, :]).T
+    D = Dl + mt * Jt.T * Jt
+    H = Hl + mt * Jt.T * (Jtdqd + sp.Matrix([0, 0, g0]))
+    G = Gl + mt * g0 * ztool
+    Cqd = Cql + mt * Jt.T * Jtdqd
+    C = Cl + mt * Jt.T * Jtdot
+    vl, Vl = _named("vl", sp.Matrix([m["V"]]))
+    xt, Xt = _named("xt", m["Xt"])
+    energy_out = [(qd.T * D * qd)[0, 0] / 2, Vl[0] + mt * g0 * Xt[2]]
+
+    def direct(exprs: sp.Matrix) -> tuple[list[tuple[str, sp.Expr]], list[sp.Expr]]:
+        pairs, syms = _named("o", sp.Matrix(list(exprs)))
+        return pairs, list(syms)
+
+    funcs = [
+        ("fkine", False, *direct(m["X"]), "Wrist-centre position (3)."),
+        ("jacobian", False, *direct(m["J"]), "Jacobian dX/dq, row-major (9)."),
+        ("jdot_qdot", True, *direct(m["Jdqd"]), "J'(q, q') q' (3)."),
+        ("inertia", False, dl + jt, list(D), "Joint-space inertia D(q), row-major (9)."),
+        ("coriolis", True, cql + jt + jtd, list(Cqd), "C(q, q') q' (3)."),
+        ("coriolis_matrix", True, cl + jt + jtdot, list(C), "C(q, q'), row-major (9)."),
+        ("gravity", False, gl + jt, list(G), "Gravity torques g(q) = dV/dq (3)."),
+        ("energy", True, dl + jt + vl + xt, energy_out, "Kinetic, potential energy (2)."),
+        ("tool_position", False, *direct(m["Xt"]), "Tool point position (3)."),
+        ("tool_jacobian", False, *direct(m["Jt"]), "Tool point Jacobian, row-major (9)."),
+        ("frames", False, *direct(m["frames"]), "Origins of frames 0-3, wrist centre (15)."),
+        (
+            "terms",
+            True,
+            dl + hl + j + jd + jt + jtd,
+            list(D) + list(H) + list(Jm) + list(Jd),
+            "D (9), h = C q' + g (3), J (9), J' q' (3) in one call (24).",
+        ),
+    ]
+    parts = [_HEADER.format(digest=parameter_digest(links, d4), sympy_version=sp.__version__)]
+    for name, uses_qd, stage1, outputs, doc in funcs:
+        parts.append("\n\n" + _emit(name, uses_qd, stage1, outputs, sym, doc))
+    return "".join(parts)
+
+
+def write_module(path: str | Path = GENERATED_PATH) -> Path:
+    """Regenerate the cached module for the default PUMA 560 parameters.
+
+    Parameters
+    ----------
+    path : str or Path
+        Destination (default: ``fti_analysis/_generated/puma560_arm3.py``).
+
+    Returns
+    -------
+    Path
+        The file written.
+    """
+    path = Path(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(generate_source())
+    return path
+
+
+def compile_functions(links: Sequence[DHLink], d4: float = D4) -> dict[str, Any]:
+    """Derive, generate and execute the code for non-default parameters (slow: sympy).
+
+    Parameters
+    ----------
+    links : sequence of DHLink
+        The three links.
+    d4 : float
+        Offset of the end point along z3 (m).
+
+    Returns
+    -------
+    dict
+        The namespace of the generated module.
+    """
+    namespace: dict[str, Any] = {}
+    exec(compile(generate_source(links, d4), "<fti_analysis arm codegen>", "exec"), namespace)
+    return namespace

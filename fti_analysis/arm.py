@@ -1,0 +1,709 @@
+"""The three-link PUMA 560 arm of Sec. VII: kinematics, dynamics (Eq. (1)) and the two plants.
+
+:class:`Arm` evaluates the wrist-centre kinematics and the joint-space dynamics
+
+    D(q) q'' + C(q, q') q' + g(q) + tau_f(q') = tau - tau_e            (Eq. (1))
+
+from code that :mod:`fti_analysis._arm_codegen` derived symbolically and cached in
+``fti_analysis/_generated/puma560_arm3.py`` (importing this module does not import
+sympy).  :func:`nominal_arm` is the model the controller knows, :func:`true_arm` the
+simulated plant with the model uncertainty of Sec. VII-A: a 10 kg tool and joint
+friction ``tau_f = 5.0 sgn(q') + 8.0 q'``.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable, Sequence
+from functools import lru_cache
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from . import puma560
+from ._generated import puma560_arm3 as _cached
+from ._validation import as_finite, as_nonnegative
+from .puma560 import D4, GRAVITY, LINKS, DHLink
+
+__all__ = ["Arm", "nominal_arm", "true_arm"]
+
+_FUNCTIONS = (
+    "fkine",
+    "jacobian",
+    "jdot_qdot",
+    "inertia",
+    "coriolis",
+    "coriolis_matrix",
+    "gravity",
+    "energy",
+    "tool_position",
+    "tool_jacobian",
+    "frames",
+    "terms",
+)
+
+
+@lru_cache(maxsize=8)
+def _functions(links: tuple[DHLink, ...], d4: float) -> dict[str, Callable[..., tuple]]:
+    """The compiled functions: the cached module, or a fresh derivation (slow)."""
+    if puma560.parameter_digest(links, d4) == _cached.PARAMETER_DIGEST:
+        namespace: dict[str, Any] = vars(_cached)
+    else:
+        from ._arm_codegen import compile_functions
+
+        namespace = compile_functions(links, d4)
+    return {name: namespace[name] for name in _FUNCTIONS}
+
+
+def _vec3(name: str, value: ArrayLike) -> tuple[float, float, float]:
+    """A finite 3-vector as a tuple of floats, or ValueError/TypeError naming ``name``."""
+    try:
+        arr = np.asarray(value, dtype=float)
+    except (TypeError, ValueError) as exc:
+        raise TypeError(f"{name} must be a 3-vector of real numbers, got {value!r}") from exc
+    if arr.shape != (3,):
+        raise ValueError(f"{name} must be a 3-vector (shape (3,)), got shape {arr.shape}")
+    x, y, z = arr.tolist()
+    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
+        raise ValueError(f"{name} must be finite (no NaN or infinity), got {arr!r}")
+    return x, y, z
+
+
+def _mat(flat: Sequence[float]) -> np.ndarray:
+    return np.array(flat).reshape(3, 3)
+
+
+def _solve3(D: Sequence[float], b: Sequence[float]) -> np.ndarray:
+    """Solve the 3 x 3 system D x = b (D row-major, invertible) by the adjugate."""
+    a11, a12, a13, a21, a22, a23, a31, a32, a33 = D
+    b1, b2, b3 = b
+    c11 = a22 * a33 - a23 * a32
+    c12 = a23 * a31 - a21 * a33
+    c13 = a21 * a32 - a22 * a31
+    det = a11 * c11 + a12 * c12 + a13 * c13
+    x1 = (c11 * b1 + (a13 * a32 - a12 * a33) * b2 + (a12 * a23 - a13 * a22) * b3) / det
+    x2 = (c12 * b1 + (a11 * a33 - a13 * a31) * b2 + (a13 * a21 - a11 * a23) * b3) / det
+    x3 = (c13 * b1 + (a12 * a31 - a11 * a32) * b2 + (a11 * a22 - a12 * a21) * b3) / det
+    return np.array([x1, x2, x3])
+
+
+class Arm:
+    """A three-link revolute arm (default: PUMA 560 links 1-3) with a point-mass tool.
+
+    Parameters
+    ----------
+    links : tuple of DHLink, optional
+        Link parameters (default :data:`fti_analysis.puma560.LINKS`).  Other values
+        are derived afresh with sympy on first use (seconds), then cached.
+    d4 : float, optional
+        Offset of the end point (wrist centre) along z3 (m), default ``D4 = 0.4318``.
+    tool_mass : float, optional
+        Mass of the point-mass tool (kg), default 0.
+    tool_offset : array_like, optional
+        Location of the tool in frame 3 (m); default the wrist centre ``(0, 0, d4)``.
+    coulomb, viscous : float, optional
+        Joint friction ``tau_f = coulomb sgn(q') + viscous q'`` (N m, N m s/rad),
+        the same for every joint (Sec. VII-A); default 0.
+    motor_inertia : bool, optional
+        Add the armature inertia ``G**2 Jm`` to the diagonal of D (default True, as
+        the toolbox's PUMA 560 model does).
+    g0 : float, optional
+        Gravitational acceleration along -z (m/s^2), default ``GRAVITY = 9.81``.
+    name : str, optional
+        A label.
+
+    Attributes
+    ----------
+    qlim : numpy.ndarray
+        Joint limits, shape (3, 2), rad.
+    tool_mass, coulomb, viscous, g0 : float
+        As given.
+    tool_offset : numpy.ndarray
+        Tool location in frame 3, shape (3,).
+
+    Notes
+    -----
+    All state arguments are 3-vectors of floats (``q`` in rad, ``qd`` in rad/s);
+    wrong shapes, NaN or infinity raise ``ValueError``.  The end point and the task
+    space are the wrist centre in the base frame (z up, origin at the mounting
+    surface).
+
+    Examples
+    --------
+    >>> arm = nominal_arm()
+    >>> arm.fkine([0.0, 0.0, 0.0]).round(4)   # L-shaped zero pose: arm out along x
+    array([ 0.4521, -0.15  ,  1.1036])
+    """
+
+    def __init__(
+        self,
+        links: tuple[DHLink, ...] = LINKS,
+        *,
+        d4: float = D4,
+        tool_mass: float = 0.0,
+        tool_offset: ArrayLike | None = None,
+        coulomb: float = 0.0,
+        viscous: float = 0.0,
+        motor_inertia: bool = True,
+        g0: float = GRAVITY,
+        name: str = "PUMA 560 links 1-3",
+    ) -> None:
+        links = tuple(links)
+        if len(links) != 3 or not all(isinstance(link, DHLink) for link in links):
+            raise ValueError(f"links must be three DHLink, got {links!r}")
+        self.links = links
+        self.d4 = float(as_finite("d4", d4))
+        self.tool_mass = float(as_nonnegative("tool_mass", tool_mass))
+        offset = (0.0, 0.0, self.d4) if tool_offset is None else tool_offset
+        self.tool_offset = np.array(_vec3("tool_offset", offset))
+        self.tool_offset.flags.writeable = False
+        self.coulomb = float(as_nonnegative("coulomb", coulomb))
+        self.viscous = float(as_nonnegative("viscous", viscous))
+        self.motor_inertia = bool(motor_inertia)
+        self.g0 = float(as_nonnegative("g0", g0))
+        self.name = str(name)
+        self.qlim = puma560.qlim(links)
+        self.qlim.flags.writeable = False
+        im = puma560.motor_inertia(links) if self.motor_inertia else np.zeros(3)
+        self._p = (self.tool_mass, *self.tool_offset.tolist(), *im.tolist(), self.g0)
+        self._f = _functions(links, self.d4)
+        self._has_friction = self.coulomb != 0.0 or self.viscous != 0.0
+
+    def __repr__(self) -> str:
+        return (
+            f"Arm({self.name!r}, tool_mass={self.tool_mass:g}, "
+            f"tool_offset={self.tool_offset.tolist()}, coulomb={self.coulomb:g}, "
+            f"viscous={self.viscous:g}, motor_inertia={self.motor_inertia})"
+        )
+
+    # --- kinematics -----------------------------------------------------------------
+    def fkine(self, q: ArrayLike) -> np.ndarray:
+        """Wrist-centre position X(q) in the base frame.
+
+        Parameters
+        ----------
+        q : array_like, shape (3,)
+            Joint angles (rad).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (3,), metres.
+
+        Raises
+        ------
+        ValueError
+            Wrong shape or non-finite input.
+
+        Examples
+        --------
+        >>> from fti_analysis.puma560 import Q_READY
+        >>> nominal_arm().fkine(Q_READY).round(3)
+        array([ 0.596, -0.15 ,  0.657])
+        """
+        return np.array(self._f["fkine"](_vec3("q", q), self._p))
+
+    def jacobian(self, q: ArrayLike) -> np.ndarray:
+        """Jacobian J(q) = dX/dq of the wrist centre.
+
+        Parameters
+        ----------
+        q : array_like, shape (3,)
+            Joint angles (rad).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (3, 3), m/rad.
+
+        Raises
+        ------
+        ValueError
+            Wrong shape or non-finite input.
+        """
+        return _mat(self._f["jacobian"](_vec3("q", q), self._p))
+
+    def jdot_qdot(self, q: ArrayLike, qd: ArrayLike) -> np.ndarray:
+        """The velocity-product term J'(q, q') q' of the task acceleration X'' = J q'' + J' q'.
+
+        Parameters
+        ----------
+        q, qd : array_like, shape (3,)
+            Joint angles (rad) and velocities (rad/s).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (3,), m/s^2.
+
+        Raises
+        ------
+        ValueError
+            Wrong shape or non-finite input.
+        """
+        return np.array(self._f["jdot_qdot"](_vec3("q", q), _vec3("qd", qd), self._p))
+
+    def tool_position(self, q: ArrayLike) -> np.ndarray:
+        """Position of the point-mass tool in the base frame (m), shape (3,).
+
+        Parameters
+        ----------
+        q : array_like, shape (3,)
+            Joint angles (rad).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (3,).
+        """
+        return np.array(self._f["tool_position"](_vec3("q", q), self._p))
+
+    def tool_jacobian(self, q: ArrayLike) -> np.ndarray:
+        """Jacobian J_t(q) of the tool point, shape (3, 3).
+
+        Parameters
+        ----------
+        q : array_like, shape (3,)
+            Joint angles (rad).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (3, 3).
+        """
+        return _mat(self._f["tool_jacobian"](_vec3("q", q), self._p))
+
+    def frames(self, q: ArrayLike) -> np.ndarray:
+        """Origins of frames 0-3 and the wrist centre, for drawing the arm.
+
+        Parameters
+        ----------
+        q : array_like, shape (3,)
+            Joint angles (rad).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (5, 3): base, frame 1 (shoulder), frame 2 (elbow), frame 3, wrist centre.
+        """
+        return np.array(self._f["frames"](_vec3("q", q), self._p)).reshape(5, 3)
+
+    # --- dynamics -------------------------------------------------------------------
+    def inertia(self, q: ArrayLike) -> np.ndarray:
+        """Joint-space inertia matrix D(q) of Eq. (1), including the tool.
+
+        Parameters
+        ----------
+        q : array_like, shape (3,)
+            Joint angles (rad).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (3, 3), symmetric positive definite, kg m^2.
+
+        Raises
+        ------
+        ValueError
+            Wrong shape or non-finite input.
+        """
+        return _mat(self._f["inertia"](_vec3("q", q), self._p))
+
+    def coriolis(self, q: ArrayLike, qd: ArrayLike) -> np.ndarray:
+        """Coriolis and centrifugal torques C(q, q') q' of Eq. (1).
+
+        Parameters
+        ----------
+        q, qd : array_like, shape (3,)
+            Joint angles (rad) and velocities (rad/s).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (3,), N m.
+        """
+        return np.array(self._f["coriolis"](_vec3("q", q), _vec3("qd", qd), self._p))
+
+    def coriolis_matrix(self, q: ArrayLike, qd: ArrayLike) -> np.ndarray:
+        """The matrix C(q, q') from the Christoffel symbols of D (so D' - 2C is skew).
+
+        Parameters
+        ----------
+        q, qd : array_like, shape (3,)
+            Joint angles (rad) and velocities (rad/s).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (3, 3), N m s.
+        """
+        return _mat(self._f["coriolis_matrix"](_vec3("q", q), _vec3("qd", qd), self._p))
+
+    def gravity(self, q: ArrayLike) -> np.ndarray:
+        """Gravity torques g(q) = dV/dq (the torque that holds the arm still).
+
+        Parameters
+        ----------
+        q : array_like, shape (3,)
+            Joint angles (rad).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (3,), N m.
+        """
+        return np.array(self._f["gravity"](_vec3("q", q), self._p))
+
+    def h(self, q: ArrayLike, qd: ArrayLike) -> np.ndarray:
+        """h(q, q') = C(q, q') q' + g(q), Eq. (2).
+
+        Parameters
+        ----------
+        q, qd : array_like, shape (3,)
+            Joint angles (rad) and velocities (rad/s).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (3,), N m.
+        """
+        return self.terms(q, qd)[1]
+
+    def friction(self, qd: ArrayLike) -> np.ndarray:
+        """Joint friction tau_f = coulomb sgn(q') + viscous q' (Sec. VII-A).
+
+        Parameters
+        ----------
+        qd : array_like, shape (3,)
+            Joint velocities (rad/s).
+
+        Returns
+        -------
+        numpy.ndarray
+            Shape (3,), N m; zeros for the nominal arm.
+
+        Examples
+        --------
+        >>> true_arm().friction([1.0, -0.5, 0.0])
+        array([13., -9.,  0.])
+        """
+        v = np.array(_vec3("qd", qd))
+        return self.coulomb * np.sign(v) + self.viscous * v
+
+    def energy(self, q: ArrayLike, qd: ArrayLike) -> float:
+        """Total mechanical energy: kinetic q'^T D q' / 2 plus potential (zero at z = 0).
+
+        Parameters
+        ----------
+        q, qd : array_like, shape (3,)
+            Joint angles (rad) and velocities (rad/s).
+
+        Returns
+        -------
+        float
+            Joules.
+        """
+        kin, pot = self._f["energy"](_vec3("q", q), _vec3("qd", qd), self._p)
+        return kin + pot
+
+    def kinetic_energy(self, q: ArrayLike, qd: ArrayLike) -> float:
+        """Kinetic energy q'^T D(q) q' / 2 (J).
+
+        Parameters
+        ----------
+        q, qd : array_like, shape (3,)
+            Joint angles (rad) and velocities (rad/s).
+
+        Returns
+        -------
+        float
+        """
+        return self._f["energy"](_vec3("q", q), _vec3("qd", qd), self._p)[0]
+
+    def potential_energy(self, q: ArrayLike) -> float:
+        """Gravitational potential energy, zero at the mounting surface z = 0 (J).
+
+        Parameters
+        ----------
+        q : array_like, shape (3,)
+            Joint angles (rad).
+
+        Returns
+        -------
+        float
+        """
+        return self._f["energy"](_vec3("q", q), (0.0, 0.0, 0.0), self._p)[1]
+
+    def terms(
+        self, q: ArrayLike, qd: ArrayLike
+    ) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+        """D(q), h(q, q'), J(q) and J'(q, q') q' in one call (the controller's hot loop).
+
+        Parameters
+        ----------
+        q, qd : array_like, shape (3,)
+            Joint angles (rad) and velocities (rad/s).
+
+        Returns
+        -------
+        D : numpy.ndarray
+            Shape (3, 3).
+        h : numpy.ndarray
+            Shape (3,), ``C q' + g``.
+        J : numpy.ndarray
+            Shape (3, 3).
+        jdot_qdot : numpy.ndarray
+            Shape (3,).
+
+        Examples
+        --------
+        >>> D, h, J, jdq = nominal_arm().terms([0.0, 0.5, -2.0], [0.0, 0.0, 0.0])
+        >>> bool(np.allclose(D, D.T)), jdq.tolist()
+        (True, [0.0, 0.0, 0.0])
+        """
+        out = np.array(self._f["terms"](_vec3("q", q), _vec3("qd", qd), self._p))
+        return out[:9].reshape(3, 3), out[9:12], out[12:21].reshape(3, 3), out[21:]
+
+    def forward_dynamics(
+        self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, tau_ext: ArrayLike | None = None
+    ) -> np.ndarray:
+        """Joint accelerations from Eq. (1): D q'' + h + tau_f = tau - tau_ext.
+
+        Parameters
+        ----------
+        q, qd : array_like, shape (3,)
+            Joint angles (rad) and velocities (rad/s).
+        tau : array_like, shape (3,)
+            Actuator torques (N m).
+        tau_ext : array_like, shape (3,), optional
+            External joint torques, e.g. ``J^T f_e`` of a contact force (N m).
+
+        Returns
+        -------
+        numpy.ndarray
+            q'', shape (3,), rad/s^2.
+
+        Examples
+        --------
+        >>> arm = nominal_arm()
+        >>> q = [0.0, 0.5, -2.0]
+        >>> arm.forward_dynamics(q, [0, 0, 0], arm.gravity(q)).round(12).tolist()
+        [0.0, 0.0, 0.0]
+        """
+        qv = _vec3("q", q)
+        qdv = _vec3("qd", qd)
+        t1, t2, t3 = _vec3("tau", tau)
+        if tau_ext is not None:
+            e1, e2, e3 = _vec3("tau_ext", tau_ext)
+            t1, t2, t3 = t1 - e1, t2 - e2, t3 - e3
+        r = self._f["terms"](qv, qdv, self._p)
+        b1, b2, b3 = t1 - r[9], t2 - r[10], t3 - r[11]
+        if self._has_friction:
+            c, v = self.coulomb, self.viscous
+            b1 -= c * _sgn(qdv[0]) + v * qdv[0]
+            b2 -= c * _sgn(qdv[1]) + v * qdv[1]
+            b3 -= c * _sgn(qdv[2]) + v * qdv[2]
+        return _solve3(r[:9], (b1, b2, b3))
+
+    # --- limits and inverse kinematics ----------------------------------------------
+    def within_limits(self, q: ArrayLike) -> bool:
+        """True when every joint angle lies within :attr:`qlim` (inclusive).
+
+        Parameters
+        ----------
+        q : array_like, shape (3,)
+            Joint angles (rad).
+
+        Returns
+        -------
+        bool
+        """
+        v = np.array(_vec3("q", q))
+        return bool(np.all((v >= self.qlim[:, 0]) & (v <= self.qlim[:, 1])))
+
+    def check_limits(self, q: ArrayLike) -> None:
+        """Raise ValueError naming the first joint whose angle is outside :attr:`qlim`.
+
+        Parameters
+        ----------
+        q : array_like, shape (3,)
+            Joint angles (rad).
+
+        Raises
+        ------
+        ValueError
+            A joint is out of its limits (or bad input).
+
+        Examples
+        --------
+        >>> nominal_arm().check_limits([0.0, 4.0, 0.0])  # doctest: +ELLIPSIS
+        Traceback (most recent call last):
+            ...
+        ValueError: joint 2 (shoulder) angle 4.0000 rad (229.2 deg) is outside its limits ...
+        """
+        v = _vec3("q", q)
+        for i, (qi, (lo, hi)) in enumerate(zip(v, self.qlim, strict=True)):
+            if not lo <= qi <= hi:
+                raise ValueError(
+                    f"joint {i + 1} ({self.links[i].name}) angle {qi:.4f} rad "
+                    f"({math.degrees(qi):.1f} deg) is outside its limits "
+                    f"[{lo:.4f}, {hi:.4f}] rad"
+                )
+
+    def ikine(
+        self,
+        x: ArrayLike,
+        q0: ArrayLike,
+        *,
+        tol: float = 1e-10,
+        max_cond: float = 1e4,
+    ) -> np.ndarray:
+        """Joint angles that put the wrist centre at ``x``, by Newton's method from ``q0``.
+
+        The closed-form reach test of the PUMA geometry (``a1 = d2 = 0``, joint 2 and 3
+        axes parallel) runs first, so a point out of reach is reported as such; then
+        MINPACK's hybrid Newton method (``scipy.optimize.root``) with the analytic
+        Jacobian converges to the solution branch of the seed.  Angles out of the limits
+        are wrapped by 2 pi when that brings them inside.
+
+        Parameters
+        ----------
+        x : array_like, shape (3,)
+            Target wrist-centre position in the base frame (m).
+        q0 : array_like, shape (3,)
+            Seed joint angles (rad); picks the branch (elbow up/down, left/right).
+        tol : float, optional
+            Position tolerance (m), default 1e-10.
+        max_cond : float, optional
+            Largest accepted condition number of J at the solution, default 1e4.
+
+        Returns
+        -------
+        numpy.ndarray
+            Joint angles, shape (3,), within the limits.
+
+        Raises
+        ------
+        ValueError
+            ``x`` out of reach, the solution at or near a singular configuration, no
+            convergence from the seed, or the solution outside the joint limits.
+
+        Examples
+        --------
+        >>> from fti_analysis.puma560 import Q_READY, X_READY
+        >>> arm = nominal_arm()
+        >>> q = arm.ikine(X_READY + [0.0, 0.0, 0.1], Q_READY)
+        >>> bool(np.allclose(arm.fkine(q), X_READY + [0.0, 0.0, 0.1], atol=1e-10))
+        True
+        """
+        target = np.array(_vec3("x", x))
+        seed = np.array(_vec3("q0", q0))
+        tol = float(as_finite("tol", tol))
+        self._check_reach(target)
+        from scipy.optimize import root
+
+        def residual(qv: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+            t = tuple(qv.tolist())
+            return (
+                np.array(self._f["fkine"](t, self._p)) - target,
+                _mat(self._f["jacobian"](t, self._p)),
+            )
+
+        sol = root(residual, seed, jac=True, method="hybr", options={"xtol": 1e-14})
+        q = sol.x
+        err = float(np.linalg.norm(residual(q)[0]))
+        cond = float(np.linalg.cond(self.jacobian(q)))
+        if not math.isfinite(cond) or cond > max_cond:
+            raise ValueError(
+                f"x = {target.tolist()} is at or near a singular configuration "
+                f"(condition number of J {cond:.3g} > max_cond = {max_cond:g})"
+            )
+        if err > tol:
+            raise ValueError(
+                f"inverse kinematics did not converge from q0 = {seed.tolist()} to "
+                f"x = {target.tolist()}: residual {err:.3g} m > tol = {tol:g} m"
+            )
+        for i in range(3):
+            lo, hi = self.qlim[i]
+            for shift in (0.0, -2 * math.pi, 2 * math.pi):
+                if lo <= q[i] + shift <= hi:
+                    q[i] += shift
+                    break
+        self.check_limits(q)
+        return q
+
+    def _check_reach(self, x: np.ndarray) -> None:
+        """Closed-form reachability of the wrist centre for the PUMA geometry."""
+        l1, l2, l3 = self.links
+        d1, d3, a2, a3 = l1.d, l2.d + l3.d, l2.a, l3.a
+        rho2 = x[0] ** 2 + x[1] ** 2 - d3**2
+        if rho2 < 0:
+            raise ValueError(
+                f"x = {x.tolist()} is out of reach: it is {math.hypot(x[0], x[1]):.4f} m "
+                f"from the waist axis, closer than the shoulder offset {abs(d3):.4f} m"
+            )
+        dist = math.hypot(math.sqrt(rho2), x[2] - d1)
+        l_fore = math.hypot(a3, self.d4)
+        lo, hi = abs(a2 - l_fore), a2 + l_fore
+        if not lo <= dist <= hi:
+            raise ValueError(
+                f"x = {x.tolist()} is out of reach: its distance {dist:.4f} m from the "
+                f"shoulder lies outside [{lo:.4f}, {hi:.4f}] m"
+            )
+
+
+def _sgn(v: float) -> float:
+    return (v > 0.0) - (v < 0.0)
+
+
+def nominal_arm() -> Arm:
+    """The model the controller knows (Sec. VII-A): PUMA 560 links 1-3, no tool, no friction.
+
+    Returns
+    -------
+    Arm
+
+    Examples
+    --------
+    >>> arm = nominal_arm()
+    >>> arm.tool_mass, arm.coulomb, arm.viscous
+    (0.0, 0.0, 0.0)
+    """
+    return Arm(name="nominal PUMA 560 links 1-3")
+
+
+def true_arm(
+    tool_mass: float = 10.0,
+    coulomb: float = 5.0,
+    viscous: float = 8.0,
+    tool_offset: ArrayLike | None = None,
+) -> Arm:
+    """The simulated plant of Sec. VII-A: a 10 kg tool and tau_f = 5.0 sgn(q') + 8.0 q'.
+
+    Parameters
+    ----------
+    tool_mass : float, optional
+        Tool mass (kg), a point mass "attached to the third link"; default 10.
+    coulomb, viscous : float, optional
+        Friction coefficients of every joint (N m, N m s/rad); default 5.0, 8.0.
+    tool_offset : array_like, optional
+        Tool location in frame 3 (m); default the wrist centre ``(0, 0, d4)``.
+
+    Returns
+    -------
+    Arm
+
+    Examples
+    --------
+    >>> arm = true_arm()
+    >>> arm.tool_mass, arm.coulomb, arm.viscous
+    (10.0, 5.0, 8.0)
+    """
+    return Arm(
+        tool_mass=tool_mass,
+        tool_offset=tool_offset,
+        coulomb=coulomb,
+        viscous=viscous,
+        name="true PUMA 560 links 1-3 with tool and friction",
+    )

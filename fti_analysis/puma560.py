@@ -1,0 +1,248 @@
+"""PUMA 560 links 1-3: standard DH geometry, inertial parameters and joint limits, as data.
+
+The paper simulates "a three link rotary robot manipulator whose parameters are
+taken from the first three links of PUMA 560 arm" (Sec. VII-A) without listing
+them.  We take them from Peter Corke's Robotics Toolbox for Python,
+``roboticstoolbox.models.DH.Puma560`` (file ``roboticstoolbox/models/DH/Puma560.py``
+of ``petercorke/robotics-toolbox-python``), which compiles
+
+* the kinematic and dynamic parameters of B. Armstrong, O. Khatib and J. Burdick,
+  "The explicit dynamic model and inertial parameters of the PUMA 560 arm",
+  Proc. IEEE ICRA 1986, pp. 510-518, as reconciled in P. Corke and
+  B. Armstrong-Helouvry, "A search for consensus among model parameters reported
+  for the PUMA 560 robot", Proc. IEEE ICRA 1994, pp. 1608-1613;
+* the joint limits of Wang & Chen, IEEE Trans. Robotics and Automation 7(4), 1991.
+
+The numbers below are transcribed from that file (the toolbox is a test-only
+dependency; this package never imports it).  Conventions are the toolbox's:
+standard Denavit-Hartenberg parameters, link frame ``i`` at the distal end of
+link ``i``; the centre of mass ``r`` and the inertia tensor about the centre of
+mass ``I = (Ixx, Iyy, Izz, Ixy, Iyz, Ixz)`` are expressed in link frame ``i``;
+``Jm`` is the motor (armature) inertia and ``G`` the gear ratio, so the armature
+adds ``G**2 * Jm`` to the diagonal of the joint-space inertia.  SI units.
+
+The base frame has z up and its origin at the mounting surface (the toolbox
+includes the 26.45 inch pedestal in ``d1``).  The end point of the three-link arm
+is the wrist centre, the origin of frame 3 shifted by ``D4`` along ``z3``, the
+point that the first three joints position.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+__all__ = [
+    "DHLink",
+    "LINKS",
+    "D4",
+    "GRAVITY",
+    "INCH",
+    "Q_READY",
+    "X_READY",
+    "SOURCE",
+    "qlim",
+    "motor_inertia",
+    "parameter_digest",
+]
+
+#: Where the numbers come from (see the module docstring for the full references).
+SOURCE = (
+    "roboticstoolbox-python, roboticstoolbox/models/DH/Puma560.py (P. Corke): "
+    "Armstrong, Khatib & Burdick (ICRA 1986) via Corke & Armstrong-Helouvry (ICRA 1994); "
+    "joint limits from Wang & Chen (IEEE T-RA 7(4), 1991)"
+)
+
+#: One inch in metres (the toolbox gives the pedestal height in inches).
+INCH = 0.0254
+
+
+@dataclass(frozen=True)
+class DHLink:
+    """One revolute link in standard Denavit-Hartenberg form with its inertial data.
+
+    Attributes
+    ----------
+    name : str
+        Short name, e.g. ``"waist"``.
+    d, a, alpha : float
+        DH link offset (m), link length (m) and link twist (rad); the joint angle
+        is the variable ``theta``.
+    m : float
+        Link mass (kg).
+    r : tuple of float
+        Centre of mass in link frame ``i`` (m).
+    I : tuple of float
+        Inertia about the centre of mass in link frame ``i``,
+        ``(Ixx, Iyy, Izz, Ixy, Iyz, Ixz)`` (kg m^2).
+    Jm : float
+        Motor armature inertia, at the motor (kg m^2).
+    G : float
+        Gear ratio (motor angle / joint angle).
+    qlim_deg : tuple of float
+        Joint limits ``(min, max)`` in degrees.
+    """
+
+    name: str
+    d: float
+    a: float
+    alpha: float
+    m: float
+    r: tuple[float, float, float]
+    I: tuple[float, float, float, float, float, float]
+    Jm: float
+    G: float
+    qlim_deg: tuple[float, float]
+
+
+#: Links 1-3 of ``roboticstoolbox.models.DH.Puma560`` (values transcribed verbatim).
+#: Note m1 = 0: Armstrong et al. found no value and it does not enter the model once
+#: the inertia about the link-1 frame (Iyy = 0.35) is used (toolbox note).
+LINKS: tuple[DHLink, DHLink, DHLink] = (
+    DHLink(
+        name="waist",
+        d=26.45 * INCH,  # mounting surface to shoulder axis
+        a=0.0,
+        alpha=math.pi / 2,
+        m=0.0,
+        r=(0.0, 0.0, 0.0),
+        I=(0.0, 0.35, 0.0, 0.0, 0.0, 0.0),
+        Jm=200e-6,
+        G=-62.6111,
+        qlim_deg=(-160.0, 160.0),
+    ),
+    DHLink(
+        name="shoulder",
+        d=0.0,
+        a=0.4318,
+        alpha=0.0,
+        m=17.4,
+        r=(-0.3638, 0.006, 0.2275),
+        I=(0.13, 0.524, 0.539, 0.0, 0.0, 0.0),
+        Jm=200e-6,
+        G=107.815,
+        qlim_deg=(-45.0, 225.0),
+    ),
+    DHLink(
+        name="elbow",
+        d=0.15005,
+        a=0.0203,
+        alpha=-math.pi / 2,
+        m=4.8,
+        r=(-0.0203, -0.0141, 0.070),
+        I=(0.066, 0.086, 0.0125, 0.0, 0.0, 0.0),
+        Jm=200e-6,
+        G=-53.7063,
+        qlim_deg=(-225.0, 45.0),
+    ),
+)
+
+#: Link offset d4 of the toolbox's link 4: wrist centre = origin of frame 3 + D4 * z3 (m).
+D4 = 0.4318
+
+#: Gravitational acceleration (m/s^2), acting along -z of the base frame; the
+#: toolbox's default ``gravity = [0, 0, -9.81]`` (not the standard 9.80665), kept for
+#: the cross-check.
+GRAVITY = 9.81
+
+#: A representative working pose for the wall-tracking simulations (Sec. VII): the
+#: toolbox's "nominal table top picking pose" ``qn`` (joints 1-3): waist at 0, upper
+#: arm raised 45 degrees above the horizontal, forearm pointing 45 degrees below the
+#: horizontal, elbow up.  The wrist centre is about 0.60 m in front of the base (+x,
+#: the force-controlled direction), 0.15 m to the side (-d3) and 0.66 m up, with a
+#: well conditioned Jacobian (condition number 2.6).  Angles in rad.
+Q_READY = np.array([0.0, math.pi / 4, -math.pi])
+Q_READY.flags.writeable = False
+
+#: Wrist-centre position at ``Q_READY`` (m, base frame), from the closed form for
+#: q1 = 0: x = a2 c2 + a3 c23 - d4 s23, y = -d3, z = d1 + a2 s2 + a3 s23 + d4 c23
+#: (checked against the derived kinematics and the toolbox in the tests).
+X_READY = np.array(
+    [
+        LINKS[1].a * math.cos(Q_READY[1])
+        + LINKS[2].a * math.cos(Q_READY[1] + Q_READY[2])
+        - D4 * math.sin(Q_READY[1] + Q_READY[2]),
+        -LINKS[2].d,
+        LINKS[0].d
+        + LINKS[1].a * math.sin(Q_READY[1])
+        + LINKS[2].a * math.sin(Q_READY[1] + Q_READY[2])
+        + D4 * math.cos(Q_READY[1] + Q_READY[2]),
+    ]
+)
+X_READY.flags.writeable = False
+
+
+def qlim(links: tuple[DHLink, ...] = LINKS) -> np.ndarray:
+    """Joint limits in radians, one row ``(min, max)`` per joint.
+
+    Parameters
+    ----------
+    links : tuple of DHLink, optional
+        The links (default: PUMA 560 links 1-3).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(n, 2)``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> np.degrees(qlim())
+    array([[-160.,  160.],
+           [ -45.,  225.],
+           [-225.,   45.]])
+    """
+    return np.radians(np.array([link.qlim_deg for link in links], dtype=float))
+
+
+def motor_inertia(links: tuple[DHLink, ...] = LINKS) -> np.ndarray:
+    """Armature inertia reflected to the joints, ``G**2 * Jm`` (kg m^2).
+
+    Parameters
+    ----------
+    links : tuple of DHLink, optional
+        The links (default: PUMA 560 links 1-3).
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(n,)``.
+
+    Examples
+    --------
+    >>> motor_inertia().round(4)
+    array([0.784 , 2.3248, 0.5769])
+    """
+    return np.array([link.G**2 * link.Jm for link in links])
+
+
+def parameter_digest(links: tuple[DHLink, ...] = LINKS, d4: float = D4) -> str:
+    """SHA-256 fingerprint of the parameters that the generated code bakes in.
+
+    The cached module ``fti_analysis/_generated/puma560_arm3.py`` records the digest
+    of the parameters it was generated from; :class:`fti_analysis.arm.Arm` uses it
+    only for links with the same digest and derives the code afresh otherwise.
+
+    Parameters
+    ----------
+    links : tuple of DHLink, optional
+        The links (default: PUMA 560 links 1-3).
+    d4 : float, optional
+        Offset of the wrist centre along z3 (m).
+
+    Returns
+    -------
+    str
+        64 hexadecimal digits.
+
+    Examples
+    --------
+    >>> len(parameter_digest())
+    64
+    """
+    text = repr((tuple(links), float(d4)))
+    return hashlib.sha256(text.encode()).hexdigest()
