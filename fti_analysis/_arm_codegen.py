@@ -29,6 +29,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Sequence
+from functools import lru_cache
 from pathlib import Path
 from typing import Any
 
@@ -247,6 +248,24 @@ SYMPY_VERSION = "{sympy_version}"
 '''
 
 
+@lru_cache(maxsize=4096)
+def _structure(expr: sp.Expr, sym: _Symbols) -> sp.Expr:
+    """Factor an expanded polynomial as sum_(q'q' monomials) sum_(s1, c1) (collected in s2, c2).
+
+    Exposes the structure (quadratic in q', rotation about the waist) so that CSE
+    shares the coefficient functions; halves the operation count of the code.
+    """
+    qd = sym.qd
+    monomials = [a * b for i, a in enumerate(qd) for b in qd[i:]] + list(qd)
+    out = sp.Integer(0)
+    for mono, coeff in sp.collect(sp.expand(expr), monomials, evaluate=False).items():
+        inner = sp.collect(coeff, [sym.s[0], sym.c[0]], evaluate=False)
+        out += mono * sum(
+            (k * sp.collect(v, [sym.s[1], sym.c[1]]) for k, v in inner.items()), sp.Integer(0)
+        )
+    return out
+
+
 def _emit(
     name: str,
     uses_qd: bool,
@@ -257,7 +276,7 @@ def _emit(
 ) -> str:
     """One generated function: CSE'd intermediates ``stage1``, then ``outputs`` of them."""
     args = "q, qd, p" if uses_qd else "q, p"
-    exprs = [e for _, e in stage1]
+    exprs = [_structure(e, sym) for _, e in stage1]
     reps, reduced = sp.cse(exprs, symbols=sp.numbered_symbols("x"), order="canonical")
     body = [f"def {name}({args}):", f'    """{doc}"""', "    q1, q2, q3 = q"]
     used = set().union(*(e.free_symbols for _, e in reps), *(e.free_symbols for e in reduced))
