@@ -40,6 +40,7 @@ from .puma560 import D4, LINKS, DHLink, parameter_digest
 
 __all__ = [
     "derive",
+    "display_equations",
     "generate_source",
     "write_module",
     "compile_functions",
@@ -328,7 +329,7 @@ def generate_source(links: Sequence[DHLink] = LINKS, d4: float = D4) -> str:
     -------
     str
         A module defining ``fkine``, ``jacobian``, ``jdot_qdot``, ``inertia``,
-        ``coriolis``, ``coriolis_matrix``, ``gravity``, ``energy``, ``tool_position``,
+        ``coriolis``, ``coriolis_matrix``, ``gravity``, ``h``, ``energy``, ``tool_position``,
         ``tool_jacobian``, ``frames`` and ``terms`` (D, h, J, J'q' together).
     """
     m = derive(links, d4)
@@ -367,6 +368,7 @@ def generate_source(links: Sequence[DHLink] = LINKS, d4: float = D4) -> str:
         ("coriolis", True, cql + jt + jtd, list(Cqd), "C(q, q') q' (3)."),
         ("coriolis_matrix", True, cl + jt + jtdot, list(C), "C(q, q'), row-major (9)."),
         ("gravity", False, gl + jt, list(G), "Gravity torques g(q) = dV/dq (3)."),
+        ("h", True, hl + jt + jtd, list(H), "h = C(q, q') q' + g(q) (3)."),
         ("energy", True, dl + jt + vl + xt, energy_out, "Kinetic, potential energy (2)."),
         ("tool_position", False, *direct(m["Xt"]), "Tool point position (3)."),
         ("tool_jacobian", False, *direct(m["Jt"]), "Tool point Jacobian, row-major (9)."),
@@ -422,3 +424,45 @@ def compile_functions(links: Sequence[DHLink], d4: float = D4) -> dict[str, Any]
     namespace: dict[str, Any] = {}
     exec(compile(generate_source(links, d4), "<fti_analysis arm codegen>", "exec"), namespace)
     return namespace
+
+
+def display_equations(digits: int = 4) -> dict[str, sp.Expr]:
+    """Compact trigonometric forms of a few derived terms of the nominal arm, for display.
+
+    The tool is removed (``m_t = 0``); the armature inertias stay as the symbols
+    ``im1, im2, im3`` and gravity as ``g0``; the numbers are rounded to ``digits``
+    significant digits.  Keys: ``"D11"``, ``"D12"``, ``"D22"``, ``"D23"``, ``"D33"``,
+    ``"g2"``, ``"g3"``, ``"X"`` (the wrist centre, a 3 x 1 matrix).
+
+    Parameters
+    ----------
+    digits : int
+        Significant digits of the printed coefficients.
+
+    Returns
+    -------
+    dict of sympy expressions
+    """
+    m = derive()
+    sym = m["symbols"]
+    q = sym.q
+    trig = {sym.s[i]: sp.sin(q[i]) for i in range(N)} | {sym.c[i]: sp.cos(q[i]) for i in range(N)}
+    no_tool = {sym.mt: 0, sym.tx: 0, sym.ty: 0, sym.tz: 0}
+
+    def show(e: sp.Expr) -> sp.Expr:
+        e = sp.expand(sp.trigsimp(sp.expand(e.xreplace(no_tool).xreplace(trig))))
+        numbers = [n for n in e.atoms(sp.Rational) if not n.is_Integer]
+        return e.xreplace({n: sp.Float(n, digits) for n in numbers})
+
+    D, g = m["D"], m["g"]
+    out = {
+        "D11": show(D[0, 0]),
+        "D12": show(D[0, 1]),
+        "D22": show(D[1, 1]),
+        "D23": show(D[1, 2]),
+        "D33": show(D[2, 2]),
+        "g2": show(g[1]),
+        "g3": show(g[2]),
+    }
+    out["X"] = m["X"].applyfunc(show)
+    return out

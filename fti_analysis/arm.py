@@ -26,7 +26,7 @@ from ._generated import puma560_arm3 as _cached
 from ._validation import as_finite, as_nonnegative
 from .puma560 import D4, GRAVITY, LINKS, DHLink
 
-__all__ = ["Arm", "nominal_arm", "true_arm"]
+__all__ = ["Arm", "nominal_arm", "true_arm", "plot_arm"]
 
 _FUNCTIONS = (
     "fkine",
@@ -36,6 +36,7 @@ _FUNCTIONS = (
     "coriolis",
     "coriolis_matrix",
     "gravity",
+    "h",
     "energy",
     "tool_position",
     "tool_jacobian",
@@ -368,7 +369,7 @@ class Arm:
         numpy.ndarray
             Shape (3,), N m.
         """
-        return self.terms(q, qd)[1]
+        return np.array(self._f["h"](_vec3("q", q), _vec3("qd", qd), self._p))
 
     def friction(self, qd: ArrayLike) -> np.ndarray:
         """Joint friction tau_f = coulomb sgn(q') + viscous q' (Sec. VII-A).
@@ -459,8 +460,8 @@ class Arm:
         Examples
         --------
         >>> D, h, J, jdq = nominal_arm().terms([0.0, 0.5, -2.0], [0.0, 0.0, 0.0])
-        >>> bool(np.allclose(D, D.T)), jdq.tolist()
-        (True, [0.0, 0.0, 0.0])
+        >>> bool(np.allclose(D, D.T)), bool(np.allclose(jdq, 0.0))
+        (True, True)
         """
         out = np.array(self._f["terms"](_vec3("q", q), _vec3("qd", qd), self._p))
         return out[:9].reshape(3, 3), out[9:12], out[12:21].reshape(3, 3), out[21:]
@@ -488,8 +489,9 @@ class Arm:
         --------
         >>> arm = nominal_arm()
         >>> q = [0.0, 0.5, -2.0]
-        >>> arm.forward_dynamics(q, [0, 0, 0], arm.gravity(q)).round(12).tolist()
-        [0.0, 0.0, 0.0]
+        >>> qdd = arm.forward_dynamics(q, [0, 0, 0], arm.gravity(q))  # holding torque
+        >>> bool(np.allclose(qdd, 0.0, atol=1e-12))
+        True
         """
         qv = _vec3("q", q)
         qdv = _vec3("qd", qd)
@@ -707,3 +709,56 @@ def true_arm(
         viscous=viscous,
         name="true PUMA 560 links 1-3 with tool and friction",
     )
+
+
+def plot_arm(
+    arm: Arm,
+    qs: ArrayLike,
+    ax: Any = None,
+    *,
+    labels: Sequence[str] | None = None,
+    wall_x: float | None = None,
+) -> Any:
+    """Draw the arm as a 3-D stick figure (base, shoulder, elbow, wrist centre).
+
+    Parameters
+    ----------
+    arm : Arm
+        The arm.
+    qs : array_like, shape (3,) or (k, 3)
+        One or several configurations (rad).
+    ax : matplotlib 3-D axes, optional
+        Where to draw; a new figure is made when omitted.
+    labels : sequence of str, optional
+        One legend label per configuration.
+    wall_x : float, optional
+        Draw the plane x = wall_x (the environment of Sec. VII) as a translucent wall.
+
+    Returns
+    -------
+    matplotlib 3-D axes
+    """
+    import matplotlib.pyplot as plt
+
+    qs = np.atleast_2d(np.asarray(qs, dtype=float))
+    if ax is None:
+        fig = plt.figure(figsize=(6, 6))
+        ax = fig.add_subplot(projection="3d")
+    for k, q in enumerate(qs):
+        pts = arm.frames(q)
+        label = None if labels is None else labels[k]
+        (line,) = ax.plot(pts[:, 0], pts[:, 1], pts[:, 2], "o-", lw=3, ms=4, label=label)
+        ax.plot(*pts[-1], "*", ms=12, color=line.get_color())
+    if wall_x is not None:
+        yy, zz = np.meshgrid([-0.5, 0.3], [0.0, 1.2])
+        ax.plot_surface(np.full_like(yy, wall_x), yy, zz, alpha=0.2, color="grey")
+    ax.set_xlabel("x (m)")
+    ax.set_ylabel("y (m)")
+    ax.set_zlabel("z (m)")
+    ax.set_xlim(-0.2, 0.9)
+    ax.set_ylim(-0.55, 0.55)
+    ax.set_zlim(0.0, 1.2)
+    ax.set_box_aspect((1.1, 1.1, 1.2))
+    if labels is not None:
+        ax.legend(loc="upper left")
+    return ax
