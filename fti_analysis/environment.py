@@ -1,0 +1,222 @@
+"""The environment of Section VII: wall profiles, stiffness schedules (49)-(52), contact force.
+
+The force-controlled direction is the base x axis (Sec. VII-A, "in this case the x
+axis") and the tool travels along z (Sec. VII-D, "follow the trajectory in z
+direction").  A wall is the surface ``x = xe(z)``: the tool at ``X = (x, y, z)``
+penetrates it by ``x - xe(z)`` and feels the force ``fe = ke(t) * max(0, x - xe(z))``
+along x, exactly zero when it does not touch (a wall never pulls).
+
+Profiles (all in metres, as functions of the travel coordinate z):
+
+* flat (Figs. 2, 6): ``xe = x0``;
+* sinusoidal (Figs. 3, 4): ``xe = x0 + amplitude * sin(2 pi (z - z0) / length)``,
+  "variation of environment position is 2 cm" read as 2 cm peak to peak;
+* crack (Figs. 5, 7, 8): flat with a triangular crack ``depth`` deep, the surface
+  receding (xe grows) linearly over ``length`` and coming back over ``length``;
+* burr (Figs. 9-13): flat with a triangular burr ``depth`` high, the surface coming
+  toward the tool (xe shrinks).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from ._validation import as_finite, as_nonnegative, as_positive
+
+__all__ = [
+    "Wall",
+    "StepStiffness",
+    "SineStiffness",
+    "Environment",
+    "contact_force",
+    "KE_FIG2",
+    "KE_FIG3",
+    "KE_CRACK",
+    "KE_BURR",
+]
+
+_SHAPES = ("flat", "sine", "crack", "burr")
+
+
+@dataclass(frozen=True)
+class Wall:
+    """A wall ``x = xe(z)`` facing a tool that approaches from ``x < xe``.
+
+    Parameters
+    ----------
+    x0 : float
+        Position of the flat part of the surface along x (m).
+    shape : {"flat", "sine", "crack", "burr"}
+        Profile, see the module docstring.
+    depth : float
+        Sine: peak-to-peak variation; crack: depth; burr: height (m).  Ignored for flat.
+    z0 : float
+        Sine: z where the sine starts; crack/burr: z where the triangle starts (m).
+    length : float
+        Sine: wavelength; crack/burr: length of one flank along z (m).
+
+    Examples
+    --------
+    >>> wall = Wall(x0=0.5, shape="crack", depth=0.02, z0=0.1, length=0.05)
+    >>> round(wall.xe(0.15), 6), round(wall.xe(0.0), 6)
+    (0.52, 0.5)
+    """
+
+    x0: float
+    shape: str = "flat"
+    depth: float = 0.0
+    z0: float = 0.0
+    length: float = 1.0
+
+    def __post_init__(self) -> None:
+        if self.shape not in _SHAPES:
+            raise ValueError(f"shape must be one of {_SHAPES}, got {self.shape!r}")
+        object.__setattr__(self, "x0", float(as_finite("x0", self.x0)))
+        object.__setattr__(self, "depth", float(as_nonnegative("depth", self.depth)))
+        object.__setattr__(self, "z0", float(as_finite("z0", self.z0)))
+        object.__setattr__(self, "length", float(as_positive("length", self.length)))
+
+    def xe(self, z: float) -> float:
+        """Surface position along x at travel coordinate ``z`` (m)."""
+        if self.shape == "flat":
+            return self.x0
+        s = (z - self.z0) / self.length
+        if self.shape == "sine":
+            return self.x0 + 0.5 * self.depth * math.sin(2.0 * math.pi * s)
+        tri = max(0.0, 1.0 - abs(s - 1.0))  # 0 .. 1 .. 0 over 0 <= s <= 2
+        sign = 1.0 if self.shape == "crack" else -1.0
+        return self.x0 + sign * self.depth * tri
+
+    def slope(self, z: float) -> float:
+        """``d xe / d z`` at ``z`` (one-sided at the corners of the triangle)."""
+        if self.shape == "flat":
+            return 0.0
+        s = (z - self.z0) / self.length
+        if self.shape == "sine":
+            return math.pi * self.depth / self.length * math.cos(2.0 * math.pi * s)
+        if s < 0.0 or s >= 2.0:
+            return 0.0
+        sign = 1.0 if self.shape == "crack" else -1.0
+        return sign * self.depth / self.length * (1.0 if s < 1.0 else -1.0)
+
+    def xe_array(self, z: np.ndarray) -> np.ndarray:
+        """Vectorised :meth:`xe` for plotting and metrics."""
+        return np.array([self.xe(float(zi)) for zi in np.ravel(z)]).reshape(np.shape(z))
+
+
+@dataclass(frozen=True)
+class StepStiffness:
+    """Piecewise-constant stiffness ``ke(t) = values[i]`` for ``times[i] <= t < times[i+1]``.
+
+    Eq. (49): values (40 000, 80 000, 40 000) N/m switching at 2 s and 4 s;
+    Eq. (51): values (40 000, 80 000) N/m switching at 3 s.
+
+    Examples
+    --------
+    >>> KE_FIG2(1.0), KE_FIG2(2.0), KE_FIG2(5.9)
+    (40000.0, 80000.0, 40000.0)
+    """
+
+    values: tuple[float, ...]
+    switch_times: tuple[float, ...]
+
+    def __post_init__(self) -> None:
+        as_positive("ke", np.asarray(self.values))
+        if len(self.switch_times) != len(self.values) - 1:
+            raise ValueError(
+                f"switch_times needs len(values) - 1 = {len(self.values) - 1} entries, "
+                f"got {len(self.switch_times)}"
+            )
+        if any(b <= a for a, b in zip(self.switch_times, self.switch_times[1:], strict=False)):
+            raise ValueError(f"switch_times must increase, got {self.switch_times!r}")
+
+    def __call__(self, t: float) -> float:
+        i = 0
+        for ts in self.switch_times:
+            if t >= ts:
+                i += 1
+        return float(self.values[i])
+
+
+@dataclass(frozen=True)
+class SineStiffness:
+    """``ke(t) = k0 + k1 sin(w t)``: Eqs. (50) and (52), k0 = 40 000, k1 = 5000 N/m, w = pi/2.
+
+    Examples
+    --------
+    >>> KE_FIG3(1.0)
+    45000.0
+    """
+
+    k0: float = 40_000.0
+    k1: float = 5_000.0
+    w: float = math.pi / 2.0
+
+    def __post_init__(self) -> None:
+        as_positive("k0", self.k0)
+        as_nonnegative("k1", self.k1)
+        if self.k1 >= self.k0:
+            raise ValueError(f"k1 must be below k0 so that ke stays positive, got {self.k1!r}")
+
+    def __call__(self, t: float) -> float:
+        return self.k0 + self.k1 * math.sin(self.w * t)
+
+
+#: Eq. (49), Fig. 2.
+KE_FIG2 = StepStiffness(values=(40_000.0, 80_000.0, 40_000.0), switch_times=(2.0, 4.0))
+#: Eq. (50), Figs. 3-4.
+KE_FIG3 = SineStiffness()
+#: Eq. (51), Figs. 5-8.
+KE_CRACK = StepStiffness(values=(40_000.0, 80_000.0), switch_times=(3.0,))
+#: Eq. (52), Figs. 9-13 (the same expression as (50)).
+KE_BURR = SineStiffness()
+
+
+def contact_force(x: float, xe: float, ke: float) -> float:
+    """Contact force along x: ``ke * (x - xe)`` while penetrating, exactly 0 otherwise.
+
+    Parameters
+    ----------
+    x : float
+        Tool position along the force-controlled axis (m).
+    xe : float
+        Surface position (m).
+    ke : float
+        Environment stiffness (N/m), positive.
+
+    Returns
+    -------
+    float
+        The force the tool exerts on the wall (N), never negative.
+
+    Examples
+    --------
+    >>> round(contact_force(0.5005, 0.5, 40_000.0), 9)
+    20.0
+    >>> contact_force(0.49, 0.5, 40_000.0)
+    0.0
+    """
+    p = x - xe
+    return ke * p if p > 0.0 else 0.0
+
+
+@dataclass(frozen=True)
+class Environment:
+    """A wall with its stiffness schedule: the force felt at tool position X and time t.
+
+    Examples
+    --------
+    >>> env = Environment(Wall(x0=0.5), KE_FIG2)
+    >>> round(env.force(2.5, (0.5005, 0.0, 0.3)), 9)
+    40.0
+    """
+
+    wall: Wall
+    stiffness: StepStiffness | SineStiffness
+
+    def force(self, t: float, X) -> float:
+        """Contact force ``fe`` (N) along x at time ``t`` for tool position ``X = (x, y, z)``."""
+        return contact_force(X[0], self.wall.xe(X[2]), self.stiffness(t))
