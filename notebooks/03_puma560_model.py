@@ -1,0 +1,199 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
+# %%
+# %matplotlib inline
+
+# %% [markdown]
+# # 03 — The PUMA 560 three-link arm of the simulations
+#
+# Jung, Hsia & Bonitz simulate "a three link rotary robot manipulator whose parameters
+# are taken from the first three links of PUMA 560 arm" (Sec. VII-A), with the
+# dynamics of Eq. (1),
+#
+# $$D(q)\ddot q + C(q,\dot q)\dot q + g(q) + \tau_f(\dot q) = \tau - \tau_e ,$$
+#
+# and as model uncertainty "a 10 Kg mechanical tool attached to the third link" and the
+# friction $\tau_f = 5.0\,\mathrm{sgn}(\dot q) + 8.0\,\dot q$.  The paper lists no link
+# parameters; `fti_analysis.puma560` takes them from Corke's Robotics Toolbox
+# (Armstrong, Khatib & Burdick 1986, as reconciled by Corke & Armstrong-Hélouvry 1994),
+# and `fti_analysis.arm` derives the model symbolically and evaluates cached generated
+# code.  This notebook shows the parameters, a few derived equations, the cross-check
+# against roboticstoolbox-python, and the arm in the poses of the wall-tracking runs.
+
+# %%
+import matplotlib.pyplot as plt
+import numpy as np
+
+from fti_analysis import puma560
+from fti_analysis._arm_codegen import display_equations
+from fti_analysis.arm import nominal_arm, plot_arm, true_arm
+
+print(puma560.SOURCE)
+
+# %% [markdown]
+# ## Parameters (standard DH, SI units)
+# Centre of mass `r` and inertia `I = (Ixx, Iyy, Izz)` about it are in link frame *i*
+# (products of inertia are zero); `G²Jm` is the armature inertia reflected to the
+# joint, included on the diagonal of *D* (as the toolbox does).  The end point is the
+# wrist centre, `d4` along *z₃* from frame 3.
+
+# %%
+im = puma560.motor_inertia()
+print(
+    f"{'link':9s} {'d':>8s} {'a':>7s} {'alpha':>7s} {'m':>5s} {'r (m)':>24s} "
+    f"{'Ixx, Iyy, Izz':>20s} {'G^2 Jm':>7s} {'limits (deg)':>14s}"
+)
+for link, imi in zip(puma560.LINKS, im, strict=True):
+    r = ", ".join(f"{v:7.4f}" for v in link.r)
+    inertia = ", ".join(f"{v:6.4f}" for v in link.I[:3])
+    lim = f"{link.qlim_deg[0]:.0f} .. {link.qlim_deg[1]:.0f}"
+    print(
+        f"{link.name:9s} {link.d:8.5f} {link.a:7.4f} {np.degrees(link.alpha):7.1f} "
+        f"{link.m:5.1f} {r:>24s} {inertia:>20s} {imi:7.4f} {lim:>14s}"
+    )
+print(f"wrist offset d4 = {puma560.D4} m, gravity g0 = {puma560.GRAVITY} m/s^2 along -z")
+assert np.isclose(im.sum(), 3.6857, atol=1e-4)
+
+# %% [markdown]
+# ## Derived equations (compact)
+# A few entries of the nominal model (no tool) in trigonometric form, rounded to four
+# digits; `im1..3` are the armature inertias, `g0` gravity.  *D* does not depend on
+# the waist angle q1, $D_{33}$ is constant and $g_1 = 0$, as the geometry requires.
+
+# %%
+eq = display_equations(digits=4)
+for key in ("D11", "D12", "D22", "D23", "D33", "g2", "g3"):
+    print(f"{key} = {eq[key]}")
+print("X_z =", eq["X"][2])
+
+# %% [markdown]
+# ## Cross-check against roboticstoolbox-python
+# The reference is an independent implementation: a 3-link `DHRobot` of
+# `Puma560().links[:3]` with friction removed and the tool transform `Tz(d4)`, so its
+# end point is the wrist centre.  Its `gravload`/`rne` give the torque that *holds*
+# the arm (gravity vector `[0, 0, -9.81]`), which is *g(q)* of Eq. (1) with the same
+# sign.  200 random states within the joint limits, velocities in ±2 rad/s;
+# relative error = max |ours − toolbox| / max |toolbox|.
+
+# %%
+import roboticstoolbox as rtb
+from spatialmath import SE3
+
+puma = rtb.models.DH.Puma560()
+ref = rtb.DHRobot(puma.links[:3], tool=SE3.Tz(puma.links[3].d)).nofriction(True, True)
+arm = nominal_arm()
+rng = np.random.default_rng(20260412)
+lim = puma560.qlim()
+qs = rng.uniform(lim[:, 0], lim[:, 1], size=(200, 3))
+qds = rng.uniform(-2.0, 2.0, size=(200, 3))
+zero = np.zeros(3)
+
+
+def rel(a, b):
+    return np.max(np.abs(a - b)) / np.max(np.abs(b))
+
+
+checks = {
+    "D(q)": lambda q, v: rel(arm.inertia(q), ref.inertia(q)),
+    "C(q, qd) qd": lambda q, v: rel(arm.coriolis(q, v), ref.rne(q, v, zero, gravity=zero)),
+    "g(q)": lambda q, v: rel(arm.gravity(q), ref.gravload(q)),
+    "X(q)": lambda q, v: rel(arm.fkine(q), ref.fkine(q).t),
+    "J(q)": lambda q, v: rel(arm.jacobian(q), ref.jacob0(q)[:3]),
+    "J'(q, qd) qd": lambda q, v: rel(arm.jdot_qdot(q, v), ref.jacob0_dot(q, v)[:3] @ v),
+}
+for name, err in checks.items():
+    worst = max(err(q, v) for q, v in zip(qs, qds, strict=True))
+    assert worst < 1e-13, (name, worst)
+    print(f"{name:14s} max relative error < 1e-13   (issue's requirement: 1e-9)")
+
+# %% [markdown]
+# ## Nominal model and true plant
+# The true plant adds the 10 kg tool as a point mass at the wrist centre and the
+# friction of Sec. VII-A.  Its inertia exceeds the nominal one by exactly
+# $m_t J^T J$ (tool at the end point), and gravity by $m_t g_0 \partial z/\partial q$.
+
+# %%
+true = true_arm()
+q0 = puma560.Q_READY
+dD = true.inertia(q0) - arm.inertia(q0)
+J0 = arm.jacobian(q0)
+assert np.allclose(dD, 10.0 * J0.T @ J0, rtol=1e-12, atol=1e-12)
+print("Q_READY =", np.round(q0, 4), "rad,  X_READY =", np.round(puma560.X_READY, 4), "m")
+print("D nominal at Q_READY:\n", np.round(arm.inertia(q0), 4))
+print("D true - D nominal = 10 J^T J:\n", np.round(dD, 4))
+print(
+    "g nominal:",
+    np.round(arm.gravity(q0), 3) + 0.0,
+    " g true:",
+    np.round(true.gravity(q0), 3) + 0.0,
+    "N m",
+)
+print("tau_f at qd = (1, -0.5, 0):", true.friction([1.0, -0.5, 0.0]), "N m")
+print(f"condition number of J at Q_READY: {np.linalg.cond(J0):.2f}")
+
+# %% [markdown]
+# ## Energy conservation
+# Without friction and torque the arm, released from `Q_READY` with
+# $\dot q = (0.5, -0.3, 0.8)$ rad/s, falls and swings for 2 s (DOP853,
+# `rtol = atol = 1e-12`); kinetic plus potential energy stays constant.
+
+# %%
+from scipy.integrate import solve_ivp
+
+
+def rhs(_t, x):
+    return np.concatenate([x[3:], arm.forward_dynamics(x[:3], x[3:], zero)])
+
+
+t_eval = np.linspace(0.0, 2.0, 401)
+x0 = np.concatenate([q0, [0.5, -0.3, 0.8]])
+sol = solve_ivp(rhs, (0.0, 2.0), x0, method="DOP853", rtol=1e-12, atol=1e-12, t_eval=t_eval)
+energy = np.array([arm.energy(x[:3], x[3:]) for x in sol.y.T])
+kinetic = np.array([arm.kinetic_energy(x[:3], x[3:]) for x in sol.y.T])
+drift = np.max(np.abs(energy - energy[0])) / abs(energy[0])
+assert drift < 1e-10
+print(f"E(0) = {energy[0]:.3f} J, max kinetic energy {kinetic.max():.2f} J")
+print("max |E(t) - E(0)| / E(0) < 1e-10   (issue's requirement: 1e-6)")
+
+fig, ax = plt.subplots(figsize=(7, 3))
+ax.plot(sol.t, kinetic, label="kinetic")
+ax.plot(sol.t, energy - kinetic, label="potential")
+ax.plot(sol.t, energy, "k--", label="total")
+ax.set_xlabel("t (s)")
+ax.set_ylabel("energy (J)")
+ax.legend()
+plt.show()
+
+# %% [markdown]
+# ## The arm in the poses of the simulations
+# The force-controlled direction is the base *x* axis (Sec. VII-A: "in this case the
+# x axis"); the wrist centre travels along *z* in front of the wall.  `Q_READY` (the
+# toolbox's nominal pose `qn`) puts it 0.60 m in front of the base; the inverse
+# kinematics from that seed gives the poses 0.15 m above and below.
+
+# %%
+poses = [arm.ikine(puma560.X_READY + [0.0, 0.0, dz], q0) for dz in (0.15, 0.0, -0.15)]
+for dz, q in zip((0.15, 0.0, -0.15), poses, strict=True):
+    arm.check_limits(q)
+    print(
+        f"dz = {dz:+.2f} m: q = {np.round(q, 4) + 0.0} rad, X = {np.round(arm.fkine(q), 4) + 0.0} m"
+    )
+ax = plot_arm(
+    arm,
+    [np.zeros(3), *poses],
+    labels=["zero pose", "wrist +0.15 m", "Q_READY", "wrist -0.15 m"],
+    wall_x=float(puma560.X_READY[0]),
+)
+ax.view_init(elev=15, azim=-60)
+plt.show()
