@@ -36,6 +36,7 @@ _PUBLIC: dict[str, str] = {
     "chain_root_estimate": "stability",
     "DesignPoint": "parameters",
     "DESIGN_POINTS": "parameters",
+    "EXPERIMENT_POINTS": "parameters",
     "routh_array": "routh",
     "routh_conditions": "routh",
     "routh_count": "routh",

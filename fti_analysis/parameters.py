@@ -8,12 +8,34 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-__all__ = ["DesignPoint", "DESIGN_POINTS", "LAM_PAPER", "M_SIM"]
+__all__ = [
+    "DesignPoint",
+    "DESIGN_POINTS",
+    "EXPERIMENT_POINTS",
+    "KE_EXPERIMENT",
+    "LAM_PAPER",
+    "M_EXPERIMENT",
+    "B_EXPERIMENT_Z",
+    "M_SIM",
+]
 
 #: Sampling period of the controller, Section VII text after (50): "(600*0.005)".
 LAM_PAPER = 0.005
 #: Target inertia in the simulations, Section VII-A: "M = I".
 M_SIM = 1.0
+#: Target inertia of the experiments, Section VIII: "M = diag{50 50 50 1 1 1}".
+M_EXPERIMENT = 50.0
+#: Target damping of the experiments in the force (z) direction, Section VIII:
+#: "B = diag{3142 3142 1571 ...}", "Damping in the z direction was reduced".
+B_EXPERIMENT_Z = 1571.0
+#: Environment stiffness range ASSUMED for the experiments (N/m); the paper gives
+#: none ("The exact location and stiffness of each surface is unknown", Sec. VIII).
+#: Two decades, 1e4 to 1e6, bracketing the simulations' "stiff" 4e4-8e4 of (49)-(52):
+#: the lower end is a compliant sheet, the upper end a hard surface seen through a
+#: wrist force sensor, whose own stiffness (order 1e6 N/m for a JR3-class sensor)
+#: caps what the loop can see.  Both surfaces get the same range; the analysis
+#: reports how the verdict changes across it.
+KE_EXPERIMENT = (1.0e4, 1.0e6)
 
 
 @dataclass(frozen=True)
@@ -97,5 +119,34 @@ DESIGN_POINTS: dict[str, DesignPoint] = {
         paper_verdict={0.8: "oscillatory", 0.67: "oscillatory", 0.2: "stable"},
         source="Sec. VII-D: b = diag[400, 20, 20], k_e from (52), eta = 0.67, 0.8 (Fig. 11), "
         "0.2 best (Fig. 12)",
+    ),
+}
+
+#: The experiments of Section VIII (PUMA 560 with a JR3 sensor, 200 Hz, Sec. VI text
+#: after (48)), force direction z.  Not in DESIGN_POINTS because k_e is assumed.
+EXPERIMENT_POINTS: dict[str, DesignPoint] = {
+    "exp_flat": DesignPoint(
+        name="exp_flat",
+        figure="Fig. 15",
+        m=M_EXPERIMENT,
+        b=B_EXPERIMENT_Z,
+        lam=LAM_PAPER,
+        ke=KE_EXPERIMENT,
+        etas=(0.001,),
+        paper_verdict={0.001: "stable"},
+        source="Sec. VIII: M = 50, B_z = 1571, flat hard surface, eta = 0.001; 200 Hz (Sec. VI); "
+        "k_e assumed (KE_EXPERIMENT)",
+    ),
+    "exp_curved": DesignPoint(
+        name="exp_curved",
+        figure="Fig. 17",
+        m=M_EXPERIMENT,
+        b=B_EXPERIMENT_Z,
+        lam=LAM_PAPER,
+        ke=KE_EXPERIMENT,
+        etas=(0.02,),
+        paper_verdict={0.02: "stable"},
+        source="Sec. VIII: M = 50, B_z = 1571, curved steel sheet, eta = 0.02; 200 Hz (Sec. VI); "
+        "k_e assumed (KE_EXPERIMENT)",
     ),
 }
