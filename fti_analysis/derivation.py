@@ -476,7 +476,7 @@ def eq22(k_samples: int | None = None) -> DerivedEquation:
             raise ValueError(f"k_samples must be an integer >= 2, got {k_samples!r}")
         return DerivedEquation(
             "(22)",
-            sp.Eq(b * Omega(t - lam), _unrolled(int(k_samples))),
+            sp.Eq(b * Omega(t - lam), _unrolled(int(k_samples)), evaluate=False),
             note=f"(17) times b, applied {int(k_samples) - 2} times",
         )
     closed = _series_symbolic()
