@@ -55,6 +55,7 @@ __all__ = [
     "quasi_polynomial",
     "taylor_polynomial",
     "eta_bound_expr",
+    "taylor_crossing_frequency",
     "derivation_steps",
 ]
 
@@ -847,6 +848,36 @@ def eta_bound_expr() -> sp.Expr:
     uppers = [a.rhs for a in sol.args if isinstance(a, sp.StrictLessThan) and a.rhs != 0]
     assert len(uppers) == 1
     return uppers[0]
+
+
+@cache
+def taylor_crossing_frequency() -> sp.Expr:
+    """Frequency ω at which the Taylor cubic (29) has roots ±jω when η is at the bound (32).
+
+    At η = bλ/(bλ + m) the s¹ row of (30) vanishes; the auxiliary polynomial of
+    the s² row, bλ s² + k_e η, then holds the imaginary roots.  The product λω
+    says how good e^{-λs} ≈ 1 - λs is where the bound is decided.
+
+    Returns
+    -------
+    sympy.Expr
+        ω = sqrt(k_e/(bλ + m)).
+
+    Examples
+    --------
+    >>> taylor_crossing_frequency()
+    sqrt(k_e)/sqrt(b*lambda + m)
+    """
+    from .routh import routh_table
+
+    at_bound = taylor_polynomial().subs(eta, eta_bound_expr())
+    table = routh_table(at_bound, s)
+    assert len(table.auxiliary) == 1
+    aux = table.auxiliary[0][1]
+    w = sp.Symbol("omega", positive=True)
+    sols = sp.solve(sp.expand(aux.subs(s, sp.I * w)), w)
+    assert len(sols) == 1
+    return sp.simplify(sols[0])
 
 
 @cache

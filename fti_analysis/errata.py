@@ -19,7 +19,14 @@ import sympy as sp
 
 from . import derivation as d
 
-__all__ = ["Erratum", "Check", "printed_equations", "errata", "check_printed"]
+__all__ = [
+    "Erratum",
+    "Check",
+    "printed_equations",
+    "errata",
+    "check_printed",
+    "errata_markdown",
+]
 
 _S = d.SYMBOLS
 t, s, m, b, ke, lam, eta, k, i, n = (
@@ -61,6 +68,15 @@ class Erratum:
     derived: Any
     explanation: str
     typo_only: bool
+
+    def _repr_latex_(self) -> str:
+        def tex(obj: Any) -> str:
+            return rf"\text{{{obj}}}" if isinstance(obj, str) else sp.latex(obj)
+
+        return (
+            rf"$\displaystyle \text{{{self.equation} printed: }} {tex(self.printed)}"
+            rf"\\ \text{{derived: }} {tex(self.derived)}$"
+        )
 
 
 @dataclass(frozen=True)
@@ -385,8 +401,8 @@ def errata() -> tuple[Erratum, ...]:
             p["(29) condition"],
             d.eq29().conditions[0],
             "exp(-lam s) ~ 1 - lam s needs |lam s| << 1 at the roots that decide stability, not "
-            "lam << 1 (a time); at the bound (32) the imaginary roots have "
-            "lam*omega = lam*sqrt(k_e(1 - eta)/m), about 0.5 for Fig. 3",
+            "lam << 1 (a time); at the bound (32) the cubic's imaginary roots have "
+            "lam*omega = lam*sqrt(k_e/(b lam + m)), 0.47-0.53 for Fig. 3",
             False,
         )
     )
@@ -464,3 +480,25 @@ def check_printed() -> list[Check]:
         status = "erratum" if label in wrong else "matches"
         out.append(Check(label, status, how[label]))
     return out
+
+
+def errata_markdown() -> str:
+    """The errata as a Markdown table: equation, kind, typo only, explanation.
+
+    Returns
+    -------
+    str
+        A Markdown table, one row per record of :func:`errata`.
+
+    Examples
+    --------
+    >>> errata_markdown().splitlines()[0]
+    '| Eq. | kind | typo only | what is wrong |'
+    """
+    rows = ["| Eq. | kind | typo only | what is wrong |", "|---|---|---|---|"]
+    for rec in errata():
+        text = rec.explanation.replace("|", "\\|")
+        rows.append(
+            f"| {rec.equation} | {rec.kind} | {'yes' if rec.typo_only else 'no'} | {text} |"
+        )
+    return "\n".join(rows)

@@ -102,6 +102,11 @@ def test_eq29_taylor_step_is_not_small_at_the_bound_for_fig3():
     vals = {m: 1.0, b: 600.0, lam: 0.005, ke: 40000.0, eta: bound}
     assert abs(complex(cubic.as_expr().subs(vals).subs(s, 1j * omega))) < 1e-6
     assert 0.45 < lam_omega < 0.55  # "about 0.5": not << 1
+    # the library's crossing frequency agrees, and over Fig. 3's k_e range lam*omega is 0.47-0.53
+    wc = d.taylor_crossing_frequency()
+    assert abs(float(wc.subs({ke: 40000.0, b: 600.0, lam: 0.005, m: 1.0})) - omega) < 1e-9
+    lo, hi = (0.005 * float(wc.subs({ke: kv, b: 600.0, lam: 0.005, m: 1.0})) for kv in (35e3, 45e3))
+    assert round(lo, 2) == 0.47 and round(hi, 2) == 0.53
 
 
 def test_eq33_records_value_minus_one_and_missing_stability_condition():
