@@ -1,0 +1,422 @@
+"""One frozen scenario per simulation figure of Section VII (Figs. 2-13), and how to run it.
+
+Each :class:`Scenario` holds every number of one simulated run: the paper's gains,
+update rate eta, position inaccuracy dxe, stiffness schedule, desired force, wall
+profile and duration, plus the choices the paper leaves open.  The common choices
+(documented once here, repeated per scenario only where they differ):
+
+* **Robot and pose.**  The plant is ``true_arm()`` (10 kg tool, tau_f = 5 sgn(q') +
+  8 q', Sec. VII-A) and the controller's model ``nominal_arm()``.  The arm starts at
+  rest at ``puma560.Q_READY``, a well-conditioned pose (Jacobian condition number
+  2.6) with the wrist centre 0.60 m in front of the base.
+* **Wall location.**  The flat part of the wall is ``GAP = 0.05 m`` beyond the start
+  position along x (the force axis, Sec. VII-A).  The paper gives no distance; 5 cm
+  gives first contact after about 0.4-1.3 s, so that approach, impact and tracking
+  all show in the 6-s window of Eqs. (49)/(51).
+* **Travel.**  After ``T_TRAVEL = 1 s`` (contact has settled) the reference moves
+  along -z at ``V_TRAVEL = 0.05 m/s`` (0.2-s parabolic blend).  With it, a 2-cm-deep
+  crack whose flanks are each 0.05 m long is crossed in 1 s per flank, so the wall
+  moves at ``xe' = 0.02 m/s`` along each flank: the value behind the paper's
+  deviation estimate ``b xe' = 440 * 0.02 = 8.8 N`` (Sec. VII-C).
+* **Desired force.**  ``f_d = 20 N`` (the value given in Sec. VII-D; Secs. VII-A to
+  VII-C give none, we use the same).
+* **Controller period.**  The impedance law (41) and the time-delay inner loop (42)
+  run at ``T = 1 ms`` (1 kHz); the adaptive law (17) keeps the paper's
+  ``lam = 5 ms``.  Reason: with the acceleration command held for a period, the
+  force axis' velocity feedback alone gives the discrete pole ``1 - bT/m`` (the
+  ``"digital"`` model of :mod:`fti_analysis.stability`), which is -2 for b = 600 at
+  the paper's 200 Hz: the paper's gains (m = 1, b = 440...600) need ``T < 2m/b``
+  = 3.3 ms.  At 1 kHz the pole is 0.4 and the contact pole pair stays far inside the
+  unit circle for ke up to 80 000 N/m; faster rates change the force traces by less
+  than 1 % (checked in the tests).  :func:`run` accepts ``T=0.005`` to reproduce
+  the whole controller at 200 Hz.
+* **Adaptation.**  Omega of (16)/(17) starts at 0 and is updated and used in contact
+  only (``adapt_in_free_space=False``): (16) is the contact-space law.
+* **Integration.**  RK4, one substep per 1-ms period (see :mod:`fti_analysis.simulate`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+
+from .controllers import (
+    BurrForceStep,
+    ConstantForce,
+    ForceTrackingController,
+    ImpedanceGains,
+    TravelReference,
+)
+from .environment import KE_BURR, KE_CRACK, KE_FIG2, KE_FIG3, Environment, Wall
+from .simulate import SimulationResult, force_metrics, simulate
+
+__all__ = [
+    "Scenario",
+    "SCENARIOS",
+    "scenario",
+    "run",
+    "GAP",
+    "V_TRAVEL",
+    "T_TRAVEL",
+    "T_CONTROL",
+    "LAM",
+]
+
+#: Distance from the start position to the flat wall along x (m).
+GAP = 0.05
+#: Travel speed along z (m/s), toward -z.
+V_TRAVEL = 0.05
+#: Time at which travel starts (s).
+T_TRAVEL = 1.0
+#: Controller period of the impedance law and the inner loop (s).
+T_CONTROL = 0.001
+#: Adaptation period lambda of Eq. (17) (s), Sec. VII-B "(600*0.005)".
+LAM = 0.005
+#: Desired force (N), Sec. VII-D.
+FD = 20.0
+
+
+@dataclass(frozen=True)
+class Scenario:
+    """A complete description of one simulated run of Section VII.
+
+    Attributes
+    ----------
+    name : str
+        Key, e.g. ``"fig8"`` or ``"fig3_eta0.2"``.
+    figure : str
+        The paper's figure.
+    label : str
+        Legend entry of the curve in the figure.
+    gains : ImpedanceGains
+        M, B, K and K at contact.
+    eta : float
+        Update rate of (17); 0: no adaptation.
+    dxe : float
+        Inaccuracy of the environment position, ``x_e' = x_e + dxe`` (m), Sec. IV.
+    stiffness : str
+        ``"49"``, ``"50"``, ``"51"`` or ``"52"``: the schedule's equation number.
+    shape : str
+        Wall profile (``"flat"``, ``"sine"``, ``"crack"``, ``"burr"``).
+    depth : float
+        Sine: peak-to-peak variation; crack depth; burr height (m).
+    t_feature : float
+        Time (s) at which the travelling tool reaches the start of the crack or burr
+        (sine: phase zero), converted to a z coordinate of the wall.
+    feature_time : float
+        Crack/burr: time to cross one flank (s); sine: temporal period (s).
+    fd : float
+        Desired force (N).
+    fd_step : float or None
+        Fig. 13: desired force after the burr is detected (N).
+    inner : str
+        ``"tdc"`` (Eq. (42)) or ``"ct"`` (computed torque on the nominal model, Eq. (4)).
+    duration : float
+        Simulated time (s).
+    T, lam : float
+        Controller and adaptation periods (s).
+    adapt_in_free_space : bool
+        See :class:`fti_analysis.controllers.ForceTrackingController`.
+    notes : str
+        The scenario's own choices and their reasons.
+    """
+
+    name: str
+    figure: str
+    label: str
+    gains: ImpedanceGains
+    eta: float = 0.0
+    dxe: float = 0.03
+    stiffness: str = "49"
+    shape: str = "flat"
+    depth: float = 0.0
+    t_feature: float = 0.0
+    feature_time: float = 1.0
+    fd: float = FD
+    fd_step: float | None = None
+    inner: str = "tdc"
+    duration: float = 6.0
+    T: float = T_CONTROL
+    lam: float = LAM
+    adapt_in_free_space: bool = False
+    notes: str = field(default="", compare=False)
+
+    def wall(self, x0: float, z_start: float) -> Wall:
+        """The wall for a start position ``(x0 - GAP, ., z_start)``."""
+        z_feat = _z_ref(self.t_feature, z_start)
+        length = V_TRAVEL * self.feature_time
+        if self.shape == "flat":
+            return Wall(x0=x0)
+        if self.shape == "sine":
+            # phase zero at z_feat; travelling toward -z the tool meets, in time,
+            # xe = x0 - (depth/2) sin(2 pi (t - t_feature) / feature_time)
+            return Wall(x0=x0, shape="sine", depth=self.depth, z0=z_feat, length=length)
+        # crack/burr triangle from z_feat down to z_feat - 2 length (travel toward -z)
+        return Wall(
+            x0=x0, shape=self.shape, depth=self.depth, z0=z_feat - 2 * length, length=length
+        )
+
+
+def _z_ref(t: float, z_start: float) -> float:
+    return TravelReference(xe_est=0.0, y=0.0, z0=z_start, v=-V_TRAVEL, t_start=T_TRAVEL).z_at(t)
+
+
+_KE = {"49": KE_FIG2, "50": KE_FIG3, "51": KE_CRACK, "52": KE_BURR}
+
+_G_FIG2 = ImpedanceGains(b=(500, 40, 500), k=(300, 100, 300), k_contact=(0, 100, 100))
+_G_FIG3 = ImpedanceGains(b=(600, 20, 20), k=(500, 100, 100), k_contact=(0, 100, 100))
+_G_CRACK = ImpedanceGains(b=(440, 40, 440), k=(300, 100, 300), k_contact=(0, 100, 100))
+
+
+def _g_burr(b: float) -> ImpedanceGains:
+    return ImpedanceGains(b=(b, 20, 20), k=(300, 100, 100), k_contact=(0, 100, 100))
+
+
+def _build() -> dict[str, Scenario]:
+    out: list[Scenario] = []
+    # Fig. 2, Sec. VII-A: flat wall, ke (49), no adaptation; TDC vs computed torque.
+    for inner, label in (("tdc", "compensated"), ("ct", "uncompensated")):
+        out.append(
+            Scenario(
+                name=f"fig2_{inner}",
+                figure="Fig. 2",
+                label=label,
+                gains=_G_FIG2,
+                stiffness="49",
+                inner=inner,
+                notes="Sec. VII-A gains; no adaptation (eta = 0), as the adaptive law is "
+                "introduced only in Sec. VII-B; dxe = 0.03 m as in Sec. VII-C.",
+            )
+        )
+    # Figs. 3-4, Sec. VII-B: sinusoidal wall, ke (50), eta = 0.75, 0.2, 0.05.
+    for eta in (0.75, 0.2, 0.05):
+        out.append(
+            Scenario(
+                name=f"fig3_eta{eta:g}",
+                figure="Fig. 3",
+                label=f"eta = {eta:g}",
+                gains=_G_FIG3,
+                eta=eta,
+                stiffness="50",
+                shape="sine",
+                depth=0.02,
+                t_feature=T_TRAVEL,
+                feature_time=4.0,
+                notes="Sine of 2 cm peak to peak, wavelength 0.2 m: at 0.05 m/s a 4-s period "
+                "(the period of ke in (50)), so xe' peaks at 0.016 m/s, b xe' = 9.4 N.",
+            )
+        )
+    # Fig. 6, Sec. VII-C: flat wall, ke (51), dxe = 0.03, 0.06, 0.1 m.
+    for dxe in (0.03, 0.06, 0.1):
+        out.append(
+            Scenario(
+                name=f"fig6_dxe{dxe:g}",
+                figure="Fig. 6",
+                label=f"dxe = {dxe:g} m",
+                gains=_G_CRACK,
+                dxe=dxe,
+                stiffness="51",
+                notes="Flat wall (the crack task is introduced after Fig. 6 as 'another "
+                "task'); Sec. VII-C gains, no adaptation.",
+            )
+        )
+    # Figs. 5, 7, 8, Sec. VII-C: triangular crack 2 cm deep, ke (51).
+    for name, fig, eta in (("fig7", "Fig. 7", 0.0), ("fig8", "Fig. 8", 0.3)):
+        out.append(
+            Scenario(
+                name=name,
+                figure=fig,
+                label="without adaptation" if eta == 0 else f"eta = {eta:g}",
+                gains=_G_CRACK,
+                eta=eta,
+                stiffness="51",
+                shape="crack",
+                depth=0.02,
+                t_feature=3.5,
+                feature_time=1.0,
+                notes="Crack from t = 3.5 s to 5.5 s, after the stiffness switch of (51) at "
+                "3 s so that the two effects stay apart; 1 s per flank gives xe' = 0.02 m/s.",
+            )
+        )
+    # Figs. 9-13, Sec. VII-D: burr, ke (52).
+    burr = dict(
+        stiffness="52",
+        shape="burr",
+        depth=0.01,
+        t_feature=3.0,
+        feature_time=0.5,
+        notes="Burr 1 cm high with 0.5-s flanks (xe' = 0.02 m/s, as on the crack), "
+        "reached at t = 3 s; free-space K = 300 along x (not printed for this task; the "
+        "value of Secs. VII-A/C).",
+    )
+    for b in (200.0, 400.0):
+        out.append(
+            Scenario(
+                name=f"fig10_b{b:g}",
+                figure="Fig. 10",
+                label=f"b = {b:g}",
+                gains=_g_burr(b),
+                **burr,
+            )
+        )
+    for eta in (0.67, 0.8):
+        out.append(
+            Scenario(
+                name=f"fig11_eta{eta:g}",
+                figure="Fig. 11",
+                label=f"eta = {eta:g}",
+                gains=_g_burr(400.0),
+                eta=eta,
+                **burr,
+            )
+        )
+    for eta in (0.05, 0.2, 0.5):
+        out.append(
+            Scenario(
+                name=f"fig12_eta{eta:g}",
+                figure="Fig. 12",
+                label=f"eta = {eta:g}",
+                gains=_g_burr(400.0),
+                eta=eta,
+                **burr,
+            )
+        )
+    out.append(
+        Scenario(
+            name="fig13",
+            figure="Fig. 13",
+            label="fd 20 N -> 40 N on burr detection",
+            gains=_g_burr(400.0),
+            eta=0.2,
+            fd_step=40.0,
+            **burr,
+        )
+    )
+    return {s.name: s for s in out}
+
+
+#: Every scenario, by name.
+SCENARIOS: dict[str, Scenario] = _build()
+
+#: Burr detection threshold of Fig. 13: retreat of the tool along x (m).
+BURR_DROP = 0.002
+
+
+def scenario(name: str) -> Scenario:
+    """The scenario called ``name`` (ValueError listing the known names otherwise).
+
+    Examples
+    --------
+    >>> scenario("fig8").eta
+    0.3
+    """
+    try:
+        return SCENARIOS[name]
+    except KeyError:
+        raise ValueError(
+            f"unknown scenario {name!r}; known: {', '.join(sorted(SCENARIOS))}"
+        ) from None
+
+
+def run(
+    name_or_scenario: str | Scenario,
+    raise_on_divergence: bool = False,
+    n_sub: int = 1,
+    model: str = "nominal",
+    **overrides,
+) -> SimulationResult:
+    """Simulate one scenario and attach its metrics.
+
+    Parameters
+    ----------
+    name_or_scenario : str or Scenario
+        A key of :data:`SCENARIOS` or a scenario object.
+    raise_on_divergence : bool
+        Raise :class:`fti_analysis.simulate.SimulationDiverged` if the run diverges.
+    n_sub : int
+        Runge-Kutta substeps per control period.
+    model : {"nominal", "exact"}
+        The controller's robot model: the paper's nominal model (Sec. VII-A), or the
+        plant's own inertia and gravity (tool included, friction excluded), which
+        makes the inner loop realize V almost exactly -- the assumption of the
+        ``"digital"`` model of :mod:`fti_analysis.stability`.
+    **overrides
+        Fields of :class:`Scenario` to replace, e.g. ``T=0.005`` or ``eta=0.1``.
+
+    Returns
+    -------
+    SimulationResult
+        With ``metrics`` from :func:`fti_analysis.simulate.force_metrics` and the
+        windows ``flat`` (steady contact before the feature), ``flank1``/``flank2``
+        (crack/burr flanks) and ``late`` (the last 2 s).
+    """
+    from .arm import nominal_arm, true_arm
+    from .puma560 import Q_READY
+
+    sc = scenario(name_or_scenario) if isinstance(name_or_scenario, str) else name_or_scenario
+    if overrides:
+        sc = replace(sc, **overrides)
+    if model not in ("nominal", "exact"):
+        raise ValueError(f"model must be 'nominal' or 'exact', got {model!r}")
+    plant = true_arm()
+    ctrl_model = nominal_arm() if model == "nominal" else true_arm(coulomb=0.0, viscous=0.0)
+    q0 = np.array(Q_READY, dtype=float)
+    X0 = plant.fkine(q0)
+    x_wall = float(X0[0]) + GAP
+    wall = sc.wall(x_wall, float(X0[2]))
+    env = Environment(wall, _KE[sc.stiffness])
+    ref = TravelReference(
+        xe_est=x_wall + sc.dxe, y=float(X0[1]), z0=float(X0[2]), v=-V_TRAVEL, t_start=T_TRAVEL
+    )
+    if sc.fd_step is None:
+        fd = ConstantForce(sc.fd)
+    else:
+        fd = BurrForceStep(f0=sc.fd, f1=sc.fd_step, drop=BURR_DROP, t_arm=T_TRAVEL)
+    ctrl = ForceTrackingController(
+        ctrl_model,
+        sc.gains,
+        ref,
+        fd,
+        T=sc.T,
+        lam=sc.lam,
+        eta=sc.eta,
+        inner=sc.inner,
+        adapt_in_free_space=sc.adapt_in_free_space,
+    )
+    params = {
+        "scenario": sc.name,
+        "figure": sc.figure,
+        "label": sc.label,
+        "T": sc.T,
+        "lam": sc.lam,
+        "eta": sc.eta,
+        "dxe": sc.dxe,
+        "b": sc.gains.b,
+        "k": sc.gains.k,
+        "k_contact": sc.gains.k_contact,
+        "stiffness": sc.stiffness,
+        "inner": sc.inner,
+        "model": model,
+        "x_wall": x_wall,
+    }
+    res = simulate(
+        plant,
+        ctrl,
+        env,
+        q0,
+        sc.duration,
+        n_sub=n_sub,
+        params=params,
+        raise_on_divergence=raise_on_divergence,
+    )
+    if sc.fd_step is not None:
+        res.params["t_burr_detected"] = fd.t_detected
+    tf, ft = sc.t_feature, sc.feature_time
+    windows = {"late": (sc.duration - 2.0, sc.duration)}
+    if sc.shape in ("crack", "burr"):
+        windows.update(
+            flat=(T_TRAVEL + 0.5, tf), flank1=(tf, tf + ft), flank2=(tf + ft, tf + 2 * ft)
+        )
+    res.metrics = force_metrics(res, windows=windows)
+    return res
