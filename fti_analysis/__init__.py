@@ -40,6 +40,12 @@ _PUBLIC: dict[str, str] = {
     "routh_array": "routh",
     "routh_conditions": "routh",
     "routh_count": "routh",
+    "errata": "errata",
+    "Erratum": "errata",
+    "derivation_steps": "derivation",
+    "DerivedEquation": "derivation",
+    "quasi_polynomial": "derivation",
+    "taylor_polynomial": "derivation",
     "Arm": "arm",
     "nominal_arm": "arm",
     "true_arm": "arm",
@@ -48,6 +54,8 @@ _PUBLIC: dict[str, str] = {
 # Submodules reachable as attributes, e.g. ``fti_analysis.stability``.
 _SUBMODULES: tuple[str, ...] = (
     "routh",
+    "derivation",
+    "errata",
     "arm",
     "puma560",
     "cli",
