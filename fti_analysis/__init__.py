@@ -40,7 +40,6 @@ _PUBLIC: dict[str, str] = {
     "routh_array": "routh",
     "routh_conditions": "routh",
     "routh_count": "routh",
-    "errata": "errata",
     "Erratum": "errata",
     "derivation_steps": "derivation",
     "DerivedEquation": "derivation",

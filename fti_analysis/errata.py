@@ -6,10 +6,15 @@ compares them with :mod:`fti_analysis.derivation` and returns a record for every
 mismatch, each one found by a sympy comparison that is recomputed on every call
 (a record whose mismatch disappeared would raise).  :func:`check_printed` lists
 every printed equation with its verdict, for the notebook.
+
+The module itself is callable: ``fti_analysis.errata()`` is ``errata.errata()``,
+so the package-level name works whether it resolves to the module or the function.
 """
 
 from __future__ import annotations
 
+import sys
+import types
 from collections.abc import Callable
 from dataclasses import dataclass
 from functools import cache
@@ -502,3 +507,13 @@ def errata_markdown() -> str:
             f"| {rec.equation} | {rec.kind} | {'yes' if rec.typo_only else 'no'} | {text} |"
         )
     return "\n".join(rows)
+
+
+class _CallableModule(types.ModuleType):
+    """This module, callable as :func:`errata`."""
+
+    def __call__(self) -> tuple[Erratum, ...]:
+        return errata()
+
+
+sys.modules[__name__].__class__ = _CallableModule

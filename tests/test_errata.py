@@ -126,3 +126,11 @@ def test_check_printed_covers_17_to_33():
     assert {"(18)", "(21)", "(25)", "(26)", "(28)", "(31)", "(32)"} == {
         q for q, st in status.items() if st == "matches"
     }
+
+
+def test_package_level_errata_is_callable_module_and_function():
+    import fti_analysis
+
+    assert fti_analysis.errata() == errata()
+    assert fti_analysis.errata.errata() == errata()
+    assert fti_analysis.Erratum is Erratum
