@@ -267,6 +267,21 @@ def _structure(expr: sp.Expr, sym: _Symbols) -> sp.Expr:
     return out
 
 
+@lru_cache(maxsize=4096)
+def _trig_form(expr: sp.Expr, sym: _Symbols) -> sp.Expr:
+    """Sum over q' monomials (and g0) of trigsimp'ed coefficients in sin/cos of joint angles.
+
+    For the link dynamics this is more compact than the polynomial in s_i, c_i (angle
+    sums such as sin(2 q2 + q3) appear), about a third fewer operations for h.
+    """
+    trig = {sym.s[i]: sp.sin(sym.q[i]) for i in range(N)}
+    trig |= {sym.c[i]: sp.cos(sym.q[i]) for i in range(N)}
+    qd = sym.qd
+    keys = [a * b for i, a in enumerate(qd) for b in qd[i:]] + list(qd) + [sym.g0]
+    parts = sp.collect(sp.expand(expr), keys, evaluate=False)
+    return sp.Add(*(k * sp.trigsimp(v.xreplace(trig)) for k, v in parts.items()))
+
+
 def _emit(
     name: str,
     uses_qd: bool,
@@ -336,12 +351,14 @@ def generate_source(links: Sequence[DHLink] = LINKS, d4: float = D4) -> str:
     sym = m["symbols"]
     qd = sp.Matrix(sym.qd)
     mt, g0 = sym.mt, sym.g0
+    for key in ("D", "C", "Cqd", "g"):  # link dynamics in compact trigonometric form
+        m[key] = m[key].applyfunc(lambda e: _trig_form(e, sym))
     dl, Dl = _named("dl", m["D"])
     jt, Jt = _named("jt", m["Jt"])
     jtd, Jtdqd = _named("jtd", m["Jtdqd"])
     cl, Cl = _named("cl", m["C"])
     jtdot, Jtdot = _named("jtm", m["Jtdot"])
-    hl, Hl = _named("hl", (m["Cqd"] + m["g"]).applyfunc(sp.expand))
+    hl, Hl = _named("hl", m["Cqd"] + m["g"])
     cql, Cql = _named("cq", m["Cqd"])
     gl, Gl = _named("gl", m["g"])
     j, Jm = _named("j", m["J"])
@@ -352,6 +369,8 @@ def generate_source(links: Sequence[DHLink] = LINKS, d4: float = D4) -> str:
     G = Gl + mt * g0 * ztool
     Cqd = Cql + mt * Jt.T * Jtdqd
     C = Cl + mt * Jt.T * Jtdot
+    D_w = Dl + mt * Jm.T * Jm
+    H_w = Hl + mt * Jm.T * (Jd + sp.Matrix([0, 0, g0]))
     vl, Vl = _named("vl", sp.Matrix([m["V"]]))
     xt, Xt = _named("xt", m["Xt"])
     energy_out = [(qd.T * D * qd)[0, 0] / 2, Vl[0] + mt * g0 * Xt[2]]
@@ -379,6 +398,15 @@ def generate_source(links: Sequence[DHLink] = LINKS, d4: float = D4) -> str:
             dl + hl + j + jd + jt + jtd,
             list(D) + list(H) + list(Jm) + list(Jd),
             "D (9), h = C q' + g (3), J (9), J' q' (3) in one call (24).",
+        ),
+        # the same with the tool at the wrist centre (J_t = J), ignoring tx, ty, tz
+        ("h_at_wrist", True, hl + j + jd, list(H_w), "h for a tool at the wrist centre (3)."),
+        (
+            "terms_at_wrist",
+            True,
+            dl + hl + j + jd,
+            list(D_w) + list(H_w) + list(Jm) + list(Jd),
+            "terms for a tool at the wrist centre (24).",
         ),
     ]
     parts = [_HEADER.format(digest=parameter_digest(links, d4), sympy_version=sp.__version__)]

@@ -42,6 +42,8 @@ _FUNCTIONS = (
     "tool_jacobian",
     "frames",
     "terms",
+    "h_at_wrist",
+    "terms_at_wrist",
 )
 
 
@@ -169,6 +171,8 @@ class Arm:
         im = puma560.motor_inertia(links) if self.motor_inertia else np.zeros(3)
         self._p = (self.tool_mass, *self.tool_offset.tolist(), *im.tolist(), self.g0)
         self._f = _functions(links, self.d4)
+        if self.tool_offset.tolist() == [0.0, 0.0, self.d4]:  # J_t = J: cheaper code
+            self._f = self._f | {"terms": self._f["terms_at_wrist"], "h": self._f["h_at_wrist"]}
         self._has_friction = self.coulomb != 0.0 or self.viscous != 0.0
 
     def __repr__(self) -> str:

@@ -207,8 +207,10 @@ def test_ddot_minus_2c_is_skew_symmetric(make, samples):
         assert np.allclose(arm.coriolis_matrix(qi, vi) @ vi, arm.coriolis(qi, vi), atol=1e-12)
 
 
-def test_terms_agree_with_the_separate_functions(samples):
-    arm = true_arm()
+@pytest.mark.parametrize("offset", [None, (0.05, -0.02, 0.5)], ids=["wrist", "offset"])
+def test_terms_agree_with_the_separate_functions(samples, offset):
+    # at the wrist centre terms/h use the specialised code (J_t = J), else the general one
+    arm = true_arm(tool_offset=offset)
     for qi, vi in zip(*samples, strict=True):
         d, h, jac, jdq = arm.terms(qi, vi)
         assert np.allclose(d, arm.inertia(qi), rtol=1e-14, atol=1e-14)
