@@ -37,6 +37,10 @@ MODELS = ("sampled", "digital")
 #: (z = 1) or a pole already on the circle at η = 0, not a crossing for η > 0.
 ETA_ZERO_TOL = 1e-12
 
+#: A leading bilinear coefficient below this fraction of the coefficient sum is taken
+#: as zero: a pole on z = -1 up to rounding, i.e. marginal, not stable.
+MARGINAL_RTOL = 1e-12
+
 # Eigenvalues s1, s2 count as close when |s1 - s2| <= 2 _CLOSE max(1, β/2); the
 # Taylor series of the divided difference then converges like _CLOSE^(2k).
 _CLOSE = 0.25
@@ -186,12 +190,15 @@ def hurwitz_cubic(coef: np.ndarray) -> np.ndarray:
     """Routh-Hurwitz test of c0 + c1 s + c2 s² + c3 s³ (ascending): all roots in Re s < 0.
 
     After normalising c3 > 0: every coefficient positive and c2 c1 > c3 c0.  A zero
-    leading coefficient (a root at s = ∞, i.e. z = -1) counts as not stable.
+    leading coefficient (a root at s = ∞, i.e. z = -1), or one within MARGINAL_RTOL
+    of the coefficients' size, counts as not stable.
     """
     sign = np.sign(coef[..., 3])[..., None]
     c = coef * sign
     c0, c1, c2, c3 = c[..., 0], c[..., 1], c[..., 2], c[..., 3]
-    return (c3 > 0) & (c2 > 0) & (c1 > 0) & (c0 > 0) & (c2 * c1 > c3 * c0)
+    # |c3| within rounding of 0 is a pole on z = -1 (e.g. the digital model at bλ/m = 2)
+    lead = c3 > MARGINAL_RTOL * np.sum(np.abs(c), axis=-1)
+    return lead & (c2 > 0) & (c1 > 0) & (c0 > 0) & (c2 * c1 > c3 * c0)
 
 
 def crossing_etas(P0: np.ndarray, P1: np.ndarray) -> np.ndarray:
