@@ -16,6 +16,8 @@ import math
 
 import numpy as np
 import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
 
 from fti_analysis import puma560
 from fti_analysis.arm import nominal_arm, true_arm
@@ -207,6 +209,24 @@ def test_ddot_minus_2c_is_skew_symmetric(make, samples):
         assert np.allclose(arm.coriolis_matrix(qi, vi) @ vi, arm.coriolis(qi, vi), atol=1e-12)
 
 
+_OFFSET_ARM = true_arm(tool_offset=(0.05, -0.02, 0.5))
+angles = st.floats(-2 * math.pi, 2 * math.pi)
+rates = st.floats(-5.0, 5.0)
+
+
+@settings(max_examples=100, deadline=None)
+@given(q=st.tuples(angles, angles, angles), qd=st.tuples(rates, rates, rates))
+def test_skew_symmetry_and_positive_inertia_everywhere(q, qd):
+    # D' - 2C skew and D > 0 at any state, not only within the limits (tool offset)
+    arm = _OFFSET_ARM
+    q, qd = np.array(q), np.array(qd)
+    eps = 1e-6
+    d_dot = (arm.inertia(q + eps * qd) - arm.inertia(q - eps * qd)) / (2 * eps)
+    n = d_dot - 2.0 * arm.coriolis_matrix(q, qd)
+    assert np.max(np.abs(n + n.T)) < 1e-7 * max(1.0, float(np.max(np.abs(d_dot))))
+    assert np.linalg.eigvalsh(arm.inertia(q)).min() > 0.1
+
+
 @pytest.mark.parametrize("offset", [None, (0.05, -0.02, 0.5)], ids=["wrist", "offset"])
 def test_terms_agree_with_the_separate_functions(samples, offset):
     # at the wrist centre terms/h use the specialised code (J_t = J), else the general one
@@ -321,7 +341,7 @@ def test_ikine_rejects_the_stretched_singular_configuration():
     link3 = puma560.LINKS[2]
     q_stretched = np.array([0.0, 0.3, -math.atan2(puma560.D4, link3.a)])
     x = arm.fkine(q_stretched)
-    with pytest.raises(ValueError, match="singular|did not converge"):
+    with pytest.raises(ValueError, match="singular configuration"):
         arm.ikine(x, puma560.Q_READY)
 
 
