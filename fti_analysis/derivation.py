@@ -905,14 +905,14 @@ def eq33() -> DerivedEquation:
     char_inf = eq28().equation.lhs / eps(s)
     assert sp.cancel(sp.together(ratio - (m * s**2 + b * s) / char_inf)) == 0
     step = 1 / s
-    final_eps = sp.limit(s * ratio * step, s, 0)
-    final_diff = sp.limit(s * (ratio * step - step), s, 0)
+    final_eps = sp.limit(s * ratio * step, s, 0, dir="+-")
+    final_diff = sp.limit(s * (ratio * step - step), s, 0, dir="+-")
     # finite k: the delay sum at s = 0 is k - 1
     num_k, den_k = sp.fraction(ratio_k)
     den_k0 = den_k.subs(s, 0).doit()
     assert num_k.subs(s, 0) == 0 and sp.expand(den_k0 - ke * (1 + (k - 1) * eta)) == 0
-    lhs1 = sp.Limit(s * eps(s), s, 0)
-    lhs2 = sp.Limit(s * (eps(s) - E(s)), s, 0)
+    lhs1 = sp.Limit(s * eps(s), s, 0, dir="+-")
+    lhs2 = sp.Limit(s * (eps(s) - E(s)), s, 0, dir="+-")
     stable = eq32().equation
     return DerivedEquation(
         "(33)",

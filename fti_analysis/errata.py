@@ -203,7 +203,7 @@ def printed_equations() -> dict[str, Any]:
         ),
         "(32)": sp.And(0 < eta_real, eta_real < b * lam / (b * lam + m)),
         # "E_ss(s) = lim_{s→0} s(ϵ(s) - 𝓔(s)) = -1 when ... 𝓔(s) = 1/s"
-        "(33)": sp.Eq(sp.Limit(s * (eps(s) - E(s)), s, 0), -1),
+        "(33)": sp.Eq(sp.Limit(s * (eps(s) - E(s)), s, 0, dir="+-"), -1),
         "(33) condition": sp.Eq(E(s), 1 / s),
     }
     return dd
