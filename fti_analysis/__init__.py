@@ -48,6 +48,18 @@ _PUBLIC: dict[str, str] = {
     "Arm": "arm",
     "nominal_arm": "arm",
     "true_arm": "arm",
+    "Wall": "environment",
+    "Environment": "environment",
+    "contact_force": "environment",
+    "ForceTrackingController": "controllers",
+    "ImpedanceGains": "controllers",
+    "SimulationResult": "simulate",
+    "SimulationDiverged": "simulate",
+    "Scenario": "scenarios",
+    "SCENARIOS": "scenarios",
+    "run_scenario": "scenarios",
+    "save_figures": "figures",
+    "evaluate_claims": "claims",
 }
 
 # Submodules reachable as attributes, e.g. ``fti_analysis.stability``.
@@ -60,6 +72,12 @@ _SUBMODULES: tuple[str, ...] = (
     "cli",
     "parameters",
     "stability",
+    "environment",
+    "controllers",
+    "simulate",
+    "scenarios",
+    "figures",
+    "claims",
 )
 
 __all__ = sorted(_PUBLIC) + list(_SUBMODULES)

@@ -33,6 +33,38 @@ def _cmd_bounds(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_figures(args: argparse.Namespace) -> int:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    from .figures import figure_names, save_figures
+
+    names = args.names or figure_names()
+    results: dict = {}
+    print(f"writing {len(names)} figure(s) to {args.out}/")
+    save_figures(
+        names,
+        args.out,
+        results=results,
+        progress=lambda name, path: print(f"  {name}: {path}", flush=True),
+    )
+    return 0
+
+
+def _cmd_claims(args: argparse.Namespace) -> int:
+    from .claims import claims_markdown, evaluate_claims, write_readme_table
+
+    rows = evaluate_claims()
+    table = claims_markdown(rows)
+    print(table)
+    if args.out:
+        with open(args.out, "w", encoding="utf-8") as fh:
+            fh.write(table + "\n")
+    if args.readme:
+        write_readme_table(args.readme, table)
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Return the argument parser of ``fti-analysis`` with all subcommands."""
     parser = argparse.ArgumentParser(
@@ -56,6 +88,23 @@ def build_parser() -> argparse.ArgumentParser:
         "--paper", action="store_true", help="also list the bound for every paper design point"
     )
     p.set_defaults(func=_cmd_bounds)
+
+    p = sub.add_parser(
+        "figures", help="simulate and write the paper's Figs. 1-13 as PNG (one line per figure)"
+    )
+    p.add_argument("names", nargs="*", metavar="NAME", help="fig1 ... fig13 (default: all)")
+    p.add_argument("--out", default="figures", help="output folder (default: figures/)")
+    p.set_defaults(func=_cmd_figures)
+
+    p = sub.add_parser("claims", help="check the paper's simulation claims; print the table")
+    p.add_argument("--out", default=None, help="also write the markdown table to this file")
+    p.add_argument(
+        "--readme",
+        default=None,
+        metavar="README",
+        help="replace the table between the claims markers of this README",
+    )
+    p.set_defaults(func=_cmd_claims)
 
     return parser
 

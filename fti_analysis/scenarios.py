@@ -56,6 +56,7 @@ __all__ = [
     "SCENARIOS",
     "scenario",
     "run",
+    "run_scenario",
     "GAP",
     "V_TRAVEL",
     "T_TRAVEL",
@@ -420,3 +421,7 @@ def run(
         )
     res.metrics = force_metrics(res, windows=windows)
     return res
+
+
+#: Alias of :func:`run` for the package namespace (``fti_analysis.run_scenario``).
+run_scenario = run

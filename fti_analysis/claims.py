@@ -1,0 +1,441 @@
+"""The paper's simulation claims (Sec. VII, Figs. 2-13) as measured checks, and their table.
+
+Every claim is evaluated on the numbers of the simulated runs of
+:mod:`fti_analysis.scenarios`; each :class:`Claim` states the paper's words, the
+metric, the threshold decided before looking at the verdict, the measured value
+and the verdict (``"reproduced"`` or ``"not reproduced"``, with the reason when not).
+
+Metrics used (force error ``e = fd - fe``):
+
+* ``rms_contact``: RMS of e from first contact to the end (impact included);
+* ``rms_settled``: RMS of e from 0.5 s after first contact to the end;
+* ``overshoot``: peak ``fe - fd`` within 0.5 s after first contact;
+* ``rings``: reversals of e between +1 N and -1 N within 0.5 s after first contact
+  (0 for a non-oscillatory impact);
+* ``osc(t0, t1)``: half the peak-to-peak of e in a window;
+* ``mean_err(window)``: mean of e on a crack/burr flank.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+from pathlib import Path
+
+import numpy as np
+
+from .simulate import SimulationResult
+
+__all__ = [
+    "Claim",
+    "CLAIM_RUNS",
+    "rms_window",
+    "osc_window",
+    "rings",
+    "evaluate_claims",
+    "claims_markdown",
+    "write_readme_table",
+]
+
+#: Every scenario that the claims need.
+CLAIM_RUNS: tuple[str, ...] = (
+    "fig2_tdc",
+    "fig2_ct",
+    "fig3_eta0.75",
+    "fig3_eta0.2",
+    "fig3_eta0.05",
+    "fig6_dxe0.03",
+    "fig6_dxe0.06",
+    "fig6_dxe0.1",
+    "fig7",
+    "fig8",
+    "fig10_b200",
+    "fig10_b400",
+    "fig11_eta0.67",
+    "fig11_eta0.8",
+    "fig12_eta0.05",
+    "fig12_eta0.2",
+    "fig12_eta0.5",
+    "fig13",
+)
+
+
+@dataclass(frozen=True)
+class Claim:
+    """One claim of the paper, checked on the simulation.
+
+    Attributes
+    ----------
+    figure : str
+    claim : str
+        What the paper says (paraphrased closely).
+    metric : str
+        What is measured and the threshold for "reproduced".
+    measured : str
+        The measured numbers.
+    passed : bool
+        Whether the threshold holds.
+    verdict : str
+        ``"reproduced"`` or ``"not reproduced: <why>"``.
+    values : dict
+        The raw measured numbers.
+    """
+
+    figure: str
+    claim: str
+    metric: str
+    measured: str
+    passed: bool
+    verdict: str
+    values: dict
+
+
+def rms_window(res: SimulationResult, t0: float, t1: float = math.inf) -> float:
+    """RMS of ``fd - fe`` over ``t0 <= t < t1``.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fti_analysis.simulate import SimulationResult
+    >>> t = np.arange(4.0); z = np.zeros((4, 3))
+    >>> r = SimulationResult(t, z, z, z, z, np.array([0., 1, 3, 3]), np.full(4, 2.0),
+    ...                      t, t > 0, z, t, t, {})
+    >>> rms_window(r, 1.0)
+    1.0
+    """
+    w = (res.t >= t0) & (res.t < t1)
+    e = res.fd[w] - res.fe[w]
+    return float(np.sqrt(np.mean(e**2))) if e.size else math.nan
+
+
+def osc_window(res: SimulationResult, t0: float, t1: float) -> float:
+    """Half the peak-to-peak of ``fd - fe`` over ``t0 <= t < t1`` (N)."""
+    w = (res.t >= t0) & (res.t < t1)
+    e = res.fd[w] - res.fe[w]
+    return float(0.5 * (e.max() - e.min())) if e.size else math.nan
+
+
+def rings(res: SimulationResult, band: float = 1.0, span: float = 0.5) -> int:
+    """Reversals of ``fd - fe`` between ``+band`` and ``-band`` within ``span`` s of contact."""
+    idx = np.nonzero(res.contact)[0]
+    if idx.size == 0:
+        return 0
+    tc = res.t[idx[0]]
+    w = (res.t >= tc) & (res.t < tc + span)
+    side, n = 0, 0
+    for v in (res.fd[w] - res.fe[w]).tolist():
+        if v > band:
+            n += side < 0
+            side = 1
+        elif v < -band:
+            n += side > 0
+            side = -1
+    return n
+
+
+def _tc(res: SimulationResult) -> float:
+    return float(res.metrics["t_contact"])
+
+
+def _claim(figure, claim, metric, measured, passed, why_not, values) -> Claim:
+    verdict = "reproduced" if passed else f"not reproduced: {why_not}"
+    return Claim(figure, claim, metric, measured, bool(passed), verdict, values)
+
+
+def evaluate_claims(results: dict | None = None) -> list[Claim]:
+    """Run (or reuse) the scenarios and check every claim.
+
+    Parameters
+    ----------
+    results : dict, optional
+        Scenario name -> SimulationResult already computed (updated in place).
+
+    Returns
+    -------
+    list of Claim
+    """
+    from .scenarios import run
+    from .stability import exact_eta_bound
+
+    R = {} if results is None else results
+    for name in CLAIM_RUNS:
+        if name not in R:
+            R[name] = run(name)
+    out: list[Claim] = []
+
+    # Fig. 2
+    tdc, ct = R["fig2_tdc"], R["fig2_ct"]
+    a, b = tdc.metrics["rms_error"], ct.metrics["rms_error"]
+    out.append(
+        _claim(
+            "Fig. 2",
+            "force tracking with the robust position controller is excellent compared "
+            "with the uncompensated force",
+            "RMS force error after contact settles: uncompensated >= 5 x compensated",
+            f"{a:.2f} N vs {b:.2f} N (ratio {b / a:.1f})",
+            b >= 5 * a,
+            "",
+            {"rms_tdc": a, "rms_ct": b},
+        )
+    )
+    peaks = [osc_window(tdc, ts, ts + 0.1) * 2 for ts in (2.0, 4.0)]
+    quiet = osc_window(tdc, 1.5, 1.95) * 2
+    out.append(
+        _claim(
+            "Fig. 2",
+            "force overshoots at the sudden changes of environment stiffness (49)",
+            "peak |fd - fe| in 0.1 s after t = 2 s and 4 s >= 5 N, while < 0.5 N "
+            "on the steady wall before",
+            f"{peaks[0]:.1f} N at 2 s, {peaks[1]:.1f} N at 4 s; {quiet:.3f} N before",
+            min(peaks) >= 5.0 and quiet < 0.5,
+            "",
+            {"peak_2s": peaks[0], "peak_4s": peaks[1], "steady": quiet},
+        )
+    )
+
+    # Fig. 3
+    f3 = {e: R[f"fig3_eta{e}"] for e in ("0.75", "0.2", "0.05")}
+    rc = {e: rms_window(r, _tc(r)) for e, r in f3.items()}
+    rg = {e: rings(r) for e, r in f3.items()}
+    os_ = {e: r.metrics["overshoot"] for e, r in f3.items()}
+    bound = float(exact_eta_bound(1.0, 600.0, 40_000.0, 0.005, model="sampled"))
+    out.append(
+        _claim(
+            "Fig. 3",
+            "eta = 0.75 (the Taylor bound) gives quite oscillatory force tracking",
+            "force-error reversals (+-1 N) within 0.5 s of contact: eta = 0.75 >= 3 x eta = 0.2",
+            f"{rg['0.75']} vs {rg['0.2']} reversals (exact sampled bound "
+            f"eta* = {bound:.3f} at ke = 40 000: decaying, not growing, oscillation)",
+            rg["0.75"] >= 3 * max(rg["0.2"], 1),
+            "",
+            {"rings": rg, "exact_bound": bound},
+        )
+    )
+    best = min(rc, key=rc.get)
+    out.append(
+        _claim(
+            "Fig. 3",
+            "eta = 0.2 gives the best force tracking",
+            "RMS force error from first contact on is smallest for eta = 0.2",
+            ", ".join(f"eta={e}: {v:.2f} N" for e, v in rc.items()),
+            best == "0.2",
+            f"eta = {best} is best",
+            {"rms_contact": rc},
+        )
+    )
+    out.append(
+        _claim(
+            "Fig. 3",
+            "eta = 0.05 notably minimizes the initial impact overshoot, but the force "
+            "error is a little larger than with eta = 0.2",
+            "impact overshoot smallest for eta = 0.05 and RMS error after settling "
+            "larger than for eta = 0.2",
+            ", ".join(f"eta={e}: {v:.1f} N" for e, v in os_.items())
+            + f"; settled RMS {f3['0.05'].metrics['rms_error']:.2f} vs "
+            f"{f3['0.2'].metrics['rms_error']:.2f} N",
+            min(os_, key=os_.get) == "0.05"
+            and f3["0.05"].metrics["rms_error"] > f3["0.2"].metrics["rms_error"],
+            "",
+            {"overshoot": os_},
+        )
+    )
+
+    # Fig. 6
+    f6 = [R[f"fig6_dxe{d}"] for d in ("0.03", "0.06", "0.1")]
+    tcs = [r.metrics["t_contact"] for r in f6]
+    ovs = [r.metrics["overshoot"] for r in f6]
+    out.append(
+        _claim(
+            "Fig. 6",
+            "larger dxe gives the shorter contact time",
+            "first-contact time strictly decreases for dxe = 0.03, 0.06, 0.1 m",
+            ", ".join(f"{t:.3f} s" for t in tcs),
+            tcs[0] > tcs[1] > tcs[2],
+            "",
+            {"t_contact": tcs},
+        )
+    )
+    # Over-damped contact (zeta = b / (2 sqrt(ke m)) = 1.1): the impact overshoots only
+    # if the impact speed exceeds (fd/ke)|s_fast|; the exponential approach arrives at
+    # v_c = (dxe + fd/k)|s_slow|, independent of the starting distance.
+    s_slow = (-440 + math.sqrt(440**2 - 4 * 300)) / 2
+    s_fast = (-440 - math.sqrt(440**2 - 4 * 40_000)) / 2
+    v_c = [(d + 20.0 / 300.0) * abs(s_slow) for d in (0.03, 0.06, 0.1)]
+    v_thr = 20.0 / 40_000.0 * abs(s_fast)
+    out.append(
+        _claim(
+            "Fig. 6",
+            "larger dxe gives the larger force overshoot at initial contact",
+            "impact overshoot strictly increases with dxe and exceeds 1 N for dxe = 0.1 m",
+            ", ".join(f"{o:.3f} N" for o in ovs),
+            ovs[0] < ovs[1] < ovs[2] and ovs[2] > 1.0,
+            "no overshoot with the paper's gains: the contact is over-damped (zeta = 1.1) "
+            f"and the ideal impact speed v_c = (dxe + fd/k)|s_slow| = "
+            f"{v_c[0]:.3f}-{v_c[2]:.3f} m/s stays below the overshoot threshold "
+            f"(fd/ke)|s_fast| = {v_thr:.3f} m/s",
+            {"overshoot": ovs, "v_c": v_c, "v_threshold": v_thr},
+        )
+    )
+
+    # Fig. 7, Fig. 8
+    f7, f8 = R["fig7"], R["fig8"]
+    m7 = [f7.metrics["mean_err_flank1"], f7.metrics["mean_err_flank2"]]
+    out.append(
+        _claim(
+            "Fig. 7",
+            "without adaptation the force deviates on the crack flanks by "
+            "delta f ~ b xe' = 440 x 0.02 = 8.8 N",
+            "mean |fd - fe| on each flank within 10 % of 8.8 N",
+            f"{m7[0]:+.2f} N (descending), {m7[1]:+.2f} N (rising)",
+            all(abs(abs(v) - 8.8) <= 0.88 for v in m7),
+            "",
+            {"mean_err_flanks": m7},
+        )
+    )
+    m8 = [f8.metrics["mean_err_flank1"], f8.metrics["mean_err_flank2"]]
+    r7 = [f7.metrics["rms_flank1"], f7.metrics["rms_flank2"]]
+    r8 = [f8.metrics["rms_flank1"], f8.metrics["rms_flank2"]]
+    out.append(
+        _claim(
+            "Fig. 8",
+            "with the adaptive law (eta = 0.3) the force tracking on the crack is excellent",
+            "mean error on each flank < 1 N and flank RMS error < 0.3 x that of Fig. 7",
+            f"mean {m8[0]:+.2f} / {m8[1]:+.2f} N; RMS {r8[0]:.2f} / {r8[1]:.2f} N "
+            f"vs {r7[0]:.2f} / {r7[1]:.2f} N",
+            all(abs(v) < 1.0 for v in m8) and all(x < 0.3 * y for x, y in zip(r8, r7, strict=True)),
+            "",
+            {"mean_err_flanks": m8, "rms_flanks": r8},
+        )
+    )
+
+    # Fig. 10
+    b2, b4 = R["fig10_b200"], R["fig10_b400"]
+    out.append(
+        _claim(
+            "Fig. 10",
+            "b = 200 < 2 sqrt(40 000) (under-damped) chatters; b = 400 (critically "
+            "damped) removes the oscillation",
+            "b = 200: >= 2 force reversals (+-1 N) after impact and overshoot > 5 N; "
+            "b = 400: no reversal and overshoot < 1 N",
+            f"b=200: {rings(b2)} reversals, overshoot {b2.metrics['overshoot']:.1f} N; "
+            f"b=400: {rings(b4)}, {b4.metrics['overshoot']:.2f} N",
+            rings(b2) >= 2
+            and b2.metrics["overshoot"] > 5
+            and rings(b4) == 0
+            and b4.metrics["overshoot"] < 1,
+            "",
+            {"rings": (rings(b2), rings(b4))},
+        )
+    )
+    m4 = [b4.metrics["mean_err_flank1"], b4.metrics["mean_err_flank2"]]
+    out.append(
+        _claim(
+            "Fig. 10",
+            "with b = 400 a large force error is observed when the burr is met",
+            "mean |fd - fe| on each burr flank >= 5 N (b xe' = 400 x 0.02 = 8 N)",
+            f"{m4[0]:+.2f} N, {m4[1]:+.2f} N",
+            all(abs(v) >= 5.0 for v in m4),
+            "",
+            {"mean_err_flanks": m4},
+        )
+    )
+
+    # Fig. 11
+    e67, e8, e2 = R["fig11_eta0.67"], R["fig11_eta0.8"], R["fig12_eta0.2"]
+    o = [osc_window(r, 2.0, 3.0) for r in (e67, e8, e2)]
+    bound4 = float(exact_eta_bound(1.0, 400.0, 40_000.0, 0.005, model="sampled"))
+    out.append(
+        _claim(
+            "Fig. 11",
+            "eta = 0.67 (the Taylor bound) and 0.8 both oscillate; 0.67 less",
+            "force-error oscillation on the flat wall before the burr (2-3 s) > 1 N for "
+            "both, > 10 x that of eta = 0.2, and smaller for 0.67 than for 0.8",
+            f"eta=0.67: {o[0]:.2f} N, eta=0.8: {o[1]:.2f} N, eta=0.2: {o[2]:.3f} N "
+            f"(exact sampled bound eta* = {bound4:.3f}: 0.67 decays, 0.8 grows into "
+            f"contact loss, {e8.metrics['contact_losses']:.0f} losses)",
+            o[0] > 1 and o[1] > 1 and min(o[:2]) > 10 * o[2] and o[0] < o[1],
+            "",
+            {"osc": o, "exact_bound": bound4},
+        )
+    )
+
+    # Fig. 12
+    f12 = {e: R[f"fig12_eta{e}"] for e in ("0.05", "0.2", "0.5")}
+    conv = {e: r.metrics["rms_flank1"] for e, r in f12.items()}
+    osc2 = {e: r.metrics["osc_flank2"] for e, r in f12.items()}
+    rc12 = {e: rms_window(r, _tc(r)) for e, r in f12.items()}
+    out.append(
+        _claim(
+            "Fig. 12",
+            "the larger eta gives the faster convergence but more oscillatory behaviour",
+            "RMS error on the burr's rising flank decreases and the error oscillation on "
+            "its falling flank increases with eta = 0.05, 0.2, 0.5",
+            "RMS "
+            + ", ".join(f"{v:.2f}" for v in conv.values())
+            + " N; oscillation "
+            + ", ".join(f"{v:.2f}" for v in osc2.values())
+            + " N",
+            conv["0.05"] > conv["0.2"] > conv["0.5"] and osc2["0.05"] < osc2["0.2"] < osc2["0.5"],
+            "",
+            {"rms_flank1": conv, "osc_flank2": osc2},
+        )
+    )
+    best12 = min(rc12, key=rc12.get)
+    burr_ad = math.hypot(f12["0.2"].metrics["rms_flank1"], f12["0.2"].metrics["rms_flank2"])
+    burr_no = math.hypot(b4.metrics["rms_flank1"], b4.metrics["rms_flank2"])
+    out.append(
+        _claim(
+            "Fig. 12",
+            "eta = 0.2 is best, and much better than without adaptation",
+            "RMS error from first contact smallest for eta = 0.2; its RMS error on the burr "
+            "< 0.5 x that without adaptation (b = 400)",
+            ", ".join(f"eta={e}: {v:.2f} N" for e, v in rc12.items())
+            + f"; burr {burr_ad:.2f} vs {burr_no:.2f} N",
+            best12 == "0.2" and burr_ad < 0.5 * burr_no,
+            f"eta = {best12} is best",
+            {"rms_contact": rc12},
+        )
+    )
+
+    # Fig. 13
+    f13 = R["fig13"]
+    td = f13.params.get("t_burr_detected")
+    w = (f13.t >= 5.0) & (f13.t < 6.0 + 1e-9)
+    late = float(np.mean(np.abs(f13.fe[w] - 40.0)))
+    out.append(
+        _claim(
+            "Fig. 13",
+            "the desired force is raised to 40 N when the burr is detected, and tracked",
+            "burr detected on its rising flank (3.0-3.5 s); mean |fe - 40 N| over 5-6 s < 1 N",
+            f"detected at {td:.3f} s; mean |fe - 40| = {late:.3f} N"
+            if td is not None
+            else "not detected",
+            td is not None and 3.0 <= td <= 3.5 and late < 1.0,
+            "",
+            {"t_detected": td, "late_error": late},
+        )
+    )
+    return out
+
+
+def claims_markdown(claims: list[Claim]) -> str:
+    """The claims as a markdown table: figure, paper's claim, check, measured, verdict."""
+    lines = [
+        "| figure | the paper's claim | check (threshold) | measured | verdict |",
+        "|---|---|---|---|---|",
+    ]
+    for c in claims:
+        cells = [c.figure, c.claim, c.metric, c.measured, c.verdict]
+        lines.append("| " + " | ".join(s.replace("|", "\\|") for s in cells) + " |")
+    return "\n".join(lines)
+
+
+def write_readme_table(readme: str | Path, table: str) -> None:
+    """Replace the text between ``<!-- claims:start -->`` and ``<!-- claims:end -->``."""
+    path = Path(readme)
+    text = path.read_text(encoding="utf-8")
+    start, end = "<!-- claims:start -->", "<!-- claims:end -->"
+    i, j = text.find(start), text.find(end)
+    if i < 0 or j < i:
+        raise ValueError(f"{path} has no {start} ... {end} markers")
+    path.write_text(text[: i + len(start)] + "\n" + table + "\n" + text[j:], encoding="utf-8")

@@ -1,0 +1,358 @@
+"""The simulation figures of Section VII (Figs. 1-13), one plotting function per figure.
+
+Each function takes the simulation results it needs (a mapping scenario name ->
+:class:`~fti_analysis.simulate.SimulationResult`, see :func:`results_for`) and
+returns a matplotlib Figure with the paper's quantities, axes, units, time span and
+legend entries.  Fig. 1, the control structure, is drawn from code.
+:func:`save_figures` runs what is needed and writes ``figN.png`` files.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Iterable, Mapping
+from pathlib import Path
+
+import matplotlib.pyplot as plt
+from matplotlib.figure import Figure
+from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
+
+from .simulate import SimulationResult
+
+__all__ = [
+    "FIGURES",
+    "FIGURE_RUNS",
+    "figure_names",
+    "results_for",
+    "make_figure",
+    "save_figures",
+    "DPI",
+]
+
+#: Resolution of the saved PNG files (dots per inch).
+DPI = 100
+
+Results = Mapping[str, SimulationResult]
+
+#: Scenario runs each figure needs (Fig. 1 needs none).
+FIGURE_RUNS: dict[str, tuple[str, ...]] = {
+    "fig1": (),
+    "fig2": ("fig2_tdc", "fig2_ct"),
+    "fig3": ("fig3_eta0.75", "fig3_eta0.2", "fig3_eta0.05"),
+    "fig4": ("fig3_eta0.05",),
+    "fig5": ("fig8",),
+    "fig6": ("fig6_dxe0.03", "fig6_dxe0.06", "fig6_dxe0.1"),
+    "fig7": ("fig7",),
+    "fig8": ("fig8",),
+    "fig9": ("fig12_eta0.2",),
+    "fig10": ("fig10_b200", "fig10_b400"),
+    "fig11": ("fig11_eta0.67", "fig11_eta0.8"),
+    "fig12": ("fig12_eta0.05", "fig12_eta0.2", "fig12_eta0.5"),
+    "fig13": ("fig13",),
+}
+
+
+def figure_names() -> list[str]:
+    """``["fig1", ..., "fig13"]``."""
+    return list(FIGURE_RUNS)
+
+
+def results_for(names: Iterable[str], cache: dict | None = None, progress=None) -> dict:
+    """Run (once) every scenario that the figures ``names`` need.
+
+    Parameters
+    ----------
+    names : iterable of str
+        Figure names, e.g. ``["fig2", "fig7"]``.
+    cache : dict, optional
+        Results already computed (updated in place).
+    progress : callable, optional
+        Called with each scenario name before it runs.
+
+    Returns
+    -------
+    dict
+        Scenario name -> SimulationResult.
+    """
+    from .scenarios import run
+
+    cache = {} if cache is None else cache
+    for fig in names:
+        _check_name(fig)
+        for sc in FIGURE_RUNS[fig]:
+            if sc not in cache:
+                if progress is not None:
+                    progress(sc)
+                cache[sc] = run(sc)
+    return cache
+
+
+def _check_name(name: str) -> None:
+    if name not in FIGURE_RUNS:
+        raise ValueError(f"unknown figure {name!r}; known: {', '.join(FIGURE_RUNS)}")
+
+
+def _force_axes(title: str, size=(6.4, 3.6)):
+    fig, ax = plt.subplots(figsize=size)
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("force (N)")
+    ax.set_title(title, fontsize=10)
+    ax.grid(True, alpha=0.3)
+    return fig, ax
+
+
+def _force_plot(title: str, runs: list[tuple[SimulationResult, str]], ylim=(0, 50)) -> Figure:
+    fig, ax = _force_axes(title)
+    styles = ["-", "--", "-.", ":"]
+    for i, (res, label) in enumerate(runs):
+        ax.plot(res.t, res.fe, styles[i % 4], lw=0.9, label=label)
+    res0 = runs[0][0]
+    ax.plot(res0.t, res0.fd, "k:", lw=0.9, label="desired force")
+    ax.set_xlim(0, res0.t[-1])
+    ax.set_ylim(*ylim)
+    ax.legend(fontsize=8, loc="upper right")
+    fig.tight_layout()
+    return fig
+
+
+def _position_plot(title: str, res: SimulationResult) -> Figure:
+    fig, ax = plt.subplots(figsize=(6.4, 3.6))
+    ax.plot(res.t, res.X[:, 0], "-", lw=1.0, label="robot position x")
+    ax.plot(res.t, res.xe, "--", lw=1.0, label="environment position $x_e$")
+    ax.plot(res.t, res.xe_est, ":", lw=1.0, label="estimated position $x_e'$")
+    ax.set_xlabel("time (s)")
+    ax.set_ylabel("position x (m)")
+    ax.set_title(title, fontsize=10)
+    ax.set_xlim(0, res.t[-1])
+    ax.grid(True, alpha=0.3)
+    ax.legend(fontsize=8, loc="lower right")
+    fig.tight_layout()
+    return fig
+
+
+def fig1(results: Results | None = None) -> Figure:
+    """Fig. 1: force control structure with the robust position control algorithm."""
+    fig, ax = plt.subplots(figsize=(8.0, 3.4))
+    ax.set_xlim(0, 10)
+    ax.set_ylim(0, 4.2)
+    ax.axis("off")
+    boxes = {
+        "adapt": (0.3, 2.7, "adaptive law (17)\n$\\Omega$"),
+        "imp": (2.4, 2.7, "impedance law (41)\nV = $\\ddot X$ command"),
+        "tdc": (
+            4.7,
+            2.7,
+            "robust position control\n(42): $\\hat D J^{-1}(V-\\dot J\\dot q)$\n"
+            "$+\\tau(t-\\lambda)-\\hat D\\ddot q(t-\\lambda)$",
+        ),
+        "robot": (7.3, 2.7, "robot (1)\n10 kg tool, friction"),
+        "env": (7.3, 0.5, "environment\n$f_e = k_e(x - x_e)$"),
+        "kin": (4.7, 0.5, "kinematics\nX = f(q), $\\dot X = J\\dot q$"),
+    }
+    w, h = 2.0, 1.0
+    for x, y, text in boxes.values():
+        ax.add_patch(
+            FancyBboxPatch((x, y), w, h, boxstyle="round,pad=0.05", fc="#eef3fb", ec="k", lw=1)
+        )
+        ax.text(x + w / 2, y + h / 2, text, ha="center", va="center", fontsize=7.5)
+
+    def arrow(p, q, text="", off=(0, 0.12)):
+        ax.add_patch(FancyArrowPatch(p, q, arrowstyle="-|>", mutation_scale=10, lw=1))
+        if text:
+            ax.text(
+                (p[0] + q[0]) / 2 + off[0],
+                (p[1] + q[1]) / 2 + off[1],
+                text,
+                ha="center",
+                fontsize=7.5,
+            )
+
+    arrow((2.3, 3.2), (2.4, 3.2), "")
+    arrow((4.4, 3.2), (4.7, 3.2), "V")
+    arrow((6.7, 3.2), (7.3, 3.2), "$\\tau$")
+    arrow((8.3, 2.7), (8.3, 1.5), "q, $\\dot q$", off=(0.35, 0))
+    arrow((7.3, 1.0), (6.7, 1.0), "$f_e$")
+    arrow((4.7, 1.0), (3.4, 1.0), "")
+    ax.plot([3.4, 3.4], [1.0, 2.7], "k-", lw=1)
+    arrow((3.4, 2.55), (3.4, 2.7), "X, $\\dot X$, $f_e$", off=(-0.75, -0.6))
+    ax.plot([1.3, 1.3], [1.0, 2.7], "k-", lw=1)
+    ax.plot([1.3, 3.4], [1.0, 1.0], "k-", lw=1)
+    arrow((1.3, 2.55), (1.3, 2.7), "$f_d - f_e$", off=(-0.5, -0.6))
+    ax.text(0.3, 4.05, "$f_d$, $x_e' = x_e + \\delta x_e$", fontsize=8)
+    arrow((1.0, 4.0), (1.0, 3.75))
+    arrow((3.4, 4.0), (3.4, 3.75))
+    ax.set_title(
+        "Fig. 1. Force control structure with robust position control algorithm", fontsize=10
+    )
+    fig.tight_layout()
+    return fig
+
+
+def fig2(results: Results) -> Figure:
+    """Fig. 2: dynamic uncertainty effects on force tracking (flat wall, ke (49))."""
+    return _force_plot(
+        "Fig. 2. Dynamic uncertainty effects on force tracking",
+        [
+            (results["fig2_tdc"], "compensated (robust position control)"),
+            (results["fig2_ct"], "uncompensated (computed torque, nominal model)"),
+        ],
+    )
+
+
+def fig3(results: Results) -> Figure:
+    """Fig. 3: force tracking with different adaptive rates (sinusoidal wall, ke (50))."""
+    return _force_plot(
+        "Fig. 3. Force tracking with different adaptive rates",
+        [(results[f"fig3_eta{e}"], f"$\\eta$ = {e}") for e in ("0.75", "0.2", "0.05")],
+    )
+
+
+def fig4(results: Results) -> Figure:
+    """Fig. 4: position tracking on the x axis when eta = 0.05."""
+    return _position_plot(
+        "Fig. 4. Position tracking on x axis when $\\eta$ = 0.05", results["fig3_eta0.05"]
+    )
+
+
+def fig5(results: Results) -> Figure:
+    """Fig. 5: position tracking for a flat wall with a triangle crack, adaptive law."""
+    return _position_plot(
+        "Fig. 5. Position tracking for a flat wall with a triangle crack (adaptive law)",
+        results["fig8"],
+    )
+
+
+def fig6(results: Results) -> Figure:
+    """Fig. 6: force tracking with different environment position inaccuracies dxe."""
+    return _force_plot(
+        "Fig. 6. Force tracking with different position inaccuracies $\\delta x_e$",
+        [(results[f"fig6_dxe{d}"], f"$\\delta x_e$ = {d} m") for d in ("0.03", "0.06", "0.1")],
+    )
+
+
+def fig7(results: Results) -> Figure:
+    """Fig. 7: force tracking on the crack without adaptation (x_e' unknown)."""
+    return _force_plot(
+        "Fig. 7. Force tracking for a flat wall with a triangle crack ($\\dot x_e$ = 0)",
+        [(results["fig7"], "actual force")],
+    )
+
+
+def fig8(results: Results) -> Figure:
+    """Fig. 8: force tracking on the crack with the adaptive law (eta = 0.3)."""
+    return _force_plot(
+        "Fig. 8. Force tracking for a flat wall with a triangle crack (adaptive law)",
+        [(results["fig8"], "actual force, $\\eta$ = 0.3")],
+    )
+
+
+def fig9(results: Results) -> Figure:
+    """Fig. 9: position tracking on a burr."""
+    return _position_plot(
+        "Fig. 9. Position tracking on a burr ($\\eta$ = 0.2)", results["fig12_eta0.2"]
+    )
+
+
+def fig10(results: Results) -> Figure:
+    """Fig. 10: force tracking on the burr without adaptation, b = 200 and 400."""
+    return _force_plot(
+        "Fig. 10. Force tracking without adaptive method",
+        [(results["fig10_b200"], "b = 200"), (results["fig10_b400"], "b = 400")],
+    )
+
+
+def fig11(results: Results) -> Figure:
+    """Fig. 11: force tracking on the burr with eta at and above the Taylor bound."""
+    return _force_plot(
+        "Fig. 11. Force tracking on a burr with adaptive gains outside stability bounds",
+        [(results[f"fig11_eta{e}"], f"$\\eta$ = {e}") for e in ("0.67", "0.8")],
+    )
+
+
+def fig12(results: Results) -> Figure:
+    """Fig. 12: force tracking on the burr with eta inside the bound."""
+    return _force_plot(
+        "Fig. 12. Force tracking on a burr with adaptive gains inside stability bounds",
+        [(results[f"fig12_eta{e}"], f"$\\eta$ = {e}") for e in ("0.05", "0.2", "0.5")],
+    )
+
+
+def fig13(results: Results) -> Figure:
+    """Fig. 13: force tracking on the burr with the desired force raised to 40 N."""
+    return _force_plot(
+        "Fig. 13. Force tracking on a burr with increased force",
+        [(results["fig13"], "actual force")],
+        ylim=(0, 60),
+    )
+
+
+#: Figure name -> plotting function.
+FIGURES: dict[str, Callable[..., Figure]] = {
+    "fig1": fig1,
+    "fig2": fig2,
+    "fig3": fig3,
+    "fig4": fig4,
+    "fig5": fig5,
+    "fig6": fig6,
+    "fig7": fig7,
+    "fig8": fig8,
+    "fig9": fig9,
+    "fig10": fig10,
+    "fig11": fig11,
+    "fig12": fig12,
+    "fig13": fig13,
+}
+
+
+def make_figure(name: str, results: dict | None = None) -> Figure:
+    """Figure ``name`` (``"fig1"`` ... ``"fig13"``), running the scenarios it needs.
+
+    Examples
+    --------
+    >>> fig = make_figure("fig1")
+    >>> fig.axes[0].get_title()[:6]
+    'Fig. 1'
+    """
+    _check_name(name)
+    results = results_for([name], cache=results)
+    return FIGURES[name](results)
+
+
+def save_figures(
+    names: Iterable[str] | None = None,
+    out: str | Path = "figures",
+    results: dict | None = None,
+    progress: Callable[[str, Path], None] | None = None,
+) -> list[Path]:
+    """Write ``<out>/<name>.png`` for each figure (all when ``names`` is None).
+
+    Parameters
+    ----------
+    names : iterable of str, optional
+        Figure names; default every figure.
+    out : str or Path
+        Output folder (created if missing).
+    results : dict, optional
+        Scenario results already computed (shared and updated).
+    progress : callable, optional
+        Called as ``progress(name, path)`` after each figure is written.
+
+    Returns
+    -------
+    list of Path
+    """
+    names = figure_names() if names is None else list(names)
+    for n in names:
+        _check_name(n)
+    out = Path(out)
+    out.mkdir(parents=True, exist_ok=True)
+    results = {} if results is None else results
+    paths = []
+    for n in names:
+        fig = make_figure(n, results)
+        path = out / f"{n}.png"
+        fig.savefig(path, dpi=DPI)
+        plt.close(fig)
+        paths.append(path)
+        if progress is not None:
+            progress(n, path)
+    return paths
