@@ -314,7 +314,10 @@ def eq17() -> DerivedEquation:
     """
     rhs = Omega(t - lam) + eta * (fd(t - lam) - fe(t - lam)) / b
     return DerivedEquation(
-        "(17)", sp.Eq(Omega(t), rhs), conditions=(eta > 0,), note="definition; divisor b"
+        "(17)",
+        sp.Eq(Omega(t), rhs),
+        conditions=(sp.Gt(eta, 0, evaluate=False),),
+        note="definition; divisor b",
     )
 
 
@@ -802,7 +805,7 @@ def eq31() -> DerivedEquation:
     return DerivedEquation(
         "(31)",
         tuple(conds[2:]),
-        conditions=(m > 0, b > 0, lam > 0, ke > 0),
+        conditions=tuple(sp.Gt(p, 0, evaluate=False) for p in (m, b, lam, ke)),
         note="routh_conditions of (29); the s^3, s^2 rows are positive by assumption",
     )
 

@@ -14,14 +14,19 @@ Sec. 5-6; Dorf & Bishop, *Modern Control Systems*, Sec. 6.2):
   holds the roots placed symmetrically about the origin, e.g. on the imaginary axis).
 
 The number of sign changes of the first column (ε → 0+) is the number of roots
-in the open right half plane; the degree of the first auxiliary polynomial minus
-twice the sign changes below it is the number of roots on the imaginary axis.
+in the open right half plane -- except that the ε method can miscount when
+imaginary-axis roots hide behind a zero pivot.  :func:`routh_count` therefore
+first splits off the factor gcd(p(s), p(-s)) that carries every root pair
+symmetric about the origin (the factor that makes all-zero rows), counts the
+rest by sign changes, and counts the symmetric factor's imaginary-axis roots
+exactly.
 """
 
 from __future__ import annotations
 
 from collections.abc import Sequence
 from dataclasses import dataclass
+from typing import Any
 
 import sympy as sp
 
@@ -99,6 +104,12 @@ class RouthCount:
     lhp: int
 
 
+def _rational(c: Any) -> sp.Expr:
+    """Sympify, turning floats into the rationals their decimal form shows (0.1 -> 1/10)."""
+    c = sp.sympify(c)
+    return sp.nsimplify(c, rational=True) if c.has(sp.Float) else c
+
+
 def _coefficients(
     poly: sp.Expr | sp.Poly | Sequence, s: sp.Symbol | None
 ) -> tuple[list, sp.Symbol]:
@@ -116,22 +127,21 @@ def _coefficients(
         var = s
     else:
         try:
-            coeffs = [
-                sp.nsimplify(c, rational=True) if isinstance(c, float) else sp.sympify(c)
-                for c in poly
-            ]
-        except (TypeError, sp.SympifyError) as exc:
+            coeffs = list(poly)
+        except TypeError as exc:
             raise TypeError(
                 f"poly must be a sympy polynomial or a coefficient sequence, got {poly!r}"
             ) from exc
-        while coeffs and coeffs[0] == 0:
-            coeffs.pop(0)
         var = sp.Symbol("s") if s is None else s
+    try:
+        coeffs = [_rational(c) for c in coeffs]
+    except (TypeError, sp.SympifyError) as exc:
+        raise TypeError(f"poly must have sympy-compatible coefficients, got {poly!r}") from exc
+    while coeffs and coeffs[0] == 0:
+        coeffs.pop(0)
     if len(coeffs) < 2:
         raise ValueError(f"poly must have degree >= 1 in {var}, got {poly!r}")
-    if coeffs[0] == 0:
-        raise ValueError(f"poly must have a non-zero leading coefficient, got {poly!r}")
-    return [sp.sympify(c) for c in coeffs], var
+    return coeffs, var
 
 
 def _is_zero(expr: sp.Expr) -> bool:
@@ -145,7 +155,8 @@ def routh_table(poly: sp.Expr | sp.Poly | Sequence, s: sp.Symbol | None = None) 
     ----------
     poly : sympy expression, sympy.Poly or sequence of coefficients
         The polynomial; a sequence is read highest power first (as ``numpy.roots``).
-        Coefficients may be symbolic; floats are converted exactly to rationals.
+        Coefficients may be symbolic; floats become the rationals their decimal
+        form shows (0.1 -> 1/10), so that the arithmetic is exact.
     s : sympy.Symbol, optional
         The variable; required for a sympy expression.
 
@@ -264,12 +275,13 @@ def _sign_condition(entry: sp.Expr) -> sp.Basic:
 def routh_conditions(poly: sp.Expr | sp.Poly | Sequence, s: sp.Symbol | None = None) -> list:
     """First-column positivity conditions of the Routh array, Eq. (31) for the cubic (29).
 
-    ``poly`` (with a positive leading coefficient) has all roots in the open left
-    half plane iff every returned condition holds.  An entry that is exactly zero
-    (replaced by ε, or an all-zero row) contributes ``False``: a Hurwitz polynomial
-    never has one.  An entry that depends on ε contributes the condition that it
-    is positive as ε → 0+, i.e. that the ratio of its lowest-order coefficients
-    in ε is positive.
+    ``poly`` has all roots in the open left half plane iff every returned
+    condition holds (a negative numeric leading coefficient is first changed in
+    sign; a symbolic one is taken positive, as in the textbook conditions).  An
+    entry that is exactly zero (replaced by ε, or an all-zero row) contributes
+    ``False``: a Hurwitz polynomial never has one.  An entry that depends on ε
+    contributes the condition that it is positive as ε → 0+, i.e. that the ratio
+    of its lowest-order coefficients in ε is positive.
 
     Parameters
     ----------
@@ -301,7 +313,10 @@ def routh_conditions(poly: sp.Expr | sp.Poly | Sequence, s: sp.Symbol | None = N
     >>> routh_conditions([1, 0, 1], sp.Symbol("s"))    # s**2 + 1: roots +-j
     [True, False, True]
     """
-    table = routh_table(poly, s)
+    coeffs, var = _coefficients(poly, s)
+    if coeffs[0].is_number and coeffs[0] < 0:  # same roots, positive leading coefficient
+        coeffs = [-c for c in coeffs]
+    table = routh_table(coeffs, var)
     zero_rows = set(table.epsilon_rows) | {i for i, _ in table.auxiliary}
     out: list = []
     for i, entry in enumerate(table.first_column):
@@ -335,7 +350,8 @@ def _imaginary_axis_roots(g: sp.Poly) -> int:
 def routh_count(poly: sp.Expr | sp.Poly | Sequence, s: sp.Symbol | None = None) -> RouthCount:
     """Count roots right of, on and left of the imaginary axis with the Routh array.
 
-    Exact rational arithmetic is used (floats are converted to rationals), so
+    Exact rational arithmetic is used (floats become the rationals their decimal
+    form shows), so
     exact degeneracies in integer polynomials are detected.  The ε method can
     miscount when imaginary-axis roots hide behind an earlier zero pivot (no
     all-zero row appears, e.g. for ``3s^7-3s^6-s^5-3s^4-3s^3-s^2+s-1``, which has

@@ -186,3 +186,14 @@ def test_routh_count_exact_on_products_of_degenerate_factors(picks):
     coeffs = [int(c) for c in poly]
     count = _check_against_numpy(coeffs)
     assert (count.rhp, count.imaginary_axis, count.lhp) == tuple(int(c) for c in expected)
+
+
+def test_conditions_normalise_negative_leading_coefficient():
+    # -(s + 1)(s + 2) has the same roots as (s + 1)(s + 2): Hurwitz
+    assert routh_conditions([-1, -3, -2], s) == [True, True, True]
+    assert routh_conditions([-1, 3, -2], s) != [True, True, True]  # roots 1, 2
+
+
+def test_decimal_floats_become_their_rationals():
+    table = routh_table([1.0, 0.1, 0.3])
+    assert table.first_column == [1, sp.Rational(1, 10), sp.Rational(3, 10)]
