@@ -326,7 +326,7 @@ def stability_verdict(
     eta: float,
     m: float,
     b: float,
-    ke: float,
+    ke: ArrayLike,
     lam: float,
     model: str = "sampled",
     zeta_min: float = ZETA_OSCILLATORY,
@@ -342,8 +342,11 @@ def stability_verdict(
 
     Parameters
     ----------
-    eta, m, b, ke, lam : float
+    eta, m, b, lam : float
         As in :func:`closed_loop_poles`, scalars.
+    ke : float or sequence of float
+        Stiffness k_e (N/m); with several values (a stiffness schedule), the worst
+        verdict over them.
     model : {"sampled", "digital"}
         Which discrete model.
     zeta_min : float
@@ -365,10 +368,17 @@ def stability_verdict(
     'stable'
     >>> stability_verdict(0.2, 1.0, 600.0, 40_000.0, 0.005, model="digital")
     'unstable'
+    >>> stability_verdict(0.75, 1.0, 600.0, [35_000.0, 45_000.0], 0.005)   # Fig. 3
+    'oscillatory'
     """
     zmin = float(as_positive("zeta_min", zeta_min))
     if zmin >= 1:
         raise ValueError(f"zeta_min must be below 1, got {zeta_min!r}")
+    ke_ = as_positive("ke", ke)
+    if ke_.ndim:
+        order = ("stable", "oscillatory", "unstable")
+        verdicts = [stability_verdict(eta, m, b, k, lam, model, zmin) for k in ke_.ravel()]
+        return max(verdicts, key=order.index)
     z = closed_loop_poles(eta, m, b, ke, lam, model)
     if z.ndim != 1:
         raise ValueError("stability_verdict takes scalar parameters")

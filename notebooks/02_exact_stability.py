@@ -1,0 +1,378 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
+# %%
+# %matplotlib inline
+
+# %% [markdown]
+# # 02 — Exact stability of the adaptive law, without the Taylor step
+#
+# The paper's bound $0 < \eta < b\lambda/(b\lambda + m)$ (32) comes from replacing
+# $e^{-\lambda s}$ by $1 - \lambda s$ in the quasi-polynomial (28).  Here the loop
+# "impedance (16) + adaptive law (17)" on the flat wall of (15) is analysed exactly,
+# in three models (`fti_analysis.stability`):
+#
+# * **(28) taken literally** — a neutral delay equation in continuous time;
+# * **"sampled"** — the impedance acts in continuous time; $\Omega$ is updated at
+#   $t_k = k\lambda$ by (17) from $f_e(t_{k-1})$ and held (exact zero-order-hold
+#   discretization);
+# * **"digital"** — the impedance law (41) is also evaluated only at $t_k$, from
+#   $x(t_k), \dot x(t_k), f_e(t_k)$, and its acceleration command is held (what a
+#   200 Hz controller does), with the same $\Omega$ update.
+#
+# The z-plane poles of both discrete models depend only on $\eta$ and the groups
+# $\beta = b\lambda/m$ and $\kappa = k_e\lambda^2/m$.  The characteristic polynomial
+# is affine in $\eta$, which gives the exact bound $\eta^*$ in closed form (crossings
+# of the unit circle); it is checked against brute-force bisection in the tests.
+#
+# **Verdicts.** *unstable*: spectral radius $\ge 1$ (marginal included);
+# *oscillatory*: stable, but a pole $z$ mapped to $s = \ln z/\lambda$ has damping ratio
+# $\zeta < 0.2$ (a 53 % overshoot for a second-order mode; a negative real pole
+# $z < -0.53$, sample-to-sample ringing, falls here too); *stable* otherwise.
+# With $\eta = 0$ the frozen $\Omega$'s pole at $z = 1$ is left out.
+
+# %%
+import control
+import matplotlib.pyplot as plt
+import numpy as np
+
+from fti_analysis.parameters import DESIGN_POINTS, EXPERIMENT_POINTS
+from fti_analysis.stability import (
+    ZETA_OSCILLATORY,
+    chain_root_estimate,
+    closed_loop_poles,
+    exact_eta_bound,
+    loop_transfer,
+    quasipolynomial_roots,
+    spectral_radius,
+    stability_chart,
+    stability_verdict,
+    stable_periods,
+    taylor_eta_bound,
+)
+
+print(f"oscillatory threshold: zeta < {ZETA_OSCILLATORY}")
+
+# %% [markdown]
+# ## 1. The paper's design points
+#
+# Simulations (Section VII, $m = 1$, $\lambda = 5$ ms): Fig. 3 ($b = 600$, $k_e$ from
+# (50)), Fig. 8 ($b = 440$, $k_e$ from (51)), Figs. 10–12 ($b = 200$ and $400$,
+# $k_e$ from (52)).  $\eta^*$ is the smallest over 11 stiffnesses spanning the
+# schedule; a verdict is the worst over them.  The experiments (Section VIII,
+# $M = 50$, $B_z = 1571$, 200 Hz) give no stiffness: three values of an assumed
+# range $10^4$–$10^6$ N/m are shown separately (`parameters.KE_EXPERIMENT`).
+
+# %%
+sim_rows = []
+print(f"{'design':<11} {'b':>5} {'Taylor':>7} {'eta* sampled':>13} {'eta* digital':>13}")
+for p in DESIGN_POINTS.values():
+    kes = np.linspace(*p.ke, 11)
+    es = exact_eta_bound(p.m, p.b, kes, p.lam)
+    ed = exact_eta_bound(p.m, p.b, kes, p.lam, model="digital")
+    sim_rows.append((p, float(es.min()), float(ed.min())))
+    above = es.min() / taylor_eta_bound(p.m, p.b, p.lam) - 1
+    print(
+        f"{p.name:<11} {p.b:5.0f} {taylor_eta_bound(p.m, p.b, p.lam):7.4f} "
+        f"{es.min():13.4f} {ed.min():13.4f}   sampled {100 * above:+.1f} % vs Taylor"
+    )
+
+# %%
+print(f"{'design':<11} {'eta':>5}  {'paper':<12} {'sampled':<12} {'digital':<12}")
+for p, _, _ in sim_rows:
+    kes = np.linspace(*p.ke, 11)
+    for eta in p.etas or (0.0,):
+        paper = p.paper_verdict.get(eta, "chattering" if p.name == "fig10_b200" else "-")
+        vs = stability_verdict(eta, p.m, p.b, kes, p.lam)
+        vd = stability_verdict(eta, p.m, p.b, kes, p.lam, model="digital")
+        print(f"{p.name:<11} {eta:5.2f}  {paper:<12} {vs:<12} {vd:<12}")
+
+# %%
+eta_s = {p.name: es for p, es, _ in sim_rows}
+eta_d = {p.name: ed for p, _, ed in sim_rows}
+# the exact sampled bound is above the Taylor bound at every simulated design point
+assert all(eta_s[p.name] > taylor_eta_bound(p.m, p.b, p.lam) for p in DESIGN_POINTS.values())
+# digital at 200 Hz: unstable for every eta with b = 600, 440 (b*lam/m > 2), marginal at b = 400
+assert eta_d["fig3"] == eta_d["fig8"] == eta_d["fig11_12"] == 0.0
+assert stability_verdict(0.8, 1.0, 400.0, np.linspace(35e3, 45e3, 11), 0.005) == "unstable"
+
+# %% [markdown]
+# **Reading.** In the *sampled* model the exact bound is 5–15 % *above* the Taylor
+# bound, so (32) is conservative there; the verdicts match the paper for Fig. 3
+# ($\eta = 0.75$ oscillatory, $0.2$ and $0.05$ stable), Fig. 8 and Fig. 12; for
+# Fig. 11 the paper's $\eta = 0.8$ ("oscillatory") is beyond $\eta^* \approx 0.72$:
+# the linear loop diverges (spectral radius 1.018 a sample, an e-fold every 0.28 s).
+# Fig. 10's "chattering" at $b = 200$ is not a property of the linear loop (damping
+# ratio $b/(2\sqrt{k_e m}) = 0.5$).
+#
+# In the *digital* model, the velocity feedback $b\dot x/m$ computed once a sample
+# gives a pole near $1 - b\lambda/m$; Jury's condition at $z = -1$ reads
+# $b\lambda/m < 2$ **for every $\eta$**.  Fig. 3 ($b\lambda/m = 3$) and Fig. 8 ($2.2$)
+# are unstable for all $\eta$; Figs. 11–12 ($b\lambda/m = 2$) have a pole exactly on
+# $z = -1$.  The paper's simulations therefore cannot have run the impedance law (41)
+# itself at 200 Hz; their behaviour matches the sampled model.
+
+# %% [markdown]
+# ### Section VIII experiments (assumed stiffness)
+
+# %%
+print(
+    f"{'exp':<11} {'ke':>9} {'Taylor':>7} {'eta* samp':>10} {'eta* dig':>9}  {'eta':>6} {'sampled':<12} {'digital':<12}"
+)
+for p in EXPERIMENT_POINTS.values():
+    for ke in (1e4, 1e5, 1e6):
+        es = exact_eta_bound(p.m, p.b, ke, p.lam)
+        ed = exact_eta_bound(p.m, p.b, ke, p.lam, model="digital")
+        eta = p.etas[0]
+        vs = stability_verdict(eta, p.m, p.b, ke, p.lam)
+        vd = stability_verdict(eta, p.m, p.b, ke, p.lam, model="digital")
+        print(
+            f"{p.name:<11} {ke:9.0e} {taylor_eta_bound(p.m, p.b, p.lam):7.4f} {es:10.4f} {ed:9.4f}  {eta:6.3f} {vs:<12} {vd:<12}"
+        )
+ke_crit = 2 * 1571.0 / 0.005
+print(f"digital model needs ke*lam < 2b: ke < {ke_crit:,.0f} N/m at 200 Hz")
+assert exact_eta_bound(50.0, 1571.0, 0.99 * ke_crit, 0.005, model="digital") > 0
+assert exact_eta_bound(50.0, 1571.0, 1.01 * ke_crit, 0.005, model="digital") == 0.0
+
+# %% [markdown]
+# The experiments' rates $\eta = 0.001$ and $0.02$ are far inside every bound
+# ($\eta^* \ge 0.136$); what limits the 200 Hz digital loop there is the stiffness:
+# at $\eta \to 0$, $D(0) = 1 - \beta + \kappa/2$ must stay below 1, i.e.
+# $k_e\lambda < 2b$, $k_e < 628\,400$ N/m.  A stiffer contact would make the loop
+# ring at the Nyquist frequency regardless of $\eta$.  At the high-stiffness end the
+# impedance itself is lightly damped ($b/(2\sqrt{k_e m}) = 0.11$ at $10^6$ N/m),
+# hence "oscillatory"; the paper's 60 % contact overshoot corresponds to
+# $\zeta \approx 0.16$, i.e. $k_e \approx 5\cdot10^5$ N/m if it came from this mode.
+
+# %% [markdown]
+# ## 2. Which controller period makes the paper's gains stable?
+#
+# Digital model with the controller period $T$ also the adaptation period
+# ($\lambda = T$), stable for every stiffness of the schedule (11 samples).  With
+# $\eta$ fixed, $T \to 0$ is unstable too (the integral gain $\eta/T$ of (17) grows),
+# so the answer is an interval.  The sampled model with $\lambda = 5$ ms is also
+# listed (its stable periods start at the value shown and extend beyond 100 ms).
+
+# %%
+print(f"{'design':<11} {'eta':>5}  {'digital: stable T (ms)':<24} {'sampled: T_min (ms)':>19}")
+periods = {}
+for p in list(DESIGN_POINTS.values()) + list(EXPERIMENT_POINTS.values()):
+    kes = np.linspace(*p.ke, 11) if p.name.startswith("fig") else np.geomspace(*p.ke, 21)
+    for eta in p.etas:
+        dig = stable_periods(eta, p.m, p.b, kes, model="digital")
+        smp = stable_periods(eta, p.m, p.b, kes, model="sampled")
+        ((lo, hi),) = dig.intervals
+        periods[(p.name, eta)] = (lo, hi)
+        print(
+            f"{p.name:<11} {eta:5.3f}  {lo * 1e3:8.4f} < T < {hi * 1e3:7.4f}   {smp.intervals[0][0] * 1e3:14.4f}"
+        )
+assert abs(periods[("fig3", 0.2)][1] - 2 * 1.0 / 600.0) < 1e-9  # T < 2m/b
+assert abs(periods[("fig8", 0.3)][1] - 2 * 1.0 / 440.0) < 1e-9
+
+# %% [markdown]
+# For the simulations the binding limit is $T < 2m/b$: 3.33 ms (b = 600, Fig. 3),
+# 4.55 ms (b = 440, Fig. 8), 5 ms exclusive (b = 400, Figs. 11–12): a 300 Hz digital
+# controller runs Fig. 3's gains, 250 Hz those of Fig. 8 and anything above 200 Hz
+# those of Figs. 11–12.  For the experiments over $10^4$–$10^6$ N/m it is
+# $k_e T < 2b$ at the stiff end (3.1 ms, 2.3 ms).
+
+# %% [markdown]
+# ## 3. The chart $\eta^*(\beta, \kappa)$
+
+# %%
+beta = np.geomspace(0.02, 4.0, 200)
+kappa = np.geomspace(1e-3, 4.0, 200)
+charts = {mdl: stability_chart(beta, kappa, mdl) for mdl in ("sampled", "digital")}
+design_groups = [
+    (p.name, p.b * p.lam / p.m, k * p.lam**2 / p.m)
+    for p in list(DESIGN_POINTS.values()) + list(EXPERIMENT_POINTS.values())
+    for k in p.ke
+]
+fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
+for ax, (mdl, ch) in zip(axes, charts.items(), strict=True):
+    pc = ax.pcolormesh(
+        ch.beta, ch.kappa, ch.eta_star, shading="auto", vmin=0, vmax=1, cmap="viridis"
+    )
+    cs = ax.contour(
+        ch.beta,
+        ch.kappa,
+        ch.eta_star / ch.taylor[None, :],
+        levels=[0.9, 1.1, 2.0],
+        colors="w",
+        linewidths=0.8,
+    )
+    ax.clabel(cs, fmt={0.9: "0.9×Taylor", 1.1: "1.1×Taylor", 2.0: "2×Taylor"}, fontsize=7)
+    for name, bt, kp in design_groups:
+        ax.plot(bt, kp, "r^" if name.startswith("exp") else "ro", ms=5)
+    ax.set(
+        xscale="log",
+        yscale="log",
+        xlabel=r"$\beta = b\lambda/m$",
+        title=f"$\\eta^*$, model {mdl!r}",
+    )
+axes[0].set_ylabel(r"$\kappa = k_e\lambda^2/m$")
+fig.colorbar(pc, ax=axes, label=r"$\eta^*$")
+plt.show()
+
+# %%
+fig, axes = plt.subplots(1, 2, figsize=(11, 3.8), sharey=True)
+for ax, (mdl, ch) in zip(axes, charts.items(), strict=True):
+    for kv in (0.01, 0.1, 1.0, 2.0):
+        i = np.argmin(np.abs(ch.kappa - kv))
+        ax.plot(ch.beta, ch.eta_star[i], label=f"$\\kappa$ = {ch.kappa[i]:.2g}")
+    ax.plot(ch.beta, ch.taylor, "k--", label=r"Taylor $\beta/(\beta+1)$")
+    for p in DESIGN_POINTS.values():
+        for eta in p.etas:
+            ax.plot(p.b * p.lam / p.m, eta, "rx")
+    ax.set(xscale="log", xlabel=r"$\beta$", title=f"model {mdl!r} (x: paper's $\\eta$)")
+axes[0].set_ylabel(r"$\eta^*$")
+axes[0].legend(fontsize=8)
+plt.show()
+
+# %% [markdown]
+# Both bounds approach the Taylor curve as $\beta, \kappa \to 0$ (fast sampling:
+# $\eta^*/\eta_{\rm Taylor} - 1 = O(\kappa)$ for "sampled", $O(\beta)$ for
+# "digital"; white contours: ratio to the Taylor bound).  For the sampled model the
+# Taylor bound is below $\eta^*$ over the whole chart — safe, and very conservative
+# for stiff contacts ($\kappa \gg \beta^2$).  The digital model is below it on 60 %
+# of the chart and collapses to 0 for $\beta \ge 2$ or $\kappa \ge 2\beta$, where
+# the Taylor bound is simply wrong.
+
+# %%
+for mdl, ch in charts.items():
+    ratio = ch.eta_star / ch.taylor[None, :]
+    print(
+        f"{mdl:<8} eta*/Taylor: min {ratio.min():.3f}, max {ratio.max():.3f}, "
+        f"share of chart below Taylor {np.mean(ratio < 1):.3f}"
+    )
+ratio_s = charts["sampled"].eta_star / charts["sampled"].taylor[None, :]
+assert ratio_s.min() >= 1.0 - 1e-9  # sampled: Taylor bound safe on the whole chart
+ch_d = charts["digital"]
+bad = (ch_d.beta[None, :] >= 2) | (ch_d.kappa[:, None] >= 2 * ch_d.beta[None, :])
+assert np.all(ch_d.eta_star[bad] == 0.0)  # digital: unstable for all eta there
+
+# %% [markdown]
+# ## 4. Root locus in $\eta$ of the z-domain poles, Fig. 3 parameters
+#
+# $1 + \eta L(z) = 0$ with $L(z) = N(z)/((z-1)D(z))$ from `loop_transfer`
+# (python-control `root_locus_map`), $k_e = 40\,000$ N/m.
+
+# %%
+p = DESIGN_POINTS["fig3"]
+ke3 = 40_000.0
+etas = np.concatenate([np.linspace(0, 1.5, 600)])
+fig, axes = plt.subplots(1, 2, figsize=(11, 5))
+for ax, mdl in zip(axes, ("sampled", "digital"), strict=True):
+    L = loop_transfer(p.m, p.b, ke3, p.lam, mdl)
+    rl = control.root_locus_map(L, gains=etas)
+    for j in range(rl.loci.shape[1]):
+        ax.plot(rl.loci[:, j].real, rl.loci[:, j].imag, "b-", lw=1)
+    th = np.linspace(0, 2 * np.pi, 400)
+    ax.plot(np.cos(th), np.sin(th), "k:", lw=0.8)
+    star = exact_eta_bound(p.m, p.b, ke3, p.lam, mdl)
+    for eta, mk in [(0.05, "go"), (0.2, "g^"), (0.75, "rs")] + ([(star, "k*")] if star > 0 else []):
+        z = closed_loop_poles(eta, p.m, p.b, ke3, p.lam, mdl)
+        ax.plot(z.real, z.imag, mk, ms=7, label=f"$\\eta$ = {eta:.3f}")
+    ax.set(aspect="equal", xlabel="Re z", ylabel="Im z", title=f"{mdl!r}, $\\eta^*$ = {star:.4f}")
+    ax.legend(fontsize=8, loc="lower left")
+axes[1].set_xlim(-2.6, 1.4)
+plt.show()
+print(f"sampled: rho at eta = 0.75 is {spectral_radius(0.75, p.m, p.b, ke3, p.lam):.4f}")
+print(
+    f"digital: rho at eta = 0 is {spectral_radius(0.0, p.m, p.b, ke3, p.lam, 'digital'):.4f} (pole near 1 - b*lam/m = -2)"
+)
+
+# %% [markdown]
+# In the sampled model the $\Omega$ pole leaves $z = 1$ inward ($z \approx 1 - \eta$),
+# meets the slower impedance pole, and the pair crosses the unit circle at
+# $\eta^* = 0.793$ ($k_e = 40\,000$); $\eta = 0.75$ sits just inside — hence the
+# oscillation the paper saw.  In the digital model one pole starts at $z \approx -2.19$
+# and stays outside.
+
+# %% [markdown]
+# ## 5. The quasi-polynomial (28) taken literally, Fig. 3 parameters
+#
+# All roots with $|{\rm Im}\, s| \le 10\cdot 2\pi/\lambda$, certified by the argument
+# principle (count = roots found), in a strip proven to contain every root.
+
+# %%
+for eta in p.etas:
+    qp = quasipolynomial_roots(eta, p.m, p.b, ke3, p.lam)
+    assert qp.count == qp.roots.size and qp.max_residual < 1e-12
+    low = qp.roots[np.abs(qp.roots.imag) < np.pi / p.lam]
+    print(
+        f"eta = {eta:4.2f}: {qp.count} roots, strip Re s in [{qp.strip[0]:.0f}, {qp.strip[1]:.0f}] 1/s"
+    )
+    print(
+        "   low-frequency roots (1/s):",
+        ", ".join(f"{r.real:.2f}{r.imag:+.2f}j" for r in np.sort_complex(low)),
+    )
+    print(
+        f"   rightmost: {qp.rightmost.real:.4f} {qp.rightmost.imag:+.2f}j 1/s "
+        f"({qp.rightmost.imag / (2 * np.pi):.1f} Hz)"
+    )
+    for n in (1, 2, 5, 10):
+        got = qp.roots[np.argmin(np.abs(qp.roots - 2j * np.pi * n / p.lam))]
+        est = complex(chain_root_estimate(n, eta, p.m, p.b, ke3, p.lam))
+        print(
+            f"   chain n = {n:2d}: Re s = {got.real:.5f}  (estimate k_e*eta*(w^2-kappa)/...: {est.real:.5f})"
+        )
+    assert qp.rightmost.real > 0
+
+# %%
+qp = quasipolynomial_roots(0.2, p.m, p.b, ke3, p.lam)
+fig, ax = plt.subplots(figsize=(9, 3.5))
+ax.plot(qp.roots.real, qp.roots.imag / (2 * np.pi), "bo", ms=4)
+ax.axvline(0, color="k", lw=0.8)
+ax.set(
+    xlabel="Re s (1/s)",
+    ylabel="Im s / 2π (Hz)",
+    title=r"roots of (28), Fig. 3, $\eta$ = 0.2",
+    xscale="symlog",
+)
+plt.show()
+
+# %% [markdown]
+# The low-frequency roots are in the left half-plane, but for every $\eta > 0$ the
+# chain near $s = j2\pi n/\lambda$ (200 Hz and its multiples) lies in the **right**
+# half-plane, ${\rm Re}\, s_n \approx k_e\eta\lambda/(m(2\pi n)^2)$ (first order in
+# $1/n^2$; $0.84$ s$^{-1}$ for $n = 1$, $\eta = 0.2$) and tends to the axis as
+# $n \to \infty$: (28) read as a neutral delay equation is **unstable for every
+# $\eta > 0$**, not only for $\eta$ above (32).  The final-value argument (33)
+# needs all poles of $s\,\epsilon(s)$ in the open left half-plane, so it does not
+# follow from (28); the series step (27) is itself valid only for
+# ${\rm Re}\,s > 0$ ($|e^{-\lambda s}| < 1$).  The right-half-plane chain is an
+# artefact of writing a sampled update as a continuous-time difference equation:
+# the sampled model (section 4) has no such modes, and its $z = 1$ pole structure
+# (the $\Omega$ integrator) gives zero steady-state force error on a flat wall
+# whenever $\eta < \eta^*$.
+
+# %% [markdown]
+# ## 6. Conclusion: when is the Taylor bound safe, conservative or wrong?
+#
+# * **Continuous impedance, sampled adaptation ("sampled")**: the Taylor bound is
+#   **safe**: below $\eta^*$ everywhere on the chart ($0.02 \le \beta \le 4$,
+#   $10^{-3} \le \kappa \le 4$), 5–15 % below it at the paper's design points and
+#   very conservative for stiff contacts; as $\lambda \to 0$ the two agree
+#   ($O(\kappa)$).  But a bound is not a design value: running *at* the Taylor
+#   bound (the paper's $\eta = 0.75$, $0.67$) leaves a barely damped pair
+#   ($\zeta < 0.05$), and Fig. 11's $\eta = 0.8$ is unstable, not just oscillatory.
+# * **Digital impedance at the controller rate ("digital")**: the Taylor bound is
+#   **wrong** whenever $b\lambda/m \ge 2$ or $k_e\lambda \ge 2b$ — the loop is then
+#   unstable for every $\eta$.  This is the case for Figs. 3, 8 and (marginally)
+#   11–12 at 200 Hz; those gains need $T < 2m/b$ (3.33 ms for b = 600, 4.55 ms for
+#   b = 440).  Below those limits (32) can still be optimistic: the exact digital
+#   bound is below it on 60 % of the chart, e.g. $0.127 < 0.136$ for the Section VIII
+#   gains at $k_e = 10^5$ N/m.
+# * **(28) as a delay equation**: unstable for every $\eta > 0$; (32) and (33) cannot
+#   rest on it.
