@@ -36,7 +36,8 @@ def raw_functions(arm) -> tuple[Callable, Callable]:
 
     def terms_wrapped(q, qd):
         D, h, J, jdqd = arm.terms(np.array(q), np.array(qd))
-        return (*np.ravel(D).tolist(), *np.ravel(h).tolist(), *np.ravel(J).tolist(), *jdqd)
+        parts = (D, h, J, jdqd)
+        return tuple(v for p in parts for v in np.ravel(np.asarray(p, dtype=float)).tolist())
 
     def fkine_wrapped(q):
         return tuple(np.asarray(arm.fkine(np.array(q)), dtype=float).tolist())

@@ -27,8 +27,9 @@ profile and duration, plus the choices the paper leaves open.  The common choice
   ``"digital"`` model of :mod:`fti_analysis.stability`), which is -2 for b = 600 at
   the paper's 200 Hz: the paper's gains (m = 1, b = 440...600) need ``T < 2m/b``
   = 3.3 ms.  At 1 kHz the pole is 0.4 and the contact pole pair stays far inside the
-  unit circle for ke up to 80 000 N/m; faster rates change the force traces by less
-  than 1 % (checked in the tests).  :func:`run` accepts ``T=0.005`` to reproduce
+  unit circle for ke up to 80 000 N/m.  Halving T (2 kHz) changes the force traces
+  by about 0.1 N RMS (0.5 % of f_d) and the flank metrics by < 2 % (checked in
+  ``tests/test_scenarios.py``).  :func:`run` accepts ``T=0.005`` to reproduce
   the whole controller at 200 Hz.
 * **Adaptation.**  Omega of (16)/(17) starts at 0 and is updated and used in contact
   only (``adapt_in_free_space=False``): (16) is the contact-space law.
