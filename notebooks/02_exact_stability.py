@@ -329,6 +329,24 @@ for eta in p.etas:
         )
     assert qp.rightmost.real > 0
 
+# %% [markdown]
+# The same for every design point and rate of the paper (simulations at the middle
+# of their stiffness schedule, experiments at an assumed $k_e = 10^5$ N/m):
+
+# %%
+print(
+    f"{'design':<11} {'eta':>6} {'ke':>8}  {'rightmost root of (28) (1/s)':<30} {'(28) stable':<11}"
+)
+for q in list(DESIGN_POINTS.values()) + list(EXPERIMENT_POINTS.values()):
+    kq = float(np.mean(q.ke)) if q.name.startswith("fig") else 1e5
+    for eta in q.etas or (0.0,):
+        r = quasipolynomial_roots(eta, q.m, q.b, kq, q.lam)
+        assert r.count == r.roots.size
+        assert (r.rightmost.real > 0) == (eta > 0)
+        print(
+            f"{q.name:<11} {eta:6.3f} {kq:8.0f}  {r.rightmost.real:9.4f} {r.rightmost.imag:+12.2f}j      {str(r.stable):<11}"
+        )
+
 # %%
 qp = quasipolynomial_roots(0.2, p.m, p.b, ke3, p.lam)
 fig, ax = plt.subplots(figsize=(9, 3.5))
