@@ -1,0 +1,91 @@
+"""The paper's simulation claims (Figs. 2-13), checked on the simulated numbers.
+
+The thresholds live in :mod:`fti_analysis.claims` (each states its own); this file
+asserts which claims reproduce and re-derives the key numbers independently.
+"""
+
+from pathlib import Path
+
+import pytest
+
+from fti_analysis.claims import claims_markdown, evaluate_claims, write_readme_table
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+@pytest.fixture(scope="module")
+def shared():
+    results: dict = {}
+    claims = evaluate_claims(results)
+    return claims, results
+
+
+def _claim(claims, figure, words):
+    hits = [c for c in claims if c.figure == figure and words in c.claim]
+    assert len(hits) == 1, (figure, words)
+    return hits[0]
+
+
+REPRODUCED = [
+    ("Fig. 2", "excellent compared"),
+    ("Fig. 2", "sudden changes"),
+    ("Fig. 3", "quite oscillatory"),
+    ("Fig. 3", "gives the best"),
+    ("Fig. 3", "initial impact overshoot"),
+    ("Fig. 6", "shorter contact time"),
+    ("Fig. 7", "8.8 N"),
+    ("Fig. 8", "adaptive law"),
+    ("Fig. 10", "chatters"),
+    ("Fig. 10", "large force error"),
+    ("Fig. 11", "both oscillate"),
+    ("Fig. 12", "faster convergence"),
+    ("Fig. 12", "is best"),
+    ("Fig. 13", "40 N"),
+]
+
+
+@pytest.mark.parametrize("figure,words", REPRODUCED)
+def test_claim_reproduces(shared, figure, words):
+    c = _claim(shared[0], figure, words)
+    assert c.passed, c.measured
+    assert c.verdict == "reproduced"
+
+
+def test_fig6_overshoot_claim_does_not_reproduce_and_the_reason_holds(shared):
+    claims, results = shared
+    c = _claim(claims, "Fig. 6", "larger force overshoot")
+    assert not c.passed and c.verdict.startswith("not reproduced")
+    # the reason: the ideal impact speed is below the over-damped contact's threshold
+    assert max(c.values["v_c"]) < c.values["v_threshold"]
+    assert max(c.values["overshoot"]) < 0.5
+
+
+def test_fig7_deviation_matches_b_times_wall_speed_independently(shared):
+    res = shared[1]["fig7"]
+    w = (res.t >= 3.6) & (res.t < 4.4)  # inside the descending flank
+    err = (res.fd - res.fe)[w]
+    assert err.mean() == pytest.approx(440 * 0.02, rel=0.05)
+
+
+def test_fig11_oscillation_agrees_with_the_exact_sampled_bound(shared):
+    c = _claim(shared[0], "Fig. 11", "both oscillate")
+    bound = c.values["exact_bound"]
+    assert 0.67 < bound < 0.8  # 0.67 stable but lightly damped, 0.8 unstable
+    assert shared[1]["fig11_eta0.8"].metrics["contact_losses"] > 10
+    assert shared[1]["fig11_eta0.67"].metrics["contact_losses"] == 0
+
+
+def test_committed_claims_table_is_up_to_date(shared):
+    table = claims_markdown(shared[0])
+    assert (ROOT / "figures" / "claims.md").read_text(encoding="utf-8") == table + "\n"
+
+
+def test_readme_table_is_written_between_the_markers(shared, tmp_path):
+    readme = tmp_path / "README.md"
+    readme.write_text("intro\n<!-- claims:start -->\nold\n<!-- claims:end -->\nend\n")
+    write_readme_table(readme, "| a |")
+    assert readme.read_text() == "intro\n<!-- claims:start -->\n| a |\n<!-- claims:end -->\nend\n"
+    bad = tmp_path / "BAD.md"
+    bad.write_text("no markers")
+    with pytest.raises(ValueError, match="markers"):
+        write_readme_table(bad, "| a |")
