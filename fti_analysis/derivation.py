@@ -486,12 +486,12 @@ def eq22(k_samples: int | None = None) -> DerivedEquation:
     closed = _series_symbolic()
     # Induction.  Base: k = 2 gives the identity.
     assert sp.expand(closed.subs(k, 2).doit() - b * Omega(t - lam)) == 0
-    # Step: closed(k+1) - closed(k) = b(Ω(t-kλ) - Ω(t-(k-1)λ)) + η ε(t-kλ) = 0 by (17).
-    step = b * Omega(t - k * lam) - b * Omega(t - (k - 1) * lam)
-    step += eta * difference_delta(sp.Sum(eps(t - i * lam), (i, 2, k - 1)), k)
+    # Step: closed(k+1) - closed(k) = b(Ω(t-kλ) - Ω(t-(k-1)λ)) + η ε(t-kλ), zero by (17)
+    # applied at τ = t - (k-1)λ.
+    step = sp.expand(difference_delta(closed, k))
     rec = _recursion()
-    step = sp.expand(step.subs(b * Omega(t - (k - 1) * lam), rec(t - (k - 1) * lam)))
-    step = sp.expand(step.subs(Omega(t - (k - 1) * lam), rec(t - (k - 1) * lam) / b))
+    tau = sp.expand(t - (k - 1) * lam)
+    step = sp.expand(step.subs(Omega(tau), rec(tau) / b))
     assert step == 0, step
     return DerivedEquation(
         "(22)",

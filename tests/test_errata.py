@@ -134,3 +134,14 @@ def test_package_level_errata_is_callable_module_and_function():
     assert fti_analysis.errata() == errata()
     assert fti_analysis.errata.errata() == errata()
     assert fti_analysis.Erratum is Erratum
+
+
+def test_printed_22_fails_the_induction_step_that_the_derived_form_passes():
+    from sympy.series.limitseq import difference_delta
+
+    rec = d._recursion()
+    tau = sp.expand(t - (k - 1) * lam)
+    for form, ok in ((_by("(22)").printed.rhs, False), (d.eq22().equation.rhs, True)):
+        step = sp.expand(difference_delta(form, k))
+        step = sp.expand(step.subs(Omega(tau), rec(tau) / b))
+        assert (step == 0) is ok
