@@ -241,7 +241,7 @@ plt.show()
 
 # %% [markdown]
 # Both bounds approach the Taylor curve as $\beta, \kappa \to 0$ (fast sampling:
-# $\eta^*/\eta_{\rm Taylor} - 1 = O(\kappa)$ for "sampled", $O(\beta)$ for
+# $\eta^*/\eta_{\rm Taylor} - 1 \approx \kappa/2$ for "sampled", $O(\beta)$ for
 # "digital"; white contours: ratio to the Taylor bound).  For the sampled model the
 # Taylor bound is below $\eta^*$ over the whole chart — safe, and very conservative
 # for stiff contacts ($\kappa \gg \beta^2$).  The digital model is below it on 60 %
@@ -382,7 +382,7 @@ plt.show()
 #   **safe**: below $\eta^*$ everywhere on the chart ($0.02 \le \beta \le 4$,
 #   $10^{-3} \le \kappa \le 4$), 5–15 % below it at the paper's design points and
 #   very conservative for stiff contacts; as $\lambda \to 0$ the two agree
-#   ($O(\kappa)$).  But a bound is not a design value: running *at* the Taylor
+#   ($\eta^*/\eta_{\rm Taylor} \approx 1 + \kappa/2$, $\kappa = k_e\lambda^2/m$).  But a bound is not a design value: running *at* the Taylor
 #   bound (the paper's $\eta = 0.75$, $0.67$) leaves a barely damped pair
 #   ($\zeta < 0.05$), and Fig. 11's $\eta = 0.8$ is unstable, not just oscillatory.
 # * **Digital impedance at the controller rate ("digital")**: the Taylor bound is

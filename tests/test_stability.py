@@ -137,18 +137,20 @@ def test_eta_star_depends_on_beta_and_kappa_only(beta, kappa, m1, m2, lam1, lam2
     assert exact_eta_bound(*p1, model) == pytest.approx(n1, abs=1e-8)
 
 
-@settings(max_examples=25, deadline=None, derandomize=True)
+@settings(max_examples=40, deadline=None, derandomize=True)
 @given(m=st.floats(0.5, 50.0), b=st.floats(1.0, 5000.0), ke=st.floats(100.0, 1e6))
 def test_sampled_eta_star_tends_to_taylor_bound_as_lam_to_zero(m, b, ke):
-    # Both bounds go to 0 like b*lam/m; their ratio goes to 1 at rate O(lam^2):
-    # |eta*/eta_Taylor - 1| <= kappa = ke lam^2 / m once beta, kappa <= 0.1.
+    # In samples the sampled loop is L(e^{jθ}) ≈ η G(jθ) e^{-jθ}/(jθ), G = κ/(s² + βs + κ)
+    # (ZOH over the held Ω times the one-sample delay of (17), aliasing neglected).
+    # Phase -π needs (κ - θ²)/(βθ) = tan θ ≈ θ, so θ² = κ/(1 + β), and |L| = 1 gives
+    # η* ≈ β/(1+β) sqrt(1 + κ/(1+β)):  η*/η_Taylor = 1 + κ/2 + O(κ(β + κ)) -> 1 as λ -> 0.
     lam0 = min(0.1 * m / b, math.sqrt(0.1 * m / ke))
     errs = []
     for k in range(4):
         lam = lam0 * 10.0**-k
-        kappa = ke * lam**2 / m
+        beta, kappa = b * lam / m, ke * lam**2 / m
         ratio = exact_eta_bound(m, b, ke, lam) / taylor_eta_bound(m, b, lam)
-        assert abs(ratio - 1) <= kappa
+        assert abs(ratio - 1 - kappa / 2) <= 2 * kappa * (beta + kappa)
         errs.append(abs(ratio - 1))
     assert errs[-1] <= errs[0] / 100 + 1e-12
 
