@@ -46,8 +46,10 @@ ROOT = Path.cwd().parent if Path.cwd().name == "notebooks" else Path.cwd()
 
 # %%
 for name, sc in SCENARIOS.items():
-    print(f"{name:14s} {sc.figure:8s} b={sc.gains.b[0]:5.0f} eta={sc.eta:4.2f} "
-          f"dxe={sc.dxe:4.2f} ke=({sc.stiffness}) wall={sc.shape:5s} T={sc.T * 1e3:.0f} ms")
+    print(
+        f"{name:14s} {sc.figure:8s} b={sc.gains.b[0]:5.0f} eta={sc.eta:4.2f} "
+        f"dxe={sc.dxe:4.2f} ke=({sc.stiffness}) wall={sc.shape:5s} T={sc.T * 1e3:.0f} ms"
+    )
 
 # %% [markdown]
 # ## Fig. 1 — the control structure (drawn from code)
@@ -64,10 +66,14 @@ plt.show()
 # %%
 live = {n: run(n) for n in ("fig7", "fig8", "fig11_eta0.67", "fig11_eta0.8", "fig12_eta0.2")}
 m7, m8 = live["fig7"].metrics, live["fig8"].metrics
-print(f"Fig. 7 mean force error on the flanks: {m7['mean_err_flank1']:+.2f} N, "
-      f"{m7['mean_err_flank2']:+.2f} N   (paper: about 8.8 N)")
-print(f"Fig. 8 mean force error on the flanks: {m8['mean_err_flank1']:+.2f} N, "
-      f"{m8['mean_err_flank2']:+.2f} N")
+print(
+    f"Fig. 7 mean force error on the flanks: {m7['mean_err_flank1']:+.2f} N, "
+    f"{m7['mean_err_flank2']:+.2f} N   (paper: about 8.8 N)"
+)
+print(
+    f"Fig. 8 mean force error on the flanks: {m8['mean_err_flank1']:+.2f} N, "
+    f"{m8['mean_err_flank2']:+.2f} N"
+)
 assert all(abs(abs(m7[k]) - 8.8) < 0.88 for k in ("mean_err_flank1", "mean_err_flank2"))
 assert all(abs(m8[k]) < 1.0 for k in ("mean_err_flank1", "mean_err_flank2"))
 
@@ -88,8 +94,10 @@ eta_star = exact_eta_bound(1.0, 400.0, 40_000.0, 0.005, model="sampled")
 print(f"exact sampled bound for b = 400, ke = 40000: eta* = {eta_star:.3f}")
 for e in ("0.67", "0.8"):
     r = live[f"fig11_eta{e}"]
-    print(f"eta = {e}: RMS error {r.metrics['rms_error']:.2f} N, "
-          f"contact losses {r.metrics['contact_losses']:.0f}")
+    print(
+        f"eta = {e}: RMS error {r.metrics['rms_error']:.2f} N, "
+        f"contact losses {r.metrics['contact_losses']:.0f}"
+    )
 assert live["fig11_eta0.8"].metrics["contact_losses"] > 10
 assert live["fig11_eta0.67"].metrics["contact_losses"] == 0
 figures.fig11(live)
@@ -137,17 +145,25 @@ print(f"{sum(v == 'reproduced' for v in verdicts)} of {len(verdicts)} claims rep
 sc = scenario("fig3_eta0.2")
 # eta = 0: the impedance poles alone, i.e. whether the law (41) can run at period T
 for T in (0.005, 0.001):
-    print(f"digital model, b = 600, ke = 40000, T = {T * 1e3:.0f} ms:",
-          stability_verdict(0.0, 1.0, 600.0, 40_000.0, T, model="digital"))
+    print(
+        f"digital model, b = 600, ke = 40000, T = {T * 1e3:.0f} ms:",
+        stability_verdict(0.0, 1.0, 600.0, 40_000.0, T, model="digital"),
+    )
 # with adaptation at the same 5-ms period, as in the 200-Hz run below
-print("digital model, b = 600, eta = 0.2, whole loop at 5 ms:",
-      stability_verdict(0.2, 1.0, 600.0, 40_000.0, 0.005, model="digital"))
+print(
+    "digital model, b = 600, eta = 0.2, whole loop at 5 ms:",
+    stability_verdict(0.2, 1.0, 600.0, 40_000.0, 0.005, model="digital"),
+)
 fast = run(sc, T=0.001, model="exact", duration=2.0)
 slow = run(sc, T=0.005, model="exact", duration=2.0)
 nominal = run(sc, T=0.005, duration=2.0)
 print(f"simulation, exact model, 1 kHz : diverged={fast.diverged}")
-print(f"simulation, exact model, 200 Hz: diverged={slow.diverged} at "
-      f"t = {slow.t_diverged:.3f} s ({slow.reason})")
-print(f"simulation, nominal model, 200 Hz: diverged={nominal.diverged}, "
-      f"RMS force error {nominal.metrics['rms_error']:.2f} N")
+print(
+    f"simulation, exact model, 200 Hz: diverged={slow.diverged} at "
+    f"t = {slow.t_diverged:.3f} s ({slow.reason})"
+)
+print(
+    f"simulation, nominal model, 200 Hz: diverged={nominal.diverged}, "
+    f"RMS force error {nominal.metrics['rms_error']:.2f} N"
+)
 assert slow.diverged and not fast.diverged and not nominal.diverged
