@@ -1,0 +1,76 @@
+"""Benchmark of the simulation engine: one scenario, all figures, and a toolbox anchor.
+
+Prints (best of N, ``time.perf_counter``):
+
+* one 6-s scenario with friction and contact (``fig8``: crack, adaptation) -- target <= 1 s;
+* every figure, Figs. 1-13 (18 scenario runs and the plots) -- target <= 60 s;
+* the anchor: roboticstoolbox-python ``fdyn`` on the same three PUMA 560 links
+  (Coulomb and viscous friction on, a simple PD hold about the start pose), timed on
+  a short span and given per simulated second, and the ratio to this engine.
+
+Run: ``python benchmarks/bench_simulation.py``.
+"""
+
+from __future__ import annotations
+
+import tempfile
+import time
+
+import matplotlib
+
+matplotlib.use("Agg")
+
+import numpy as np  # noqa: E402
+
+from fti_analysis.figures import save_figures  # noqa: E402
+from fti_analysis.puma560 import Q_READY  # noqa: E402
+from fti_analysis.scenarios import run  # noqa: E402
+
+
+def best_of(fn, n: int) -> float:
+    best = float("inf")
+    for _ in range(n):
+        t0 = time.perf_counter()
+        fn()
+        best = min(best, time.perf_counter() - t0)
+    return best
+
+
+def toolbox_seconds_per_simulated_second(span: float = 0.02) -> float:
+    """rtb ``fdyn`` (RK45) on links 1-3 with friction and a PD hold, wall s per sim s."""
+    import roboticstoolbox as rtb
+    from spatialmath import SE3
+
+    puma = rtb.models.DH.Puma560()
+    arm = rtb.DHRobot(puma.links[:3], tool=SE3.Tz(puma.links[3].d))
+    for link in arm.links:  # the paper's friction: 5 sgn(q') + 8 q' at every joint
+        link.B = 8.0 / link.G**2 if link.G else 8.0
+        link.Tc = np.array([5.0, -5.0]) / abs(link.G) if link.G else np.array([5.0, -5.0])
+    q0 = np.array(Q_READY, dtype=float)
+    kp, kd = 200.0, 20.0
+
+    def pd(robot, t, q, qd):
+        return robot.gravload(q) + kp * (q0 - q) - kd * qd
+
+    t0 = time.perf_counter()
+    arm.fdyn(span, q0 + 0.01, pd, dt=0.001)
+    return (time.perf_counter() - t0) / span
+
+
+def main() -> None:
+    one = best_of(lambda: run("fig8"), 3)
+    print(
+        f"one 6-s scenario (fig8, friction + contact + adaptation): {one:.2f} s "
+        f"(target <= 1 s); {6.0 / one:.1f} simulated s per wall s"
+    )
+    with tempfile.TemporaryDirectory() as tmp:
+        every = best_of(lambda: save_figures(out=tmp), 1)
+    print(f"all figures, Figs. 1-13 (18 runs + plots): {every:.1f} s (target <= 60 s)")
+    rtb_rate = toolbox_seconds_per_simulated_second()
+    ours = one / 6.0
+    print(f"roboticstoolbox fdyn, links 1-3, friction, PD hold: {rtb_rate:.1f} s per simulated s")
+    print(f"this engine: {ours:.3f} s per simulated s -> {rtb_rate / ours:.0f} x faster")
+
+
+if __name__ == "__main__":
+    main()
