@@ -60,6 +60,11 @@ _PUBLIC: dict[str, str] = {
     "run_scenario": "scenarios",
     "save_figures": "figures",
     "evaluate_claims": "claims",
+    "ClosedLoopPoint": "closed_loop",
+    "LoopLinearization": "closed_loop",
+    "closed_loop_eta_bound": "closed_loop",
+    "closed_loop_sweep": "closed_loop",
+    "tdc_eigenvalues": "closed_loop",
 }
 
 # Submodules reachable as attributes, e.g. ``fti_analysis.stability``.
@@ -78,6 +83,7 @@ _SUBMODULES: tuple[str, ...] = (
     "scenarios",
     "figures",
     "claims",
+    "closed_loop",
 )
 
 __all__ = sorted(_PUBLIC) + list(_SUBMODULES)

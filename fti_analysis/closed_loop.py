@@ -1,0 +1,1002 @@
+"""Exact discrete-time stability of the whole PUMA-model force loop (Secs. VI-VII).
+
+The loop analysed here is the one the simulator runs (Fig. 1): the true plant (PUMA
+560 links 1-3 with the 10 kg tool, viscous friction), the flat wall of stiffness
+k_e, and the sampled controller -- the impedance law (41) with K = 0 in the force
+direction, the adaptive law (17) every λ, and the time-delay inner loop (42) every
+controller period T (λ = n T).  Its state at a controller sample is
+
+    x = (q, q', τ_prev, q'_prev, Ω, e_prev)        (14 states)
+
+where τ_prev and q'_prev are the torque and the velocity the time-delay controller
+remembers from the previous sample (its acceleration estimate q''(t - T) is the
+backward difference (q' - q'_prev)/T), Ω is the adaptive term of (16)/(17) and
+e_prev = (f_d - f_e)(t - λ) the force error that (17) will use next.
+
+**Operating point.**  The wrist centre presses the flat wall at rest with f_e = f_d
+(Sec. IV: exact force tracking on a flat wall), y and z at their references; then
+Ω = 0 and τ_prev is the torque that holds the arm, g(q) + J^T F_e.  The torque
+memory of (42) is an integrator, so this is the only rest point.
+
+**Coulomb friction.**  At rest c·sgn(q') is not differentiable.  The linearization
+keeps the viscous friction (8 q', Sec. VII-A) and leaves the Coulomb term out: while
+a joint slips, c·sgn(q') is a constant torque that the time-delay estimate absorbs
+one sample later and that does not enter the Jacobian; while it sticks, it is a
+bounded torque (|τ_c| <= 5 N m) that can only hold the joint.  The validation
+therefore measures rates on the plant without the Coulomb term and checks verdicts
+with it as well (see :func:`validate`).
+
+**Linearization.**  One controller period is a smooth map x_{k+1} = Φ_j(x_k), j the
+phase k mod n (the adaptive update happens at phase 0 only); between samples the
+plant is integrated by classical Runge-Kutta with ``n_sub`` substeps.  The Jacobians
+of Φ_0 and Φ_j (j > 0) are computed by central differences with a step of 1e-2
+of each state's scale (1e-6 rad for q); their truncation and rounding error, measured
+as the spread of the monodromy over steps from 1e-3 to 3e-2, is 5e-7 of its norm,
+and the one-λ response of the linear model matches the nonlinear map to second order
+in the perturbation (``tests/test_closed_loop.py``).  The monodromy matrix
+over one λ, A = A_1^{n-1} A_0, is the discrete-time model with ``dt = λ`` -- the
+same time base as the one-dimensional models of :mod:`fti_analysis.stability`.  It
+is affine in η (Eq. (17) enters through one row), so η sweeps cost one eigenvalue
+problem each.
+
+Public API: :func:`operating_point`, :func:`linearize`, :func:`closed_loop_eta_bound`,
+:func:`tdc_eigenvalues`, :func:`closed_loop_sweep`, :func:`validate`.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field, replace
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from ._validation import as_nonnegative, as_positive
+
+__all__ = [
+    "STATE_NAMES",
+    "ClosedLoopPoint",
+    "operating_point",
+    "LoopLinearization",
+    "linearize",
+    "loop_step",
+    "loop_map",
+    "closed_loop_eta_bound",
+    "tdc_eigenvalues",
+    "TdcEigenvalues",
+    "closed_loop_sweep",
+    "LoopSweep",
+    "validate",
+    "LoopValidation",
+    "ScaledInertiaModel",
+]
+
+#: Names of the 14 states of the sampled loop, in order.
+STATE_NAMES: tuple[str, ...] = (
+    "q1",
+    "q2",
+    "q3",
+    "qd1",
+    "qd2",
+    "qd3",
+    "tau_prev1",
+    "tau_prev2",
+    "tau_prev3",
+    "qd_prev1",
+    "qd_prev2",
+    "qd_prev3",
+    "omega",
+    "err_prev",
+)
+
+#: Scale of each state for finite differences and perturbations: rad, rad/s, N m,
+#: rad/s, m/s, N.  The joint scale 1e-4 rad moves the wrist centre by ~60 µm, well
+#: inside the 0.25-0.6 mm penetration of the operating points (contact is kept).
+_SCALE = np.array([1e-4] * 3 + [1e-3] * 3 + [1e-1] * 3 + [1e-3] * 3 + [1e-5, 1.0])
+#: Relative step of the central differences (times ``_SCALE``).
+_FD_STEP = 1e-2
+
+_PARAMETERS = ("eta", "b", "ke", "T", "dhat_scale", "fd")
+
+
+class ScaledInertiaModel:
+    """A controller model whose inertia is ``scale`` times another arm's: D^ = s D(q).
+
+    Everything else (h, J, J' q', forward kinematics) is the wrapped arm's.  It has
+    the public ``terms``/``fkine`` methods the controller needs, so it can be handed
+    to :class:`fti_analysis.controllers.ForceTrackingController` as its model.
+
+    Parameters
+    ----------
+    arm : fti_analysis.arm.Arm
+        The model to scale (normally ``nominal_arm()``).
+    scale : float
+        The factor s > 0.
+
+    Examples
+    --------
+    >>> from fti_analysis.arm import nominal_arm
+    >>> import numpy as np
+    >>> arm = nominal_arm()
+    >>> m2 = ScaledInertiaModel(arm, 2.0)
+    >>> q = [0.0, 0.7, -3.0]
+    >>> bool(np.allclose(m2.terms(q, [0, 0, 0])[0], 2 * arm.inertia(q)))
+    True
+    """
+
+    def __init__(self, arm, scale: float) -> None:
+        self.arm = arm
+        self.scale = float(as_positive("scale", scale))
+
+    def terms(self, q: ArrayLike, qd: ArrayLike):
+        """``(s D, h, J, J' q')`` of the wrapped arm."""
+        D, h, J, jdq = self.arm.terms(q, qd)
+        return self.scale * D, h, J, jdq
+
+    def fkine(self, q: ArrayLike) -> np.ndarray:
+        """Wrist-centre position of the wrapped arm."""
+        return self.arm.fkine(q)
+
+
+@dataclass(frozen=True)
+class ClosedLoopPoint:
+    """A contact operating point of the sampled loop, with everything that defines it.
+
+    Attributes
+    ----------
+    name : str
+        Label (the scenario it comes from).
+    q : numpy.ndarray, shape (3,)
+        Joint angles at equilibrium: the wrist centre at ``(x_wall + fd/ke, y, z)``.
+    tau : numpy.ndarray, shape (3,)
+        Holding torque g(q) + J^T (fd, 0, 0) of the true plant (N m).
+    x_wall, y, z : float
+        Wall position along x and the y/z references (m).
+    fd, ke : float
+        Desired force (N) and wall stiffness (N/m).
+    m, b, k : tuple of 3 floats
+        Diagonals of M, B and of K at contact (K[0] = 0, Eq. (41)).
+    eta : float
+        Update rate of (17).
+    T, lam : float
+        Controller period and adaptation period λ = n T (s).
+    dhat_scale : float
+        D^ = dhat_scale · D_model(q) in (42) (1: the paper's nominal D^).
+    plant, model
+        The true arm (its Coulomb term is ignored by the linearization) and the
+        controller's model.
+    n_sub : int
+        Runge-Kutta substeps per controller period in the linearization.
+    """
+
+    name: str
+    q: np.ndarray
+    tau: np.ndarray
+    x_wall: float
+    y: float
+    z: float
+    fd: float
+    ke: float
+    m: tuple[float, float, float]
+    b: tuple[float, float, float]
+    k: tuple[float, float, float]
+    eta: float
+    T: float
+    lam: float
+    dhat_scale: float
+    plant: object = field(repr=False)
+    model: object = field(repr=False)
+    n_sub: int = 4
+
+    @property
+    def n_lam(self) -> int:
+        """Controller samples per adaptation period, λ / T."""
+        return int(round(self.lam / self.T))
+
+    @property
+    def x0(self) -> np.ndarray:
+        """The fixed point of the sampled loop (14 states, :data:`STATE_NAMES`)."""
+        return np.concatenate([self.q, np.zeros(3), self.tau, np.zeros(3), [0.0, 0.0]])
+
+    def controller_model(self):
+        """The model the controller uses, with D^ scaled by ``dhat_scale``."""
+        if self.dhat_scale == 1.0:
+            return self.model
+        return ScaledInertiaModel(self.model, self.dhat_scale)
+
+
+def operating_point(
+    scenario: str = "fig8",
+    *,
+    ke: float | None = None,
+    eta: float | None = None,
+    b: float | None = None,
+    fd: float | None = None,
+    T: float | None = None,
+    lam: float | None = None,
+    dhat_scale: float = 1.0,
+    plant=None,
+    model=None,
+    n_sub: int | None = None,
+) -> ClosedLoopPoint:
+    """The contact rest point of a scenario of Sec. VII on its flat wall.
+
+    Pose and wall come from :mod:`fti_analysis.scenarios`: the arm starts at
+    ``puma560.Q_READY`` and the flat wall is ``scenarios.GAP`` beyond it along x; the
+    equilibrium puts the wrist centre ``fd/ke`` into the wall at the start's y and z
+    (no travel), found by inverse kinematics of the plant.
+
+    Parameters
+    ----------
+    scenario : str
+        A key of :data:`fti_analysis.scenarios.SCENARIOS` (gains, η, T, λ, f_d).
+    ke : float, optional
+        Wall stiffness (N/m); default the first value of the scenario's schedule
+        ((49)/(51): 40 000; (50)/(52): k0 = 40 000).
+    eta, b, fd, T, lam : float, optional
+        Override the scenario's η, force-axis damping b, f_d, controller period T
+        and adaptation period λ (λ must be an integer multiple of T).
+    dhat_scale : float
+        D^ = dhat_scale · D_model(q) in (42).
+    plant, model : Arm, optional
+        True plant (default ``true_arm()``) and controller model (``nominal_arm()``).
+    n_sub : int, optional
+        Runge-Kutta substeps per period; default such that a substep is <= 0.25 ms
+        (at least 2).
+
+    Returns
+    -------
+    ClosedLoopPoint
+
+    Raises
+    ------
+    ValueError
+        Unknown scenario, bad parameter, λ not a multiple of T, or a pose out of reach.
+
+    Examples
+    --------
+    >>> op = operating_point("fig8")
+    >>> op.b[0], op.ke, op.eta, op.T, op.lam, op.n_lam
+    (440.0, 40000.0, 0.3, 0.001, 0.005, 5)
+    """
+    from . import scenarios as scn
+    from .arm import nominal_arm, true_arm
+    from .puma560 import Q_READY
+
+    sc = scn.scenario(scenario)
+    plant = true_arm() if plant is None else plant
+    model = nominal_arm() if model is None else model
+    ke_ = float(as_positive("ke", scn._KE[sc.stiffness](0.0) if ke is None else ke))
+    eta_ = float(as_nonnegative("eta", sc.eta if eta is None else eta))
+    fd_ = float(as_positive("fd", sc.fd if fd is None else fd))
+    T_ = float(as_positive("T", sc.T if T is None else T))
+    lam_ = float(as_positive("lam", sc.lam if lam is None else lam))
+    n = round(lam_ / T_)
+    if n < 1 or abs(lam_ / T_ - n) > 1e-9 * n:
+        raise ValueError(f"lam must be an integer multiple of T, got lam={lam_!r}, T={T_!r}")
+    gb = [float(v) for v in sc.gains.b]
+    if b is not None:
+        gb[0] = float(as_positive("b", b))
+    m_ = tuple(float(v) for v in sc.gains.m)
+    kc = tuple(float(v) for v in sc.gains.k_contact)
+    if kc[0] != 0.0:
+        raise ValueError(f"the scenario's contact K must be 0 along x (Eq. (41)), got {kc!r}")
+    s = float(as_positive("dhat_scale", dhat_scale))
+    if n_sub is None:
+        n_sub = max(2, math.ceil(T_ / 2.5e-4 - 1e-9))
+    if isinstance(n_sub, bool) or int(n_sub) != n_sub or n_sub < 1:
+        raise ValueError(f"n_sub must be a positive integer, got {n_sub!r}")
+    X0 = np.asarray(plant.fkine(np.asarray(Q_READY, float)), float)
+    x_wall = float(X0[0]) + scn.GAP
+    target = np.array([x_wall + fd_ / ke_, X0[1], X0[2]])
+    q = np.asarray(plant.ikine(target, Q_READY), float)
+    J = np.asarray(plant.jacobian(q), float)
+    tau = np.asarray(plant.gravity(q), float) + J.T @ np.array([fd_, 0.0, 0.0])
+    return ClosedLoopPoint(
+        name=scenario,
+        q=q,
+        tau=tau,
+        x_wall=x_wall,
+        y=float(X0[1]),
+        z=float(X0[2]),
+        fd=fd_,
+        ke=ke_,
+        m=m_,
+        b=tuple(gb),
+        k=kc,
+        eta=eta_,
+        T=T_,
+        lam=lam_,
+        dhat_scale=s,
+        plant=plant,
+        model=model,
+        n_sub=int(n_sub),
+    )
+
+
+def _with(op: ClosedLoopPoint, **changes) -> ClosedLoopPoint:
+    """``op`` with changed parameters, the equilibrium recomputed where it moves."""
+    if "b" in changes:
+        b = float(as_positive("b", changes.pop("b")))
+        changes["b"] = (b, *op.b[1:])
+    if "T" in changes:
+        T = float(as_positive("T", changes["T"]))
+        n = round(op.lam / T)
+        if n < 1 or abs(op.lam / T - n) > 1e-9 * n:
+            raise ValueError(f"T must divide lam = {op.lam!r} s, got T={T!r}")
+        changes["n_sub"] = max(2, math.ceil(T / 2.5e-4 - 1e-9))
+    if "dhat_scale" in changes:
+        as_positive("dhat_scale", changes["dhat_scale"])
+    if "eta" in changes:
+        as_nonnegative("eta", changes["eta"])
+    out = replace(op, **changes)
+    if "ke" in changes or "fd" in changes:
+        as_positive("ke", out.ke)
+        as_positive("fd", out.fd)
+        target = np.array([op.x_wall + out.fd / out.ke, op.y, op.z])
+        q = np.asarray(op.plant.ikine(target, op.q), float)
+        J = np.asarray(op.plant.jacobian(q), float)
+        tau = np.asarray(op.plant.gravity(q), float) + J.T @ np.array([out.fd, 0.0, 0.0])
+        out = replace(out, q=q, tau=tau)
+    return out
+
+
+def loop_step(
+    op: ClosedLoopPoint, x: ArrayLike, adapt: bool, eta: float | None = None, dfd: float = 0.0
+) -> np.ndarray:
+    """One controller period of the sampled loop: the state after T from ``x``.
+
+    At the sample the controller measures q, q' and f_e = k_e (x - x_wall); at phase 0
+    (``adapt=True``) it updates Ω by (17) from e_prev and stores f_d - f_e; it
+    computes V by (41) (K = 0 along x) and the torque by (42), with q''(t - T) the
+    backward difference (q' - q'_prev)/T; the plant, Eq. (1) with viscous friction
+    only and the contact force, is integrated over T with that torque held (RK4,
+    ``op.n_sub`` substeps).  The laws are those of :mod:`fti_analysis.controllers`.
+
+    Parameters
+    ----------
+    op : ClosedLoopPoint
+        Operating point (parameters, plant, model).
+    x : array_like, shape (14,)
+        State at the sample, ordered as :data:`STATE_NAMES`.
+    adapt : bool
+        Whether this sample is an adaptation instant (phase 0 of λ).
+    eta : float, optional
+        Update rate; default ``op.eta``.
+    dfd : float
+        Perturbation of the desired force f_d over this period (N).
+
+    Returns
+    -------
+    numpy.ndarray, shape (14,)
+        The state at the next sample.
+
+    Examples
+    --------
+    >>> op = operating_point("fig8")
+    >>> x1 = loop_step(op, op.x0, adapt=True)
+    >>> bool(np.allclose(x1, op.x0, atol=1e-9))   # the operating point is a fixed point
+    True
+    """
+    from .controllers import adaptive_update, impedance_acceleration, tdc_torque
+
+    x = np.asarray(x, dtype=float)
+    eta = op.eta if eta is None else eta
+    q, qd, tau_prev, qd_prev = x[0:3], x[3:6], x[6:9], x[9:12]
+    omega, err_prev = float(x[12]), float(x[13])
+    fd = op.fd + dfd
+    model = op.controller_model()
+    Dh, _, J, jdq = model.terms(q, qd)
+    X = np.asarray(model.fkine(q), float)
+    Xd = J @ qd
+    fe = op.ke * (float(op.plant.fkine(q)[0]) - op.x_wall)  # the wall is never left
+    if adapt:
+        omega = adaptive_update(omega, err_prev, 0.0, eta, op.b[0])
+        err_prev = fd - fe
+    Xr = np.array([op.x_wall, op.y, op.z])  # Xr[0] (x_e') does not enter (41) in contact
+    zero = np.zeros(3)
+    V = impedance_acceleration(X, Xd, Xr, zero, zero, fd, fe, omega, op.m, op.b, op.k, True)
+    tau = tdc_torque(Dh, J, jdq, V, tau_prev, (qd - qd_prev) / op.T)
+    qn, qdn = _integrate(op, q, qd, tau)
+    return np.concatenate([qn, qdn, tau, qd, [omega, err_prev]])
+
+
+def _accel(op: ClosedLoopPoint, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
+    """q'' of the plant, Eq. (1), viscous friction and the wall's contact force."""
+    D, h, J, _ = op.plant.terms(q, qd)
+    fe = op.ke * (float(op.plant.fkine(q)[0]) - op.x_wall)
+    rhs = tau - h - op.plant.viscous * qd - J[0] * fe
+    return np.linalg.solve(D, rhs)
+
+
+def _integrate(op: ClosedLoopPoint, q, qd, tau):
+    hs = op.T / op.n_sub
+    for _ in range(op.n_sub):
+        a1 = _accel(op, q, qd, tau)
+        v1 = qd
+        v2 = qd + 0.5 * hs * a1
+        a2 = _accel(op, q + 0.5 * hs * v1, v2, tau)
+        v3 = qd + 0.5 * hs * a2
+        a3 = _accel(op, q + 0.5 * hs * v2, v3, tau)
+        v4 = qd + hs * a3
+        a4 = _accel(op, q + hs * v3, v4, tau)
+        q = q + hs / 6.0 * (v1 + 2 * v2 + 2 * v3 + v4)
+        qd = qd + hs / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
+    return q, qd
+
+
+def _jacobian(op: ClosedLoopPoint, adapt: bool, eta: float) -> tuple[np.ndarray, np.ndarray]:
+    """Central-difference Jacobians of one period w.r.t. the state and to f_d."""
+    x0 = op.x0
+    A = np.empty((14, 14))
+    for i in range(14):
+        h = _FD_STEP * _SCALE[i]
+        e = np.zeros(14)
+        e[i] = h
+        A[:, i] = (loop_step(op, x0 + e, adapt, eta) - loop_step(op, x0 - e, adapt, eta)) / (2 * h)
+    h = _FD_STEP
+    Bfd = (loop_step(op, x0, adapt, eta, h) - loop_step(op, x0, adapt, eta, -h)) / (2 * h)
+    return A, Bfd
+
+
+@dataclass(frozen=True)
+class LoopLinearization:
+    """The linearized sampled loop at an operating point, from :func:`linearize`.
+
+    Attributes
+    ----------
+    point : ClosedLoopPoint
+        The operating point.
+    sys : control.StateSpace
+        Monodromy model over one adaptation period, ``dt = λ``: states
+        :data:`STATE_NAMES` at the adaptation samples, input ``fd`` (a change of f_d
+        held over the period, N), outputs ``force_error`` (f_d - f_e, N) and the tool
+        position ``x``, ``y``, ``z`` (m) at the sample.
+    A0, A1 : numpy.ndarray, shape (14, 14)
+        Jacobians of one controller period at η = 0: A0 at the adaptation sample
+        (phase 0), A1 at the others.
+    dA0 : numpy.ndarray, shape (14, 14)
+        dA0/dη (the Jacobian is affine in η: (17) enters through Ω only).
+    """
+
+    point: ClosedLoopPoint
+    sys: object
+    A0: np.ndarray
+    A1: np.ndarray
+    dA0: np.ndarray
+
+    def monodromy(self, eta: float | None = None) -> np.ndarray:
+        """The one-λ state matrix A1^(n-1) A0(η) for any η (default the point's)."""
+        eta = self.point.eta if eta is None else float(as_nonnegative("eta", eta))
+        P = np.linalg.matrix_power(self.A1, self.point.n_lam - 1)
+        return P @ (self.A0 + eta * self.dA0)
+
+    def poles(self, eta: float | None = None) -> np.ndarray:
+        """Eigenvalues of :meth:`monodromy`, sorted by decreasing modulus."""
+        z = np.linalg.eigvals(self.monodromy(eta))
+        return z[np.argsort(-np.abs(z), kind="stable")]
+
+    def spectral_radius(self, eta: float | None = None) -> float:
+        """Largest pole modulus per λ (< 1: the loop is asymptotically stable)."""
+        return float(np.max(np.abs(self.poles(eta))))
+
+    def force_poles(self, eta: float | None = None, count: int = 3) -> np.ndarray:
+        """The ``count`` poles that the force error sees most (largest output residue).
+
+        Modal residue: |c v_i| |w_i b_Ω| / |w_i v_i| with v, w the right and left
+        eigenvectors, c the force-error output row and b_Ω the Ω column; this picks
+        the poles of the force direction (the 1-D models' three) out of the 14.
+        """
+        M = self.monodromy(eta)
+        z, V = np.linalg.eig(M)
+        W = np.linalg.inv(V)
+        c = np.asarray(self.sys.C)[0]
+        bo = np.eye(14)[12]
+        res = np.abs(c @ V) * np.abs(W @ bo)
+        idx = np.argsort(-res, kind="stable")[:count]
+        out = z[idx]
+        return out[np.argsort(-np.abs(out), kind="stable")]
+
+
+def linearize(op: ClosedLoopPoint) -> LoopLinearization:
+    """Linearize the sampled loop at its operating point: a discrete ``StateSpace``.
+
+    Parameters
+    ----------
+    op : ClosedLoopPoint
+        From :func:`operating_point`.
+
+    Returns
+    -------
+    LoopLinearization
+        The monodromy model over λ (python-control ``StateSpace`` with ``dt = λ`` and
+        named states) and the per-period Jacobians.
+
+    Raises
+    ------
+    ValueError
+        If the operating point is not a fixed point of the loop map (to 1e-9).
+
+    Examples
+    --------
+    >>> lin = linearize(operating_point("fig8"))
+    >>> lin.sys.dt, lin.sys.nstates, lin.sys.state_labels[12]
+    (0.005, 14, 'omega')
+    >>> lin.spectral_radius() < 1   # Fig. 8, eta = 0.3: stable
+    True
+    """
+    import control
+
+    x0 = op.x0
+    for adapt in (True, False):
+        r = (loop_step(op, x0, adapt) - x0) / _SCALE
+        if np.max(np.abs(r)) > 1e-5:
+            raise ValueError(f"the operating point is not a fixed point (residual {r})")
+    A0, b0 = _jacobian(op, True, 0.0)
+    A0e, b0e = _jacobian(op, True, 1.0)
+    A1, b1 = _jacobian(op, False, 0.0)
+    dA0 = A0e - A0
+    n = op.n_lam
+    P = np.linalg.matrix_power(A1, n - 1)
+    A = P @ (A0 + op.eta * dA0)
+    # f_d held over the period: response = sum over the n steps
+    B = np.zeros(14)
+    for j in range(n):
+        bj = (b0 + op.eta * (b0e - b0)) if j == 0 else b1
+        B = A1 @ B + bj if j else bj
+    Jx = np.asarray(op.plant.jacobian(op.q), float)
+    C = np.zeros((4, 14))
+    C[0, :3] = -op.ke * Jx[0]
+    C[1:, :3] = Jx
+    D = np.zeros((4, 1))
+    D[0, 0] = 1.0
+    sys = control.ss(
+        A,
+        B[:, None],
+        C,
+        D,
+        op.lam,
+        states=list(STATE_NAMES),
+        inputs=["fd"],
+        outputs=["force_error", "x", "y", "z"],
+        name="closed_loop_" + op.name.replace(".", "_"),
+    )
+    return LoopLinearization(point=op, sys=sys, A0=A0, A1=A1, dA0=dA0)
+
+
+def closed_loop_eta_bound(
+    lin: LoopLinearization, eta_max: float = 2.0, num: int = 400, rtol: float = 1e-6
+) -> float:
+    """The exact η bound of the robot loop: spectral radius < 1 for all 0 < η < η*.
+
+    A scan of ``num`` values over (0, eta_max] locates the first η with spectral
+    radius >= 1; bisection refines it to a relative ``rtol``.  0.0 when the loop is
+    unstable for the smallest scanned η (at η = 0 the Ω integrator of (17) sits on
+    z = 1); ``inf`` when no crossing occurs below ``eta_max``.
+
+    Parameters
+    ----------
+    lin : LoopLinearization
+        From :func:`linearize` (the monodromy is affine in η: no re-linearization).
+    eta_max : float
+        Upper end of the scan.
+    num : int
+        Scan points (a stable island narrower than eta_max/num may be missed).
+    rtol : float
+        Relative resolution of the bisection.
+
+    Returns
+    -------
+    float
+        η*.
+
+    Examples
+    --------
+    >>> lin = linearize(operating_point("fig8"))
+    >>> 0.7 < closed_loop_eta_bound(lin) < 0.8   # Fig. 8 used 0.3; Taylor (32): 0.6875
+    True
+    """
+    eta_max = float(as_positive("eta_max", eta_max))
+    grid = np.linspace(0.0, eta_max, int(num) + 1)[1:]
+    # a tiny first point: stability for small eta (rho -> 1 from below as eta -> 0)
+    grid = np.concatenate([[eta_max * 1e-6], grid])
+    lo = 0.0
+    for eta in grid:
+        if lin.spectral_radius(eta) >= 1.0:
+            hi = float(eta)
+            break
+        lo = float(eta)
+    else:
+        return math.inf
+    if lo == 0.0:
+        return 0.0
+    while hi - lo > rtol * hi:
+        mid = 0.5 * (lo + hi)
+        if lin.spectral_radius(mid) < 1.0:
+            lo = mid
+        else:
+            hi = mid
+    return 0.5 * (lo + hi)
+
+
+@dataclass(frozen=True)
+class TdcEigenvalues:
+    """Eigenvalues of I - D^{-1}(q) D^ of Eq. (48), from :func:`tdc_eigenvalues`.
+
+    Attributes
+    ----------
+    eigenvalues : numpy.ndarray, shape (3,)
+        Real (D^{-1} D^ is similar to a symmetric positive definite matrix when D^ is
+        symmetric positive definite), sorted increasingly.
+    scale : float
+        The factor s of D^ = s D_model(q).
+    stable_scales : (float, float)
+        The open interval of s for which every eigenvalue lies in (-1, 1):
+        (0, 2/μ_max), μ the generalized eigenvalues of (D_model, D).
+    """
+
+    eigenvalues: np.ndarray
+    scale: float
+    stable_scales: tuple[float, float]
+
+    @property
+    def stable(self) -> bool:
+        """All eigenvalues strictly inside the unit circle."""
+        return bool(np.all(np.abs(self.eigenvalues) < 1.0))
+
+
+def tdc_eigenvalues(q: ArrayLike, scale: float = 1.0, plant=None, model=None) -> TdcEigenvalues:
+    """Eigenvalues of I - D^{-1}(q) D^ (Eq. (48)) for D^ = scale · D_model(q).
+
+    Parameters
+    ----------
+    q : array_like, shape (3,)
+        Joint angles (rad).
+    scale : float
+        s in D^ = s D_model(q) (1: the paper's nominal D^, Sec. VII-A).
+    plant, model : Arm, optional
+        True arm (D, default ``true_arm()``, 10 kg tool) and model (``nominal_arm()``).
+
+    Returns
+    -------
+    TdcEigenvalues
+
+    Examples
+    --------
+    >>> from fti_analysis.puma560 import Q_READY
+    >>> ev = tdc_eigenvalues(Q_READY)
+    >>> ev.stable, bool(np.all((ev.eigenvalues > 0) & (ev.eigenvalues < 1)))
+    (True, True)
+    """
+    from scipy.linalg import eigh
+
+    from .arm import nominal_arm, true_arm
+
+    s = float(as_positive("scale", scale))
+    plant = true_arm() if plant is None else plant
+    model = nominal_arm() if model is None else model
+    D = np.asarray(plant.inertia(q), float)
+    Dm = np.asarray(model.inertia(q), float)
+    mu = eigh(Dm, D, eigvals_only=True)  # D^{-1} D_model v = mu v
+    return TdcEigenvalues(
+        eigenvalues=np.sort(1.0 - s * mu), scale=s, stable_scales=(0.0, float(2.0 / mu.max()))
+    )
+
+
+@dataclass(frozen=True)
+class LoopSweep:
+    """Spectral radius of the robot loop along one parameter, from :func:`closed_loop_sweep`.
+
+    Attributes
+    ----------
+    parameter : str
+        ``"eta"``, ``"b"``, ``"ke"``, ``"T"``, ``"dhat_scale"`` or ``"fd"``.
+    values : numpy.ndarray
+        The parameter values.
+    rho : numpy.ndarray
+        Spectral radius per adaptation period λ.
+    rho_per_sample : numpy.ndarray
+        The same per controller period T, ``rho ** (T / λ)``.
+    eta_star : numpy.ndarray or None
+        η* at each value (not for ``parameter="eta"``), if requested.
+    """
+
+    parameter: str
+    values: np.ndarray
+    rho: np.ndarray
+    rho_per_sample: np.ndarray
+    eta_star: np.ndarray | None = None
+
+
+def closed_loop_sweep(
+    op: ClosedLoopPoint, parameter: str, values: ArrayLike, eta_bound: bool = False
+) -> LoopSweep:
+    """Spectral radius of the linearized robot loop as one parameter varies.
+
+    Parameters
+    ----------
+    op : ClosedLoopPoint
+        The base operating point.
+    parameter : {"eta", "b", "ke", "T", "dhat_scale", "fd"}
+        What to vary: update rate, force-axis damping, wall stiffness, controller
+        period (λ fixed; each T must divide λ), scale of D^, desired force.
+    values : array_like
+        1-D values.
+    eta_bound : bool
+        Also compute η* at each value (not for ``"eta"``).
+
+    Returns
+    -------
+    LoopSweep
+
+    Raises
+    ------
+    ValueError
+        Unknown parameter, bad values.
+
+    Examples
+    --------
+    >>> sw = closed_loop_sweep(operating_point("fig8"), "eta", [0.1, 0.3, 1.0])
+    >>> (sw.rho < 1).tolist()
+    [True, True, False]
+    """
+    if parameter not in _PARAMETERS:
+        raise ValueError(f"parameter must be one of {_PARAMETERS}, got {parameter!r}")
+    vals = np.atleast_1d(np.asarray(values, dtype=float))
+    if vals.ndim != 1 or vals.size == 0:
+        raise ValueError(f"values must be a non-empty 1-D array, got shape {vals.shape}")
+    rho = np.empty(vals.size)
+    per = np.empty(vals.size)
+    stars = None
+    if parameter == "eta":
+        as_nonnegative("values", vals)
+        lin = linearize(op)
+        for i, v in enumerate(vals):
+            rho[i] = lin.spectral_radius(v)
+        per[:] = rho ** (1.0 / op.n_lam)
+    else:
+        as_positive("values", vals)
+        stars = np.empty(vals.size) if eta_bound else None
+        for i, v in enumerate(vals):
+            p = _with(op, **{parameter: float(v)})
+            lin = linearize(p)
+            rho[i] = lin.spectral_radius()
+            per[i] = rho[i] ** (1.0 / p.n_lam)
+            if eta_bound:
+                stars[i] = closed_loop_eta_bound(lin)
+    return LoopSweep(parameter=parameter, values=vals, rho=rho, rho_per_sample=per, eta_star=stars)
+
+
+def loop_map(op: ClosedLoopPoint, x: ArrayLike, eta: float | None = None) -> np.ndarray:
+    """The nonlinear sampled loop over one adaptation period λ (n = λ/T periods).
+
+    Starts at an adaptation sample (phase 0): ``loop_step`` with ``adapt=True``,
+    then n - 1 periods without adaptation.  Its Jacobian at ``op.x0`` is the state
+    matrix of :func:`linearize`.
+
+    Parameters
+    ----------
+    op : ClosedLoopPoint
+    x : array_like, shape (14,)
+        State at the adaptation sample.
+    eta : float, optional
+        Update rate; default ``op.eta``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (14,)
+
+    Examples
+    --------
+    >>> op = operating_point("fig8")
+    >>> bool(np.allclose(loop_map(op, op.x0), op.x0, atol=1e-9))
+    True
+    """
+    x = np.asarray(x, dtype=float)
+    for j in range(op.n_lam):
+        x = loop_step(op, x, j == 0, eta)
+    return x
+
+
+def _no_coulomb(plant):
+    from .arm import Arm
+
+    if plant.coulomb == 0.0:
+        return plant
+    return Arm(
+        links=plant.links,
+        d4=plant.d4,
+        tool_mass=plant.tool_mass,
+        tool_offset=plant.tool_offset,
+        coulomb=0.0,
+        viscous=plant.viscous,
+        motor_inertia=plant.motor_inertia,
+        g0=plant.g0,
+        name=plant.name + " without Coulomb friction",
+    )
+
+
+@dataclass(frozen=True)
+class LoopValidation:
+    """The linear prediction against the nonlinear simulator, from :func:`validate`.
+
+    Attributes
+    ----------
+    eta : float
+        Update rate of the run.
+    coulomb : bool
+        Whether the simulated plant had its Coulomb friction.
+    rho : float
+        Predicted spectral radius per λ (the verdict: stable iff < 1).
+    rho_force : float
+        Predicted modulus of the dominant force pole (largest |z| among
+        :meth:`LoopLinearization.force_poles`), the rate the force error shows.
+    rho_measured : float
+        Rate per λ fitted to the simulated force error (see :func:`validate`); NaN
+        if the fit window is empty.
+    rel_diff : float
+        ``rho_measured / rho_force - 1``.
+    predicted_stable, simulated_stable : bool
+        The verdicts: spectral radius < 1; simulated: without Coulomb friction, the
+        fitted rate < 1 with contact kept and the error below ``limit``; with it,
+        contact kept over the whole run (stick-slip leaves a bounded residual, an
+        unstable loop grows until the tool leaves the wall).
+    t, force_error, force_error_linear : numpy.ndarray
+        Adaptation-sample times (s), simulated f_d - f_e (N) and the linear model's
+        prediction from the same initial state (N).
+    window : (int, int)
+        Adaptation samples used by the fit.
+    final_amplitude : float
+        Largest |f_d - f_e| over the last quarter of the run (N).
+    contact_kept : bool
+        The run neither diverged nor lost contact.
+    """
+
+    eta: float
+    coulomb: bool
+    rho: float
+    rho_force: float
+    rho_measured: float
+    rel_diff: float
+    predicted_stable: bool
+    simulated_stable: bool
+    t: np.ndarray
+    force_error: np.ndarray
+    force_error_linear: np.ndarray
+    window: tuple[int, int]
+    final_amplitude: float
+    contact_kept: bool
+
+
+def _prony2(e: np.ndarray) -> float:
+    """Largest root modulus of the order-2 linear predictor fitted to ``e``."""
+    Y = e[2:]
+    Phi = np.column_stack([e[1:-1], e[:-2]])
+    a, *_ = np.linalg.lstsq(Phi, Y, rcond=None)
+    return float(np.max(np.abs(np.roots([1.0, -a[0], -a[1]]))))
+
+
+def validate(
+    op: ClosedLoopPoint,
+    eta: float,
+    *,
+    dx: float = 1e-6,
+    duration: float = 1.0,
+    skip: float = 0.2,
+    limit: float = 1.0,
+    coulomb: bool = False,
+    n_sub: int = 1,
+    lin: LoopLinearization | None = None,
+) -> LoopValidation:
+    """Run the nonlinear simulator from a small perturbation of the operating point.
+
+    The simulator of :mod:`fti_analysis.simulate` (its controller
+    :class:`fti_analysis.controllers.ForceTrackingController`, the flat wall at
+    constant k_e, no travel) starts at rest with the wrist centre ``dx`` deeper in
+    the wall than the equilibrium and the time-delay controller's torque memory at
+    the holding torque -- a perturbation of the fixed point in the q states only.
+    The force error f_d - f_e at the adaptation samples (every λ, where the
+    λ-periodic loop is time invariant) is fitted, after ``skip`` seconds and until
+    it first exceeds ``limit`` N (beyond that contact nonlinearity sets in), by an
+    order-2 linear predictor e_j = a1 e_{j-1} + a2 e_{j-2}; the measured rate is
+    the largest modulus of its roots (the dominant mode, a complex pair or real).
+
+    Parameters
+    ----------
+    op : ClosedLoopPoint
+        Operating point (its η is replaced by ``eta``).
+    eta : float
+        Update rate of the run.
+    dx : float
+        Initial displacement of the wrist centre into the wall (m).
+    duration : float
+        Simulated time (s).
+    skip : float
+        Transient skipped before the fit (s).
+    limit : float
+        Largest |f_d - f_e| (N) inside the fit window.
+    coulomb : bool
+        Keep the plant's Coulomb friction (verdict only: the rate is not that of
+        the linearization).
+    n_sub : int
+        Runge-Kutta substeps of the simulator.
+    lin : LoopLinearization, optional
+        The linearization at ``op`` (computed if not given).
+
+    Returns
+    -------
+    LoopValidation
+
+    Examples
+    --------
+    >>> op = operating_point("fig8")
+    >>> v = validate(op, 0.3, duration=0.5, skip=0.1)
+    >>> v.predicted_stable, v.simulated_stable, abs(v.rel_diff) < 0.05
+    (True, True, True)
+    """
+    from .controllers import ConstantForce, ForceTrackingController, ImpedanceGains, TravelReference
+    from .environment import Environment, StepStiffness, Wall
+    from .simulate import simulate
+
+    eta = float(as_nonnegative("eta", eta))
+    dx = float(as_positive("dx", dx))
+    lin = linearize(op) if lin is None else lin
+    plant = op.plant if coulomb else _no_coulomb(op.plant)
+    ctrl = ForceTrackingController(
+        op.controller_model(),
+        ImpedanceGains(b=op.b, k=(0.0, *op.k[1:]), k_contact=op.k, m=op.m),
+        TravelReference(xe_est=op.x_wall, y=op.y, z0=op.z),
+        ConstantForce(op.fd),
+        T=op.T,
+        lam=op.lam,
+        eta=eta,
+    )
+    env = Environment(Wall(x0=op.x_wall), StepStiffness(values=(op.ke,), switch_times=()))
+    J = np.asarray(op.plant.jacobian(op.q), float)
+    dq = np.linalg.solve(J, np.array([dx, 0.0, 0.0]))
+    res = simulate(plant, ctrl, env, op.q + dq, duration, n_sub=n_sub, tau0=op.tau)
+    n = op.n_lam
+    e = (res.fd - res.fe)[::n]
+    t = res.t[::n]
+    # linear prediction from the same initial state
+    M = lin.monodromy(eta)
+    C = np.asarray(lin.sys.C)[0]
+    dx0 = np.concatenate([dq, np.zeros(11)])
+    lin_e = np.empty(len(e))
+    xk = dx0
+    for j in range(len(e)):
+        lin_e[j] = C @ xk
+        xk = M @ xk
+    j0 = int(round(skip / op.lam))
+    big = np.nonzero(np.abs(e) > limit)[0]
+    j1 = int(big[0]) if big.size else len(e)
+    lost = np.nonzero(~res.contact)[0]
+    if lost.size:
+        j1 = min(j1, int(lost[0]) // n)
+    contact_kept = not res.diverged and lost.size == 0
+    rho = lin.spectral_radius(eta)
+    rho_f = float(np.max(np.abs(lin.force_poles(eta))))
+    meas = _prony2(e[j0:j1]) if j1 - j0 >= 8 else math.nan
+    if coulomb:
+        # stick-slip leaves a bounded residual oscillation; instability shows as
+        # growth until the tool bounces off the wall
+        sim_stable = contact_kept
+    else:
+        sim_stable = contact_kept and bool(meas < 1.0) and j1 == len(e)
+    q4 = max(len(e) // 4, 1)
+    return LoopValidation(
+        eta=eta,
+        coulomb=bool(coulomb),
+        rho=rho,
+        rho_force=rho_f,
+        rho_measured=meas,
+        rel_diff=meas / rho_f - 1.0,
+        predicted_stable=bool(rho < 1.0),
+        simulated_stable=bool(sim_stable),
+        t=t,
+        force_error=e,
+        force_error_linear=lin_e,
+        window=(j0, j1),
+        final_amplitude=float(np.max(np.abs(e[-q4:]))),
+        contact_kept=bool(contact_kept),
+    )
