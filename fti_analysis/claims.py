@@ -430,11 +430,26 @@ def claims_markdown(claims: list[Claim]) -> str:
     return "\n".join(lines)
 
 
-def write_readme_table(readme: str | Path, table: str) -> None:
-    """Replace the text between ``<!-- claims:start -->`` and ``<!-- claims:end -->``."""
+def write_readme_table(readme: str | Path, table: str, marker: str = "claims") -> None:
+    """Replace the text between ``<!-- {marker}:start -->`` and ``<!-- {marker}:end -->``.
+
+    Parameters
+    ----------
+    readme : str or Path
+        The README file (rewritten in place; the rest of it is kept verbatim).
+    table : str
+        The new text between the markers.
+    marker : str
+        ``"claims"`` (the claims table) or ``"gallery"`` (the figure gallery).
+
+    Raises
+    ------
+    ValueError
+        If the markers are missing.
+    """
     path = Path(readme)
     text = path.read_text(encoding="utf-8")
-    start, end = "<!-- claims:start -->", "<!-- claims:end -->"
+    start, end = f"<!-- {marker}:start -->", f"<!-- {marker}:end -->"
     i, j = text.find(start), text.find(end)
     if i < 0 or j < i:
         raise ValueError(f"{path} has no {start} ... {end} markers")

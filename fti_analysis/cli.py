@@ -48,6 +48,12 @@ def _cmd_figures(args: argparse.Namespace) -> int:
         results=results,
         progress=lambda name, path: print(f"  {name}: {path}", flush=True),
     )
+    if args.readme:
+        from .claims import write_readme_table
+        from .figures import gallery_markdown
+
+        write_readme_table(args.readme, gallery_markdown(args.out), marker="gallery")
+        print(f"gallery written to {args.readme}")
     return 0
 
 
@@ -94,6 +100,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("names", nargs="*", metavar="NAME", help="fig1 ... fig13 (default: all)")
     p.add_argument("--out", default="figures", help="output folder (default: figures/)")
+    p.add_argument(
+        "--readme",
+        default=None,
+        metavar="README",
+        help="also write the gallery between the gallery markers of this README",
+    )
     p.set_defaults(func=_cmd_figures)
 
     p = sub.add_parser("claims", help="check the paper's simulation claims; print the table")

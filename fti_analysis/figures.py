@@ -25,6 +25,8 @@ __all__ = [
     "results_for",
     "make_figure",
     "save_figures",
+    "gallery_markdown",
+    "CAPTIONS",
     "DPI",
 ]
 
@@ -49,6 +51,47 @@ FIGURE_RUNS: dict[str, tuple[str, ...]] = {
     "fig12": ("fig12_eta0.05", "fig12_eta0.2", "fig12_eta0.5"),
     "fig13": ("fig13",),
 }
+
+
+#: What the paper says of each figure (Sec. VII), shown next to it in the gallery.
+CAPTIONS: dict[str, str] = {
+    "fig1": "Force control structure: impedance law (41) with the adaptive law (17) "
+    "outside the robust (time-delay) position controller (42).",
+    "fig2": "Flat wall, ke steps (49): 'force overshoots ... due to sudden changes of "
+    "environment stiffness'; the robust position controller's force tracking 'is "
+    "excellent compared with uncompensated force'.",
+    "fig3": "Sinusoidal wall, ke (50): eta = 0.75 (the Taylor bound) 'quite oscillatory', "
+    "eta = 0.2 'excellent', eta = 0.05 minimizes the impact overshoot with a slightly "
+    "larger error.",
+    "fig4": "Position tracking on x for eta = 0.05: the tool follows the unknown wall.",
+    "fig5": "Position tracking over the 2-cm triangular crack with the adaptive law.",
+    "fig6": "Larger dxe: shorter time to contact but larger force overshoot at contact.",
+    "fig7": "Crack without adaptation: force deviation on the flanks of about "
+    "b xe' = 440 x 0.02 = 8.8 N.",
+    "fig8": "Crack with the adaptive law, eta = 0.3: 'excellent' force tracking.",
+    "fig9": "Position tracking on the burr; the estimated wall x_e' lies inside the workpiece.",
+    "fig10": "Burr without adaptation: b = 200 (under-damped) chatters; b = 400 does not "
+    "but errs on the burr.",
+    "fig11": "eta = 0.67 (the Taylor bound) and 0.8: both oscillatory, 0.67 less.",
+    "fig12": "eta inside the bound (0.05, 0.2, 0.5 here): larger eta converges faster but "
+    "oscillates more; eta = 0.2 best.",
+    "fig13": "Desired force raised from 20 N to 40 N when the burr is detected: "
+    "'it works quite well'.",
+}
+
+
+def gallery_markdown(folder: str = "figures") -> str:
+    """Markdown gallery: each figure's PNG next to what the paper says of it.
+
+    Examples
+    --------
+    >>> gallery_markdown().splitlines()[0]
+    '| figure | the paper says |'
+    """
+    lines = ["| figure | the paper says |", "|---|---|"]
+    for n in FIGURE_RUNS:
+        lines.append(f"| ![{n}]({folder}/{n}.png) | **Fig. {n[3:]}.** {CAPTIONS[n]} |")
+    return "\n".join(lines)
 
 
 def figure_names() -> list[str]:
