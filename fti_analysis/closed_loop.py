@@ -480,21 +480,49 @@ class LoopLinearization:
         """Largest pole modulus per λ (< 1: the loop is asymptotically stable)."""
         return float(np.max(np.abs(self.poles(eta))))
 
-    def force_poles(self, eta: float | None = None, count: int = 3) -> np.ndarray:
-        """The ``count`` poles that the force error sees most (largest output residue).
+    def default_perturbation(self) -> np.ndarray:
+        """The state perturbation of :func:`validate` per metre: the wrist centre
+        pushed along x into the wall, at rest, controller memory at equilibrium."""
+        J = np.asarray(self.point.plant.jacobian(self.point.q), float)
+        return np.concatenate([np.linalg.solve(J, np.array([1.0, 0.0, 0.0])), np.zeros(11)])
 
-        Modal residue: |c v_i| |w_i b_Ω| / |w_i v_i| with v, w the right and left
-        eigenvectors, c the force-error output row and b_Ω the Ω column; this picks
-        the poles of the force direction (the 1-D models' three) out of the 14.
+    def force_poles(
+        self,
+        eta: float | None = None,
+        dx0: ArrayLike | None = None,
+        after: int = 0,
+        tol: float = 1e-2,
+    ) -> np.ndarray:
+        """The poles visible in the force-error response to a perturbation.
+
+        The linear response is f_d - f_e = sum_i c v_i (w_i dx0) z_i^k (v, w the right
+        and left eigenvectors, c the force-error output row).  A pole is visible when
+        its term at sample ``after`` is at least ``tol`` times the largest; poles
+        of the y/z position loops, for example, hardly show in the force error.
+
+        Parameters
+        ----------
+        eta : float, optional
+            Update rate (default the point's).
+        dx0 : array_like, shape (14,), optional
+            Initial perturbation; default :meth:`default_perturbation`.
+        after : int
+            Adaptation samples after the start at which the terms are compared.
+        tol : float
+            Visibility threshold relative to the largest term.
+
+        Returns
+        -------
+        numpy.ndarray
+            Visible poles, sorted by decreasing modulus.
         """
         M = self.monodromy(eta)
+        dx0 = self.default_perturbation() if dx0 is None else np.asarray(dx0, float)
         z, V = np.linalg.eig(M)
         W = np.linalg.inv(V)
         c = np.asarray(self.sys.C)[0]
-        bo = np.eye(14)[12]
-        res = np.abs(c @ V) * np.abs(W @ bo)
-        idx = np.argsort(-res, kind="stable")[:count]
-        out = z[idx]
+        term = np.abs(c @ V) * np.abs(W @ dx0) * np.abs(z) ** int(after)
+        out = z[term >= tol * term.max()]
         return out[np.argsort(-np.abs(out), kind="stable")]
 
 
@@ -829,8 +857,10 @@ class LoopValidation:
     rho : float
         Predicted spectral radius per λ (the verdict: stable iff < 1).
     rho_force : float
-        Predicted modulus of the dominant force pole (largest |z| among
-        :meth:`LoopLinearization.force_poles`), the rate the force error shows.
+        Predicted rate of the force error: the largest |z| among the poles visible
+        in its linear response at the start of the fit window
+        (:meth:`LoopLinearization.force_poles`); it equals ``rho`` unless a pole of
+        the y/z position loops, which the force error hardly sees, is the largest.
     rho_measured : float
         Rate per λ fitted to the simulated force error (see :func:`validate`); NaN
         if the fit window is empty.
@@ -975,7 +1005,7 @@ def validate(
         j1 = min(j1, int(lost[0]) // n)
     contact_kept = not res.diverged and lost.size == 0
     rho = lin.spectral_radius(eta)
-    rho_f = float(np.max(np.abs(lin.force_poles(eta))))
+    rho_f = float(np.max(np.abs(lin.force_poles(eta, dx0, after=j0))))
     meas = _prony2(e[j0:j1]) if j1 - j0 >= 8 else math.nan
     if coulomb:
         # stick-slip leaves a bounded residual oscillation; instability shows as
