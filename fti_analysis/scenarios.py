@@ -11,7 +11,7 @@ profile and duration, plus the choices the paper leaves open.  The common choice
   2.6) with the wrist centre 0.60 m in front of the base.
 * **Wall location.**  The flat part of the wall is ``GAP = 0.05 m`` beyond the start
   position along x (the force axis, Sec. VII-A).  The paper gives no distance; 5 cm
-  gives first contact after about 0.4-1.3 s, so that approach, impact and tracking
+  gives first contact after about 0.3-1.3 s, so that approach, impact and tracking
   all show in the 6-s window of Eqs. (49)/(51).
 * **Travel.**  After ``T_TRAVEL = 1 s`` (contact has settled) the reference moves
   along -z at ``V_TRAVEL = 0.05 m/s`` (0.2-s parabolic blend).  With it, a 2-cm-deep
