@@ -32,6 +32,7 @@ def raw_functions(arm) -> tuple[Callable, Callable]:
         def fkine(q):
             return fkine_raw(q, p)
 
+        terms.fast = fkine.fast = True
         return terms, fkine
 
     def terms_wrapped(q, qd):
@@ -42,6 +43,7 @@ def raw_functions(arm) -> tuple[Callable, Callable]:
     def fkine_wrapped(q):
         return tuple(np.asarray(arm.fkine(np.array(q)), dtype=float).tolist())
 
+    terms_wrapped.fast = fkine_wrapped.fast = False
     return terms_wrapped, fkine_wrapped
 
 

@@ -281,7 +281,12 @@ def _build() -> dict[str, Scenario]:
                 label=f"eta = {eta:g}",
                 gains=_g_burr(400.0),
                 eta=eta,
-                **burr,
+                **{
+                    **burr,
+                    "notes": burr["notes"] + " The paper does not print the rates of Fig. 12 "
+                    "('inside the stability bound', 0.2 best); we use 0.05, 0.2 and 0.5 "
+                    "(below the Taylor bound 0.67).",
+                },
             )
         )
     out.append(
@@ -292,7 +297,14 @@ def _build() -> dict[str, Scenario]:
             gains=_g_burr(400.0),
             eta=0.2,
             fd_step=40.0,
-            **burr,
+            **{
+                **burr,
+                "notes": burr["notes"] + " eta = 0.2 (the best rate of Fig. 12).  Burr "
+                "detection: once in contact after 1 s, the controller records the largest "
+                "measured x; when x has retreated more than BURR_DROP = 2 mm from it (the "
+                "burr pushes the tool back), f_d steps from 20 N to 40 N for the rest of "
+                "the run.",
+            },
         )
     )
     return {s.name: s for s in out}

@@ -148,3 +148,19 @@ def test_bad_simulation_input_raises_value_error():
         simulate(plant, ConstantTorque((0, 0, 0)), env, np.zeros(3), 0.0)
     with pytest.raises(ValueError, match="n_sub"):
         simulate(plant, ConstantTorque((0, 0, 0)), env, np.zeros(3), 1.0, n_sub=0)
+
+
+def test_fast_path_is_used_for_the_puma_and_agrees_with_the_public_api():
+    from fti_analysis._fastarm import raw_functions
+    from fti_analysis.arm import true_arm
+
+    arm = true_arm()
+    terms, fkine = raw_functions(arm)
+    assert terms.fast and fkine.fast  # a renamed Arm internal would silently slow runs
+    q, qd = np.array([0.1, 0.8, -2.9]), np.array([0.2, -0.1, 0.3])
+    D, h, J, jdqd = arm.terms(q, qd)
+    flat = np.concatenate([D.ravel(), h, J.ravel(), jdqd])
+    assert np.allclose(terms(tuple(q), tuple(qd)), flat, rtol=1e-13, atol=1e-12)
+    assert np.allclose(fkine(tuple(q)), arm.fkine(q), rtol=1e-13)
+    slow_terms, _ = raw_functions(PointMass())
+    assert not slow_terms.fast
