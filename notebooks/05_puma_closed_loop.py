@@ -1,0 +1,308 @@
+# ---
+# jupyter:
+#   jupytext:
+#     formats: ipynb,py:percent
+#     text_representation:
+#       extension: .py
+#       format_name: percent
+#   kernelspec:
+#     display_name: Python 3 (ipykernel)
+#     language: python
+#     name: python3
+# ---
+
+# %%
+# %matplotlib inline
+
+# %% [markdown]
+# # 05 — Exact stability of the whole PUMA-model force loop
+#
+# Notebook 02 analysed the adaptive law (17) on a one-dimensional mass–damper.  The
+# loop that the simulations of Sec. VII actually run is bigger: the PUMA 560 links 1–3
+# with the 10 kg tool the controller does not know and viscous friction, the wall of
+# stiffness $k_e$, and the sampled controller — impedance law (41) with $K = 0$ along
+# the force axis $x$, adaptive law (17) every $\lambda = 5$ ms, time-delay inner loop
+# (42) every controller period $T$ (1 ms in the scenarios, 5 ms = 200 Hz in the paper).
+#
+# `fti_analysis.closed_loop` linearizes that loop around the contact rest point (wrist
+# centre pressing the flat wall with $f_e = f_d = 20$ N, $\Omega = 0$, holding torque in
+# the time-delay memory).  The state at a controller sample has 14 entries:
+# $q, \dot q$, the torque $\tau_{k-1}$ and velocity $\dot q_{k-1}$ that (42) remembers,
+# $\Omega$, and the force error that (17) will use next.  The Jacobians of one period
+# are central differences of the nonlinear map (plant integrated by RK4); the map over
+# one $\lambda$ is a python-control `StateSpace` with `dt` $=\lambda$.
+#
+# **Coulomb friction** ($5\,\mathrm{sgn}(\dot q)$) is not differentiable at rest: the
+# linearization keeps the viscous part only.  While a joint slips the Coulomb torque is
+# constant (no Jacobian), while it sticks it is a bounded torque; the simulator checks
+# below measure rates without it and verdicts with it.
+
+# %%
+import matplotlib.pyplot as plt
+import numpy as np
+
+from fti_analysis import closed_loop as cl
+from fti_analysis import stability as st
+
+POINTS = {  # operating point -> stiffnesses of its schedule (N/m)
+    "fig3_eta0.2": (35_000.0, 45_000.0),  # Fig. 3: b = 600, ke from (50)
+    "fig8": (40_000.0, 80_000.0),  # Fig. 8: b = 440, ke from (51)
+    "fig12_eta0.2": (35_000.0, 45_000.0),  # Fig. 12: b = 400, ke from (52)
+}
+PERIODS = {"200 Hz": 0.005, "1 kHz": 0.001, "10 kHz": 0.0001}
+
+# %% [markdown]
+# ## The linear model at the Fig. 8 operating point
+
+# %%
+op8 = cl.operating_point("fig8")
+lin8 = cl.linearize(op8)
+print(lin8.sys.nstates, "states:", ", ".join(lin8.sys.state_labels))
+print(f"dt = {lin8.sys.dt} s, inputs {lin8.sys.input_labels}, outputs {lin8.sys.output_labels}")
+print(f"wrist centre {np.round(op8.plant.fkine(op8.q), 4)} m, holding torque {np.round(op8.tau, 2)} N m")
+z = lin8.poles()
+print("poles per lambda, |z|:", np.round(np.abs(z), 4))
+print("visible in the force error:", np.round(lin8.force_poles(), 4))
+print(f"spectral radius at eta = 0.3: {lin8.spectral_radius():.5f}")
+assert lin8.spectral_radius() < 1
+
+# %% [markdown]
+# The largest pole, 0.99886, is not the force loop: it is the $z$ position axis in
+# contact ($b_z = 440$, $k_z = 100$: $s = -k/b = -0.227$ s$^{-1}$,
+# $e^{s\lambda} = 0.99887$), which the force error hardly sees.  The force loop's poles
+# are the pair near $0.81 \pm 0.30j$ (the 1-D "sampled" model has $0.82 \pm 0.30j$).
+
+# %%
+th = np.linspace(0, 2 * np.pi, 400)
+fig, ax = plt.subplots(figsize=(4.5, 4.5))
+ax.plot(np.cos(th), np.sin(th), "k-", lw=0.8)
+for eta, c in ((0.3, "C0"), (0.78, "C1"), (0.9, "C3")):
+    p = lin8.poles(eta)
+    ax.plot(p.real, p.imag, "x", color=c, label=f"eta = {eta}")
+z1 = st.closed_loop_poles(0.3, 1.0, 440.0, 40_000.0, 0.005)
+ax.plot(z1.real, z1.imag, "o", mfc="none", color="C0", label="1-D sampled, eta = 0.3")
+ax.set_aspect("equal")
+ax.set_xlabel("Re z")
+ax.set_ylabel("Im z")
+ax.set_title("Fig. 8 point: robot-loop poles per lambda")
+ax.legend(fontsize=7)
+plt.show()
+
+# %% [markdown]
+# ## η bounds at the operating points of Figs. 3, 8 and 12
+#
+# Robot-loop η* (spectral radius < 1 for all $0 < \eta < \eta^*$, scan + bisection to a
+# relative $10^{-6}$) at three controller periods, next to the Taylor bound (32) and the
+# exact bounds of the one-dimensional models of `fti_analysis.stability` ("sampled":
+# continuous impedance, Ω held; "digital": the law (41) held over λ as well).
+
+# %%
+rows = []
+for name, kes in POINTS.items():
+    op = cl.operating_point(name)
+    b = op.b[0]
+    for ke in kes:
+        robot = {
+            label: cl.closed_loop_eta_bound(cl.linearize(cl._with(op, ke=ke, T=T)))
+            for label, T in PERIODS.items()
+        }
+        rows.append(
+            dict(
+                point=name,
+                b=b,
+                ke=ke,
+                **robot,
+                taylor=float(st.taylor_eta_bound(1.0, b, op.lam)),
+                sampled=float(st.exact_eta_bound(1.0, b, ke, op.lam, model="sampled")),
+                digital=float(st.exact_eta_bound(1.0, b, ke, op.lam, model="digital")),
+            )
+        )
+head = f"{'point':>13} {'b':>4} {'ke':>6} | {'200 Hz':>7} {'1 kHz':>7} {'10 kHz':>7} | {'Taylor':>7} {'sampled':>7} {'digital':>7}"
+print(head)
+for r in rows:
+    print(
+        f"{r['point']:>13} {r['b']:4.0f} {r['ke']:6.0f} | {r['200 Hz']:7.4f} {r['1 kHz']:7.4f} "
+        f"{r['10 kHz']:7.4f} | {r['taylor']:7.4f} {r['sampled']:7.4f} {r['digital']:7.4f}"
+    )
+fast_vs_sampled = [r["10 kHz"] / r["sampled"] - 1 for r in rows]
+fast_vs_taylor = [r["10 kHz"] / r["taylor"] - 1 for r in rows]
+khz_vs_sampled = [r["1 kHz"] / r["sampled"] - 1 for r in rows]
+print(f"10 kHz vs sampled: {100 * min(fast_vs_sampled):.1f} % to {100 * max(fast_vs_sampled):.1f} %")
+print(f"10 kHz vs Taylor:  {100 * min(fast_vs_taylor):.1f} % to {100 * max(fast_vs_taylor):.1f} %")
+print(f"1 kHz vs sampled:  {100 * min(khz_vs_sampled):.1f} % to {100 * max(khz_vs_sampled):.1f} %")
+for r in rows:
+    # fast sampling: the robot loop follows the 1-D sampled model (within 1.5 %)
+    assert abs(r["10 kHz"] / r["sampled"] - 1) < 0.015
+    # at 200 Hz the 1-D digital model says "never stable" (b lam / m > 2), the robot loop does not
+    assert r["digital"] == 0.0 and r["200 Hz"] > 0.4
+
+# %% [markdown]
+# **Which bound the robot loop follows.**
+#
+# * With fast sampling (10 kHz) it follows the one-dimensional **"sampled"** model to
+#   within 1 % at every point, 6–16 % above the Taylor bound (32): the time-delay
+#   loop removes the tool and friction, and the Taylor step is what is conservative.
+# * At the scenarios' 1 kHz the bound is 4–7 % above the sampled model's (the held
+#   acceleration command and the one-period delay of (42) shift it), converging to it
+#   as $O(T)$ (next section).
+# * At the paper's 200 Hz the **"digital"** model, which assumes the inner loop realizes
+#   the commanded acceleration exactly, predicts instability for every η ($b\lambda/m
+#   = 2 \ldots 3 > 2$).  The robot loop is stable nonetheless, because the unknown tool
+#   makes $\hat D < D$: the time-delay loop realizes only part of each new command per
+#   sample (eigenvalues of $I - D^{-1}\hat D$ between 0.28 and 0.76, below), which
+#   damps the velocity feedback at the Nyquist frequency.  Its bound then depends
+#   strongly on $k_e$: at $k_e = 80\,000$ N/m (Fig. 8's stiff half) η* = 0.45, *below*
+#   the Taylor bound 0.6875 — the paper's η = 0.3 is still safe, the Taylor bound is not.
+#   With the exact model ($\hat D = D$, `tests/test_closed_loop.py`) the 200 Hz loop is
+#   unstable for every η, as the digital model says.
+
+# %% [markdown]
+# ## The bound against the controller period (λ = 5 ms fixed)
+
+# %%
+Ts = [0.005 / n for n in (1, 2, 3, 4, 5, 10, 20, 50)]
+fig, ax = plt.subplots(figsize=(6, 3.5))
+for name, kes in POINTS.items():
+    op = cl.operating_point(name, ke=kes[0])
+    sw = cl.closed_loop_sweep(op, "T", Ts, eta_bound=True)
+    line = ax.semilogx(1 / np.array(Ts), sw.eta_star, "o-", label=f"{name}, ke = {kes[0]:.0f}")
+    ref = st.exact_eta_bound(1.0, op.b[0], kes[0], op.lam)
+    ax.axhline(ref, color=line[0].get_color(), ls=":", lw=1)
+    print(name, "eta* vs 1/T (Hz):", {round(1 / T): round(float(e), 4) for T, e in zip(Ts, sw.eta_star)})
+    assert abs(sw.eta_star[-1] / ref - 1) < 0.015
+ax.set_xlabel("controller rate 1/T (Hz)")
+ax.set_ylabel("robot-loop eta*")
+ax.set_title("dotted: 1-D sampled model")
+ax.legend(fontsize=7)
+plt.show()
+
+# %% [markdown]
+# ## The bound against the wall stiffness
+
+# %%
+kes = [1e4, 2e4, 4e4, 8e4, 1.6e5, 3.2e5]
+for T in (0.001, 0.005):
+    sw = cl.closed_loop_sweep(cl.operating_point("fig8", T=T), "ke", kes, eta_bound=True)
+    print(f"Fig. 8, T = {T * 1e3:g} ms: eta* =", np.round(sw.eta_star, 4))
+print("1-D sampled:           eta* =", np.round([float(st.exact_eta_bound(1, 440, k, 0.005)) for k in kes], 4))
+
+# %% [markdown]
+# At 1 kHz the bound grows with $k_e$ like the sampled model's; at 200 Hz it falls with
+# $k_e$ — a stiff wall is where the paper's 200 Hz controller runs out of margin.
+#
+# ## The time-delay controller's own stability, Eq. (48)
+#
+# (48) is stable when the eigenvalues of $I - D^{-1}(q)\hat D$ lie inside the unit
+# circle.  $D^{-1}\hat D$ has real positive eigenvalues $\mu$ (generalized eigenvalues of
+# the symmetric pair), so for $\hat D = s\,D_{\rm nominal}(q)$ the condition is
+# $0 < s < 2/\mu_{\max}$.
+
+# %%
+for name in POINTS:
+    op = cl.operating_point(name)
+    ev = cl.tdc_eigenvalues(op.q)
+    print(
+        f"{name:>13}: eig(I - D^-1 D^) = {np.round(ev.eigenvalues, 4)}, "
+        f"(48) stable for 0 < s < {ev.stable_scales[1]:.4f}"
+    )
+    assert ev.stable and np.all(ev.eigenvalues > 0)
+# the three points share the pose (same wall, same fd / ke); across the travel range:
+arm = op8.plant
+for dz in (-0.3, -0.2, -0.1, 0.0, 0.1):
+    q = arm.ikine(arm.fkine(op8.q) + np.array([0.0, 0.0, dz]), op8.q)
+    ev = cl.tdc_eigenvalues(q)
+    print(f"z {dz:+.1f} m: eig = {np.round(ev.eigenvalues, 4)}, stable for s < {ev.stable_scales[1]:.4f}")
+    assert ev.stable
+
+# %%
+scales = [0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.25, 2.5, 2.75]
+s48 = cl.tdc_eigenvalues(op8.q).stable_scales[1]
+for T in (0.001, 0.005):
+    sw = cl.closed_loop_sweep(cl.operating_point("fig8", T=T), "dhat_scale", scales, eta_bound=True)
+    print(f"T = {T * 1e3:g} ms, D^ = s D_nominal, s = {scales}")
+    print("   eta*          :", np.round(sw.eta_star, 4))
+    print("   rho at eta=0.3:", np.round(sw.rho, 4))
+print(f"(48) alone allows s < {s48:.4f}")
+for T, grid in ((0.001, np.linspace(2.25, 2.5, 11)), (0.005, np.linspace(1.0, 1.5, 11))):
+    sw = cl.closed_loop_sweep(cl.operating_point("fig8", T=T), "dhat_scale", grid)
+    s_lim = grid[np.argmax(sw.rho >= 1)]
+    print(f"T = {T * 1e3:g} ms: first unstable s on the grid (eta = 0.3): {s_lim:.3f}")
+
+# %% [markdown]
+# (48) is necessary, not sufficient: at 1 kHz the whole loop loses stability near
+# $s = 2.3$, before (48)'s limit 2.77, because the time-delay error interacts with the
+# force and position loops.  At 200 Hz the window is much narrower, $0.25 < s < 1.3$:
+# $\hat D$ must under-estimate the inertia (the 10 kg tool does it for the nominal
+# $\hat D$) for the held velocity feedback to be damped, and a too small $\hat D$
+# ($s = 0.25$) is unstable too.
+#
+# ## Validation against the nonlinear simulator
+#
+# `closed_loop.validate` runs the simulator of `fti_analysis.simulate` (its own
+# controller and RK4 plant, flat wall, no travel) from rest with the wrist centre 1 µm
+# deeper than the equilibrium and the torque memory at the holding torque, fits the force
+# error at the adaptation samples (an order-2 linear predictor after 0.2 s, or 0.3 s at
+# 200 Hz) and compares the fitted rate per λ with the linear prediction, just inside
+# (0.9 η*) and just outside (1.1 η*) the bound.  `rho` is the spectral radius (the
+# verdict), `rho_f` the largest pole visible in the force error.
+
+# %%
+CASES = [
+    ("fig3_eta0.2", {}),
+    ("fig8", {}),
+    ("fig12_eta0.2", {}),
+    ("fig8", {"T": 0.005}),
+    ("fig8", {"T": 0.005, "ke": 80_000.0}),
+    ("fig8", {"dhat_scale": 2.0}),
+]
+print(f"{'case':>30} {'eta':>6} | {'rho':>7} {'rho_f':>7} {'sim':>7} {'|diff| %':>8} | predicted  simulated")
+examples = {}
+for name, kw in CASES:
+    op = cl.operating_point(name, **kw)
+    lin = cl.linearize(op)
+    eta_star = cl.closed_loop_eta_bound(lin)
+    label = name + "".join(f" {k}={v:g}" for k, v in kw.items())
+    for f in (0.9, 1.1):
+        v = cl.validate(op, f * eta_star, lin=lin, skip=0.3 if op.T == op.lam else 0.2)
+        examples[(label, f)] = v
+        verdict = lambda s: "stable" if s else "unstable"  # noqa: E731
+        print(
+            f"{label:>30} {v.eta:6.4f} | {v.rho:7.5f} {v.rho_force:7.5f} {v.rho_measured:7.5f} "
+            f"{abs(100 * v.rel_diff):7.4f} | {verdict(v.predicted_stable):>9}  {verdict(v.simulated_stable):>9}"
+        )
+        assert abs(v.rel_diff) < 0.05  # the issue's tolerance (found: ~1e-5)
+        assert v.predicted_stable == v.simulated_stable == (f < 1)
+
+# %%
+fig, axs = plt.subplots(1, 2, figsize=(9, 3.2), sharey=False)
+for ax, f in zip(axs, (0.9, 1.1)):
+    v = examples[("fig8", f)]
+    ax.plot(v.t, v.force_error * 1e3, "-", label="simulator")
+    ax.plot(v.t, v.force_error_linear * 1e3, "--", label="linear model")
+    ax.set_title(f"Fig. 8 point, eta = {v.eta:.3f} ({f} eta*)")
+    ax.set_xlabel("t (s)")
+axs[0].set_ylabel("fd - fe (mN)")
+axs[0].legend(fontsize=8)
+plt.show()
+
+# %% [markdown]
+# ### With the Coulomb friction
+
+# %%
+for name in POINTS:
+    op = cl.operating_point(name)
+    lin = cl.linearize(op)
+    eta_star = cl.closed_loop_eta_bound(lin)
+    for f in (0.9, 1.1):
+        v = cl.validate(op, f * eta_star, lin=lin, coulomb=True, dx=2e-5, duration=2.0)
+        print(
+            f"{name:>13} eta = {v.eta:.4f}: predicted {'stable' if v.predicted_stable else 'unstable':>8}, "
+            f"contact kept {v.contact_kept}, final |fd - fe| <= {v.final_amplitude:.2f} N"
+        )
+        assert v.predicted_stable == v.simulated_stable == (f < 1)
+
+# %% [markdown]
+# With the Coulomb term the verdict still matches: below the bound the error stays
+# bounded (the joints stick, or a small stick–slip oscillation of a few newtons remains,
+# since the time-delay memory integrates against the stiction); above it the oscillation
+# grows until the tool leaves the wall.
