@@ -59,7 +59,9 @@ op8 = cl.operating_point("fig8")
 lin8 = cl.linearize(op8)
 print(lin8.sys.nstates, "states:", ", ".join(lin8.sys.state_labels))
 print(f"dt = {lin8.sys.dt} s, inputs {lin8.sys.input_labels}, outputs {lin8.sys.output_labels}")
-print(f"wrist centre {np.round(op8.plant.fkine(op8.q), 4)} m, holding torque {np.round(op8.tau, 2)} N m")
+print(
+    f"wrist centre {np.round(op8.plant.fkine(op8.q), 4)} m, holding torque {np.round(op8.tau, 2)} N m"
+)
 z = lin8.poles()
 print("poles per lambda, |z|:", np.round(np.abs(z), 4))
 print("visible in the force error:", np.round(lin8.force_poles(), 4))
@@ -127,7 +129,9 @@ for r in rows:
 fast_vs_sampled = [r["10 kHz"] / r["sampled"] - 1 for r in rows]
 fast_vs_taylor = [r["10 kHz"] / r["taylor"] - 1 for r in rows]
 khz_vs_sampled = [r["1 kHz"] / r["sampled"] - 1 for r in rows]
-print(f"10 kHz vs sampled: {100 * min(fast_vs_sampled):.1f} % to {100 * max(fast_vs_sampled):.1f} %")
+print(
+    f"10 kHz vs sampled: {100 * min(fast_vs_sampled):.1f} % to {100 * max(fast_vs_sampled):.1f} %"
+)
 print(f"10 kHz vs Taylor:  {100 * min(fast_vs_taylor):.1f} % to {100 * max(fast_vs_taylor):.1f} %")
 print(f"1 kHz vs sampled:  {100 * min(khz_vs_sampled):.1f} % to {100 * max(khz_vs_sampled):.1f} %")
 for r in rows:
@@ -168,7 +172,11 @@ for name, kes in POINTS.items():
     line = ax.semilogx(1 / np.array(Ts), sw.eta_star, "o-", label=f"{name}, ke = {kes[0]:.0f}")
     ref = st.exact_eta_bound(1.0, op.b[0], kes[0], op.lam)
     ax.axhline(ref, color=line[0].get_color(), ls=":", lw=1)
-    print(name, "eta* vs 1/T (Hz):", {round(1 / T): round(float(e), 4) for T, e in zip(Ts, sw.eta_star)})
+    print(
+        name,
+        "eta* vs 1/T (Hz):",
+        {round(1 / T): round(float(e), 4) for T, e in zip(Ts, sw.eta_star, strict=True)},
+    )
     assert abs(sw.eta_star[-1] / ref - 1) < 0.015
 ax.set_xlabel("controller rate 1/T (Hz)")
 ax.set_ylabel("robot-loop eta*")
@@ -184,7 +192,10 @@ kes = [1e4, 2e4, 4e4, 8e4, 1.6e5, 3.2e5]
 for T in (0.001, 0.005):
     sw = cl.closed_loop_sweep(cl.operating_point("fig8", T=T), "ke", kes, eta_bound=True)
     print(f"Fig. 8, T = {T * 1e3:g} ms: eta* =", np.round(sw.eta_star, 4))
-print("1-D sampled:           eta* =", np.round([float(st.exact_eta_bound(1, 440, k, 0.005)) for k in kes], 4))
+print(
+    "1-D sampled:           eta* =",
+    np.round([float(st.exact_eta_bound(1, 440, k, 0.005)) for k in kes], 4),
+)
 
 # %% [markdown]
 # At 1 kHz the bound grows with $k_e$ like the sampled model's; at 200 Hz it falls with
@@ -211,7 +222,9 @@ arm = op8.plant
 for dz in (-0.3, -0.2, -0.1, 0.0, 0.1):
     q = arm.ikine(arm.fkine(op8.q) + np.array([0.0, 0.0, dz]), op8.q)
     ev = cl.tdc_eigenvalues(q)
-    print(f"z {dz:+.1f} m: eig = {np.round(ev.eigenvalues, 4)}, stable for s < {ev.stable_scales[1]:.4f}")
+    print(
+        f"z {dz:+.1f} m: eig = {np.round(ev.eigenvalues, 4)}, stable for s < {ev.stable_scales[1]:.4f}"
+    )
     assert ev.stable
 
 # %%
@@ -255,7 +268,9 @@ CASES = [
     ("fig8", {"T": 0.005, "ke": 80_000.0}),
     ("fig8", {"dhat_scale": 2.0}),
 ]
-print(f"{'case':>30} {'eta':>6} | {'rho':>7} {'rho_f':>7} {'sim':>7} {'|diff| %':>8} | predicted  simulated")
+print(
+    f"{'case':>30} {'eta':>6} | {'rho':>7} {'rho_f':>7} {'sim':>7} {'|diff| %':>8} | predicted  simulated"
+)
 examples = {}
 for name, kw in CASES:
     op = cl.operating_point(name, **kw)
@@ -275,7 +290,7 @@ for name, kw in CASES:
 
 # %%
 fig, axs = plt.subplots(1, 2, figsize=(9, 3.2), sharey=False)
-for ax, f in zip(axs, (0.9, 1.1)):
+for ax, f in zip(axs, (0.9, 1.1), strict=True):
     v = examples[("fig8", f)]
     ax.plot(v.t, v.force_error * 1e3, "-", label="simulator")
     ax.plot(v.t, v.force_error_linear * 1e3, "--", label="linear model")
