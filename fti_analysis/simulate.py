@@ -30,7 +30,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from ._fastarm import inv3, raw_functions
+from ._fastarm import inv3, raw_functions, solve3
 from ._validation import as_positive
 
 __all__ = ["SimulationResult", "SimulationDiverged", "simulate", "force_metrics"]
@@ -98,6 +98,18 @@ class SimulationResult:
     metrics: dict = field(default_factory=dict)
 
 
+def _solve_small(M: list, v: list) -> list:
+    """Solve an n x n system, n <= 3, given as nested lists (Cramer / adjugate)."""
+    n = len(v)
+    if n == 1:
+        return [v[0] / M[0][0]]
+    if n == 2:
+        (a, b), (c, d) = M
+        det = a * d - b * c
+        return [(d * v[0] - b * v[1]) / det, (a * v[1] - c * v[0]) / det]
+    return list(solve3([x for row in M for x in row], v))
+
+
 def _coulomb(A, r, qd, c: float, hs: float) -> tuple[float, float, float]:
     """Coulomb torque for one substep: slip where moving, stick where the joint stops.
 
@@ -117,8 +129,7 @@ def _coulomb(A, r, qd, c: float, hs: float) -> tuple[float, float, float]:
         # choose f_S so that q''_S = -q'_S / hs: the joints in S stop at the substep end
         N = [i for i in range(3) if i not in S]
         rhs = [Ar[i] + qd[i] / hs - sum(A[3 * i + j] * f[j] for j in N) for i in S]
-        ASS = np.array([[A[3 * i + j] for j in S] for i in S])
-        fS = np.linalg.solve(ASS, np.array(rhs)).tolist()
+        fS = _solve_small([[A[3 * i + j] for j in S] for i in S], rhs)
         over = [n for n in range(len(S)) if abs(fS[n]) > c]
         if not over:
             for n, i in enumerate(S):
