@@ -89,3 +89,10 @@ def test_readme_table_is_written_between_the_markers(shared, tmp_path):
     bad.write_text("no markers")
     with pytest.raises(ValueError, match="markers"):
         write_readme_table(bad, "| a |")
+
+
+def test_readme_claims_section_is_the_generated_table(shared):
+    text = (ROOT / "README.md").read_text(encoding="utf-8")
+    start, end = "<!-- claims:start -->\n", "\n<!-- claims:end -->"
+    section = text[text.index(start) + len(start) : text.index(end)]
+    assert section == claims_markdown(shared[0])
