@@ -57,6 +57,7 @@ __all__ = [
     "STATE_NAMES",
     "ClosedLoopPoint",
     "operating_point",
+    "replace_point",
     "LoopLinearization",
     "linearize",
     "loop_step",
@@ -261,12 +262,14 @@ def operating_point(
     """
     from . import scenarios as scn
     from .arm import nominal_arm, true_arm
+    from .environment import KE_BURR, KE_CRACK, KE_FIG2, KE_FIG3
     from .puma560 import Q_READY
 
     sc = scn.scenario(scenario)
+    schedule = {"49": KE_FIG2, "50": KE_FIG3, "51": KE_CRACK, "52": KE_BURR}[sc.stiffness]
     plant = true_arm() if plant is None else plant
     model = nominal_arm() if model is None else model
-    ke_ = float(as_positive("ke", scn._KE[sc.stiffness](0.0) if ke is None else ke))
+    ke_ = float(as_positive("ke", schedule(0.0) if ke is None else ke))
     eta_ = float(as_nonnegative("eta", sc.eta if eta is None else eta))
     fd_ = float(as_positive("fd", sc.fd if fd is None else fd))
     T_ = float(as_positive("T", sc.T if T is None else T))
@@ -314,8 +317,32 @@ def operating_point(
     )
 
 
-def _with(op: ClosedLoopPoint, **changes) -> ClosedLoopPoint:
-    """``op`` with changed parameters, the equilibrium recomputed where it moves."""
+def replace_point(op: ClosedLoopPoint, **changes) -> ClosedLoopPoint:
+    """``op`` with some parameters changed; the equilibrium is recomputed where it moves.
+
+    Parameters
+    ----------
+    op : ClosedLoopPoint
+        The base operating point.
+    **changes
+        ``eta``, ``b`` (force-axis damping), ``ke``, ``fd``, ``T`` (must divide λ; the
+        substeps follow), ``dhat_scale`` or any other field of :class:`ClosedLoopPoint`.
+
+    Returns
+    -------
+    ClosedLoopPoint
+
+    Raises
+    ------
+    ValueError
+        For a bad value (the message names it).
+
+    Examples
+    --------
+    >>> op = replace_point(operating_point("fig8"), ke=80_000.0, T=0.005)
+    >>> op.ke, op.n_lam, op.n_sub
+    (80000.0, 1, 20)
+    """
     if "b" in changes:
         b = float(as_positive("b", changes.pop("b")))
         changes["b"] = (b, *op.b[1:])
@@ -786,7 +813,7 @@ def closed_loop_sweep(
         as_positive("values", vals)
         stars = np.empty(vals.size) if eta_bound else None
         for i, v in enumerate(vals):
-            p = _with(op, **{parameter: float(v)})
+            p = replace_point(op, **{parameter: float(v)})
             lin = linearize(p)
             rho[i] = lin.spectral_radius()
             per[i] = rho[i] ** (1.0 / p.n_lam)
@@ -880,6 +907,8 @@ class LoopValidation:
         Largest |f_d - f_e| over the last quarter of the run (N).
     contact_kept : bool
         The run neither diverged nor lost contact.
+    n_lam : int
+        Controller periods per λ (for the per-sample rates).
     """
 
     eta: float
@@ -896,6 +925,17 @@ class LoopValidation:
     window: tuple[int, int]
     final_amplitude: float
     contact_kept: bool
+    n_lam: int = 1
+
+    @property
+    def rho_per_sample(self) -> float:
+        """Predicted force-error rate per controller period T, ``rho_force ** (T/λ)``."""
+        return self.rho_force ** (1.0 / self.n_lam)
+
+    @property
+    def rho_measured_per_sample(self) -> float:
+        """Measured rate per controller period T."""
+        return self.rho_measured ** (1.0 / self.n_lam)
 
 
 def _prony2(e: np.ndarray) -> float:
@@ -1029,4 +1069,5 @@ def validate(
         window=(j0, j1),
         final_amplitude=float(np.max(np.abs(e[-q4:]))),
         contact_kept=bool(contact_kept),
+        n_lam=n,
     )

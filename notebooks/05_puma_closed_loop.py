@@ -105,7 +105,7 @@ for name, kes in POINTS.items():
     b = op.b[0]
     for ke in kes:
         robot = {
-            label: cl.closed_loop_eta_bound(cl.linearize(cl._with(op, ke=ke, T=T)))
+            label: cl.closed_loop_eta_bound(cl.linearize(cl.replace_point(op, ke=ke, T=T)))
             for label, T in PERIODS.items()
         }
         rows.append(

@@ -87,7 +87,7 @@ def test_runge_kutta_substeps_do_not_move_the_poles(op8, lin8):
 
 
 def test_monodromy_is_affine_in_eta(op8, lin8):
-    lin6 = cl.linearize(cl._with(op8, eta=0.6))
+    lin6 = cl.linearize(cl.replace_point(op8, eta=0.6))
     S = cl._SCALE
     D = (lin6.monodromy() - lin8.monodromy(0.6)) * S[None, :] / S[:, None]
     assert np.max(np.abs(D)) < 1e-6 * np.max(np.abs(lin6.monodromy() * S[None, :] / S[:, None]))
