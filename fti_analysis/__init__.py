@@ -65,6 +65,7 @@ _PUBLIC: dict[str, str] = {
     "closed_loop_eta_bound": "closed_loop",
     "closed_loop_sweep": "closed_loop",
     "tdc_eigenvalues": "closed_loop",
+    "loop_verdict": "closed_loop",
 }
 
 # Submodules reachable as attributes, e.g. ``fti_analysis.stability``.

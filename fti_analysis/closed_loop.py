@@ -63,6 +63,7 @@ __all__ = [
     "loop_step",
     "loop_map",
     "closed_loop_eta_bound",
+    "loop_verdict",
     "tdc_eigenvalues",
     "TdcEigenvalues",
     "closed_loop_sweep",
@@ -672,6 +673,55 @@ def closed_loop_eta_bound(
         else:
             hi = mid
     return 0.5 * (lo + hi)
+
+
+def loop_verdict(
+    lin: LoopLinearization, eta: float | None = None, zeta_min: float | None = None
+) -> str:
+    """Classify the robot loop as "stable", "oscillatory" or "unstable".
+
+    The rule of :func:`fti_analysis.stability.stability_verdict`, on the robot loop:
+    "unstable" when the spectral radius is >= 1 (with η = 0 the frozen Ω's pole at
+    z = 1 is left out); "oscillatory" when a pole visible in the force error
+    (:meth:`LoopLinearization.force_poles`), mapped to s = ln(z)/λ, has damping ratio
+    below ``zeta_min``; "stable" otherwise.
+
+    Parameters
+    ----------
+    lin : LoopLinearization
+    eta : float, optional
+        Update rate (default the point's).
+    zeta_min : float, optional
+        Damping threshold, default :data:`fti_analysis.stability.ZETA_OSCILLATORY`.
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> lin = linearize(operating_point("fig3_eta0.2"))
+    >>> loop_verdict(lin, 0.2), loop_verdict(lin, 0.75)   # Fig. 3 at 1 kHz
+    ('stable', 'oscillatory')
+    """
+    from .stability import ZETA_OSCILLATORY
+
+    zmin = ZETA_OSCILLATORY if zeta_min is None else float(as_positive("zeta_min", zeta_min))
+    eta = lin.point.eta if eta is None else float(as_nonnegative("eta", eta))
+    z = lin.poles(eta)
+    if eta == 0.0:
+        z = np.delete(z, np.argmin(np.abs(z - 1.0)))
+    if np.max(np.abs(z)) >= 1.0:
+        return "unstable"
+    zeta = []
+    for zi in lin.force_poles(eta):
+        r = abs(zi)
+        if r == 0.0:
+            continue
+        ang = abs(math.atan2(zi.imag, zi.real))
+        lr = math.log(r)
+        zeta.append(1.0 if ang == 0.0 else -lr / math.hypot(lr, ang))
+    return "oscillatory" if min(zeta, default=1.0) < zmin else "stable"
 
 
 @dataclass(frozen=True)

@@ -222,3 +222,43 @@ def test_validate_linear_trajectory_tracks_the_simulation(op8, lin8):
     scale = np.max(np.abs(v.force_error))
     assert np.max(np.abs(v.force_error - v.force_error_linear)) < 1e-3 * scale
     assert math.isfinite(v.rho_measured)
+
+
+def test_robot_loop_verdicts_at_1khz_agree_with_the_sampled_model_for_the_papers_etas():
+    """Two independent models classify the paper's eta values the same way (k_e = 40 000)."""
+    from fti_analysis.parameters import DESIGN_POINTS
+
+    for name, dp in (("fig3_eta0.2", "fig3"), ("fig8", "fig8"), ("fig12_eta0.2", "fig11_12")):
+        d = DESIGN_POINTS[dp]
+        lin = cl.linearize(cl.operating_point(name))
+        for eta in d.etas:
+            ref = st.stability_verdict(eta, d.m, d.b, 40_000.0, d.lam, model="sampled")
+            assert cl.loop_verdict(lin, eta) == ref, (name, eta)
+
+
+def test_exact_eta_bound_matches_the_unit_circle_crossings_of_the_rank_one_update(lin8):
+    """Independent check of the scan + bisection: M(eta) = M0 + eta u v^T, so a pole
+    on z = e^{j theta} needs 1 = eta v^T (zI - M0)^{-1} u with eta real."""
+    from scipy.optimize import brentq
+
+    M0 = lin8.monodromy(0.0)
+    M1 = lin8.monodromy(1.0) - M0
+    U, sv, Vt = np.linalg.svd(M1)
+    assert sv[1] < 1e-8 * sv[0]  # rank one: (17) acts through one state
+    u, v = U[:, 0] * sv[0], Vt[0]
+
+    def g(th):
+        return v @ np.linalg.solve(np.exp(1j * th) * np.eye(14) - M0, u)
+
+    th = np.linspace(1e-4, np.pi, 20001)
+    im = np.array([g(t).imag for t in th])
+    etas = []
+    for i in np.flatnonzero(np.sign(im[1:]) != np.sign(im[:-1])):
+        t = brentq(lambda x: g(x).imag, th[i], th[i + 1], xtol=1e-14)
+        gr = g(t).real
+        if gr > 0:
+            etas.append(1.0 / gr)
+    gr = g(np.pi).real
+    if gr > 0:
+        etas.append(1.0 / gr)
+    assert cl.closed_loop_eta_bound(lin8) == pytest.approx(min(etas), rel=2e-6)
