@@ -5,6 +5,7 @@ costs more than the dynamics themselves when called a hundred thousand times per
 simulated run.  The simulator and the controller therefore call the generated
 functions directly with tuples of floats, through :func:`raw_functions`; any other
 object with the public ``terms``/``fkine`` methods (e.g. a test plant) is wrapped.
+The 3 x 3 solves on tuples here also serve :meth:`fti_analysis.arm.Arm.forward_dynamics`.
 """
 
 from __future__ import annotations
@@ -19,19 +20,14 @@ __all__ = ["raw_functions", "solve3", "inv3"]
 def raw_functions(arm) -> tuple[Callable, Callable]:
     """``(terms(q, qd) -> 24 floats, fkine(q) -> 3 floats)`` for ``arm``.
 
-    ``terms`` returns D (row major, 9), h (3), J (row major, 9), J' q' (3).
+    ``terms`` returns D (row major, 9), h (3), J (row major, 9), J' q' (3).  An
+    :class:`~fti_analysis.arm.Arm` gives its unchecked generated functions
+    (:meth:`~fti_analysis.arm.Arm.unchecked_functions`); any other object with
+    ``terms``/``fkine`` methods is wrapped (slower).
     """
-    f = getattr(arm, "_f", None)
-    p = getattr(arm, "_p", None)
-    if isinstance(f, dict) and "terms" in f and "fkine" in f and p is not None:
-        terms_raw, fkine_raw = f["terms"], f["fkine"]
-
-        def terms(q, qd):
-            return terms_raw(q, qd, p)
-
-        def fkine(q):
-            return fkine_raw(q, p)
-
+    unchecked = getattr(arm, "unchecked_functions", None)
+    if unchecked is not None:
+        terms, fkine = unchecked()
         terms.fast = fkine.fast = True
         return terms, fkine
 

@@ -22,6 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import puma560
+from ._fastarm import solve3
 from ._generated import puma560_arm3 as _cached
 from ._validation import as_finite, as_nonnegative
 from .puma560 import D4, GRAVITY, LINKS, DHLink
@@ -75,20 +76,6 @@ def _vec3(name: str, value: ArrayLike) -> tuple[float, float, float]:
 
 def _mat(flat: Sequence[float]) -> np.ndarray:
     return np.array(flat).reshape(3, 3)
-
-
-def _solve3(D: Sequence[float], b: Sequence[float]) -> np.ndarray:
-    """Solve the 3 x 3 system D x = b (D row-major, invertible) by the adjugate."""
-    a11, a12, a13, a21, a22, a23, a31, a32, a33 = D
-    b1, b2, b3 = b
-    c11 = a22 * a33 - a23 * a32
-    c12 = a23 * a31 - a21 * a33
-    c13 = a21 * a32 - a22 * a31
-    det = a11 * c11 + a12 * c12 + a13 * c13
-    x1 = (c11 * b1 + (a13 * a32 - a12 * a33) * b2 + (a12 * a23 - a13 * a22) * b3) / det
-    x2 = (c12 * b1 + (a11 * a33 - a13 * a31) * b2 + (a13 * a21 - a11 * a23) * b3) / det
-    x3 = (c13 * b1 + (a12 * a31 - a11 * a32) * b2 + (a11 * a22 - a12 * a21) * b3) / det
-    return np.array([x1, x2, x3])
 
 
 class Arm:
@@ -470,6 +457,38 @@ class Arm:
         out = np.array(self._f["terms"](_vec3("q", q), _vec3("qd", qd), self._p))
         return out[:9].reshape(3, 3), out[9:12], out[12:21].reshape(3, 3), out[21:]
 
+    def unchecked_functions(self) -> tuple[Callable[..., tuple], Callable[..., tuple]]:
+        """``(terms, fkine)`` on tuples of floats, without input checks, for hot loops.
+
+        :meth:`terms` validates its input and builds numpy arrays, which costs more
+        than the dynamics themselves when a simulation calls it every RK4 stage.  The
+        functions returned here call the generated code directly.
+
+        Returns
+        -------
+        terms : callable
+            ``terms(q, qd)`` -> 24 floats: D (row major, 9), h (3), J (row major, 9),
+            J' q' (3), for ``q``, ``qd`` tuples of 3 floats.
+        fkine : callable
+            ``fkine(q)`` -> the wrist-centre position as 3 floats.
+
+        Examples
+        --------
+        >>> arm = nominal_arm()
+        >>> terms, fkine = arm.unchecked_functions()
+        >>> len(terms((0.0, 0.5, -2.0), (0.0, 0.0, 0.0))), len(fkine((0.0, 0.5, -2.0)))
+        (24, 3)
+        """
+        terms_raw, fkine_raw, p = self._f["terms"], self._f["fkine"], self._p
+
+        def terms(q: tuple, qd: tuple) -> tuple:
+            return terms_raw(q, qd, p)
+
+        def fkine(q: tuple) -> tuple:
+            return fkine_raw(q, p)
+
+        return terms, fkine
+
     def forward_dynamics(
         self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, tau_ext: ArrayLike | None = None
     ) -> np.ndarray:
@@ -510,7 +529,7 @@ class Arm:
             b1 -= c * _sgn(qdv[0]) + v * qdv[0]
             b2 -= c * _sgn(qdv[1]) + v * qdv[1]
             b3 -= c * _sgn(qdv[2]) + v * qdv[2]
-        return _solve3(r[:9], (b1, b2, b3))
+        return np.array(solve3(r[:9], (b1, b2, b3)))
 
     # --- limits and inverse kinematics ----------------------------------------------
     def within_limits(self, q: ArrayLike) -> bool:
