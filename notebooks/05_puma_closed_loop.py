@@ -161,6 +161,46 @@ for r in rows:
 #   unstable for every η, as the digital model says.
 
 # %% [markdown]
+# ### The paper's update rates, classified on the robot loop
+#
+# The rule of `stability.stability_verdict` ("oscillatory": a force pole with damping
+# ratio below 0.2), applied to the robot loop's poles visible in the force error, at the
+# worst stiffness of each schedule.
+
+# %%
+from fti_analysis.parameters import DESIGN_POINTS  # noqa: E402
+
+ORDER = ("stable", "oscillatory", "unstable")
+print(
+    f"{'point':>13} {'eta':>5} | {'paper':>11} | {'200 Hz':>11} {'1 kHz':>11} | {'1-D sampled':>11}"
+)
+for name, dp in (("fig3_eta0.2", "fig3"), ("fig8", "fig8"), ("fig12_eta0.2", "fig11_12")):
+    d = DESIGN_POINTS[dp]
+    lins = {
+        T: [cl.linearize(cl.operating_point(name, T=T, ke=k)) for k in POINTS[name]]
+        for T in (0.005, 0.001)
+    }
+    for eta in d.etas:
+        robot = {
+            T: max((cl.loop_verdict(lin, eta) for lin in ls), key=ORDER.index)
+            for T, ls in lins.items()
+        }
+        ref = st.stability_verdict(eta, d.m, d.b, list(POINTS[name]), d.lam)
+        print(
+            f"{name:>13} {eta:5.2f} | {d.paper_verdict[eta]:>11} | {robot[0.005]:>11} "
+            f"{robot[0.001]:>11} | {ref:>11}"
+        )
+        assert robot[0.001] == ref
+
+# %% [markdown]
+# At 1 kHz the robot loop classifies every η the paper used exactly as the 1-D sampled
+# model does, and agrees with the paper except η = 0.8 (Fig. 11), which the paper calls
+# oscillatory and which is linearly unstable (the simulated oscillation is bounded by
+# contact loss).  At 200 Hz Fig. 8's η = 0.3 comes out lightly damped (ζ < 0.2), where
+# the paper shows a well-damped response — one more sign that the paper's traces are
+# not those of a 200 Hz controller with these gains.
+
+# %% [markdown]
 # ## The bound against the controller period (λ = 5 ms fixed)
 
 # %%
@@ -197,9 +237,21 @@ print(
     np.round([float(st.exact_eta_bound(1, 440, k, 0.005)) for k in kes], 4),
 )
 
+# %%
+bs = [100.0, 200.0, 400.0, 600.0, 800.0, 1000.0]
+sw = cl.closed_loop_sweep(cl.operating_point("fig8"), "b", bs, eta_bound=True)
+print("b             :", bs)
+print("robot, 1 kHz  :", np.round(sw.eta_star, 4))
+print("1-D sampled   :", np.round([float(st.exact_eta_bound(1, b, 4e4, 0.005)) for b in bs], 4))
+print("Taylor (32)   :", np.round([float(st.taylor_eta_bound(1, b, 0.005)) for b in bs], 4))
+
 # %% [markdown]
 # At 1 kHz the bound grows with $k_e$ like the sampled model's; at 200 Hz it falls with
 # $k_e$ — a stiff wall is where the paper's 200 Hz controller runs out of margin.
+# Against the damping, the robot loop's bound falls faster than the sampled model's at
+# small $b$: for the under-damped $b = 100$ ($< 2\sqrt{k_e m} = 400$) it is 0.254,
+# **below** the Taylor bound 0.333 (validated in the simulator below), so (32) is not a
+# safe bound for an under-damped design on the real loop.
 #
 # ## The time-delay controller's own stability, Eq. (48)
 #
@@ -267,6 +319,7 @@ CASES = [
     ("fig8", {"T": 0.005}),
     ("fig8", {"T": 0.005, "ke": 80_000.0}),
     ("fig8", {"dhat_scale": 2.0}),
+    ("fig8", {"b": 100.0}),
 ]
 print(
     f"{'case':>30} {'eta':>6} | {'rho':>7} {'rho_f':>7} {'sim':>7} {'|diff| %':>8} | predicted  simulated"

@@ -188,6 +188,7 @@ CASES = [
     ("fig8", {"T": 0.005}),
     ("fig8", {"T": 0.005, "ke": 80_000.0}),
     ("fig8", {"dhat_scale": 2.0}),
+    ("fig8", {"b": 100.0}),
 ]
 
 
@@ -222,6 +223,15 @@ def test_validate_linear_trajectory_tracks_the_simulation(op8, lin8):
     scale = np.max(np.abs(v.force_error))
     assert np.max(np.abs(v.force_error - v.force_error_linear)) < 1e-3 * scale
     assert math.isfinite(v.rho_measured)
+
+
+def test_underdamped_robot_loop_bound_is_below_the_taylor_bound():
+    """b = 100 < 2 sqrt(ke m): eta* of the robot loop at 1 kHz < b lam / (b lam + m)."""
+    lin = cl.linearize(cl.operating_point("fig8", b=100.0))
+    eta_star = cl.closed_loop_eta_bound(lin)
+    taylor = st.taylor_eta_bound(1.0, 100.0, 0.005)
+    assert eta_star < 0.8 * taylor
+    assert cl.loop_verdict(lin, 0.95 * taylor) == "unstable"
 
 
 def test_robot_loop_verdicts_at_1khz_agree_with_the_sampled_model_for_the_papers_etas():
