@@ -13,7 +13,9 @@ Metrics used (force error ``e = fd - fe``):
 * ``rings``: reversals of e between +1 N and -1 N within 0.5 s after first contact
   (0 for a non-oscillatory impact);
 * ``osc(t0, t1)``: half the peak-to-peak of e in a window;
-* ``mean_err(window)``: mean of e on a crack/burr flank.
+* ``mean_err(window)``: mean of e on a crack/burr flank;
+* ``wall_gap``: the largest ``|x - x_e(z)|`` from 0.5 s after first contact on, and
+  whether contact held all that time (position tracking, Figs. 4, 5, 9).
 """
 
 from __future__ import annotations
@@ -32,6 +34,7 @@ __all__ = [
     "rms_window",
     "osc_window",
     "rings",
+    "wall_gap",
     "evaluate_claims",
     "claims_markdown",
     "write_readme_table",
@@ -137,6 +140,38 @@ def _tc(res: SimulationResult) -> float:
     return float(res.metrics["t_contact"])
 
 
+def wall_gap(res: SimulationResult, settle: float = 0.5) -> tuple[float, bool]:
+    """Largest ``|x - x_e(z)|`` (m) from ``settle`` s after first contact, and contact held.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fti_analysis.simulate import SimulationResult
+    >>> t = np.arange(4.0); X = np.zeros((4, 3)); X[:, 0] = [0.0, 1.0, 1.002, 0.999]
+    >>> r = SimulationResult(t, X, X, X, X, t, t, t, t > 0, X, np.ones(4), t, {},
+    ...                      metrics={"t_contact": 1.0})
+    >>> gap, held = wall_gap(r)
+    >>> round(gap, 6), held
+    (0.002, True)
+    """
+    w = res.t >= _tc(res) + settle
+    return float(np.max(np.abs(res.X[w, 0] - res.xe[w]))), bool(np.all(res.contact[w]))
+
+
+def _position_claim(figure: str, claim: str, res: SimulationResult, variation: float) -> Claim:
+    gap, held = wall_gap(res)
+    return _claim(
+        figure,
+        claim,
+        "from 0.5 s after first contact: contact never lost and |x - xe(z)| <= 1 mm "
+        f"while the wall moves {variation * 1e3:.0f} mm",
+        f"max |x - xe| = {gap * 1e3:.2f} mm; contact {'held' if held else 'lost'}",
+        held and gap <= 1e-3,
+        "",
+        {"gap": gap, "held": held},
+    )
+
+
 def _claim(figure, claim, metric, measured, passed, why_not, values) -> Claim:
     verdict = "reproduced" if passed else f"not reproduced: {why_not}"
     return Claim(figure, claim, metric, measured, bool(passed), verdict, values)
@@ -154,7 +189,7 @@ def evaluate_claims(results: dict | None = None) -> list[Claim]:
     -------
     list of Claim
     """
-    from .scenarios import run
+    from .scenarios import run, scenario
     from .stability import exact_eta_bound
 
     R = {} if results is None else results
@@ -240,6 +275,42 @@ def evaluate_claims(results: dict | None = None) -> list[Claim]:
         )
     )
 
+    # Fig. 4: the same eta = 0.05 run against one with a constant stiffness
+    f4 = f3["0.05"]
+    key = "fig3_eta0.05@ke40000"
+    if key not in R:
+        R[key] = run("fig3_eta0.05", T=f4.params["T"], stiffness="40000")
+    w = f4.t >= _tc(f4) + 0.5
+    dke = float(np.max(np.abs(f4.fe[w] - R[key].fe[w])))
+    out.append(
+        _claim(
+            "Fig. 4",
+            "no force overshoots due to the changes of environment stiffness (50)",
+            "from 0.5 s after contact, max |fe(ke (50)) - fe(ke = 40 000 N/m constant)| "
+            "< 1 N (5 % of fd), eta = 0.05",
+            f"{dke:.2f} N",
+            dke < 1.0,
+            "the varying stiffness moves the force",
+            {"max_dfe": dke},
+        )
+    )
+    out.append(
+        _position_claim(
+            "Fig. 4",
+            "position tracking on x (eta = 0.05): the tool follows the unknown sinusoidal wall",
+            f4,
+            scenario("fig3_eta0.05").depth,
+        )
+    )
+    out.append(
+        _position_claim(
+            "Fig. 5",
+            "position tracking over the triangular crack with the adaptive law (eta = 0.3)",
+            R["fig8"],
+            scenario("fig8").depth,
+        )
+    )
+
     # Fig. 6
     f6 = [R[f"fig6_dxe{d}"] for d in ("0.03", "0.06", "0.1")]
     tcs = [r.metrics["t_contact"] for r in f6]
@@ -305,6 +376,16 @@ def evaluate_claims(results: dict | None = None) -> list[Claim]:
             all(abs(v) < 1.0 for v in m8) and all(x < 0.3 * y for x, y in zip(r8, r7, strict=True)),
             "",
             {"mean_err_flanks": m8, "rms_flanks": r8},
+        )
+    )
+
+    # Fig. 9
+    out.append(
+        _position_claim(
+            "Fig. 9",
+            "position tracking on the burr (eta = 0.2): the tool rides over the burr",
+            R["fig12_eta0.2"],
+            scenario("fig12_eta0.2").depth,
         )
     )
 

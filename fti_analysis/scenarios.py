@@ -49,7 +49,15 @@ from .controllers import (
     ImpedanceGains,
     TravelReference,
 )
-from .environment import KE_BURR, KE_CRACK, KE_FIG2, KE_FIG3, Environment, Wall
+from .environment import (
+    KE_BURR,
+    KE_CRACK,
+    KE_FIG2,
+    KE_FIG3,
+    Environment,
+    StepStiffness,
+    Wall,
+)
 from .simulate import SimulationResult, force_metrics, simulate
 
 __all__ = [
@@ -98,7 +106,8 @@ class Scenario:
     dxe : float
         Inaccuracy of the environment position, ``x_e' = x_e + dxe`` (m), Sec. IV.
     stiffness : str
-        ``"49"``, ``"50"``, ``"51"`` or ``"52"``: the schedule's equation number.
+        ``"49"``, ``"50"``, ``"51"`` or ``"52"``: the schedule's equation number;
+        ``"40000"``: a constant 40 000 N/m, for comparisons.
     shape : str
         Wall profile (``"flat"``, ``"sine"``, ``"crack"``, ``"burr"``).
     depth : float
@@ -164,7 +173,15 @@ def _z_ref(t: float, z_start: float) -> float:
     return TravelReference(xe_est=0.0, y=0.0, z0=z_start, v=-V_TRAVEL, t_start=T_TRAVEL).z_at(t)
 
 
-_KE = {"49": KE_FIG2, "50": KE_FIG3, "51": KE_CRACK, "52": KE_BURR}
+#: Stiffness schedules by equation number; "40000" is a constant 40 000 N/m (the mean of
+#: (50) and (52)), used to separate the effect of a varying stiffness (Fig. 4's claim).
+_KE = {
+    "49": KE_FIG2,
+    "50": KE_FIG3,
+    "51": KE_CRACK,
+    "52": KE_BURR,
+    "40000": StepStiffness(values=(40_000.0,), switch_times=()),
+}
 
 _G_FIG2 = ImpedanceGains(b=(500, 40, 500), k=(300, 100, 300), k_contact=(0, 100, 100))
 _G_FIG3 = ImpedanceGains(b=(600, 20, 20), k=(500, 100, 100), k_contact=(0, 100, 100))

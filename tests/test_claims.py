@@ -32,9 +32,13 @@ REPRODUCED = [
     ("Fig. 3", "quite oscillatory"),
     ("Fig. 3", "gives the best"),
     ("Fig. 3", "initial impact overshoot"),
+    ("Fig. 4", "no force overshoots"),
+    ("Fig. 4", "sinusoidal wall"),
+    ("Fig. 5", "triangular crack"),
     ("Fig. 6", "shorter contact time"),
     ("Fig. 7", "8.8 N"),
     ("Fig. 8", "adaptive law"),
+    ("Fig. 9", "rides over the burr"),
     ("Fig. 10", "chatters"),
     ("Fig. 10", "large force error"),
     ("Fig. 11", "both oscillate"),
@@ -96,3 +100,18 @@ def test_readme_claims_section_is_the_generated_table(shared):
     start, end = "<!-- claims:start -->\n", "\n<!-- claims:end -->"
     section = text[text.index(start) + len(start) : text.index(end)]
     assert section == claims_markdown(shared[0])
+
+
+def test_position_tracking_gap_is_the_penetration_fd_over_ke_independently(shared):
+    # On the flat part before the crack the tool presses fd = 20 N into ke = 40 000 N/m:
+    # x - xe = fd/ke = 0.5 mm (Eq. (15) at steady state), well inside the 1 mm threshold.
+    res = shared[1]["fig8"]
+    w = (res.t >= 2.0) & (res.t < 2.9)
+    assert (res.X[w, 0] - res.xe[w]).mean() == pytest.approx(20.0 / 40_000.0, rel=0.02)
+
+
+def test_fig4_constant_stiffness_twin_really_differs_but_by_less_than_1n(shared):
+    # The twin run is not the same run: the varying stiffness (50) does move the force,
+    # by ke-driven changes only, and they stay small because K = 0 in contact.
+    c = _claim(shared[0], "Fig. 4", "no force overshoots")
+    assert 0.0 < c.values["max_dfe"] < 1.0
