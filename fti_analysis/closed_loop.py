@@ -1015,6 +1015,8 @@ def validate(
     constant k_e, no travel) starts at rest with the wrist centre ``dx`` deeper in
     the wall than the equilibrium and the time-delay controller's torque memory at
     the holding torque -- a perturbation of the fixed point in the q states only.
+    (If an unstable run leaves the wall, the free-space law of (41) takes over with
+    K = 0 along x; the fit stops at the first sample without contact.)
     The force error f_d - f_e at the adaptation samples (every λ, where the
     λ-periodic loop is time invariant) is fitted, after ``skip`` seconds and until
     it first exceeds ``limit`` N (beyond that contact nonlinearity sets in), by an
