@@ -64,7 +64,7 @@ print(
 )
 z = lin8.poles()
 print("poles per lambda, |z|:", np.round(np.abs(z), 4))
-print("visible in the force error:", np.round(lin8.force_poles(), 4))
+print("visible in the force error:", np.round(lin8.force_poles(), 3))
 print(f"spectral radius at eta = 0.3: {lin8.spectral_radius():.5f}")
 assert lin8.spectral_radius() < 1
 
@@ -123,8 +123,8 @@ head = f"{'point':>13} {'b':>4} {'ke':>6} | {'200 Hz':>7} {'1 kHz':>7} {'10 kHz'
 print(head)
 for r in rows:
     print(
-        f"{r['point']:>13} {r['b']:4.0f} {r['ke']:6.0f} | {r['200 Hz']:7.4f} {r['1 kHz']:7.4f} "
-        f"{r['10 kHz']:7.4f} | {r['taylor']:7.4f} {r['sampled']:7.4f} {r['digital']:7.4f}"
+        f"{r['point']:>13} {r['b']:4.0f} {r['ke']:6.0f} | {r['200 Hz']:7.3f} {r['1 kHz']:7.3f} "
+        f"{r['10 kHz']:7.3f} | {r['taylor']:7.4f} {r['sampled']:7.4f} {r['digital']:7.4f}"
     )
 fast_vs_sampled = [r["10 kHz"] / r["sampled"] - 1 for r in rows]
 fast_vs_taylor = [r["10 kHz"] / r["taylor"] - 1 for r in rows]
@@ -215,7 +215,7 @@ for name, kes in POINTS.items():
     print(
         name,
         "eta* vs 1/T (Hz):",
-        {round(1 / T): round(float(e), 4) for T, e in zip(Ts, sw.eta_star, strict=True)},
+        {round(1 / T): round(float(e), 3) for T, e in zip(Ts, sw.eta_star, strict=True)},
     )
     assert abs(sw.eta_star[-1] / ref - 1) < 0.015
 ax.set_xlabel("controller rate 1/T (Hz)")
@@ -231,19 +231,19 @@ plt.show()
 kes = [1e4, 2e4, 4e4, 8e4, 1.6e5, 3.2e5]
 for T in (0.001, 0.005):
     sw = cl.closed_loop_sweep(cl.operating_point("fig8", T=T), "ke", kes, eta_bound=True)
-    print(f"Fig. 8, T = {T * 1e3:g} ms: eta* =", np.round(sw.eta_star, 4))
+    print(f"Fig. 8, T = {T * 1e3:g} ms: eta* =", np.round(sw.eta_star, 3))
 print(
     "1-D sampled:           eta* =",
-    np.round([float(st.exact_eta_bound(1, 440, k, 0.005)) for k in kes], 4),
+    np.round([float(st.exact_eta_bound(1, 440, k, 0.005)) for k in kes], 3),
 )
 
 # %%
 bs = [100.0, 200.0, 400.0, 600.0, 800.0, 1000.0]
 sw = cl.closed_loop_sweep(cl.operating_point("fig8"), "b", bs, eta_bound=True)
 print("b             :", bs)
-print("robot, 1 kHz  :", np.round(sw.eta_star, 4))
-print("1-D sampled   :", np.round([float(st.exact_eta_bound(1, b, 4e4, 0.005)) for b in bs], 4))
-print("Taylor (32)   :", np.round([float(st.taylor_eta_bound(1, b, 0.005)) for b in bs], 4))
+print("robot, 1 kHz  :", np.round(sw.eta_star, 3))
+print("1-D sampled   :", np.round([float(st.exact_eta_bound(1, b, 4e4, 0.005)) for b in bs], 3))
+print("Taylor (32)   :", np.round([float(st.taylor_eta_bound(1, b, 0.005)) for b in bs], 3))
 
 # %% [markdown]
 # At 1 kHz the bound grows with $k_e$ like the sampled model's; at 200 Hz it falls with
@@ -285,7 +285,7 @@ s48 = cl.tdc_eigenvalues(op8.q).stable_scales[1]
 for T in (0.001, 0.005):
     sw = cl.closed_loop_sweep(cl.operating_point("fig8", T=T), "dhat_scale", scales, eta_bound=True)
     print(f"T = {T * 1e3:g} ms, D^ = s D_nominal, s = {scales}")
-    print("   eta*          :", np.round(sw.eta_star, 4))
+    print("   eta*          :", np.round(sw.eta_star, 3))
     print("   rho at eta=0.3:", np.round(sw.rho, 4))
 print(f"(48) alone allows s < {s48:.4f}")
 for T, grid in ((0.001, np.linspace(2.25, 2.5, 11)), (0.005, np.linspace(1.0, 1.5, 11))):
@@ -335,8 +335,8 @@ for name, kw in CASES:
         examples[(label, f)] = v
         verdict = lambda s: "stable" if s else "unstable"  # noqa: E731
         print(
-            f"{label:>30} {v.eta:6.4f} | {v.rho:7.5f} {v.rho_force:7.5f} {v.rho_measured:7.5f} "
-            f"{abs(100 * v.rel_diff):7.4f} | {verdict(v.predicted_stable):>9}  {verdict(v.simulated_stable):>9}"
+            f"{label:>30} {v.eta:6.3f} | {v.rho:7.4f} {v.rho_force:7.4f} {v.rho_measured:7.4f} "
+            f"{abs(100 * v.rel_diff):8.3f} | {verdict(v.predicted_stable):>9}  {verdict(v.simulated_stable):>9}"
         )
         assert abs(v.rel_diff) < 0.05  # the issue's tolerance (found: ~1e-5)
         assert v.predicted_stable == v.simulated_stable == (f < 1)
@@ -364,7 +364,7 @@ for name in POINTS:
     for f in (0.9, 1.1):
         v = cl.validate(op, f * eta_star, lin=lin, coulomb=True, dx=2e-5, duration=2.0)
         print(
-            f"{name:>13} eta = {v.eta:.4f}: predicted {'stable' if v.predicted_stable else 'unstable':>8}, "
+            f"{name:>13} eta = {v.eta:.3f}: predicted {'stable' if v.predicted_stable else 'unstable':>8}, "
             f"contact kept {v.contact_kept}, final |fd - fe| <= {v.final_amplitude:.2f} N"
         )
         assert v.predicted_stable == v.simulated_stable == (f < 1)
