@@ -5,11 +5,18 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-__all__ = ["as_positive", "as_nonnegative", "as_finite", "scalar_or_array"]
+__all__ = [
+    "as_positive",
+    "as_nonnegative",
+    "as_finite",
+    "as_count",
+    "samples_per_period",
+    "scalar_or_array",
+]
 
 
 def _as_real_array(name: str, value: ArrayLike) -> np.ndarray:
-    if isinstance(value, bool | np.bool_):
+    if isinstance(value, bool | np.bool_ | str | bytes):
         raise TypeError(f"{name} must be a real number, got {value!r}")
     try:
         arr = np.asarray(value, dtype=float)
@@ -44,3 +51,34 @@ def as_nonnegative(name: str, value: ArrayLike) -> np.ndarray:
 def scalar_or_array(arr: np.ndarray) -> float | np.ndarray:
     """Return a Python float for 0-d arrays, the array otherwise."""
     return float(arr) if arr.ndim == 0 else arr
+
+
+def as_count(name: str, value: object, minimum: int = 1) -> int:
+    """Return ``value`` as an int >= ``minimum``, or raise naming ``name``.
+
+    Integral floats (``3.0``) are accepted; ``2.7``, NaN, booleans and strings are not.
+    """
+    if isinstance(value, bool | np.bool_) or not isinstance(
+        value, int | float | np.integer | np.floating
+    ):
+        raise TypeError(f"{name} must be an integer, got {value!r}")
+    if not np.isfinite(value) or int(value) != value:
+        raise ValueError(f"{name} must be an integer, got {value!r}")
+    if int(value) < minimum:
+        raise ValueError(f"{name} must be >= {minimum}, got {value!r}")
+    return int(value)
+
+
+def samples_per_period(T: float, lam: float) -> int:
+    """The number n of controller periods T in one adaptation period λ = n T.
+
+    Raises ValueError naming ``T`` or ``lam`` unless both are finite and positive and λ is
+    an integer multiple of T (to 1e-9 relative).
+    """
+    T_ = float(as_positive("T", T))
+    lam_ = float(as_positive("lam", lam))
+    ratio = lam_ / T_
+    n = int(round(ratio))
+    if n < 1 or abs(ratio - n) > 1e-9 * ratio:
+        raise ValueError(f"lam must be an integer multiple of T, got lam={lam!r}, T={T!r}")
+    return n
