@@ -24,7 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import _quasipoly, _sampled
-from ._validation import as_nonnegative, as_positive, scalar_or_array
+from ._validation import as_count, as_finite, as_nonnegative, as_positive, scalar_or_array
 
 __all__ = [
     "taylor_eta_bound",
@@ -455,15 +455,24 @@ class StablePeriods:
         The update rate.
     model : str
         The discrete model.
+    truncated_low, truncated_high : bool
+        True when the loop is still stable at the lower / upper end of the search
+        range: that end of the first / last interval is the range's end, not a
+        stability boundary.
     """
 
     intervals: tuple[tuple[float, float], ...]
     eta: float
     model: str
+    truncated_low: bool = False
+    truncated_high: bool = False
 
     @property
     def largest(self) -> float:
-        """The largest stable period (upper end of the last interval); 0.0 if none."""
+        """The largest stable period (upper end of the last interval); 0.0 if none.
+
+        Check :attr:`truncated_high`: when True this is the end of the search range.
+        """
         return self.intervals[-1][1] if self.intervals else 0.0
 
 
@@ -497,7 +506,8 @@ def stable_periods(
     lam_range : (float, float)
         Search range of λ in seconds.
     num : int
-        Grid points; intervals narrower than the grid spacing may be missed.
+        Grid points, an integer >= 3; intervals narrower than the grid spacing may be
+        missed.
 
     Returns
     -------
@@ -529,7 +539,7 @@ def stable_periods(
         P0, P1 = _sampled.bilinear_polynomials(b_ * lam / m_, ke_ * lam * lam / m_, model)
         return np.all(_sampled.hurwitz_cubic(P0 + eta_ * P1), axis=-1)
 
-    grid = np.geomspace(lo, hi, int(num))
+    grid = np.geomspace(lo, hi, as_count("num", num, minimum=3))
     ok = stable(grid)
 
     def edge(a, c):  # a, c adjacent grid points with stable(a) != stable(c)
@@ -555,7 +565,11 @@ def stable_periods(
     if start is not None:
         intervals.append((start, grid[-1]))
     return StablePeriods(
-        intervals=tuple((float(a), float(c)) for a, c in intervals), eta=eta_, model=model
+        intervals=tuple((float(a), float(c)) for a, c in intervals),
+        eta=eta_,
+        model=model,
+        truncated_low=bool(ok[0]),
+        truncated_high=bool(ok[-1]),
     )
 
 
@@ -672,8 +686,12 @@ def quasipolynomial_roots(
     band_ = 10 * 2 * np.pi / lam_ if band is None else float(as_positive("band", band))
     beta, kappa = b_ * lam_ / m_, ke_ * lam_ * lam_ / m_
     rs = _quasipoly.find_roots(beta, kappa, eta_, band_ * lam_)
-    roots = rs.roots / lam_
-    roots = roots[np.argsort(-roots.real, kind="stable")]
+    # Real parts below rounding (|Re| < 1e-12 |s|, dimensionless) are exactly zero: at
+    # eta = 0 the chain roots sit on the imaginary axis and their computed real parts
+    # are noise of either sign.  Ties sort by smallest |Im s|, so "rightmost" is stable.
+    r = rs.roots
+    r = np.where(np.abs(r.real) < 1e-12 * (1.0 + np.abs(r)), 0.0, r.real) + 1j * r.imag
+    roots = r[np.lexsort((np.abs(r.imag), -r.real))] / lam_
     return QuasiPolynomialRoots(
         roots=roots,
         count=rs.count,
@@ -714,7 +732,7 @@ def chain_root_estimate(
     Raises
     ------
     ValueError
-        If a parameter is out of range or NaN, or n holds 0.
+        If a parameter is out of range or NaN, or n holds 0 or a non-integer.
 
     Examples
     --------
@@ -722,7 +740,9 @@ def chain_root_estimate(
     >>> round(float(s1.real), 2)   # 1/s, growth rate of the 200 Hz mode
     0.84
     """
-    n_ = np.asarray(n)
+    n_ = as_finite("n", n)
+    if np.any(n_ != np.round(n_)):
+        raise ValueError(f"n must hold integers, got {n!r}")
     if np.any(n_ == 0):
         raise ValueError(f"n must be non-zero, got {n!r}")
     eta_ = float(as_nonnegative("eta", eta))

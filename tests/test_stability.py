@@ -408,3 +408,33 @@ def test_unknown_model_and_bad_chart_axes_are_rejected():
         stability_chart([0.0, 1.0], [1.0])
     with pytest.raises(ValueError, match="kappa"):
         stability_chart([1.0], [float("nan")])
+
+
+@pytest.mark.parametrize("num", [0, 2, 2.7, float("nan")])
+def test_stable_periods_rejects_bad_grid_size_naming_num(num):
+    with pytest.raises((ValueError, TypeError), match="num"):
+        stable_periods(0.2, 1.0, 600.0, 40_000.0, num=num)
+
+
+def test_stable_periods_flags_an_interval_cut_by_the_search_range():
+    # Fig. 3, digital: stable for 0.375 ms < T < 2m/b = 3.333 ms.  A range ending at 2 ms
+    # cuts the interval: the end reported is the range's end, and the flag says so.
+    cut = stable_periods(0.2, 1.0, 600.0, 40_000.0, lam_range=(1e-4, 2e-3))
+    assert cut.truncated_high and not cut.truncated_low
+    assert cut.largest == pytest.approx(2e-3)
+    full = stable_periods(0.2, 1.0, 600.0, 40_000.0)
+    assert not full.truncated_high and not full.truncated_low
+    assert full.largest == pytest.approx(2.0 / 600.0, rel=1e-8)
+
+
+@pytest.mark.parametrize("n", [0.5, float("nan"), [1, 0]])
+def test_chain_root_estimate_rejects_non_integer_or_zero_n(n):
+    with pytest.raises(ValueError, match="n must"):
+        chain_root_estimate(n, 0.2, 1.0, 600.0, 40_000.0, 0.005)
+
+
+def test_public_functions_reject_strings_naming_the_parameter():
+    with pytest.raises(TypeError, match="m must be a real number"):
+        taylor_eta_bound("1", 600.0, 0.005)
+    with pytest.raises(TypeError, match="ke"):
+        exact_eta_bound(1.0, 600.0, "40000", 0.005)
