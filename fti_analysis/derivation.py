@@ -59,6 +59,14 @@ __all__ = [
     "derivation_steps",
 ]
 
+
+def _require(condition: object, what: str, *detail: object) -> None:
+    """Raise if a step of the derivation does not check out (never stripped by ``-O``)."""
+    if not condition:
+        extra = f" ({detail[0]!r})" if detail else ""
+        raise RuntimeError(f"{__name__}: derivation check failed: {what}{extra}")
+
+
 # --- Symbols, declared once ---------------------------------------------------------------
 t = sp.Symbol("t", real=True)
 s = sp.Symbol("s")
@@ -296,7 +304,10 @@ def eq16() -> DerivedEquation:
     """
     base = eq14().equation
     lhs = m * ep(t).diff(t, 2) + b * (ep(t).diff(t) + Omega(t))
-    assert sp.expand(lhs - base.lhs - b * Omega(t)) == 0
+    _require(
+        sp.expand(lhs - base.lhs - b * Omega(t)) == 0,
+        "sp.expand(lhs - base.lhs - b * Omega(t)) == 0",
+    )
     return DerivedEquation("(16)", sp.Eq(lhs, base.rhs), note="(14) plus b*Omega(t)")
 
 
@@ -485,14 +496,17 @@ def eq22(k_samples: int | None = None) -> DerivedEquation:
         )
     closed = _series_symbolic()
     # Induction.  Base: k = 2 gives the identity.
-    assert sp.expand(closed.subs(k, 2).doit() - b * Omega(t - lam)) == 0
+    _require(
+        sp.expand(closed.subs(k, 2).doit() - b * Omega(t - lam)) == 0,
+        "sp.expand(closed.subs(k, 2).doit() - b * Omega(t - lam)) == 0",
+    )
     # Step: closed(k+1) - closed(k) = b(Ω(t-kλ) - Ω(t-(k-1)λ)) + η ε(t-kλ), zero by (17)
     # applied at τ = t - (k-1)λ.
     step = sp.expand(difference_delta(closed, k))
     rec = _recursion()
     tau = sp.expand(t - (k - 1) * lam)
     step = sp.expand(step.subs(Omega(tau), rec(tau) / b))
-    assert step == 0, step
+    _require(step == 0, "step == 0", step)
     return DerivedEquation(
         "(22)",
         sp.Eq(b * Omega(t - lam), closed),
@@ -523,17 +537,20 @@ def eq23(k_samples: int | None = None) -> DerivedEquation:
     res = sp.expand(
         res.replace(Omega, lambda arg: 0 if sp.expand(arg - start) == 0 else Omega(arg))
     )
-    assert not res.has(Omega)  # initial Ω(t - (k-1)λ) is zero
+    _require(not res.has(Omega), "not res.has(Omega)")  # initial Ω(t - (k-1)λ) is zero
     if k_samples is None:
         # merge η k_e ε(t - λ) into the sum over i = 2..k-1
         from sympy.simplify.simplify import sum_combine
 
         first = sp.Sum(eps(t - i * lam), (i, 1, 1))
         rest = [tm for tm in sp.Add.make_args(res) if tm.has(sp.Sum)]
-        assert len(rest) == 1
+        _require(len(rest) == 1, "len(rest) == 1")
         coeff, tail = rest[0].as_independent(sp.Sum)
         merged = sum_combine([first, tail])
-        assert isinstance(merged, sp.Sum) and merged.limits[0][1:] == (1, k - 1)
+        _require(
+            isinstance(merged, sp.Sum) and merged.limits[0][1:] == (1, k - 1),
+            "isinstance(merged, sp.Sum) and merged.limits[0][1:] == (1, k - 1)",
+        )
         res = sp.expand(res - rest[0] - coeff * eps(t - lam)) + coeff * merged
     return DerivedEquation(
         "(23)",
@@ -600,7 +617,10 @@ def eq25(k_samples: int | None = None) -> DerivedEquation:
     res = sp.expand(res)
     a_coeff = res.coeff(eps(s))
     b_coeff = res.coeff(E(s))
-    assert sp.expand(res - a_coeff * eps(s) - b_coeff * E(s)) == 0
+    _require(
+        sp.expand(res - a_coeff * eps(s) - b_coeff * E(s)) == 0,
+        "sp.expand(res - a_coeff * eps(s) - b_coeff * E(s)) == 0",
+    )
     ratio = -b_coeff / a_coeff
     return DerivedEquation(
         "(25)",
@@ -648,10 +668,10 @@ def eq27() -> DerivedEquation:
     term = sp.exp(-lam * s * n)
     ratio_q = sp.exp(sp.expand(sp.log(term.subs(n, n + 1) / term), force=True))
     first = term.subs(n, 1)
-    assert sp.expand(first - ratio_q) == 0  # term = q**n
+    _require(sp.expand(first - ratio_q) == 0, "sp.expand(first - ratio_q) == 0")  # term = q**n
     q = sp.Dummy("q")
     summed = sp.Sum(q**n, (n, 1, sp.oo)).doit()
-    assert isinstance(summed, sp.Piecewise)
+    _require(isinstance(summed, sp.Piecewise), "isinstance(summed, sp.Piecewise)")
     value, cond = summed.args[0]
     value = value.subs(q, ratio_q)
     cond = cond.subs(q, ratio_q)  # |e^{-λs}| < 1
@@ -681,10 +701,13 @@ def eq28() -> DerivedEquation:
     char = eq26().equation.lhs
     total = eq27()
     sums = list(char.atoms(sp.Sum))
-    assert len(sums) == 1
+    _require(len(sums) == 1, "len(sums) == 1")
     (idx, lo, hi) = sums[0].limits[0]
     infinite = sp.Sum(sums[0].function.subs(idx, n), (n, lo, sp.oo))
-    assert infinite == total.equation.lhs and hi == k - 1
+    _require(
+        infinite == total.equation.lhs and hi == k - 1,
+        "infinite == total.equation.lhs and hi == k - 1",
+    )
     char_inf = char.subs(sums[0], total.equation.rhs)
     return DerivedEquation(
         "(28)",
@@ -721,12 +744,15 @@ def quasi_polynomial() -> sp.Expr:
     char_z = char.subs(zs, z)
     num, den = sp.fraction(sp.together(char_z))
     scale = sp.Poly(den, z).LC() / -1  # den = scale*(z - 1)*(-1)  -> normalise to 1 - z
-    assert sp.expand(den - scale * (1 - z)) == 0
+    _require(sp.expand(den - scale * (1 - z)) == 0, "sp.expand(den - scale * (1 - z)) == 0")
     num = sp.Poly(sp.expand(num / scale), z)
     c0, c1 = num.coeff_monomial(1), num.coeff_monomial(z)
-    assert num.degree() == 1
+    _require(num.degree() == 1, "num.degree() == 1")
     qp = c0 * (1 - zs) + sp.factor(c0 + c1) * zs
-    assert sp.expand(qp - num.as_expr().subs(z, zs)) == 0
+    _require(
+        sp.expand(qp - num.as_expr().subs(z, zs)) == 0,
+        "sp.expand(qp - num.as_expr().subs(z, zs)) == 0",
+    )
     return qp
 
 
@@ -749,11 +775,14 @@ def taylor_polynomial() -> sp.Expr:
     taylor = zs.series(s, 0, 2).removeO()  # 1 - λs
     approx = char.subs(zs, taylor)
     num, den = sp.fraction(sp.together(approx))
-    assert sp.expand(den - lam * s) == 0
+    _require(sp.expand(den - lam * s) == 0, "sp.expand(den - lam * s) == 0")
     poly = sp.Poly(sp.expand(num), s)
     cubic = sum((sp.factor(c) * s**p for (p,), c in poly.terms()), sp.S.Zero)
     # the same cubic from the cleared quasi-polynomial
-    assert sp.expand(quasi_polynomial().subs(zs, taylor) - cubic) == 0
+    _require(
+        sp.expand(quasi_polynomial().subs(zs, taylor) - cubic) == 0,
+        "sp.expand(quasi_polynomial().subs(zs, taylor) - cubic) == 0",
+    )
     return cubic
 
 
@@ -801,7 +830,10 @@ def eq31() -> DerivedEquation:
         (c_1 > 0, c_0 > 0) with c_1, c_0 the s¹ and s⁰ entries of (30).
     """
     conds = routh_conditions(taylor_polynomial().subs(eta, eta_real), s)
-    assert conds[0] == sp.S.true and conds[1] == sp.S.true  # λm > 0, bλ > 0
+    _require(
+        conds[0] == sp.S.true and conds[1] == sp.S.true,
+        "conds[0] == sp.S.true and conds[1] == sp.S.true",
+    )  # λm > 0, bλ > 0
     return DerivedEquation(
         "(31)",
         tuple(conds[2:]),
@@ -849,7 +881,7 @@ def eta_bound_expr() -> sp.Expr:
     """
     sol = eq32().equation
     uppers = [a.rhs for a in sol.args if isinstance(a, sp.StrictLessThan) and a.rhs != 0]
-    assert len(uppers) == 1
+    _require(len(uppers) == 1, "len(uppers) == 1")
     return uppers[0]
 
 
@@ -875,11 +907,11 @@ def taylor_crossing_frequency() -> sp.Expr:
 
     at_bound = taylor_polynomial().subs(eta, eta_bound_expr())
     table = routh_table(at_bound, s)
-    assert len(table.auxiliary) == 1
+    _require(len(table.auxiliary) == 1, "len(table.auxiliary) == 1")
     aux = table.auxiliary[0][1]
     w = sp.Symbol("omega", positive=True)
     sols = sp.solve(sp.expand(aux.subs(s, sp.I * w)), w)
-    assert len(sols) == 1
+    _require(len(sols) == 1, "len(sols) == 1")
     return sp.simplify(sols[0])
 
 
@@ -906,14 +938,20 @@ def eq33() -> DerivedEquation:
     ratio = (m * s**2 + b * s) * (1 - zs) / qp
     # same ratio as (25) with the sum (27)
     char_inf = eq28().equation.lhs / eps(s)
-    assert sp.cancel(sp.together(ratio - (m * s**2 + b * s) / char_inf)) == 0
+    _require(
+        sp.cancel(sp.together(ratio - (m * s**2 + b * s) / char_inf)) == 0,
+        "sp.cancel(sp.together(ratio - (m * s**2 + b * s) / char_inf)) == 0",
+    )
     step = 1 / s
     final_eps = sp.limit(s * ratio * step, s, 0, dir="+-")
     final_diff = sp.limit(s * (ratio * step - step), s, 0, dir="+-")
     # finite k: the delay sum at s = 0 is k - 1
     num_k, den_k = sp.fraction(ratio_k)
     den_k0 = den_k.subs(s, 0).doit()
-    assert num_k.subs(s, 0) == 0 and sp.expand(den_k0 - ke * (1 + (k - 1) * eta)) == 0
+    _require(
+        num_k.subs(s, 0) == 0 and sp.expand(den_k0 - ke * (1 + (k - 1) * eta)) == 0,
+        "num_k.subs(s, 0) == 0 and sp.expand(den_k0 - ke * (1 + (k - 1) * eta)) == 0",
+    )
     lhs1 = sp.Limit(s * eps(s), s, 0, dir="+-")
     lhs2 = sp.Limit(s * (eps(s) - E(s)), s, 0, dir="+-")
     stable = eq32().equation

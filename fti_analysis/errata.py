@@ -23,6 +23,7 @@ from typing import Any
 import sympy as sp
 
 from . import derivation as d
+from .derivation import _require
 
 __all__ = [
     "Erratum",
@@ -32,6 +33,7 @@ __all__ = [
     "check_printed",
     "errata_markdown",
 ]
+
 
 _S = d.SYMBOLS
 t, s, m, b, ke, lam, eta, k, i, n = (
@@ -289,7 +291,7 @@ def errata() -> tuple[Erratum, ...]:
     combined = d.residual(d.eq16().equation).subs(Omega(t), p["(17)"].rhs)
     combined = combined.replace(fe, lambda arg: -ke * e(arg))
     sol_h = sp.solve(sp.expand(combined - d.residual(p["(18)"])), h)
-    assert sol_h == [b], sol_h
+    _require(sol_h == [b], "sol_h == [b]", sol_h)
     recs.append(
         Erratum(
             "(17)",
@@ -302,7 +304,7 @@ def errata() -> tuple[Erratum, ...]:
         )
     )
     # (19): reference in the text, and the constant-stiffness assumption
-    assert _comparisons()["(19)"]
+    _require(_comparisons()["(19)"], '_comparisons()["(19)"]')
     recs.append(
         Erratum(
             "(19)",
@@ -328,7 +330,7 @@ def errata() -> tuple[Erratum, ...]:
     )
     # (20): missing k_e on bΩ(t-λ)
     _require_mismatch("(20)")
-    assert _comparisons()["(21)"]
+    _require(_comparisons()["(21)"], '_comparisons()["(21)"]')
     recs.append(
         Erratum(
             "(20)",
@@ -382,7 +384,7 @@ def errata() -> tuple[Erratum, ...]:
     )
     # (27): convergence condition
     for key in ("(25)", "(26)", "(27)", "(28)"):
-        assert _comparisons()[key], key
+        _require(_comparisons()[key], "_comparisons()[key]", key)
     _require_mismatch("(27) condition")
     recs.append(
         Erratum(
@@ -397,7 +399,7 @@ def errata() -> tuple[Erratum, ...]:
         )
     )
     # (29): validity of the Taylor step
-    assert _comparisons()["(29)"]
+    _require(_comparisons()["(29)"], '_comparisons()["(29)"]')
     _require_mismatch("(29) condition")
     recs.append(
         Erratum(
@@ -412,7 +414,10 @@ def errata() -> tuple[Erratum, ...]:
         )
     )
     # (33): what the -1 is, and when the final-value theorem applies
-    assert _comparisons()["(31)"] and _comparisons()["(32)"] and _comparisons()["(33)"]
+    _require(
+        _comparisons()["(31)"] and _comparisons()["(32)"] and _comparisons()["(33)"],
+        '_comparisons()["(31)"] and _comparisons()["(32)"] and _comparisons()["(33)"]',
+    )
     _require_mismatch("(33) steady-state error")
     recs.append(
         Erratum(
@@ -481,7 +486,7 @@ def check_printed() -> list[Check]:
         if label == "(30)":
             out.append(Check(label, "not in text", how[label]))
             continue
-        assert label in comp
+        _require(label in comp, "label in comp")
         status = "erratum" if label in wrong else "matches"
         out.append(Check(label, status, how[label]))
     return out

@@ -226,3 +226,17 @@ def test_steps_render_deterministic_latex():
 def test_equivalent_up_to_constant_factor():
     assert d.equivalent(sp.Eq(ke * e(t), ke * fd(t)), sp.Eq(e(t), fd(t)))
     assert not d.equivalent(sp.Eq(e(t), fd(t)), sp.Eq(e(t), 2 * fd(t)))
+
+
+def test_derivation_checks_raise_even_under_python_O():
+    # The derivation's internal checks are explicit raises, not asserts stripped by -O.
+    import subprocess
+    import sys
+
+    code = (
+        "from fti_analysis.derivation import _require\n"
+        "try:\n    _require(1 == 2, '1 == 2', 'detail')\n"
+        "except RuntimeError as e:\n    print('raised:', e)\n"
+    )
+    out = subprocess.run([sys.executable, "-O", "-c", code], capture_output=True, text=True)
+    assert "raised:" in out.stdout and "1 == 2" in out.stdout and "'detail'" in out.stdout
