@@ -17,7 +17,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._fastarm import raw_functions, solve3
-from ._validation import as_finite, as_nonnegative, as_positive
+from ._validation import as_finite, as_nonnegative, as_positive, samples_per_period
 
 __all__ = [
     "impedance_acceleration",
@@ -50,9 +50,11 @@ def impedance_acceleration(
 
     Position-controlled axes (y, z) and the force axis x in free space follow
     ``V = Xr'' + M^{-1}(F_d + B(Xr' - X') + K(Xr - X))`` (Eqs. (13)/(41), first line);
-    the force axis in contact follows ``V_x = x_e''' + (fd - fe + b(e' ' + Omega))/m``
-    (Eqs. (16)/(41), second line) with ``e' = x_e' - x``.  In the force axis
-    ``Xr[0]`` is the estimated environment position ``x_e' = x_e + dxe``.
+    the force axis in contact follows
+    ``V_x = d^2 x_e'/dt^2 + (fd - fe + b (d e'/dt + Omega))/m`` (Eqs. (16)/(41), second
+    line) with ``e' = x_e' - x`` the error to the estimated wall (the paper's prime
+    marks the estimate, not a derivative).  In the force axis ``Xr[0]`` is that
+    estimated environment position ``x_e' = x_e + dxe``.
 
     Parameters
     ----------
@@ -65,7 +67,8 @@ def impedance_acceleration(
     omega : float
         Adaptive term Omega of Eq. (16) (m/s); used in contact only.
     m, b, k : array_like, shape (3,)
-        Diagonals of M, B, K (the caller passes K with k[0] = 0 in contact).
+        Diagonals of M (positive), B and K (non-negative); the caller passes K with
+        k[0] = 0 in contact.
     contact : bool
         Contact-space law for the x axis when True.
 
@@ -73,6 +76,15 @@ def impedance_acceleration(
     -------
     numpy.ndarray, shape (3,)
         V, the commanded task-space acceleration (m/s^2).
+
+    Raises
+    ------
+    ValueError
+        If a vector does not have 3 entries or holds NaN/infinity, ``fd``, ``fe`` or
+        ``omega`` is not finite, an entry of ``m`` is not positive, or one of ``b``,
+        ``k`` is negative (the message names the parameter).
+    TypeError
+        If an argument is not real.
 
     Examples
     --------
@@ -82,14 +94,17 @@ def impedance_acceleration(
     >>> v.tolist()   # contact equilibrium fe = fd at rest: no acceleration
     [0.0, 0.0, 0.0]
     """
-    X = np.asarray(X, dtype=float)
-    Xd = np.asarray(Xd, dtype=float)
-    Xr = np.asarray(Xr, dtype=float)
-    Xrd = np.asarray(Xrd, dtype=float)
-    Xrdd = np.asarray(Xrdd, dtype=float)
-    m = np.asarray(m, dtype=float)
-    b = np.asarray(b, dtype=float)
-    k = np.asarray(k, dtype=float)
+    X = _vec3("X", X, as_finite)
+    Xd = _vec3("Xd", Xd, as_finite)
+    Xr = _vec3("Xr", Xr, as_finite)
+    Xrd = _vec3("Xrd", Xrd, as_finite)
+    Xrdd = _vec3("Xrdd", Xrdd, as_finite)
+    m = _vec3("m", m, as_positive)
+    b = _vec3("b", b, as_nonnegative)
+    k = _vec3("k", k, as_nonnegative)
+    fd = float(as_finite("fd", fd))
+    fe = float(as_finite("fe", fe))
+    omega = float(as_finite("omega", omega))
     edot = Xrd - Xd
     v = Xrdd + (b * edot + k * (Xr - X)) / m
     if contact:
@@ -99,14 +114,55 @@ def impedance_acceleration(
     return v
 
 
+def _vec3(name: str, value: ArrayLike, check) -> np.ndarray:
+    """``check(name, value)`` (an ``as_*`` helper of ``_validation``) and a shape (3,) test."""
+    arr = check(name, value)
+    if arr.shape != (3,):
+        raise ValueError(f"{name} must have 3 entries (x, y, z), got {value!r}")
+    return arr
+
+
 def adaptive_update(omega: float, fd_prev: float, fe_prev: float, eta: float, b: float) -> float:
     """One step of the adaptive law (17): ``Omega += eta (fd - fe)(t - lam) / b``.
+
+    ``Omega(t) = Omega(t - lam) + eta (fd(t - lam) - fe(t - lam)) / b``: the error is
+    the sample taken one adaptation period earlier, as Eq. (17) is written.  In
+    :class:`ForceTrackingController` (Omega updated in contact only) this means that
+    the first update after a (re)contact uses the error sampled before contact, when
+    ``fe = 0``, so Omega grows by ``eta fd / b`` at that instant (see its Notes).
+
+    Parameters
+    ----------
+    omega : float
+        Omega(t - lam) (m/s).
+    fd_prev, fe_prev : float
+        Desired and measured contact force one adaptation period earlier (N).
+    eta : float
+        Update rate, non-negative.
+    b : float
+        Damping of the force axis, positive.
+
+    Returns
+    -------
+    float
+        Omega(t) (m/s).
+
+    Raises
+    ------
+    ValueError
+        For a non-finite ``omega``, ``fd_prev`` or ``fe_prev``, a negative ``eta`` or
+        a ``b`` that is not positive (the message names the parameter).
 
     Examples
     --------
     >>> adaptive_update(0.0, 20.0, 11.2, 0.3, 440.0)
     0.006
     """
+    omega = float(as_finite("omega", omega))
+    fd_prev = float(as_finite("fd_prev", fd_prev))
+    fe_prev = float(as_finite("fe_prev", fe_prev))
+    eta = float(as_nonnegative("eta", eta))
+    b = float(as_positive("b", b))
     return omega + eta * (fd_prev - fe_prev) / b
 
 
@@ -159,6 +215,23 @@ def computed_torque(
 
     This is Fig. 2's "uncompensated" inner loop: model errors (tool, friction) are not
     rejected.
+
+    Parameters
+    ----------
+    Dhat, hhat : numpy.ndarray
+        Nominal inertia matrix D^(q), shape (3, 3), and Coriolis/centrifugal/gravity
+        vector h^(q, q'), shape (3,) (Sec. VII-A).
+    J, jdqd : numpy.ndarray
+        Jacobian (3, 3) and J' q' (3,).
+    V : numpy.ndarray, shape (3,)
+        Task-space acceleration command of Eq. (41).
+    Fe : numpy.ndarray, shape (3,)
+        Measured contact force (N) in the base frame.
+
+    Returns
+    -------
+    numpy.ndarray, shape (3,)
+        Joint torque (N m).
 
     Examples
     --------
@@ -336,6 +409,16 @@ class ForceTrackingController:
         If True, Omega is updated (with fe = 0) and applied in free space as well;
         if False (default) Omega is updated and used only in contact (Eq. (16) is a
         contact-space law).
+
+    Notes
+    -----
+    Adaptation instants are every ``n = lam / T`` samples (k = 0, n, 2n, ...).  At each
+    one, Omega is updated with the error stored at the previous instant,
+    ``(fd - fe)(t - lam)`` (the literal Eq. (17)), and the error of the current sample
+    is stored.  The error is stored in free space too, so the first update after a
+    (re)contact uses the sample taken before contact, when ``fe = 0``: Omega then
+    grows by ``eta fd / b`` (0.3 x 20 / 440 = 0.0136 m/s for Fig. 8).  This is kept as
+    the paper writes it, not replaced by the first error measured in contact.
     """
 
     def __init__(
@@ -350,12 +433,9 @@ class ForceTrackingController:
         inner: str = "tdc",
         adapt_in_free_space: bool = False,
     ) -> None:
-        self.T = float(as_positive("T", T))
-        self.lam = float(as_positive("lam", lam))
-        ratio = self.lam / self.T
-        self.n_lam = int(round(ratio))
-        if self.n_lam < 1 or abs(ratio - self.n_lam) > 1e-9 * ratio:
-            raise ValueError(f"lam must be an integer multiple of T, got lam={lam!r}, T={T!r}")
+        self.n_lam = samples_per_period(T, lam)
+        self.T = float(T)
+        self.lam = float(lam)
         self.eta = float(as_nonnegative("eta", eta))
         if inner not in ("tdc", "ct"):
             raise ValueError(f"inner must be 'tdc' or 'ct', got {inner!r}")

@@ -114,6 +114,19 @@ class StepStiffness:
     Eq. (49): values (40 000, 80 000, 40 000) N/m switching at 2 s and 4 s;
     Eq. (51): values (40 000, 80 000) N/m switching at 3 s.
 
+    Parameters
+    ----------
+    values : tuple of float
+        The stiffnesses ke (N/m), at least one, each positive.
+    switch_times : tuple of float
+        The ``len(values) - 1`` switching times (s), finite and strictly increasing.
+
+    Raises
+    ------
+    ValueError
+        For an empty ``values``, a ke <= 0, a wrong number of switch times, or switch
+        times that are not finite or not increasing.
+
     Examples
     --------
     >>> KE_FIG2(1.0), KE_FIG2(2.0), KE_FIG2(5.9)
@@ -124,13 +137,18 @@ class StepStiffness:
     switch_times: tuple[float, ...]
 
     def __post_init__(self) -> None:
+        if isinstance(self.values, str | bytes) or len(self.values) == 0:
+            raise ValueError(f"values must hold at least one stiffness, got {self.values!r}")
         as_positive("ke", np.asarray(self.values))
+        if isinstance(self.switch_times, str | bytes):
+            raise TypeError(f"switch_times must be a sequence of times, got {self.switch_times!r}")
         if len(self.switch_times) != len(self.values) - 1:
             raise ValueError(
                 f"switch_times needs len(values) - 1 = {len(self.values) - 1} entries, "
                 f"got {len(self.switch_times)}"
             )
-        if any(b <= a for a, b in zip(self.switch_times, self.switch_times[1:], strict=False)):
+        ts = as_finite("switch_times", np.asarray(self.switch_times))
+        if np.any(np.diff(ts) <= 0):
             raise ValueError(f"switch_times must increase, got {self.switch_times!r}")
 
     def __call__(self, t: float) -> float:
@@ -145,6 +163,20 @@ class StepStiffness:
 class SineStiffness:
     """``ke(t) = k0 + k1 sin(w t)``: Eqs. (50) and (52), k0 = 40 000, k1 = 5000 N/m, w = pi/2.
 
+    Parameters
+    ----------
+    k0 : float
+        Mean stiffness (N/m), positive.
+    k1 : float
+        Amplitude (N/m), ``0 <= k1 < k0`` so that ke stays positive.
+    w : float
+        Angular frequency (rad/s), finite.
+
+    Raises
+    ------
+    ValueError
+        For a field outside these ranges (the message names it).
+
     Examples
     --------
     >>> KE_FIG3(1.0)
@@ -158,6 +190,7 @@ class SineStiffness:
     def __post_init__(self) -> None:
         as_positive("k0", self.k0)
         as_nonnegative("k1", self.k1)
+        as_finite("w", self.w)
         if self.k1 >= self.k0:
             raise ValueError(f"k1 must be below k0 so that ke stays positive, got {self.k1!r}")
 
@@ -192,6 +225,13 @@ def contact_force(x: float, xe: float, ke: float) -> float:
     float
         The force the tool exerts on the wall (N), never negative.
 
+    Raises
+    ------
+    ValueError
+        If ``x`` or ``xe`` is not finite or ``ke`` is not positive (a wall never pulls).
+    TypeError
+        If an argument is not a real number.
+
     Examples
     --------
     >>> round(contact_force(0.5005, 0.5, 40_000.0), 9)
@@ -199,6 +239,14 @@ def contact_force(x: float, xe: float, ke: float) -> float:
     >>> contact_force(0.49, 0.5, 40_000.0)
     0.0
     """
+    x_ = float(as_finite("x", x))
+    xe_ = float(as_finite("xe", xe))
+    ke_ = float(as_positive("ke", ke))
+    return _contact_force(x_, xe_, ke_)
+
+
+def _contact_force(x: float, xe: float, ke: float) -> float:
+    """:func:`contact_force` without the input checks (the simulator's hot loop)."""
     p = x - xe
     return ke * p if p > 0.0 else 0.0
 
@@ -219,4 +267,5 @@ class Environment:
 
     def force(self, t: float, X) -> float:
         """Contact force ``fe`` (N) along x at time ``t`` for tool position ``X = (x, y, z)``."""
-        return contact_force(X[0], self.wall.xe(X[2]), self.stiffness(t))
+        # the wall and the schedule are validated at construction: the unchecked kernel
+        return _contact_force(X[0], self.wall.xe(X[2]), self.stiffness(t))

@@ -210,3 +210,99 @@ def test_bad_gains_and_periods_raise_value_error_naming_the_parameter():
         ForceTrackingController(nominal_arm(), g, ref, ConstantForce(), 0.001, 0.005, inner="pd")
     with pytest.raises(ValueError, match="fd"):
         ConstantForce(-1.0)
+
+
+@pytest.mark.parametrize("inner", ["tdc", "ct"])
+def test_controller_step_with_nonzero_omega_matches_the_laws(inner):
+    # hold q, qd and fe = 15 N in contact: samples 0..4, then the adaptation instant
+    # k = 5 updates Omega with the error stored at k = 0, e = 20 - 15 = 5 N (Eq. (17))
+    arm = nominal_arm()
+    eta = 0.3
+    c = _controller(inner, eta=eta)
+    q, qd = np.array(Q_READY) + 0.01, np.array([0.02, -0.03, 0.05])
+    c.reset(np.array([1.0, 80.0, 20.0]), np.array([0.01, -0.02, 0.04]))
+    fe, t0 = 15.0, 1.5
+    for k in range(5):
+        tau_prev = np.array(c.step(t0 + k * 0.001, tuple(q), tuple(qd), fe))
+    assert c.omega == 0.0
+    t = t0 + 5 * 0.001
+    tau = np.array(c.step(t, tuple(q), tuple(qd), fe))
+    omega = eta * (20.0 - fe) / 440.0  # written out, not read back from the controller
+    assert omega != 0.0 and c.omega == pytest.approx(omega, rel=1e-15)
+    D, h, J, jdqd = arm.terms(q, qd)
+    Xr, Xrd, Xrdd = c.reference(t)
+    V = impedance_acceleration(arm.fkine(q), J @ qd, Xr, Xrd, Xrdd, 20.0, fe, omega, M, B, KC, True)
+    V0 = impedance_acceleration(arm.fkine(q), J @ qd, Xr, Xrd, Xrdd, 20.0, fe, 0.0, M, B, KC, True)
+    assert V[0] - V0[0] == pytest.approx(440.0 * omega, rel=1e-9)  # the b Omega / m term
+    if inner == "tdc":
+        expected = tdc_torque(D, J, jdqd, V, tau_prev, np.zeros(3))  # qd held: q'' = 0
+    else:
+        expected = computed_torque(D, h, J, jdqd, V, np.array([fe, 0, 0]))
+    assert np.allclose(tau, expected, rtol=1e-10, atol=1e-9)
+
+
+def _ia_args(**kw):
+    args = dict(
+        X=[0.5, 0, 0],
+        Xd=[0, 0, 0],
+        Xr=[0.53, 0, 0],
+        Xrd=[0, 0, 0],
+        Xrdd=[0, 0, 0],
+        fd=20.0,
+        fe=20.0,
+        omega=0.0,
+        m=M,
+        b=B,
+        k=KC,
+        contact=True,
+    )
+    args.update(kw)
+    return args
+
+
+@pytest.mark.parametrize(
+    "kw, name",
+    [
+        ({"m": [0.0, 1.0, 1.0]}, "m"),
+        ({"m": [-1.0, 1.0, 1.0]}, "m"),
+        ({"b": [np.nan, 40.0, 440.0]}, "b"),
+        ({"b": [-440.0, 40.0, 440.0]}, "b"),
+        ({"k": [0.0, -100.0, 100.0]}, "k"),
+        ({"X": [np.nan, 0, 0]}, "X"),
+        ({"Xd": [0, 0]}, "Xd"),
+        ({"Xrdd": [0, np.inf, 0]}, "Xrdd"),
+        ({"fd": np.nan}, "fd"),
+        ({"fe": np.inf}, "fe"),
+        ({"omega": np.nan}, "omega"),
+    ],
+)
+def test_impedance_acceleration_rejects_bad_inputs_naming_them(kw, name):
+    with pytest.raises(ValueError, match=rf"^{name} must"):
+        impedance_acceleration(**_ia_args(**kw))
+
+
+@pytest.mark.parametrize(
+    "args, name",
+    [
+        ((0.0, 20.0, 11.2, 0.3, 0.0), "b"),  # was ZeroDivisionError
+        ((0.0, 20.0, 11.2, 0.3, -440.0), "b"),
+        ((0.0, 20.0, 11.2, -0.3, 440.0), "eta"),
+        ((np.nan, 20.0, 11.2, 0.3, 440.0), "omega"),
+        ((0.0, np.nan, 11.2, 0.3, 440.0), "fd_prev"),
+        ((0.0, 20.0, np.inf, 0.3, 440.0), "fe_prev"),
+    ],
+)
+def test_adaptive_update_rejects_bad_inputs_naming_them(args, name):
+    with pytest.raises(ValueError, match=rf"^{name} must"):
+        adaptive_update(*args)
+
+
+def test_controller_period_check_is_samples_per_period():
+    g = ImpedanceGains(b=B, k=KF, k_contact=KC)
+    ref = TravelReference(xe_est=0.6, y=0.0, z0=0.5)
+    c = ForceTrackingController(nominal_arm(), g, ref, ConstantForce(), 0.001, 0.005)
+    assert (c.n_lam, c.T, c.lam) == (5, 0.001, 0.005)
+    with pytest.raises(ValueError, match="lam must be an integer multiple of T"):
+        ForceTrackingController(nominal_arm(), g, ref, ConstantForce(), 0.001, 0.0033)
+    with pytest.raises(ValueError, match="T must be finite"):
+        ForceTrackingController(nominal_arm(), g, ref, ConstantForce(), np.nan, 0.005)

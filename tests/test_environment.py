@@ -102,3 +102,49 @@ def test_bad_walls_and_schedules_raise_value_error_naming_the_parameter():
         StepStiffness(values=(40_000.0, 1.0), switch_times=())
     with pytest.raises(ValueError, match="k1"):
         SineStiffness(k0=1000.0, k1=2000.0)
+
+
+@pytest.mark.parametrize(
+    "x, xe, ke, name",
+    [
+        (0.6, 0.5, -40_000.0, "ke"),  # a wall that would pull
+        (0.6, 0.5, 0.0, "ke"),
+        (math.nan, 0.5, 40_000.0, "x"),
+        (0.6, math.inf, 40_000.0, "xe"),
+        (0.6, 0.5, math.nan, "ke"),
+    ],
+)
+def test_contact_force_rejects_pulling_walls_and_non_finite_positions(x, xe, ke, name):
+    with pytest.raises(ValueError, match=rf"^{name} must"):
+        contact_force(x, xe, ke)
+
+
+@pytest.mark.parametrize(
+    "values, switch_times, name",
+    [
+        ((), (), "values"),
+        ((40_000.0, 0.0), (1.0,), "ke"),
+        ((40_000.0, 80_000.0), (math.nan,), "switch_times"),
+        ((40_000.0, 80_000.0, 40_000.0), (2.0, 2.0), "switch_times"),
+        ((40_000.0, 80_000.0, 40_000.0), (4.0, 2.0), "switch_times"),
+        ((40_000.0, 80_000.0), (1.0, 2.0), "switch_times"),
+    ],
+)
+def test_step_stiffness_rejects_bad_schedules_naming_the_field(values, switch_times, name):
+    with pytest.raises(ValueError, match=name):
+        StepStiffness(values=values, switch_times=switch_times)
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"w": math.nan}, "w"),
+        ({"w": math.inf}, "w"),
+        ({"k0": 0.0}, "k0"),
+        ({"k0": math.nan}, "k0"),
+        ({"k1": -1.0}, "k1"),
+    ],
+)
+def test_sine_stiffness_rejects_bad_fields_naming_them(kwargs, name):
+    with pytest.raises(ValueError, match=rf"^{name} must"):
+        SineStiffness(**kwargs)
