@@ -47,11 +47,15 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from typing import TYPE_CHECKING
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._validation import as_nonnegative, as_positive
+if TYPE_CHECKING:
+    from .arm import Arm
+
+from ._validation import as_count, as_finite, as_nonnegative, as_positive, samples_per_period
 
 __all__ = [
     "STATE_NAMES",
@@ -99,6 +103,18 @@ _SCALE = np.array([1e-4] * 3 + [1e-3] * 3 + [1e-1] * 3 + [1e-3] * 3 + [1e-5, 1.0
 _FD_STEP = 1e-2
 
 _PARAMETERS = ("eta", "b", "ke", "T", "dhat_scale", "fd")
+#: Longest Runge-Kutta substep of the default ``n_sub`` (s).
+_SUBSTEP = 2.5e-4
+
+
+def _default_n_sub(T: float) -> int:
+    """Substeps per controller period T so that a substep is <= 0.25 ms (at least 2)."""
+    return max(2, math.ceil(T / _SUBSTEP - 1e-9))
+
+
+def _check_n_sub(n_sub: object) -> int:
+    """``n_sub`` as an int >= 1, or ValueError/TypeError naming it."""
+    return as_count("n_sub", n_sub, 1)
 
 
 class ScaledInertiaModel:
@@ -217,8 +233,8 @@ def operating_point(
     T: float | None = None,
     lam: float | None = None,
     dhat_scale: float = 1.0,
-    plant=None,
-    model=None,
+    plant: Arm | None = None,
+    model: Arm | None = None,
     n_sub: int | None = None,
 ) -> ClosedLoopPoint:
     """The contact rest point of a scenario of Sec. VII on its flat wall.
@@ -275,9 +291,7 @@ def operating_point(
     fd_ = float(as_positive("fd", sc.fd if fd is None else fd))
     T_ = float(as_positive("T", sc.T if T is None else T))
     lam_ = float(as_positive("lam", sc.lam if lam is None else lam))
-    n = round(lam_ / T_)
-    if n < 1 or abs(lam_ / T_ - n) > 1e-9 * n:
-        raise ValueError(f"lam must be an integer multiple of T, got lam={lam_!r}, T={T_!r}")
+    samples_per_period(T_, lam_)
     gb = [float(v) for v in sc.gains.b]
     if b is not None:
         gb[0] = float(as_positive("b", b))
@@ -286,10 +300,7 @@ def operating_point(
     if kc[0] != 0.0:
         raise ValueError(f"the scenario's contact K must be 0 along x (Eq. (41)), got {kc!r}")
     s = float(as_positive("dhat_scale", dhat_scale))
-    if n_sub is None:
-        n_sub = max(2, math.ceil(T_ / 2.5e-4 - 1e-9))
-    if isinstance(n_sub, bool) or int(n_sub) != n_sub or n_sub < 1:
-        raise ValueError(f"n_sub must be a positive integer, got {n_sub!r}")
+    n_sub = _default_n_sub(T_) if n_sub is None else _check_n_sub(n_sub)
     X0 = np.asarray(plant.fkine(np.asarray(Q_READY, float)), float)
     x_wall = float(X0[0]) + scn.GAP
     target = np.array([x_wall + fd_ / ke_, X0[1], X0[2]])
@@ -314,7 +325,7 @@ def operating_point(
         dhat_scale=s,
         plant=plant,
         model=model,
-        n_sub=int(n_sub),
+        n_sub=n_sub,
     )
 
 
@@ -326,8 +337,11 @@ def replace_point(op: ClosedLoopPoint, **changes) -> ClosedLoopPoint:
     op : ClosedLoopPoint
         The base operating point.
     **changes
-        ``eta``, ``b`` (force-axis damping), ``ke``, ``fd``, ``T`` (must divide λ; the
-        substeps follow), ``dhat_scale`` or any other field of :class:`ClosedLoopPoint`.
+        ``eta``, ``b`` (force-axis damping), ``ke``, ``fd``, ``T`` and ``lam`` (λ must
+        stay an integer multiple of T; a new T also resets ``n_sub`` to the default of
+        :func:`operating_point` unless ``n_sub`` is given), ``n_sub``, ``dhat_scale``,
+        ``x_wall``, ``y``, ``z`` (the pose follows ke, fd, x_wall, y and z) or any
+        other field of :class:`ClosedLoopPoint`.
 
     Returns
     -------
@@ -336,7 +350,11 @@ def replace_point(op: ClosedLoopPoint, **changes) -> ClosedLoopPoint:
     Raises
     ------
     ValueError
-        For a bad value (the message names it).
+        For a bad value (the message names it): ke, fd, dhat_scale, T or lam not
+        positive, eta negative, λ not an integer multiple of T, n_sub not an integer
+        >= 1, x_wall, y or z not finite.
+    TypeError
+        For a value that is not a number (a string, a bool).
 
     Examples
     --------
@@ -347,21 +365,29 @@ def replace_point(op: ClosedLoopPoint, **changes) -> ClosedLoopPoint:
     if "b" in changes:
         b = float(as_positive("b", changes.pop("b")))
         changes["b"] = (b, *op.b[1:])
-    if "T" in changes:
-        T = float(as_positive("T", changes["T"]))
-        n = round(op.lam / T)
-        if n < 1 or abs(op.lam / T - n) > 1e-9 * n:
-            raise ValueError(f"T must divide lam = {op.lam!r} s, got T={T!r}")
-        changes["n_sub"] = max(2, math.ceil(T / 2.5e-4 - 1e-9))
-    if "dhat_scale" in changes:
-        as_positive("dhat_scale", changes["dhat_scale"])
-    if "eta" in changes:
-        as_nonnegative("eta", changes["eta"])
+    if "T" in changes or "lam" in changes:
+        T = float(as_positive("T", changes.get("T", op.T)))
+        lam = float(as_positive("lam", changes.get("lam", op.lam)))
+        samples_per_period(T, lam)
+        changes["T"], changes["lam"] = T, lam
+    if "n_sub" in changes:
+        changes["n_sub"] = _check_n_sub(changes["n_sub"])
+    elif "T" in changes:
+        changes["n_sub"] = _default_n_sub(changes["T"])
+    for name, check in (
+        ("ke", as_positive),
+        ("fd", as_positive),
+        ("dhat_scale", as_positive),
+        ("eta", as_nonnegative),
+        ("x_wall", as_finite),
+        ("y", as_finite),
+        ("z", as_finite),
+    ):
+        if name in changes:
+            changes[name] = float(check(name, changes[name]))
     out = replace(op, **changes)
-    if "ke" in changes or "fd" in changes:
-        as_positive("ke", out.ke)
-        as_positive("fd", out.fd)
-        target = np.array([op.x_wall + out.fd / out.ke, op.y, op.z])
+    if changes.keys() & {"ke", "fd", "x_wall", "y", "z"}:
+        target = np.array([out.x_wall + out.fd / out.ke, out.y, out.z])
         q = np.asarray(op.plant.ikine(target, op.q), float)
         J = np.asarray(op.plant.jacobian(q), float)
         tau = np.asarray(op.plant.gravity(q), float) + J.T @ np.array([out.fd, 0.0, 0.0])
@@ -637,14 +663,19 @@ def closed_loop_eta_bound(
     eta_max : float
         Upper end of the scan.
     num : int
-        Scan points (a stable island narrower than eta_max/num may be missed).
+        Scan points, >= 2 (a stable island narrower than eta_max/num may be missed).
     rtol : float
-        Relative resolution of the bisection.
+        Relative resolution of the bisection (> 0).
 
     Returns
     -------
     float
         η*.
+
+    Raises
+    ------
+    ValueError
+        If eta_max or rtol is not positive or num is not an integer >= 2.
 
     Examples
     --------
@@ -653,7 +684,9 @@ def closed_loop_eta_bound(
     True
     """
     eta_max = float(as_positive("eta_max", eta_max))
-    grid = np.linspace(0.0, eta_max, int(num) + 1)[1:]
+    num = as_count("num", num, 2)
+    rtol = float(as_positive("rtol", rtol))
+    grid = np.linspace(0.0, eta_max, num + 1)[1:]
     # a tiny first point: stability for small eta (rho -> 1 from below as eta -> 0)
     grid = np.concatenate([[eta_max * 1e-6], grid])
     lo = 0.0
@@ -692,11 +725,17 @@ def loop_verdict(
     eta : float, optional
         Update rate (default the point's).
     zeta_min : float, optional
-        Damping threshold, default :data:`fti_analysis.stability.ZETA_OSCILLATORY`.
+        Damping threshold in (0, 1), default
+        :data:`fti_analysis.stability.ZETA_OSCILLATORY`.
 
     Returns
     -------
     str
+
+    Raises
+    ------
+    ValueError
+        If eta is negative or zeta_min is not in (0, 1).
 
     Examples
     --------
@@ -704,24 +743,18 @@ def loop_verdict(
     >>> loop_verdict(lin, 0.2), loop_verdict(lin, 0.75)   # Fig. 3 at 1 kHz
     ('stable', 'oscillatory')
     """
-    from .stability import ZETA_OSCILLATORY
+    from .stability import ZETA_OSCILLATORY, _min_damping
 
     zmin = ZETA_OSCILLATORY if zeta_min is None else float(as_positive("zeta_min", zeta_min))
+    if zmin >= 1.0:
+        raise ValueError(f"zeta_min must be below 1, got {zeta_min!r}")
     eta = lin.point.eta if eta is None else float(as_nonnegative("eta", eta))
     z = lin.poles(eta)
     if eta == 0.0:
         z = np.delete(z, np.argmin(np.abs(z - 1.0)))
     if np.max(np.abs(z)) >= 1.0:
         return "unstable"
-    zeta = []
-    for zi in lin.force_poles(eta):
-        r = abs(zi)
-        if r == 0.0:
-            continue
-        ang = abs(math.atan2(zi.imag, zi.real))
-        lr = math.log(r)
-        zeta.append(1.0 if ang == 0.0 else -lr / math.hypot(lr, ang))
-    return "oscillatory" if min(zeta, default=1.0) < zmin else "stable"
+    return "oscillatory" if _min_damping(lin.force_poles(eta)) < zmin else "stable"
 
 
 @dataclass(frozen=True)
@@ -750,7 +783,9 @@ class TdcEigenvalues:
         return bool(np.all(np.abs(self.eigenvalues) < 1.0))
 
 
-def tdc_eigenvalues(q: ArrayLike, scale: float = 1.0, plant=None, model=None) -> TdcEigenvalues:
+def tdc_eigenvalues(
+    q: ArrayLike, scale: float = 1.0, plant: Arm | None = None, model: Arm | None = None
+) -> TdcEigenvalues:
     """Eigenvalues of I - D^{-1}(q) D^ (Eq. (48)) for D^ = scale · D_model(q).
 
     Parameters

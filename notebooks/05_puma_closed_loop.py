@@ -288,18 +288,38 @@ for T in (0.001, 0.005):
     print("   eta*          :", np.round(sw.eta_star, 3))
     print("   rho at eta=0.3:", np.round(sw.rho, 4))
 print(f"(48) alone allows s < {s48:.4f}")
-for T, grid in ((0.001, np.linspace(2.25, 2.5, 11)), (0.005, np.linspace(1.0, 1.5, 11))):
-    sw = cl.closed_loop_sweep(cl.operating_point("fig8", T=T), "dhat_scale", grid)
-    s_lim = grid[np.argmax(sw.rho >= 1)]
-    print(f"T = {T * 1e3:g} ms: first unstable s on the grid (eta = 0.3): {s_lim:.3f}")
+grid = np.linspace(2.25, 2.5, 11)
+sw = cl.closed_loop_sweep(cl.operating_point("fig8", T=0.001), "dhat_scale", grid)
+print(f"T = 1 ms: first unstable s on the grid (eta = 0.3): {grid[np.argmax(sw.rho >= 1)]:.3f}")
+
+# %% [markdown]
+# At 200 Hz the stable window in $s$ (η = 0.3, $k_e = 40\,000$ N/m): its two ends, where
+# the spectral radius crosses 1, by Brent's method (`scipy.optimize.brentq`, to $10^{-3}$)
+# inside the brackets of the sweep above ($s = 0.25$ unstable, 0.5 and 1.0 stable, 1.5
+# unstable).
+
+# %%
+from scipy.optimize import brentq  # noqa: E402
+
+op200 = cl.operating_point("fig8", T=0.005)
+
+
+def rho_minus_1(s):
+    return cl.closed_loop_sweep(op200, "dhat_scale", [s]).rho[0] - 1.0
+
+
+s_lo = brentq(rho_minus_1, 0.25, 0.5, xtol=1e-3)
+s_hi = brentq(rho_minus_1, 1.0, 1.5, xtol=1e-3)
+print(f"T = 5 ms, eta = 0.3: stable for {s_lo:.2f} < s < {s_hi:.2f}")
+assert 0.3 < s_lo < 0.5 and 1.25 < s_hi < 1.35
 
 # %% [markdown]
 # (48) is necessary, not sufficient: at 1 kHz the whole loop loses stability near
 # $s = 2.3$, before (48)'s limit 2.77, because the time-delay error interacts with the
-# force and position loops.  At 200 Hz the window is much narrower, $0.25 < s < 1.3$:
+# force and position loops.  At 200 Hz the window is much narrower, $0.36 < s < 1.33$:
 # $\hat D$ must under-estimate the inertia (the 10 kg tool does it for the nominal
 # $\hat D$) for the held velocity feedback to be damped, and a too small $\hat D$
-# ($s = 0.25$) is unstable too.
+# ($s \le 0.35$) is unstable too.
 #
 # ## Validation against the nonlinear simulator
 #

@@ -52,6 +52,58 @@ def test_operating_point_rejects_bad_parameters():
         cl.operating_point("fig8", dhat_scale=0.0)
 
 
+def test_operating_point_validates_n_sub():
+    with pytest.raises(ValueError, match="n_sub"):
+        cl.operating_point("fig8", n_sub=0)
+    with pytest.raises(ValueError, match="n_sub"):
+        cl.operating_point("fig8", n_sub=2.5)
+    with pytest.raises(TypeError, match="n_sub"):
+        cl.operating_point("fig8", n_sub=True)
+    # the default: substeps of at most 0.25 ms, at least 2
+    assert cl.operating_point("fig8").n_sub == 4
+    assert cl.operating_point("fig8", T=0.0005).n_sub == 2
+
+
+def test_replace_point_keeps_lambda_a_multiple_of_t(op8):
+    """lam = 0.0033 with T = 1 ms would give n_lam = 3 but dt = 0.0033: rejected."""
+    with pytest.raises(ValueError, match="lam"):
+        cl.replace_point(op8, lam=0.0033)
+    with pytest.raises(ValueError, match="lam"):
+        cl.replace_point(op8, T=0.003)
+    with pytest.raises(ValueError, match="lam"):
+        cl.replace_point(op8, lam=-0.005)
+    with pytest.raises(ValueError, match="T"):
+        cl.replace_point(op8, T=0.0)
+    p = cl.replace_point(op8, lam=0.01)
+    assert (p.lam, p.T, p.n_lam) == (0.01, 0.001, 10)
+    p = cl.replace_point(op8, T=0.0025, lam=0.01)
+    assert (p.n_lam, p.n_sub) == (4, 10)
+
+
+def test_replace_point_validates_n_sub_and_positions(op8):
+    with pytest.raises(ValueError, match="n_sub"):
+        cl.replace_point(op8, n_sub=0)
+    with pytest.raises(ValueError, match="n_sub"):
+        cl.replace_point(op8, n_sub=1.5)
+    for name in ("x_wall", "y", "z"):
+        for bad in (math.nan, math.inf):
+            with pytest.raises(ValueError, match=name):
+                cl.replace_point(op8, **{name: bad})
+    # an explicit n_sub wins over the default that follows a new T
+    assert cl.replace_point(op8, T=0.0005, n_sub=3).n_sub == 3
+    assert cl.replace_point(op8, T=0.0005).n_sub == 2
+
+
+def test_replace_point_moves_the_equilibrium_with_the_wall_and_references(op8):
+    """A new y (or x_wall) is a new rest point: the wrist centre at (x_wall + fd/ke, y, z)."""
+    p = cl.replace_point(op8, y=op8.y + 0.02, x_wall=op8.x_wall + 0.01)
+    X = p.plant.fkine(p.q)
+    assert p.ke * (X[0] - p.x_wall) == pytest.approx(p.fd, rel=1e-9)
+    assert X[1] == pytest.approx(op8.y + 0.02, abs=1e-10)
+    for adapt in (True, False):
+        assert np.max(np.abs(cl.loop_step(p, p.x0, adapt) - p.x0)) < 1e-9
+
+
 # --- linearization accuracy --------------------------------------------------------
 def test_linear_one_lambda_response_matches_nonlinear_to_second_order(op8, lin8):
     """||Phi(x0 + d) - x0 - A d|| shrinks as ||d||^2: halving d divides it by ~4."""
@@ -113,6 +165,41 @@ def test_eta_bound_separates_stable_from_unstable(lin8):
     assert lin8.spectral_radius(eta * (1 - 1e-4)) < 1.0 < lin8.spectral_radius(eta * (1 + 1e-4))
     grid = np.linspace(1e-3, eta * 0.999, 50)
     assert all(lin8.spectral_radius(e) < 1 for e in grid)
+
+
+def test_eta_bound_and_verdict_validate_their_arguments(lin8):
+    for bad in (0, 1, 2.5):
+        with pytest.raises(ValueError, match="num"):
+            cl.closed_loop_eta_bound(lin8, num=bad)
+    with pytest.raises(ValueError, match="rtol"):
+        cl.closed_loop_eta_bound(lin8, rtol=0.0)
+    with pytest.raises(ValueError, match="eta_max"):
+        cl.closed_loop_eta_bound(lin8, eta_max=-1.0)
+    for bad in (0.0, -0.1, 1.0, 1.5):
+        with pytest.raises(ValueError, match="zeta_min"):
+            cl.loop_verdict(lin8, 0.3, zeta_min=bad)
+    with pytest.raises(ValueError, match="eta"):
+        cl.loop_verdict(lin8, -0.1)
+
+
+def test_loop_verdict_damping_threshold_matches_the_force_poles(lin8):
+    """The verdict switches at the smallest damping ratio of the visible force poles,
+    zeta = -ln|z| / |ln z| (computed here from the poles, independently)."""
+    z = lin8.force_poles(0.6)
+    s = np.log(z.astype(complex))
+    zeta = float(np.min(-s.real / np.abs(s)))
+    assert 0.0 < zeta < 1.0
+    assert cl.loop_verdict(lin8, 0.6, zeta_min=zeta * 0.99) == "stable"
+    assert cl.loop_verdict(lin8, 0.6, zeta_min=min(zeta * 1.01, 0.999)) == "oscillatory"
+
+
+def test_200_hz_window_of_the_dhat_scale():
+    """T = lam = 5 ms, eta = 0.3, ke = 40 000: stable for 0.36 < s < 1.33 (to 2 decimals,
+    notebook 05), i.e. unstable at 0.355 and 1.335, stable at 0.365 and 1.325."""
+    op = cl.operating_point("fig8", T=0.005)
+    sw = cl.closed_loop_sweep(op, "dhat_scale", [0.355, 0.365, 1.325, 1.335])
+    assert sw.rho[0] > 1.0 > sw.rho[1]
+    assert sw.rho[2] < 1.0 < sw.rho[3]
 
 
 def test_fast_sampling_exact_model_force_poles_approach_the_sampled_model():
