@@ -96,6 +96,18 @@ class Claim:
 def rms_window(res: SimulationResult, t0: float, t1: float = math.inf) -> float:
     """RMS of ``fd - fe`` over ``t0 <= t < t1``.
 
+    Parameters
+    ----------
+    res : SimulationResult
+        A simulated run.
+    t0, t1 : float
+        The window (s); ``t1`` defaults to the end of the run.
+
+    Returns
+    -------
+    float
+        The RMS force error (N); NaN when no sample lies in the window.
+
     Examples
     --------
     >>> import numpy as np
@@ -112,14 +124,64 @@ def rms_window(res: SimulationResult, t0: float, t1: float = math.inf) -> float:
 
 
 def osc_window(res: SimulationResult, t0: float, t1: float) -> float:
-    """Half the peak-to-peak of ``fd - fe`` over ``t0 <= t < t1`` (N)."""
+    """Half the peak-to-peak of ``fd - fe`` over ``t0 <= t < t1`` (N).
+
+    Parameters
+    ----------
+    res : SimulationResult
+        A simulated run.
+    t0, t1 : float
+        The window (s).
+
+    Returns
+    -------
+    float
+        ``(max e - min e) / 2`` of the force error e in the window (N); NaN when no
+        sample lies in it.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fti_analysis.simulate import SimulationResult
+    >>> t = np.arange(4.0); z = np.zeros((4, 3))
+    >>> r = SimulationResult(t, z, z, z, z, np.array([0., 1, 3, 3]), np.full(4, 2.0),
+    ...                      t, t > 0, z, t, t, {})
+    >>> osc_window(r, 1.0, 4.0)   # e = 1, -1, -1
+    1.0
+    """
     w = (res.t >= t0) & (res.t < t1)
     e = res.fd[w] - res.fe[w]
     return float(0.5 * (e.max() - e.min())) if e.size else math.nan
 
 
 def rings(res: SimulationResult, band: float = 1.0, span: float = 0.5) -> int:
-    """Reversals of ``fd - fe`` between ``+band`` and ``-band`` within ``span`` s of contact."""
+    """Reversals of ``fd - fe`` between ``+band`` and ``-band`` within ``span`` s of contact.
+
+    Parameters
+    ----------
+    res : SimulationResult
+        A simulated run.
+    band : float
+        Half-width (N) of the dead band: the error must leave ``[-band, band]`` on the
+        other side to count as a reversal.
+    span : float
+        Time after first contact (s) over which reversals are counted.
+
+    Returns
+    -------
+    int
+        The number of reversals; 0 when the run never makes contact.
+
+    Examples
+    --------
+    >>> import numpy as np
+    >>> from fti_analysis.simulate import SimulationResult
+    >>> t = np.arange(5) * 0.1; z = np.zeros((5, 3))
+    >>> fe = np.array([0.0, 22.0, 18.0, 22.0, 20.0])   # e = 20, -2, 2, -2, 0
+    >>> r = SimulationResult(t, z, z, z, z, fe, np.full(5, 20.0), t, fe > 0, z, t, t, {})
+    >>> rings(r)
+    2
+    """
     idx = np.nonzero(res.contact)[0]
     if idx.size == 0:
         return 0
@@ -500,7 +562,18 @@ def evaluate_claims(results: dict | None = None) -> list[Claim]:
 
 
 def claims_markdown(claims: list[Claim]) -> str:
-    """The claims as a markdown table: figure, paper's claim, check, measured, verdict."""
+    """The claims as a markdown table: figure, paper's claim, check, measured, verdict.
+
+    Parameters
+    ----------
+    claims : list of Claim
+        From :func:`evaluate_claims`.
+
+    Returns
+    -------
+    str
+        The table, one row per claim, with ``|`` in the cells escaped.
+    """
     lines = [
         "| figure | the paper's claim | check (threshold) | measured | verdict |",
         "|---|---|---|---|---|",

@@ -83,6 +83,17 @@ CAPTIONS: dict[str, str] = {
 def gallery_markdown(folder: str = "figures") -> str:
     """Markdown gallery: each figure's PNG next to what the paper says of it.
 
+    Parameters
+    ----------
+    folder : str
+        Folder of the PNG files, relative to the markdown file.
+
+    Returns
+    -------
+    str
+        A two-column markdown table, one row per figure (Figs. 1-13), with the
+        captions of :data:`CAPTIONS`.
+
     Examples
     --------
     >>> gallery_markdown().splitlines()[0]
@@ -99,7 +110,11 @@ def figure_names() -> list[str]:
     return list(FIGURE_RUNS)
 
 
-def results_for(names: Iterable[str], cache: dict | None = None, progress=None) -> dict:
+def results_for(
+    names: Iterable[str],
+    cache: dict | None = None,
+    progress: Callable[[str], None] | None = None,
+) -> dict:
     """Run (once) every scenario that the figures ``names`` need.
 
     Parameters
@@ -115,6 +130,11 @@ def results_for(names: Iterable[str], cache: dict | None = None, progress=None) 
     -------
     dict
         Scenario name -> SimulationResult.
+
+    Raises
+    ------
+    ValueError
+        For an unknown figure name.
     """
     from .scenarios import run
 
@@ -348,6 +368,24 @@ FIGURES: dict[str, Callable[..., Figure]] = {
 
 def make_figure(name: str, results: dict | None = None) -> Figure:
     """Figure ``name`` (``"fig1"`` ... ``"fig13"``), running the scenarios it needs.
+
+    Parameters
+    ----------
+    name : str
+        Figure name, one of :func:`figure_names`.
+    results : dict, optional
+        Scenario name -> SimulationResult already computed (shared and updated in
+        place with the runs this figure needs).
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+        The figure, with the paper's axes, units and legend entries.
+
+    Raises
+    ------
+    ValueError
+        For an unknown figure name.
 
     Examples
     --------

@@ -335,7 +335,22 @@ BURR_DROP = 0.002
 
 
 def scenario(name: str) -> Scenario:
-    """The scenario called ``name`` (ValueError listing the known names otherwise).
+    """The scenario called ``name``.
+
+    Parameters
+    ----------
+    name : str
+        A key of :data:`SCENARIOS`, e.g. ``"fig8"`` or ``"fig3_eta0.2"``.
+
+    Returns
+    -------
+    Scenario
+        The frozen scenario (use :func:`dataclasses.replace` to vary it).
+
+    Raises
+    ------
+    ValueError
+        For an unknown name; the message lists the known ones.
 
     Examples
     --------
@@ -381,6 +396,13 @@ def run(
         With ``metrics`` from :func:`fti_analysis.simulate.force_metrics` and the
         windows ``flat`` (steady contact before the feature), ``flank1``/``flank2``
         (crack/burr flanks) and ``late`` (the last 2 s).
+
+    Raises
+    ------
+    ValueError
+        For an unknown scenario name, ``model`` or ``stiffness`` (the message lists
+        the valid values), or an override that the controller, the environment or the
+        simulator rejects.
     """
     from .arm import nominal_arm, true_arm
     from .puma560 import Q_READY
@@ -390,6 +412,8 @@ def run(
         sc = replace(sc, **overrides)
     if model not in ("nominal", "exact"):
         raise ValueError(f"model must be 'nominal' or 'exact', got {model!r}")
+    if sc.stiffness not in _KE:
+        raise ValueError(f"stiffness must be one of {', '.join(_KE)}, got {sc.stiffness!r}")
     plant = true_arm()
     ctrl_model = nominal_arm() if model == "nominal" else true_arm(coulomb=0.0, viscous=0.0)
     q0 = np.array(Q_READY, dtype=float)

@@ -27,11 +27,18 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field
+from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ._fastarm import inv3, raw_functions, solve3
-from ._validation import as_positive
+from ._validation import as_count, as_finite, as_positive
+
+if TYPE_CHECKING:
+    from .arm import Arm
+    from .controllers import ForceTrackingController
+    from .environment import Environment
 
 __all__ = ["SimulationResult", "SimulationDiverged", "simulate", "force_metrics"]
 
@@ -200,14 +207,22 @@ class _Plant:
         return q, qd
 
 
+def _vec3(name: str, value: ArrayLike) -> np.ndarray:
+    """``value`` as a finite float array of shape (3,), or ValueError naming ``name``."""
+    arr = as_finite(name, value)
+    if arr.shape != (3,):
+        raise ValueError(f"{name} must have 3 entries (one per joint), got {value!r}")
+    return arr
+
+
 def simulate(
-    plant,
-    controller,
-    env,
-    q0: np.ndarray,
+    plant: Arm,
+    controller: ForceTrackingController,
+    env: Environment,
+    q0: ArrayLike,
     duration: float,
     n_sub: int = 1,
-    tau0: np.ndarray | None = None,
+    tau0: ArrayLike | None = None,
     params: dict | None = None,
     raise_on_divergence: bool = False,
 ) -> SimulationResult:
@@ -215,22 +230,24 @@ def simulate(
 
     Parameters
     ----------
-    plant
-        The true arm (``true_arm()``): ``terms``, ``fkine``, ``gravity``, ``qlim``,
-        ``coulomb``, ``viscous``.
+    plant : fti_analysis.arm.Arm
+        The true arm (``true_arm()``); any object with ``terms``, ``fkine``,
+        ``gravity``, ``qlim``, ``coulomb`` and ``viscous`` will do.
     controller : fti_analysis.controllers.ForceTrackingController
-        Called once per period ``controller.T``.
+        Called once per period ``controller.T`` (any object with ``T``, ``reset``,
+        ``step``, ``reference``, ``fd``, ``omega``, ``contact`` and ``Xd``).
     env : fti_analysis.environment.Environment
         Wall and stiffness schedule.
-    q0 : numpy.ndarray, shape (3,)
-        Initial joint angles (rad); the arm starts at rest.
+    q0 : array_like, shape (3,)
+        Initial joint angles (rad), finite and within ``plant.qlim``; the arm starts
+        at rest.
     duration : float
         Simulated time (s).
     n_sub : int
-        Runge-Kutta substeps per control period.
-    tau0 : numpy.ndarray, optional
-        Torque applied before t = 0 (the time-delay controller's memory); default:
-        the plant's gravity torque at ``q0`` (the arm was held at rest).
+        Runge-Kutta substeps per control period, >= 1.
+    tau0 : array_like, shape (3,), optional
+        Torque applied before t = 0 (the time-delay controller's memory), finite;
+        default: the plant's gravity torque at ``q0`` (the arm was held at rest).
     params : dict, optional
         Stored in the result.
     raise_on_divergence : bool
@@ -245,21 +262,31 @@ def simulate(
     SimulationDiverged
         Only with ``raise_on_divergence=True``.
     ValueError
-        For a non-positive duration or a bad ``n_sub``.
+        For a non-positive duration, a bad ``n_sub``, a ``q0`` or ``tau0`` that is not a
+        finite 3-vector, or a ``q0`` outside the joint limits.
+    TypeError
+        For a non-integer ``n_sub`` or non-numeric ``q0``/``tau0``.
     """
     duration = float(as_positive("duration", duration))
-    if isinstance(n_sub, bool) or int(n_sub) != n_sub or n_sub < 1:
-        raise ValueError(f"n_sub must be a positive integer, got {n_sub!r}")
-    n_sub = int(n_sub)
+    n_sub = as_count("n_sub", n_sub, 1)
+    q0 = _vec3("q0", q0)
+    qlo, qhi = np.asarray(plant.qlim, dtype=float).T.tolist()
+    for j in range(3):
+        if not qlo[j] <= q0[j] <= qhi[j]:
+            raise ValueError(
+                f"q0 must lie within the joint limits: joint {j + 1} at {q0[j]!r} rad "
+                f"is outside [{qlo[j]!r}, {qhi[j]!r}]"
+            )
     T = controller.T
     n = int(round(duration / T)) + 1
     q = tuple(float(v) for v in q0)
     qd = (0.0, 0.0, 0.0)
     if tau0 is None:
         tau0 = plant.gravity(np.array(q))
+    else:
+        tau0 = _vec3("tau0", tau0)
     controller.reset(tau0, qd)
     rhs = _Plant(plant, env)
-    qlo, qhi = np.asarray(plant.qlim, dtype=float).T.tolist()
     xe_of = env.wall.xe
     rec: list[tuple] = []
     reason = None

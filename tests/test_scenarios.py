@@ -89,6 +89,12 @@ def test_unknown_scenario_and_bad_overrides_raise_value_error():
         run("fig8", model="perfect")
 
 
+def test_unknown_stiffness_raises_value_error_listing_the_schedules():
+    # was a KeyError from the schedule table
+    with pytest.raises(ValueError, match=r"^stiffness must be one of 49, 50, 51, 52, 40000"):
+        run("fig8", stiffness="99")
+
+
 def test_cli_figures_writes_fig1_and_rejects_unknown_names(tmp_path, capsys):
     assert main(["figures", "fig1", "--out", str(tmp_path)]) == 0
     assert (tmp_path / "fig1.png").stat().st_size > 10_000

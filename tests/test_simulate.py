@@ -164,3 +164,47 @@ def test_fast_path_is_used_for_the_puma_and_agrees_with_the_public_api():
     assert np.allclose(fkine(tuple(q)), arm.fkine(q), rtol=1e-13)
     slow_terms, _ = raw_functions(PointMass())
     assert not slow_terms.fast
+
+
+@pytest.mark.parametrize(
+    "kw, name",
+    [
+        ({"tau0": [0.0, np.nan, 0.0]}, "tau0"),
+        ({"tau0": [0.0, 0.0]}, "tau0"),
+        ({"q0": [0.0, 0.0, np.inf]}, "q0"),
+        ({"q0": [0.0, 0.0]}, "q0"),
+        ({"q0": [0.0, 11.0, 0.0]}, "q0"),  # PointMass limits are +-10
+        ({"n_sub": 2.5}, "n_sub"),
+    ],
+)
+def test_bad_initial_state_raises_value_error_naming_it(kw, name):
+    plant = PointMass()
+    env = Environment(Wall(x0=5.0), StepStiffness(values=(1.0,), switch_times=()))
+    args = {"q0": np.zeros(3), "duration": 0.01, **kw}
+    with pytest.raises(ValueError, match=rf"^{name} must"):
+        simulate(plant, ConstantTorque((0, 0, 0)), env, **args)
+
+
+def test_q0_outside_the_puma_joint_limits_raises_instead_of_a_zero_sample_run():
+    from fti_analysis.arm import true_arm
+    from fti_analysis.puma560 import Q_READY
+
+    plant = true_arm()
+    q0 = np.array(Q_READY, dtype=float)
+    q0[1] = plant.qlim[1, 1] + 0.01
+    env = Environment(Wall(x0=5.0), StepStiffness(values=(1.0,), switch_times=()))
+    with pytest.raises(ValueError, match="q0 must lie within the joint limits: joint 2"):
+        simulate(plant, ConstantTorque((0, 0, 0)), env, q0, 0.01)
+
+
+def test_explicit_tau0_is_the_controllers_torque_memory():
+    plant = PointMass()
+    env = Environment(Wall(x0=5.0), StepStiffness(values=(1.0,), switch_times=()))
+    seen = {}
+
+    class Recorder(ConstantTorque):
+        def reset(self, tau0, qd0):
+            seen["tau0"] = tuple(float(v) for v in tau0)
+
+    simulate(plant, Recorder((0, 0, 0)), env, np.zeros(3), 0.01, tau0=(1.0, 2.0, 3.0))
+    assert seen["tau0"] == (1.0, 2.0, 3.0)
