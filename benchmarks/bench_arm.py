@@ -13,20 +13,9 @@ from __future__ import annotations
 
 import subprocess
 import sys
-import time
 
 import numpy as np
-
-
-def best_per_call(fn, number: int = 5000, repeat: int = 7) -> float:
-    """Best time per call over ``repeat`` loops of ``number`` calls (seconds)."""
-    best = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            fn()
-        best = min(best, (time.perf_counter() - t0) / number)
-    return best
+from _timing import best
 
 
 def subprocess_seconds(code: str, repeat: int) -> float:
@@ -60,7 +49,7 @@ def main() -> None:
     ]
     results = {}
     for name, fn in rows:
-        results[name] = best_per_call(fn)
+        results[name] = best(fn, 5000, 7)
         print(f"  {name:24s} {results[name] * 1e6:8.2f} us per call")
     t_terms = results["terms (D, h, J, J'q')"]
     print(f"terms target <= 30 us: {'met' if t_terms <= 30e-6 else 'MISSED'}")
@@ -72,13 +61,13 @@ def main() -> None:
     ref = rtb.DHRobot(puma.links[:3], tool=SE3.Tz(puma.links[3].d)).nofriction(True, True)
     nominal = nominal_arm()
     zero = np.zeros(3)
-    t_rtb = best_per_call(lambda: (ref.inertia(q), ref.rne(q, qd, zero)), number=500, repeat=5)
-    t_rtb_j = best_per_call(
+    t_rtb = best(lambda: (ref.inertia(q), ref.rne(q, qd, zero)), number=500, repeat=5)
+    t_rtb_j = best(
         lambda: (ref.inertia(q), ref.rne(q, qd, zero), ref.jacob0(q), ref.jacob0_dot(q, qd)),
         number=200,
         repeat=5,
     )
-    t_nom = best_per_call(lambda: nominal.terms(q, qd))
+    t_nom = best(lambda: nominal.terms(q, qd), 5000, 7)
     print(f"roboticstoolbox inertia + rne          {t_rtb * 1e6:8.1f} us per call")
     print(f"  ratio toolbox / our terms             {t_rtb / t_nom:8.1f}")
     print(f"roboticstoolbox inertia+rne+jacob0+jacob0_dot {t_rtb_j * 1e6:8.1f} us per call")

@@ -13,22 +13,10 @@ Run: ``python benchmarks/bench_closed_loop.py`` (best of several repeats,
 
 from __future__ import annotations
 
-import time
-
 import numpy as np
+from _timing import best
 
 from fti_analysis import closed_loop as cl
-
-
-def best(fn, number: int, repeat: int) -> float:
-    """Best time per call over ``repeat`` loops of ``number`` calls (seconds)."""
-    out = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            fn()
-        out = min(out, (time.perf_counter() - t0) / number)
-    return out
 
 
 def main() -> None:

@@ -21,19 +21,11 @@ import matplotlib
 matplotlib.use("Agg")
 
 import numpy as np  # noqa: E402
+from _timing import best  # noqa: E402
 
 from fti_analysis.figures import save_figures  # noqa: E402
 from fti_analysis.puma560 import Q_READY  # noqa: E402
 from fti_analysis.scenarios import run  # noqa: E402
-
-
-def best_of(fn, n: int) -> float:
-    best = float("inf")
-    for _ in range(n):
-        t0 = time.perf_counter()
-        fn()
-        best = min(best, time.perf_counter() - t0)
-    return best
 
 
 def toolbox_seconds_per_simulated_second(span: float = 0.02) -> float:
@@ -58,13 +50,13 @@ def toolbox_seconds_per_simulated_second(span: float = 0.02) -> float:
 
 
 def main() -> None:
-    one = best_of(lambda: run("fig8"), 3)
+    one = best(lambda: run("fig8"), 1, 3)
     print(
         f"one 6-s scenario (fig8, friction + contact + adaptation): {one:.2f} s "
         f"(target <= 1 s); {6.0 / one:.1f} simulated s per wall s"
     )
     with tempfile.TemporaryDirectory() as tmp:
-        every = best_of(lambda: save_figures(out=tmp), 1)
+        every = best(lambda: save_figures(out=tmp), 1, 1)
     print(f"all figures, Figs. 1-13 (18 runs + plots): {every:.1f} s (target <= 60 s)")
     rtb_rate = toolbox_seconds_per_simulated_second()
     ours = one / 6.0

@@ -16,6 +16,7 @@ from __future__ import annotations
 import time
 
 import numpy as np
+from _timing import best
 
 from fti_analysis import _sampled
 from fti_analysis.stability import exact_eta_bound, quasipolynomial_roots, stability_chart
@@ -24,17 +25,6 @@ N_GRID = 256
 N_NAIVE = 40  # chart points timed with the naive reference
 BETA = np.geomspace(0.01, 10.0, N_GRID)
 KAPPA = np.geomspace(0.001, 10.0, N_GRID)
-
-
-def best(fn, number: int, repeat: int) -> float:
-    """Best time per call over ``repeat`` loops of ``number`` calls (seconds)."""
-    out = float("inf")
-    for _ in range(repeat):
-        t0 = time.perf_counter()
-        for _ in range(number):
-            fn()
-        out = min(out, (time.perf_counter() - t0) / number)
-    return out
 
 
 def main() -> None:
