@@ -43,6 +43,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ._smalllinalg import matvec, solve
 from ._validation import as_finite, as_nonnegative, as_positive, samples_per_period
 from .parameters import Impedance6
 
@@ -82,14 +83,20 @@ def orientation_error(R_d: ArrayLike, R: ArrayLike) -> np.ndarray:
     for name, M in (("R_d", R_d), ("R", R)):
         if M.shape != (3, 3):
             raise ValueError(f"{name} must be a 3 x 3 matrix, got shape {M.shape}")
-    return 0.5 * sum(_cross(R[:, i], R_d[:, i]) for i in range(3))
+    return np.array(_orientation_error(R.ravel().tolist(), R_d.ravel().tolist()))
 
 
-def _cross(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """a x b for 3-vectors (cheaper than numpy.cross on tiny arrays)."""
-    return np.array(
-        [a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]]
-    )
+def _orientation_error(R: Sequence[float], Rd: Sequence[float]) -> tuple[float, float, float]:
+    """Luh-Walker-Paul error ``0.5 sum_i r_i x rd_i`` over the columns of the row-major
+    3 x 3 rotations ``R`` (actual) and ``Rd`` (desired), in plain floats."""
+    ex = ey = ez = 0.0
+    for i in range(3):
+        a0, a1, a2 = R[i], R[3 + i], R[6 + i]
+        b0, b1, b2 = Rd[i], Rd[3 + i], Rd[6 + i]
+        ex += a1 * b2 - a2 * b1
+        ey += a2 * b0 - a0 * b2
+        ez += a0 * b1 - a1 * b0
+    return (0.5 * ex, 0.5 * ey, 0.5 * ez)
 
 
 def _quintic(s: float) -> tuple[float, float, float]:
@@ -257,10 +264,10 @@ class SixAxisController:
         self.reference = reference
         self.model = model
         self._terms, self._kin = model.unchecked_functions()
-        self._Rd = np.array(reference.R0).reshape(3, 3)
-        self._m = np.array(impedance.m)
-        self._b = np.array(impedance.b)
-        self._k = np.array(impedance.k)
+        self._Rd = tuple(float(v) for v in np.ravel(reference.R0))
+        self._m = tuple(float(v) for v in impedance.m)
+        self._b = tuple(float(v) for v in impedance.b)
+        self._k = tuple(float(v) for v in impedance.k)
         self.reset(np.zeros(6), np.zeros(6))
 
     def reset(self, tau0: ArrayLike, qd0: ArrayLike) -> None:
@@ -276,8 +283,8 @@ class SixAxisController:
         self.k = 0
         self.omega = 0.0
         self._err_prev = 0.0
-        self._tau_prev = np.array(tau0, dtype=float)
-        self._qd_prev = np.array(qd0, dtype=float)
+        self._tau_prev = [float(v) for v in np.ravel(tau0)]
+        self._qd_prev = [float(v) for v in np.ravel(qd0)]
         self.fd = 0.0
         self.f = 0.0
         self.contact = False
@@ -300,12 +307,12 @@ class SixAxisController:
         -------
         tuple of 6 float
         """
+        # plain-float arithmetic in a fixed order (no BLAS/LAPACK): the same torque on
+        # every machine whatever OpenBLAS kernel is loaded (fti_analysis._smalllinalg)
         D, _ = self._terms(q, qd)
         p, R, J, jdqd = self._kin(q, qd)
-        J = np.array(J).reshape(6, 6)
-        R = np.array(R).reshape(3, 3)
-        qd_a = np.array(qd, dtype=float)
-        vel = J @ qd_a
+        qd_a = [float(v) for v in qd]
+        vel = matvec(J, qd_a, 6)
         f = -float(F[2])  # pressing force along u = -z
         contact = f > self.contact_threshold
         fd = self.fd_value
@@ -316,25 +323,30 @@ class SixAxisController:
             self._err_prev = fd - f
         Xr, Xrd, Xrdd = self.reference.floats(t)
         m, b, k = self._m, self._b, self._k
-        V = np.empty(6)
+        V = [0.0] * 6
         for i in range(3):
             V[i] = Xrdd[i] + (b[i] * (Xrd[i] - vel[i]) + k[i] * (Xr[i] - p[i])) / m[i]
         if contact:  # Eq. (41), force line in u = -z with x_e' fixed, mapped back: V_z = -V_u
             V[2] = -(fd - f + b[2] * (vel[2] + self.omega)) / m[2]
         else:  # Eq. (13): F_d drives the approach (fd along -z)
             V[2] -= fd / m[2]
-        eo = 0.5 * sum(_cross(R[:, i], self._Rd[:, i]) for i in range(3))
-        V[3:] = (k[3:] * eo - b[3:] * vel[3:]) / m[3:]
-        u = np.linalg.solve(J, V - np.array(jdqd))
-        Dh = np.array(D).reshape(6, 6)
-        qdd_prev = (qd_a - self._qd_prev) / self.T
-        tau = Dh @ (u - qdd_prev) + self._tau_prev
+        eo = _orientation_error(R, self._Rd)
+        for i in range(3):
+            V[3 + i] = (k[3 + i] * eo[i] - b[3 + i] * vel[3 + i]) / m[3 + i]
+        try:
+            u = solve(J, [V[i] - jdqd[i] for i in range(6)], 6)
+        except ZeroDivisionError as exc:
+            raise np.linalg.LinAlgError(f"singular Jacobian at t = {t:.4f} s") from exc
+        T = self.T
+        w = [u[i] - (qd_a[i] - self._qd_prev[i]) / T for i in range(6)]
+        tau = matvec(D, w, 6)
+        tau = [tau[i] + self._tau_prev[i] for i in range(6)]
         self._tau_prev = tau
         self._qd_prev = qd_a
         self.k += 1
         self.fd, self.f, self.contact = fd, f, contact
         self.X = tuple(p)
-        self.eo = tuple(eo.tolist())
-        if not math.isfinite(float(tau.sum())):
+        self.eo = tuple(eo)
+        if not math.isfinite(math.fsum(tau)):
             raise FloatingPointError(f"controller torque is not finite at t = {t:.4f} s")
-        return tuple(tau.tolist())
+        return tuple(tau)

@@ -30,6 +30,7 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ._smalllinalg import cho_inverse, cho_solve, cholesky, matvec, solve
 from ._validation import as_count, as_finite, as_nonnegative, as_positive
 from .simulate import SimulationDiverged
 
@@ -104,42 +105,50 @@ class ExperimentResult:
     metrics: dict = field(default_factory=dict)
 
 
-def _coulomb(A: np.ndarray, r: np.ndarray, qd: np.ndarray, c: np.ndarray, hs: float) -> np.ndarray:
+def _coulomb(A: list, r: list, qd: list, c: tuple, hs: float) -> list:
     """Coulomb torque for one substep (n joints): slip where moving, stick where it stops.
 
-    ``A`` is D^{-1}, ``r`` the torque balance without Coulomb friction, so that
-    ``q'' = A (r - f)``; the n-joint form of ``fti_analysis.simulate._coulomb``.
+    ``A`` is D^{-1} (row major), ``r`` the torque balance without Coulomb friction, so
+    that ``q'' = A (r - f)``; the n-joint form of ``fti_analysis.simulate._coulomb``, in
+    plain floats (``fti_analysis._smalllinalg``: the same bits on every machine).
     """
-    f = c * np.sign(qd)
-    if not c.any():
+    n = len(qd)
+    f = [c[i] * ((qd[i] > 0.0) - (qd[i] < 0.0)) for i in range(n)]
+    a = matvec(A, [r[i] - f[i] for i in range(n)], n)
+    S = [i for i in range(n) if c[i] != 0.0 and (qd[i] == 0.0 or (qd[i] + hs * a[i]) * qd[i] <= 0.0)]
+    if not S:
         return f
-    a = A @ (r - f)
-    S = (qd == 0.0) | ((qd + hs * a) * qd <= 0.0)
-    if not S.any():
-        return f
-    Ar = A @ r
-    while S.any():
-        N = ~S
-        rhs = Ar[S] + qd[S] / hs - A[S][:, N] @ f[N]
-        fS = np.linalg.solve(A[S][:, S], rhs)
-        over = np.abs(fS) > c[S]
-        if not over.any():
-            f[S] = fS
+    Ar = matvec(A, r, n)
+    while S:
+        # choose f_S so that q''_S = -q'_S / hs: the joints in S stop at the substep end
+        N = [j for j in range(n) if j not in S]
+        rhs = [Ar[i] + qd[i] / hs - sum(A[i * n + j] * f[j] for j in N) for i in S]
+        ns = len(S)
+        fS = solve([A[i * n + j] for i in S for j in S], rhs, ns)
+        over = [k for k in range(ns) if abs(fS[k]) > c[S[k]]]
+        if not over:
+            for k, i in enumerate(S):
+                f[i] = fS[k]
             break
-        idx = np.nonzero(S)[0]
-        f[idx[over]] = np.copysign(c[idx[over]], fS[over])
-        S[idx[over]] = False
+        for k in over:
+            f[S[k]] = math.copysign(c[S[k]], fS[k])
+        S = [S[k] for k in range(ns) if k not in over]
     return f
 
 
 class _Plant6:
-    """The true plant's right-hand side with the surface force at the probe tip."""
+    """The true plant's right-hand side with the surface force at the probe tip.
+
+    Plain-float arithmetic in a fixed order throughout (no BLAS or LAPACK call), so that
+    a run gives the same floats whatever OpenBLAS kernel the machine selects.
+    """
 
     def __init__(self, plant, surface) -> None:
         self.terms, self.kin = plant.unchecked_functions()
         self.contact = surface.fast()
-        self.c = np.asarray(plant.coulomb, dtype=float).copy()
-        self.v = np.asarray(plant.viscous, dtype=float).copy()
+        self.c = tuple(float(v) for v in np.ravel(plant.coulomb))
+        self.v = tuple(float(v) for v in np.ravel(plant.viscous))
+        self.has_coulomb = any(v != 0.0 for v in self.c)
 
     def _tip(self, q, qd):
         """Tip position, tip velocity and the rows J_v of the TCP Jacobian (floats)."""
@@ -152,41 +161,49 @@ class _Plant6:
         p, v, _ = self._tip(list(q), list(qd))
         return np.array(self.contact(p[0], p[1], p[2], v[0], v[1], v[2])), np.array(p)
 
-    def balance(self, q: np.ndarray, qd: np.ndarray, tau: np.ndarray):
-        """(D, r, F): D q'' = r - f_coulomb, r = tau - h - v q' - J_v^T F."""
-        ql, qdl = q.tolist(), qd.tolist()
-        D, h = self.terms(ql, qdl)
-        p, v, J = self._tip(ql, qdl)
+    def balance(self, q: list, qd: list, tau: list):
+        """(D, r, F): D q'' = r - f_coulomb, r = tau - h - v q' - J_v^T F (floats)."""
+        D, h = self.terms(q, qd)
+        p, v, J = self._tip(q, qd)
         F = self.contact(p[0], p[1], p[2], v[0], v[1], v[2])
-        r = tau - np.array(h) - self.v * qd
+        vv = self.v
+        r = [tau[j] - h[j] - vv[j] * qd[j] for j in range(6)]
         if F[0] != 0.0 or F[1] != 0.0 or F[2] != 0.0:
-            r -= np.array([J[j] * F[0] + J[6 + j] * F[1] + J[12 + j] * F[2] for j in range(6)])
-        return np.array(D).reshape(6, 6), r, np.array(F)
+            r = [r[j] - (J[j] * F[0] + J[6 + j] * F[1] + J[12 + j] * F[2]) for j in range(6)]
+        return D, r, F
 
     def period(self, q, qd, tau, T, n_sub, sensor):
         """One control period with the torque held: RK4, ``n_sub`` substeps."""
         hs = T / n_sub
         h2, h6 = 0.5 * hs, hs / 6.0
+        q, qd, tau = [float(v) for v in q], [float(v) for v in qd], [float(v) for v in tau]
+        R6 = range(6)
         for _ in range(n_sub):
             D, r, F1 = self.balance(q, qd, tau)
-            A = np.linalg.inv(D)
-            f = _coulomb(A, r, qd, self.c, hs)
-            a1 = A @ (r - f)
+            L = cholesky(D, 6)
+            if self.has_coulomb:
+                f = _coulomb(cho_inverse(L, 6), r, qd, self.c, hs)
+            else:
+                f = [0.0] * 6
+            a1 = cho_solve(L, [r[j] - f[j] for j in R6], 6)
             v1 = qd
-            q2, v2 = q + h2 * v1, qd + h2 * a1
+            q2 = [q[j] + h2 * v1[j] for j in R6]
+            v2 = [qd[j] + h2 * a1[j] for j in R6]
             D, r, F2 = self.balance(q2, v2, tau)
-            a2 = np.linalg.solve(D, r - f)
-            q3, v3 = q + h2 * v2, qd + h2 * a2
+            a2 = cho_solve(cholesky(D, 6), [r[j] - f[j] for j in R6], 6)
+            q3 = [q[j] + h2 * v2[j] for j in R6]
+            v3 = [qd[j] + h2 * a2[j] for j in R6]
             D, r, F3 = self.balance(q3, v3, tau)
-            a3 = np.linalg.solve(D, r - f)
-            q4, v4 = q + hs * v3, qd + hs * a3
+            a3 = cho_solve(cholesky(D, 6), [r[j] - f[j] for j in R6], 6)
+            q4 = [q[j] + hs * v3[j] for j in R6]
+            v4 = [qd[j] + hs * a3[j] for j in R6]
             D, r, F4 = self.balance(q4, v4, tau)
-            a4 = np.linalg.solve(D, r - f)
-            q = q + h6 * (v1 + 2.0 * v2 + 2.0 * v3 + v4)
-            qd = qd + h6 * (a1 + 2.0 * a2 + 2.0 * a3 + a4)
-            Fm = (F1 + 2.0 * F2 + 2.0 * F3 + F4) / 6.0
-            sensor.advance(tuple(Fm.tolist()), hs)
-        return q, qd
+            a4 = cho_solve(cholesky(D, 6), [r[j] - f[j] for j in R6], 6)
+            q = [q[j] + h6 * (v1[j] + 2.0 * v2[j] + 2.0 * v3[j] + v4[j]) for j in R6]
+            qd = [qd[j] + h6 * (a1[j] + 2.0 * a2[j] + 2.0 * a3[j] + a4[j]) for j in R6]
+            Fm = tuple((F1[i] + 2.0 * F2[i] + 2.0 * F3[i] + F4[i]) / 6.0 for i in range(3))
+            sensor.advance(Fm, hs)
+        return np.array(q), np.array(qd)
 
 
 def _vec6(name: str, value: ArrayLike) -> np.ndarray:

@@ -21,7 +21,7 @@ def test_n_joint_coulomb_agrees_with_the_three_joint_solver():
         r = rng.normal(scale=5.0, size=3)
         qd = rng.choice([0.0, 1e-4, -1e-4, 0.3], size=3) * rng.choice([1, -1], size=3)
         c, hs = 2.0, 1e-3
-        ours = _coulomb(A, r, qd.copy(), np.full(3, c), hs)
+        ours = _coulomb(A.ravel().tolist(), r.tolist(), qd.tolist(), (c, c, c), hs)
         ref = coulomb3(A.ravel().tolist(), r.tolist(), qd.tolist(), c, hs)
         assert np.allclose(ours, ref, rtol=1e-12, atol=1e-12)
         n_stick += int(np.any(np.abs(ours) < c - 1e-9))
@@ -36,7 +36,7 @@ def test_sticking_joints_stop_at_the_end_of_the_substep():
     qd = np.array([1e-4, 0.0, -2e-4, 0.5, 0.0, -0.4])
     r = np.array([0.1, -0.2, 0.05, 3.0, 0.1, -2.0])
     c, hs = np.full(6, 5.0), 1e-3
-    f = _coulomb(A, r, qd.copy(), c, hs)
+    f = np.array(_coulomb(A.ravel().tolist(), r.tolist(), qd.tolist(), tuple(c), hs))
     qdd = A @ (r - f)
     stuck = np.abs(np.abs(f) - c) > 1e-9
     assert stuck.any()
