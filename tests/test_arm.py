@@ -16,14 +16,13 @@ import math
 
 import numpy as np
 import pytest
+import roboticstoolbox as rtb  # a reference: missing must fail, not skip
 from hypothesis import given, settings
 from hypothesis import strategies as st
+from spatialmath import SE3
 
 from fti_analysis import puma560
 from fti_analysis.arm import nominal_arm, true_arm
-
-rtb = pytest.importorskip("roboticstoolbox")
-SE3 = pytest.importorskip("spatialmath").SE3
 
 N_SAMPLES = 100
 REL_TOL = 1e-9

@@ -21,13 +21,12 @@ import math
 
 import numpy as np
 import pytest
+import roboticstoolbox as rtb  # a reference: missing must fail, not skip
+from spatialmath import SE3
 
 from fti_analysis import puma560
 from fti_analysis.arm import Arm
 from fti_analysis.arm6 import TOOL_COM_Z, TOOL_LENGTH, TOOL_MASS, Arm6, nominal_arm6, true_arm6
-
-rtb = pytest.importorskip("roboticstoolbox")
-SE3 = pytest.importorskip("spatialmath").SE3
 
 N_SAMPLES = 100
 REL_TOL = 1e-9

@@ -9,11 +9,10 @@ import sys
 
 import numpy as np
 import pytest
+import roboticstoolbox as rtb  # a reference: missing must fail, not skip
 
 from fti_analysis import puma560
 from fti_analysis._generated import puma560_arm3 as cached
-
-rtb = pytest.importorskip("roboticstoolbox")
 
 
 def test_links_are_the_toolbox_puma560_links_1_to_3():
