@@ -13,6 +13,7 @@ __all__ = [
     "samples_per_period",
     "check_joint_limits",
     "scalar_or_array",
+    "as_perturbation",
 ]
 
 
@@ -99,3 +100,13 @@ def check_joint_limits(q, qlim: np.ndarray, names) -> None:
                 f"({math.degrees(qi):.1f} deg) is outside its limits "
                 f"[{lo:.4f}, {hi:.4f}] rad"
             )
+
+
+def as_perturbation(name: str, value: ArrayLike, n: int) -> np.ndarray:
+    """A finite scalar or ``n``-vector as an ``n``-vector (a perturbation of a state)."""
+    arr = _as_real_array(name, value)
+    if arr.shape not in ((), (n,)):
+        raise ValueError(
+            f"{name} must be a number or {n} numbers, got shape {arr.shape}: {value!r}"
+        )
+    return np.broadcast_to(arr, (n,)).astype(float)

@@ -27,8 +27,9 @@ from pathlib import Path
 from typing import TYPE_CHECKING
 
 import numpy as np
+from numpy.typing import ArrayLike
 
-from ._validation import as_count, as_finite, as_nonnegative, as_positive
+from ._validation import as_count, as_finite, as_nonnegative, as_perturbation, as_positive
 from .parameters import (
     ETA_EXPERIMENT,
     FD_EXPERIMENT,
@@ -313,13 +314,19 @@ def build(exp: Experiment) -> tuple[Arm6, SixAxisController, np.ndarray]:
     return plant, ctrl, q0
 
 
-def run_experiment(exp: Experiment | str, **changes) -> ExperimentResult:
+def run_experiment(
+    exp: Experiment | str, *, q0_perturbation: ArrayLike | None = None, **changes
+) -> ExperimentResult:
     """Simulate a scenario and attach the metrics of Sec. VIII.
 
     Parameters
     ----------
     exp : Experiment or str
         The scenario or its name.
+    q0_perturbation : float or array_like of 6 float, optional
+        Added to the start joint angles (rad): a perturbation of the initial state
+        only, for measuring how far last-bit differences grow
+        (``benchmarks/bench_spread.py``).
     **changes
         Fields to change (see :func:`experiment`), only with a name.
 
@@ -338,6 +345,8 @@ def run_experiment(exp: Experiment | str, **changes) -> ExperimentResult:
     if not isinstance(exp, Experiment):
         raise TypeError(f"exp must be an Experiment or a name, got {exp!r}")
     plant, ctrl, q0 = build(exp)
+    if q0_perturbation is not None:
+        q0 = q0 + as_perturbation("q0_perturbation", q0_perturbation, 6)
     params = {
         "scenario": exp.name,
         "figure": exp.figure,

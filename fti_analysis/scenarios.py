@@ -41,7 +41,9 @@ from __future__ import annotations
 from dataclasses import dataclass, field, replace
 
 import numpy as np
+from numpy.typing import ArrayLike
 
+from ._validation import as_perturbation
 from .controllers import (
     BurrForceStep,
     ConstantForce,
@@ -370,6 +372,8 @@ def run(
     raise_on_divergence: bool = False,
     n_sub: int = 1,
     model: str = "nominal",
+    *,
+    q0_perturbation: ArrayLike | None = None,
     **overrides,
 ) -> SimulationResult:
     """Simulate one scenario and attach its metrics.
@@ -387,6 +391,10 @@ def run(
         plant's own inertia and gravity (tool included, friction excluded), which
         makes the inner loop realize V almost exactly -- the assumption of the
         ``"digital"`` model of :mod:`fti_analysis.stability`.
+    q0_perturbation : float or array_like of 3 float, optional
+        Added to the start joint angles (rad) after the wall has been placed: a
+        perturbation of the initial state only, for measuring how far last-bit
+        differences grow (``benchmarks/bench_spread.py``).
     **overrides
         Fields of :class:`Scenario` to replace, e.g. ``T=0.005`` or ``eta=0.1``.
 
@@ -418,6 +426,8 @@ def run(
     ctrl_model = nominal_arm() if model == "nominal" else true_arm(coulomb=0.0, viscous=0.0)
     q0 = np.array(Q_READY, dtype=float)
     X0 = plant.fkine(q0)
+    if q0_perturbation is not None:
+        q0 = q0 + as_perturbation("q0_perturbation", q0_perturbation, 3)
     x_wall = float(X0[0]) + GAP
     wall = sc.wall(x_wall, float(X0[2]))
     env = Environment(wall, _KE[sc.stiffness])
