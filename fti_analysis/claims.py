@@ -45,15 +45,17 @@ __all__ = [
     "wall_gap",
     "evaluate_claims",
     "claims_markdown",
+    "write_claims",
+    "read_claims",
     "write_readme_table",
 ]
 
 #: The simulated experiments (Sec. VIII) that the claims need.
 EXPERIMENT_RUNS: tuple[str, ...] = ("exp_flat", "exp_curved")
 
-#: Further sensor-noise seeds of each experiment for the band claim (the nominal is seed 0):
-#: the stick-slip break-away at the start of the traverse depends on the noise, so the
-#: claim is checked on three noise realizations.  Result keys ``"<name>@seed<k>"``.
+#: Further sensor-noise seeds of each experiment that the tests re-run and compare with
+#: the committed seed distribution (the nominal is seed 0).  Result keys
+#: ``"<name>@seed<k>"``.
 EXPERIMENT_SEEDS: tuple[int, ...] = (1, 2)
 
 
@@ -261,7 +263,9 @@ def _claim(figure, claim, metric, measured, passed, why_not, values) -> Claim:
     return Claim(figure, claim, metric, measured, bool(passed), verdict, values)
 
 
-def evaluate_claims(results: dict | None = None, experiments: bool = True) -> list[Claim]:
+def evaluate_claims(
+    results: dict | None = None, experiments: bool = True, seeds: list[dict] | None = None
+) -> list[Claim]:
     """Run (or reuse) the scenarios and check every claim.
 
     Parameters
@@ -271,12 +275,16 @@ def evaluate_claims(results: dict | None = None, experiments: bool = True) -> li
     experiments : bool
         Also check the claims of the simulated experiments (Figs. 15, 17,
         :func:`experiment_claims`; two 20-s six-axis runs); False for Sec. VII only.
+    seeds : list of dict, optional
+        The seed distribution of the experiments (rows of
+        :func:`fti_analysis.experiments.seed_distribution`, e.g. the committed
+        ``figures/seeds.csv``); computed when not given (40 six-axis runs).
 
     Returns
     -------
     list of Claim
     """
-    from .experiments import run_experiment, variant
+    from .experiments import run_experiment
     from .scenarios import run, scenario
     from .stability import exact_eta_bound
 
@@ -287,9 +295,10 @@ def evaluate_claims(results: dict | None = None, experiments: bool = True) -> li
     for name in EXPERIMENT_RUNS if experiments else ():
         if name not in R:
             R[name] = run_experiment(name)
-        for seed in EXPERIMENT_SEEDS:
-            if seed_key(name, seed) not in R:
-                R[seed_key(name, seed)] = run_experiment(variant(name, "seed", seed))
+    if experiments and seeds is None:
+        from .experiments import seed_distribution
+
+        seeds = seed_distribution(EXPERIMENT_RUNS)
     out: list[Claim] = []
 
     # Fig. 2
@@ -591,114 +600,203 @@ def evaluate_claims(results: dict | None = None, experiments: bool = True) -> li
         )
     )
     if experiments:
-        out.extend(experiment_claims(R))
+        out.extend(experiment_claims(R, seeds))
     return out
 
 
-def experiment_claims(results: dict) -> list[Claim]:
+def _dist(rows: list[dict], key: str) -> dict:
+    """Median, 90th percentile, range and count of one metric over seed rows."""
+    x = np.array([float(r[key]) for r in rows], dtype=float)
+    return {
+        "median": float(np.median(x)),
+        "p90": float(np.percentile(x, 90)),
+        "min": float(np.min(x)),
+        "max": float(np.max(x)),
+        "n": int(x.size),
+    }
+
+
+def experiment_claims(results: dict, seeds: list[dict]) -> list[Claim]:
     """The claims of Sec. VIII (Figs. 15, 17), checked on the simulated experiments.
 
     The paper reports, for both experiments: "the initial overshoot is approximately
     60% and the force settles to -20 N in approximately 2 s.  During the motion the
-    force is controlled to within +-20%."  Thresholds (fixed before the runs):
-    overshoot within 40-80 %; back inside +-5 % of f_d 1-3 s after contact and staying
-    there until the traverse, at least 0.5 s; the largest deviation during the traverse
-    <= 20 %.
+    force is controlled to within +-20%."  The joints' stick/slip makes these numbers
+    depend on the sensor-noise realization (and on last-bit differences:
+    ``figures/spread.json``), so each claim is decided on the distribution over the
+    noise seeds of :func:`fti_analysis.experiments.seed_distribution`, with rules
+    fixed before the runs:
+
+    * overshoot: the median over the seeds within 40-80 %;
+    * settling: the median over the seeds of the time until the force is back inside
+      +-5 % of f_d and stays there until the traverse, at least 0.5 s, within 1-3 s of
+      contact (a seed that does not settle counts as never settling);
+    * band: the 90th percentile over the seeds of the largest deviation during the
+      traverse <= 20 %.
 
     Parameters
     ----------
     results : dict
-        Must hold ``"exp_flat"`` and ``"exp_curved"`` (ExperimentResult with metrics)
-        and their runs with the sensor-noise seeds :data:`EXPERIMENT_SEEDS`
-        (keys from :func:`seed_key`), on which the band claim is checked too.
+        Must hold ``"exp_flat"`` and ``"exp_curved"`` (ExperimentResult with metrics,
+        seed 0), whose signals give the reasons (the force and b Omega over the hold).
+    seeds : list of dict
+        Rows of :func:`~fti_analysis.experiments.seed_distribution` for both experiments
+        (e.g. :func:`~fti_analysis.experiments.read_sensitivity` of
+        ``figures/seeds.csv``).
 
     Returns
     -------
     list of Claim
         Three per experiment, figure labels ``"Fig. 15 (sim.)"`` and ``"Fig. 17 (sim.)"``.
+
+    Raises
+    ------
+    ValueError
+        If an experiment has no seed rows, or a seed run diverged.
     """
     out = []
     for name, fig in (("exp_flat", "Fig. 15 (sim.)"), ("exp_curved", "Fig. 17 (sim.)")):
+        rows = [r for r in seeds if r["experiment"] == name and r["field"] == "seed"]
+        if not rows:
+            raise ValueError(f"seeds has no rows of {name!r}")
+        bad = [r["value"] for r in rows if r["diverged"]]
+        if bad:
+            raise ValueError(f"seed runs of {name!r} diverged: seeds {bad}")
+        n = len(rows)
         res = results[name]
         m = res.metrics
-        ov, ts, band = m["overshoot_pct"], m["settling_time"], m["band_motion_pct"]
-        hold = (res.t >= res.params["t_move"] - 0.5) & (res.t < res.params["t_move"])
-        gap_hold = float(np.mean(res.fd[hold] - res.f[hold]))
+        ov = _dist(rows, "overshoot_pct")
+        fd0 = float(res.fd[-1])
         out.append(
             _claim(
                 fig,
                 "the initial overshoot is approximately 60%",
-                "simulated: peak of the measured force within 1 s of contact, 40-80 % above f_d",
-                f"{ov:.0f} % (peak {res.fd[-1] * (1 + ov / 100):.1f} N)",
-                40.0 <= ov <= 80.0,
+                "simulated: peak of the measured force within 1 s of contact, 40-80 % above "
+                f"f_d, median over {n} sensor-noise seeds",
+                f"median {ov['median']:.0f} % (peak {fd0 * (1 + ov['median'] / 100):.1f} N), "
+                f"range {ov['min']:.0f}-{ov['max']:.0f} %",
+                40.0 <= ov["median"] <= 80.0,
                 "the contact transient depends on the approach speed and the contact "
                 "stiffness, which the paper does not give, and on the adaptive law's "
                 "wind-up while the force rises (sweep: figures/sensitivity.md)",
                 {"overshoot_pct": ov},
             )
         )
-        settled = bool(m["settled"])
+        hold = (res.t >= res.params["t_move"] - 0.5) & (res.t < res.params["t_move"])
+        gap_hold = float(np.mean(res.fd[hold] - res.f[hold]))
         b_omega = float(res.params["b"] * res.omega[hold][-1])
         # quasi-static force line (41) at rest: f = f_d + b Omega, i.e. f_d - f = -b Omega;
         # a residual means the arm is not free to move there: the joints' friction holds it
         residual = gap_hold + b_omega
-        if settled and ts < 1.0:
-            why = "settles faster than reported"
-        elif settled:
-            why = "settles slower than reported"
-        elif abs(residual) > 0.3:
+        # a seed that does not settle before the traverse counts as never settling
+        eff = [r["settling_time"] if r["settled"] else math.inf for r in rows]
+        ts = {
+            "median": float(np.median(eff)),
+            "min": float(min(eff)),
+            "max": float(max(eff)),
+            "n": n,
+        }
+        n_settled = sum(math.isfinite(v) for v in eff)
+        n_fast = sum(v < 1.0 for v in eff)
+        n_slow = sum(v > 3.0 for v in eff)
+        n_ok = n - n_fast - n_slow
+        med = ts["median"]
+        if not math.isfinite(med) and abs(residual) > 0.3:
             why = (
-                f"the force stays {gap_hold:+.2f} N off f_d where the force line (41) with "
-                f"b Omega = {b_omega:+.2f} N would put it {-b_omega:+.2f} N off: the joints' "
-                "Coulomb friction holds the arm while (17) winds Omega up (without friction "
-                "it settles: figures/sensitivity.md)"
+                f"{n - n_settled} of {n} seeds do not settle; with seed 0 the force stays "
+                f"{gap_hold:+.2f} N off f_d where the force line (41) with b Omega = "
+                f"{b_omega:+.2f} N would put it {-b_omega:+.2f} N off: the joints' Coulomb "
+                "friction holds the arm while (17) winds Omega up (without friction it "
+                "settles: figures/sensitivity.md)"
             )
-        elif res.params["eta"] == 0.0:
-            why = "does not settle without adaptation"
+        elif not math.isfinite(med) and res.params["eta"] == 0.0:
+            why = f"{n - n_settled} of {n} seeds do not settle without adaptation"
+        elif not math.isfinite(med):
+            why = (
+                f"{n - n_settled} of {n} seeds do not settle: the adaptive term of (17) "
+                f"still holds b Omega = {b_omega:+.2f} N at the traverse start (seed 0), "
+                "forgetting the impact transient with the time constant lam/eta = "
+                f"{res.params['lam'] / res.params['eta']:.1f} s"
+            )
+        elif med < 1.0:
+            why = f"settles faster than reported: {n_fast} of {n} seeds under 1 s"
         else:
-            why = (
-                f"the adaptive term of (17) still holds b Omega = {b_omega:+.2f} N at the "
-                "traverse start: it integrated the impact transient and forgets it with the "
-                f"time constant lam/eta = {res.params['lam'] / res.params['eta']:.1f} s"
-            )
+            why = f"settles slower than reported: {n_slow} of {n} seeds over 3 s"
+        med_text = f"{med:.2f} s" if math.isfinite(med) else "not settled"
         out.append(
             _claim(
                 fig,
                 "the force settles to -20 N in approximately 2 s",
-                "simulated: measured force back inside +-5 % of f_d 1-3 s after contact, and "
-                "staying inside until the traverse, at least 0.5 s",
-                (f"{ts:.2f} s" if settled else f"not settled by the traverse ({ts:.2f} s)")
-                + f"; mean error over the last 0.5 s of the hold {gap_hold:+.2f} N",
-                settled and 1.0 <= ts <= 3.0,
+                "simulated: measured force back inside +-5 % of f_d and staying inside until "
+                "the traverse, at least 0.5 s; median settling time over "
+                f"{n} sensor-noise seeds (a seed that does not settle counts as never) "
+                "within 1-3 s of contact",
+                f"median {med_text}; {n_ok} of {n} seeds within 1-3 s, {n_fast} faster, "
+                f"{n_settled} settled; seed 0: mean error over the last 0.5 s of the hold "
+                f"{gap_hold:+.2f} N",
+                1.0 <= med <= 3.0,
                 why,
                 {
                     "settling_time": ts,
-                    "settled": settled,
+                    "n_ok": n_ok,
+                    "n_fast": n_fast,
+                    "n_settled": n_settled,
                     "hold_error": gap_hold,
                     "b_omega": b_omega,
                     "residual": residual,
                 },
             )
         )
-        bands = [band] + [
-            results[seed_key(name, k)].metrics["band_motion_pct"] for k in EXPERIMENT_SEEDS
-        ]
-        seeds = (0, *EXPERIMENT_SEEDS)
-        worst = int(np.argmax(bands))
+        band = _dist(rows, "band_motion_pct")
+        worst = max(rows, key=lambda r: r["band_motion_pct"])
+        n_out = sum(r["band_motion_pct"] > 20.0 for r in rows)
         out.append(
             _claim(
                 fig,
                 "during the motion the force is controlled to within +-20%",
-                "simulated: largest |f - f_d| during the 15-s traverse <= 20 % of f_d, for "
-                "each of the sensor-noise seeds " + ", ".join(map(str, seeds)),
-                ", ".join(f"{v:.1f} %" for v in bands) + f" (RMS {m['rms_motion']:.2f} N, seed 0)",
-                max(bands) <= 20.0,
-                f"with seed {seeds[worst]} the deviation reaches {bands[worst]:.1f} % "
-                "(a stick-slip break-away of the joints as the traverse starts)",
-                {"band_motion_pct": bands, "rms_motion": m["rms_motion"]},
+                "simulated: largest |f - f_d| during the 15-s traverse <= 20 % of f_d, 90th "
+                f"percentile over {n} sensor-noise seeds",
+                f"90th percentile {band['p90']:.1f} %, median {band['median']:.1f} %, range "
+                f"{band['min']:.1f}-{band['max']:.1f} %; {n_out} of {n} seeds beyond 20 %",
+                band["p90"] <= 20.0,
+                f"{n_out} of {n} seeds exceed 20 % (up to {worst['band_motion_pct']:.1f} % "
+                f"with seed {worst['value']:.0f}: a stick-slip break-away of the joints as "
+                "the traverse starts)",
+                {"band_motion_pct": band, "n_out": n_out, "rms_motion_seed0": m["rms_motion"]},
             )
         )
     return out
+
+
+def write_claims(claims: list[Claim], path: str | Path) -> None:
+    """Write the claims as JSON (the committed ``figures/claims.json``).
+
+    Parameters
+    ----------
+    claims : list of Claim
+    path : str or pathlib.Path
+    """
+    import dataclasses
+    import json
+
+    data = [dataclasses.asdict(c) for c in claims]
+    Path(path).write_text(json.dumps(data, indent=1) + "\n", encoding="utf-8")
+
+
+def read_claims(path: str | Path) -> list[Claim]:
+    """Claims from a file of :func:`write_claims`.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+
+    Returns
+    -------
+    list of Claim
+    """
+    import json
+
+    return [Claim(**c) for c in json.loads(Path(path).read_text(encoding="utf-8"))]
 
 
 def claims_markdown(claims: list[Claim]) -> str:

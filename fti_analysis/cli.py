@@ -58,14 +58,25 @@ def _cmd_figures(args: argparse.Namespace) -> int:
 
 
 def _cmd_claims(args: argparse.Namespace) -> int:
-    from .claims import claims_markdown, evaluate_claims, write_readme_table
+    from pathlib import Path
 
-    rows = evaluate_claims()
+    from .claims import claims_markdown, evaluate_claims, write_claims, write_readme_table
+    from .experiments import read_sensitivity
+
+    seeds = None
+    if args.seeds and Path(args.seeds).exists():
+        seeds = read_sensitivity(args.seeds)
+        print(f"seed distribution of the experiments from {args.seeds}")
+    else:
+        print("computing the seed distribution of the experiments (fti-analysis seeds)")
+    rows = evaluate_claims(seeds=seeds)
     table = claims_markdown(rows)
     print(table)
     if args.out:
         with open(args.out, "w", encoding="utf-8") as fh:
             fh.write(table + "\n")
+    if args.json:
+        write_claims(rows, args.json)
     if args.readme:
         write_readme_table(args.readme, table)
     return 0
@@ -97,6 +108,30 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
     table = sensitivity_markdown(read_sensitivity(out / "sensitivity.csv"))
     (out / "sensitivity.md").write_text(table + "\n", encoding="utf-8")
     print(f"written {out / 'sensitivity.csv'} and {out / 'sensitivity.md'}")
+    return 0
+
+
+def _cmd_seeds(args: argparse.Namespace) -> int:
+    from pathlib import Path
+
+    from .experiments import SEEDS, seed_distribution, write_sensitivity
+
+    seeds = tuple(range(args.n)) if args.n is not None else SEEDS
+    print(f"seed distribution of the Sec. VIII experiments: {len(seeds)} seeds each")
+    rows = seed_distribution(
+        seeds=seeds,
+        jobs=args.jobs,
+        progress=lambda r: print(
+            f"  {r['experiment']} seed {r['value']:.0f}: overshoot "
+            f"{r['overshoot_pct']:.0f} %, settling {r['settling_time']:.2f} s, band "
+            f"{r['band_motion_pct']:.1f} %",
+            flush=True,
+        ),
+    )
+    out = Path(args.out)
+    out.parent.mkdir(parents=True, exist_ok=True)
+    write_sensitivity(rows, out)
+    print(f"written {out}")
     return 0
 
 
@@ -145,7 +180,23 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="README",
         help="replace the table between the claims markers of this README",
     )
+    p.add_argument(
+        "--seeds",
+        default="figures/seeds.csv",
+        help="seed distribution of the experiments (default: figures/seeds.csv; computed "
+        "when the file is missing)",
+    )
+    p.add_argument("--json", default=None, help="also write the claims as JSON to this file")
     p.set_defaults(func=_cmd_claims)
+
+    p = sub.add_parser(
+        "seeds",
+        help="run the Sec. VIII experiments over sensor-noise seeds (the claims' distribution)",
+    )
+    p.add_argument("--out", default="figures/seeds.csv", help="CSV file (default: %(default)s)")
+    p.add_argument("--n", type=int, default=None, help="seeds 0 .. n-1 (default: 20)")
+    p.add_argument("--jobs", type=int, default=2, help="worker processes (default: 2)")
+    p.set_defaults(func=_cmd_seeds)
 
     p = sub.add_parser(
         "sensitivity",

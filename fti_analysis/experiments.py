@@ -57,6 +57,8 @@ __all__ = [
     "SWEEP",
     "variant",
     "sensitivity",
+    "SEEDS",
+    "seed_distribution",
     "write_sensitivity",
     "read_sensitivity",
     "sensitivity_markdown",
@@ -478,11 +480,55 @@ def sensitivity(
     for f in fields:
         if f not in SWEEP:
             raise ValueError(f"unknown sweep field {f!r}; known: {', '.join(SWEEP)}")
-    jobs = as_count("jobs", jobs, 1)
     work = []
     for name in names:
         work.append((name, "nominal", None, experiment(name)))
         work += [(name, f, v, variant(name, f, v)) for f in fields for v in SWEEP[f][1]]
+    return _run_rows(work, jobs, progress)
+
+
+#: The sensor-noise seeds of the distributions on which the claims of Figs. 15 and 17
+#: are decided (seed 0 is the nominal run).
+SEEDS: tuple[int, ...] = tuple(range(20))
+
+
+def seed_distribution(
+    names: tuple[str, ...] = ("exp_flat", "exp_curved"),
+    seeds: tuple[int, ...] = SEEDS,
+    jobs: int = 1,
+    progress: Callable[[dict], None] | None = None,
+) -> list[dict]:
+    """Metrics of each experiment over sensor-noise seeds (everything else nominal).
+
+    The stick/slip of the joints' friction makes some metrics depend on the noise
+    realization (and on last-bit differences, ``figures/spread.json``), so the claims
+    of Figs. 15 and 17 are decided on this distribution, not on one run.
+
+    Parameters
+    ----------
+    names : tuple of str
+        Experiments.
+    seeds : tuple of int
+        Sensor-noise seeds, each >= 0 (default :data:`SEEDS`, 20 seeds).
+    jobs : int
+        Worker processes (>= 1); the rows do not depend on it.
+    progress : callable, optional
+        Called with each finished row.
+
+    Returns
+    -------
+    list of dict
+        Rows as :func:`sensitivity` gives them, ``field = "seed"``, ``value`` the seed.
+    """
+    seeds = tuple(as_count("seeds", k, 0) for k in seeds)
+    if not seeds:
+        raise ValueError("seeds must name at least one seed, got ()")
+    work = [(name, "seed", float(k), variant(name, "seed", k)) for name in names for k in seeds]
+    return _run_rows(work, jobs, progress)
+
+
+def _run_rows(work: list, jobs: int, progress: Callable[[dict], None] | None) -> list[dict]:
+    jobs = as_count("jobs", jobs, 1)
     if jobs == 1:
         rows = []
         for job in work:

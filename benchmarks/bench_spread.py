@@ -1,0 +1,180 @@
+"""Measured numerical spread of every committed number that comes from a sensitive run.
+
+The simulated runs with stick/slip joint friction amplify last-bit differences.  This
+script reruns each such number in separate processes under
+
+* three OpenBLAS kernels (``OPENBLAS_CORETYPE=Haswell``, ``SkylakeX``, ``Sandybridge``)
+  and the machine's own choice (unset), and
+* three 1e-12 rad perturbations of the start pose (all joints +1e-12, all -1e-12,
+  alternating signs), with the machine's kernel,
+
+and prints, for each number, its range over these seven variants.  With ``--write`` it
+commits the table as ``figures/spread.json``, from which the tests and notebooks take
+their tolerances (three times the spread plus a floor: :mod:`fti_analysis.spread`).
+
+The numbers: every metric of the Sec. VII claim runs, every value of every claim, the
+metrics of both experiments with sensor-noise seeds 0, 1, 2, and the sweep rows that
+the notebooks, the claims and the tests assert (``--sweep all``: all 46 rows).
+
+Run: ``python benchmarks/bench_spread.py [--jobs 2] [--sweep asserted|all] [--write]``
+(about 10 minutes on two cores with the asserted rows).
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+import time
+from concurrent.futures import ThreadPoolExecutor
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+KERNELS = ("", "Haswell", "SkylakeX", "Sandybridge")
+PERTURBATIONS = {"+1e-12": 1e-12, "-1e-12": -1e-12, "alt1e-12": "alt"}
+
+#: Sweep rows that notebook 06, the claims, the README and the tests assert.
+ASSERTED_SWEEP = (
+    ("exp_flat", "eta", 0.0),
+    ("exp_flat", "friction", 2.0),
+    ("exp_flat", "t_approach", 0.75),
+    ("exp_flat", "t_approach", 3.0),
+    ("exp_flat", "t_approach", 6.0),
+    ("exp_flat", "ke", 0.3),
+    ("exp_flat", "ke", 3.0),
+    ("exp_curved", "eta", 0.0),
+    ("exp_curved", "eta", 5.0),
+    ("exp_curved", "friction", 0.0),
+    ("exp_curved", "friction", 2.0),
+)
+SEEDS = (0, 1, 2)
+
+
+def _perturbation(spec, n: int):
+    if spec is None:
+        return None
+    if spec == "alt":
+        return [1e-12 * (-1) ** j for j in range(n)]
+    return float(spec)
+
+
+def sensitive_numbers(perturb, sweep: str) -> dict[str, float]:
+    """All sensitive numbers of one variant, keyed as in :mod:`fti_analysis.spread`."""
+    from fti_analysis.claims import CLAIM_RUNS, evaluate_claims, seed_key
+    from fti_analysis.experiments import (
+        SWEEP,
+        read_sensitivity,
+        run_experiment,
+        variant,
+    )
+    from fti_analysis.scenarios import run
+    from fti_analysis.spread import flatten
+
+    out: dict[str, float] = {}
+    R: dict = {}
+    dq3, dq6 = _perturbation(perturb, 3), _perturbation(perturb, 6)
+    for name in CLAIM_RUNS:
+        R[name] = run(name, q0_perturbation=dq3)
+    f4 = R["fig3_eta0.05"]
+    R["fig3_eta0.05@ke40000"] = run(
+        "fig3_eta0.05", T=f4.params["T"], stiffness="40000", q0_perturbation=dq3
+    )
+    for name in ("exp_flat", "exp_curved"):
+        for k in SEEDS:
+            key = name if k == 0 else seed_key(name, k)
+            R[key] = run_experiment(variant(name, "seed", k), q0_perturbation=dq6)
+    for key, res in R.items():
+        for metric, value in res.metrics.items():
+            out[f"run/{key}/{metric}"] = float(value)
+    seeds = read_sensitivity(ROOT / "figures" / "seeds.csv")
+    for c in evaluate_claims(R, seeds=seeds):
+        for path, value in flatten(c.values).items():
+            out[f"claim/{c.figure}: {c.claim}/{path}"] = value
+    if sweep == "all":
+        rows = [(n, f, v) for n in ("exp_flat", "exp_curved") for f in SWEEP for v in SWEEP[f][1]]
+    else:
+        rows = list(ASSERTED_SWEEP)
+    for name, field, value in rows:
+        res = run_experiment(variant(name, field, value), q0_perturbation=dq6)
+        for metric, v in res.metrics.items():
+            out[f"sweep/{name}/{field}={value:g}/{metric}"] = float(v)
+    return out
+
+
+def _variants():
+    for k in KERNELS:
+        yield (f"kernel:{k or 'default'}", k, None)
+    for label, spec in PERTURBATIONS.items():
+        yield (f"perturb:{label}", "", spec)
+
+
+def _run_variant(label: str, kernel: str, perturb, sweep: str) -> tuple[str, dict, float]:
+    env = dict(os.environ)
+    env.pop("OPENBLAS_CORETYPE", None)
+    if kernel:
+        env["OPENBLAS_CORETYPE"] = kernel
+    env["OPENBLAS_NUM_THREADS"] = "1"
+    with tempfile.TemporaryDirectory() as tmp:
+        out = Path(tmp) / "numbers.json"
+        cmd = [sys.executable, __file__, "--worker", json.dumps(perturb), str(out), sweep]
+        t0 = time.perf_counter()
+        subprocess.run(cmd, env=env, check=True, cwd=ROOT)
+        return label, json.loads(out.read_text()), time.perf_counter() - t0
+
+
+def main(argv=None) -> None:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--jobs", type=int, default=2)
+    ap.add_argument("--sweep", choices=("asserted", "all"), default="asserted")
+    ap.add_argument("--write", action="store_true", help="write figures/spread.json")
+    ap.add_argument("--worker", nargs=3, help=argparse.SUPPRESS)
+    args = ap.parse_args(argv)
+    if args.worker:
+        perturb, path, sweep = json.loads(args.worker[0]), args.worker[1], args.worker[2]
+        Path(path).write_text(json.dumps(sensitive_numbers(perturb, sweep)))
+        return
+
+    from fti_analysis.spread import spread_of, write_spread
+
+    variants = list(_variants())
+    print(f"{len(variants)} variants, {args.jobs} at a time (sweep rows: {args.sweep})")
+    table: dict[str, dict[str, float]] = {}
+    with ThreadPoolExecutor(max_workers=args.jobs) as pool:
+        futures = [pool.submit(_run_variant, *v, args.sweep) for v in variants]
+        for fut in futures:
+            label, numbers, wall = fut.result()
+            print(f"  {label:<22} {len(numbers)} numbers in {wall:.0f} s", flush=True)
+            for key, value in numbers.items():
+                table.setdefault(key, {})[label] = value
+    labels = [v[0] for v in variants]
+    kern = [lab for lab in labels if lab.startswith("kernel:")]
+    pert = [lab for lab in labels if lab.startswith("perturb:")]
+    rows = []
+    for key, vals in table.items():
+        s_all = spread_of(vals.values())
+        s_kern = spread_of(vals[lab] for lab in kern if lab in vals)
+        s_pert = spread_of([vals["kernel:default"]] + [vals[lab] for lab in pert if lab in vals])
+        ref = vals["kernel:default"]
+        rows.append((key, ref, s_kern, s_pert, s_all))
+    rows.sort(key=lambda r: -(r[4] / (abs(r[1]) + 1e-12)))
+    n_zero = sum(r[4] == 0.0 for r in rows)
+    print(f"\n{len(rows)} numbers; {n_zero} identical in all variants; the others:")
+    print(f"{'number':<96} {'value':>11} {'kernels':>9} {'1e-12':>9} {'spread':>9}")
+    for key, ref, sk, sp, sa in rows:
+        if sa == 0.0:
+            continue
+        print(f"{key[:96]:<96} {ref:11.5g} {sk:9.2g} {sp:9.2g} {sa:9.2g}")
+    n_kern = sum(r[2] > 0.0 for r in rows)
+    print(f"\nnumbers that differ between BLAS kernels: {n_kern} of {len(rows)}")
+    if args.write:
+        path = ROOT / "figures" / "spread.json"
+        write_spread(table, path)
+        print(f"written {path}")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,143 @@
+"""Measured numerical spread of the sensitive results, and the tolerances built on it.
+
+The simulated runs with stick/slip joint friction amplify last-bit differences: a
+1e-12 rad change of the start pose moves a Sec. VIII metric by up to percent.  The
+six-axis loop is computed in plain floats (:mod:`fti_analysis._smalllinalg`), so it
+no longer depends on the BLAS kernel, but any other last-bit difference (another
+libm, another compiler) grows the same way.  ``benchmarks/bench_spread.py`` therefore
+reruns every committed number that comes from such a run under three OpenBLAS kernels
+and three 1e-12 perturbations of the initial state, and commits the spread of each
+(``figures/spread.json``).  Committed numbers are compared with fresh ones within
+:func:`tolerance`: three times the measured spread plus a small floor.
+
+Keys name the number: ``"run/<run>/<metric>"`` for a run's metric (``exp_flat@seed1``
+for a noise seed), ``"sweep/<experiment>/<field>=<value>/<metric>"`` for a sweep row,
+``"claim/<figure>: <claim>/<value path>"`` for a claim's value.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+from collections.abc import Iterable, Mapping
+from pathlib import Path
+
+__all__ = [
+    "SPREAD_FACTOR",
+    "REL_FLOOR",
+    "flatten",
+    "read_spread",
+    "write_spread",
+    "spread_of",
+    "tolerance",
+    "within",
+]
+
+#: Committed values are compared within this many times the measured spread.
+SPREAD_FACTOR = 3.0
+#: Relative floor of every tolerance (covers the 6 significant digits of the CSV files).
+REL_FLOOR = 1e-5
+_ABS_FLOOR = 1e-9
+
+
+def flatten(values: object, prefix: str = "") -> dict[str, float]:
+    """Numbers of a nested dict/list structure as ``{"a.b[1]": float}`` (None dropped).
+
+    Examples
+    --------
+    >>> flatten({"a": 1, "b": [2.5, None], "c": {"d": True}})
+    {'a': 1.0, 'b[0]': 2.5, 'c.d': 1.0}
+    """
+    out: dict[str, float] = {}
+    if values is None or isinstance(values, str):
+        return out
+    if isinstance(values, Mapping):
+        for k, v in values.items():
+            out.update(flatten(v, f"{prefix}.{k}" if prefix else str(k)))
+        return out
+    if isinstance(values, list | tuple):
+        for i, v in enumerate(values):
+            out.update(flatten(v, f"{prefix}[{i}]"))
+        return out
+    out[prefix] = float(values)
+    return out
+
+
+def spread_of(samples: Iterable[float]) -> float:
+    """``max - min`` of the finite samples; ``inf`` if some but not all are NaN."""
+    xs = [float(x) for x in samples]
+    finite = [x for x in xs if math.isfinite(x)]
+    if not finite:
+        return 0.0
+    if len(finite) < len(xs):
+        return math.inf
+    return max(finite) - min(finite)
+
+
+def write_spread(table: Mapping[str, Mapping[str, float]], path: str | Path) -> None:
+    """Write ``{key: {variant: value}}`` with the spread of each key as JSON.
+
+    Parameters
+    ----------
+    table : mapping
+        Key -> variant name -> value.
+    path : str or pathlib.Path
+    """
+    out = {}
+    for key in sorted(table):
+        vals = {k: float(v) for k, v in table[key].items()}
+        out[key] = {"spread": spread_of(vals.values()), "values": vals}
+    Path(path).write_text(json.dumps(out, indent=1, sort_keys=True) + "\n", encoding="utf-8")
+
+
+def read_spread(path: str | Path) -> dict[str, float]:
+    """``{key: spread}`` from a file of :func:`write_spread`.
+
+    Parameters
+    ----------
+    path : str or pathlib.Path
+
+    Returns
+    -------
+    dict
+    """
+    data = json.loads(Path(path).read_text(encoding="utf-8"))
+    return {k: float(v["spread"]) for k, v in data.items()}
+
+
+def tolerance(spread: Mapping[str, float], key: str, value: float) -> float:
+    """``SPREAD_FACTOR * spread[key] + REL_FLOOR * |value| + 1e-9``.
+
+    Parameters
+    ----------
+    spread : mapping
+        From :func:`read_spread`.
+    key : str
+        The number's key; a key that was not measured raises.
+    value : float
+        The committed value.
+
+    Raises
+    ------
+    KeyError
+        For a key without a measured spread (run ``benchmarks/bench_spread.py``).
+    """
+    if key not in spread:
+        raise KeyError(f"no measured spread for {key!r}; rerun benchmarks/bench_spread.py")
+    return SPREAD_FACTOR * spread[key] + REL_FLOOR * abs(value) + _ABS_FLOOR
+
+
+def within(spread: Mapping[str, float], key: str, fresh: float, committed: float) -> bool:
+    """Whether ``fresh`` agrees with ``committed`` within :func:`tolerance` (NaN == NaN).
+
+    Examples
+    --------
+    >>> within({"run/x/m": 0.1}, "run/x/m", 10.2, 10.0)
+    True
+    >>> within({"run/x/m": 0.01}, "run/x/m", 10.2, 10.0)
+    False
+    """
+    fresh, committed = float(fresh), float(committed)
+    if math.isnan(fresh) or math.isnan(committed):
+        return math.isnan(fresh) and math.isnan(committed)
+    return abs(fresh - committed) <= tolerance(spread, key, committed)
