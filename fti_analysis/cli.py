@@ -111,6 +111,19 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
     return 0
 
 
+def _cmd_errata(args: argparse.Namespace) -> int:
+    from .errata import errata_markdown
+
+    table = errata_markdown()
+    print(table)
+    if args.readme:
+        from .claims import write_readme_table
+
+        write_readme_table(args.readme, table, marker="errata")
+        print(f"errata table written to {args.readme}")
+    return 0
+
+
 def _cmd_seeds(args: argparse.Namespace) -> int:
     from pathlib import Path
 
@@ -188,6 +201,15 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--json", default=None, help="also write the claims as JSON to this file")
     p.set_defaults(func=_cmd_claims)
+
+    p = sub.add_parser("errata", help="print the errata of Eqs. (17)-(33) as a markdown table")
+    p.add_argument(
+        "--readme",
+        default=None,
+        metavar="README",
+        help="replace the table between the errata markers of this README",
+    )
+    p.set_defaults(func=_cmd_errata)
 
     p = sub.add_parser(
         "seeds",

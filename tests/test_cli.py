@@ -18,3 +18,14 @@ def test_bounds_paper_lists_every_design_point(capsys):
 def test_bounds_bad_input_exits_2_with_parameter_name(capsys):
     assert main(["bounds", "--b", "-3"]) == 2
     assert "b must be positive" in capsys.readouterr().err
+
+
+def test_errata_writes_the_generated_table_between_the_markers(tmp_path, capsys):
+    from fti_analysis.errata import errata_markdown
+
+    readme = tmp_path / "README.md"
+    readme.write_text("a\n<!-- errata:start -->\nold\n<!-- errata:end -->\nb\n")
+    assert main(["errata", "--readme", str(readme)]) == 0
+    assert errata_markdown() in capsys.readouterr().out
+    text = readme.read_text()
+    assert "\nold\n" not in text and text.startswith("a\n<!-- errata:start -->\n| Eq. |")

@@ -34,3 +34,16 @@ def test_readme_quoted_numbers_match_the_library():
     assert round(cl.closed_loop_eta_bound(cl.linearize(op)), 3) == 0.782
     assert "# ≈ 0.15 N" in README
     assert abs(run("fig8").metrics["mean_err_flank1"] - 0.15) < 0.01
+
+
+def _section(marker: str) -> str:
+    start, end = f"<!-- {marker}:start -->\n", f"\n<!-- {marker}:end -->"
+    return README[README.index(start) + len(start) : README.index(end)]
+
+
+def test_readme_errata_table_is_generated_from_errata():
+    from fti_analysis.errata import errata, errata_markdown
+
+    section = _section("errata")
+    assert section == errata_markdown()
+    assert section.count("\n| (") == len(errata())  # one row per erratum
