@@ -120,7 +120,8 @@ def _run_variant(label: str, kernel: str, perturb, sweep: str) -> tuple[str, dic
     env["OPENBLAS_NUM_THREADS"] = "1"
     with tempfile.TemporaryDirectory() as tmp:
         out = Path(tmp) / "numbers.json"
-        cmd = [sys.executable, __file__, "--worker", json.dumps(perturb), str(out), sweep]
+        env["FTI_SPREAD_PERTURB"] = json.dumps(perturb)
+        cmd = [sys.executable, __file__, "--worker", str(out), sweep]
         t0 = time.perf_counter()
         subprocess.run(cmd, env=env, check=True, cwd=ROOT)
         return label, json.loads(out.read_text()), time.perf_counter() - t0
@@ -131,10 +132,11 @@ def main(argv=None) -> None:
     ap.add_argument("--jobs", type=int, default=2)
     ap.add_argument("--sweep", choices=("asserted", "all"), default="asserted")
     ap.add_argument("--write", action="store_true", help="write figures/spread.json")
-    ap.add_argument("--worker", nargs=3, help=argparse.SUPPRESS)
+    ap.add_argument("--worker", nargs=2, help=argparse.SUPPRESS)
     args = ap.parse_args(argv)
     if args.worker:
-        perturb, path, sweep = json.loads(args.worker[0]), args.worker[1], args.worker[2]
+        perturb = json.loads(os.environ.get("FTI_SPREAD_PERTURB", "null"))
+        path, sweep = args.worker
         Path(path).write_text(json.dumps(sensitive_numbers(perturb, sweep)))
         return
 

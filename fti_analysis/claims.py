@@ -30,6 +30,7 @@ from pathlib import Path
 
 import numpy as np
 
+from .parameters import IMPEDANCE_EXPERIMENT
 from .simulate import SimulationResult
 
 __all__ = [
@@ -285,7 +286,7 @@ def evaluate_claims(
     list of Claim
     """
     from .experiments import run_experiment
-    from .scenarios import run, scenario
+    from .scenarios import _KE, run, scenario
     from .stability import exact_eta_bound
 
     R = {} if results is None else results
@@ -429,13 +430,20 @@ def evaluate_claims(
             {"t_contact": tcs},
         )
     )
-    # Over-damped contact (zeta = b / (2 sqrt(ke m)) = 1.1): the impact overshoots only
-    # if the impact speed exceeds (fd/ke)|s_fast|; the exponential approach arrives at
-    # v_c = (dxe + fd/k)|s_slow|, independent of the starting distance.
-    s_slow = (-440 + math.sqrt(440**2 - 4 * 300)) / 2
-    s_fast = (-440 - math.sqrt(440**2 - 4 * 40_000)) / 2
-    v_c = [(d + 20.0 / 300.0) * abs(s_slow) for d in (0.03, 0.06, 0.1)]
-    v_thr = 20.0 / 40_000.0 * abs(s_fast)
+    # The contact mode m x'' + b x' + ke x = fd (K -> 0 in contact) of the scenario's own
+    # gains: over-damped when zeta = b / (2 sqrt(ke m)) > 1, and then the impact overshoots
+    # only if the impact speed exceeds (fd/ke)|s_fast|; the free-space approach
+    # m x'' + b x' + k x = fd + k dxe arrives at v_c = (dxe + fd/k)|s_slow|, independent of
+    # the starting distance.
+    sc6 = [scenario(f"fig6_dxe{d}") for d in ("0.03", "0.06", "0.1")]
+    g6 = sc6[0].gains
+    m6, b6, k6, fd6 = g6.m[0], g6.b[0], g6.k[0], sc6[0].fd
+    ke6 = float(_KE[sc6[0].stiffness](min(tcs)))
+    zeta6 = b6 / (2.0 * math.sqrt(ke6 * m6))
+    s_slow = (-b6 + math.sqrt(b6**2 - 4 * m6 * k6)) / (2 * m6)
+    s_fast = (-b6 - math.sqrt(b6**2 - 4 * m6 * ke6)) / (2 * m6) if zeta6 >= 1 else math.nan
+    v_c = [(sc.dxe + fd6 / k6) * abs(s_slow) for sc in sc6]
+    v_thr = fd6 / ke6 * abs(s_fast)
     out.append(
         _claim(
             "Fig. 6",
@@ -443,11 +451,14 @@ def evaluate_claims(
             "impact overshoot strictly increases with dxe and exceeds 1 N for dxe = 0.1 m",
             ", ".join(f"{o:.3f} N" for o in ovs),
             ovs[0] < ovs[1] < ovs[2] and ovs[2] > 1.0,
-            "no overshoot with the paper's gains: the contact is over-damped (zeta = 1.1) "
+            f"no overshoot with the paper's gains: the contact is over-damped (zeta = "
+            f"{zeta6:.2f} at ke = {ke6:.0f} N/m) "
             f"and the ideal impact speed v_c = (dxe + fd/k)|s_slow| = "
             f"{v_c[0]:.3f}-{v_c[2]:.3f} m/s stays below the overshoot threshold "
-            f"(fd/ke)|s_fast| = {v_thr:.3f} m/s",
-            {"overshoot": ovs, "v_c": v_c, "v_threshold": v_thr},
+            f"(fd/ke)|s_fast| = {v_thr:.3f} m/s"
+            if zeta6 >= 1 and max(v_c) < v_thr
+            else f"the impact overshoot does not grow with dxe (zeta = {zeta6:.2f})",
+            {"overshoot": ovs, "v_c": v_c, "v_threshold": v_thr, "zeta": zeta6, "ke": ke6},
         )
     )
 
@@ -667,6 +678,22 @@ def experiment_claims(results: dict, seeds: list[dict]) -> list[Claim]:
         m = res.metrics
         ov = _dist(rows, "overshoot_pct")
         fd0 = float(res.fd[-1])
+        # the contact mode m u'' + b u' + ke u = f_d of the force axis (K -> 0 in contact)
+        m_z, b_z, ke = IMPEDANCE_EXPERIMENT.m[2], float(res.params["b"]), float(res.params["ke"])
+        zeta = b_z / (2.0 * math.sqrt(ke * m_z))
+        if zeta < 1.0:
+            why_ov = (
+                f"the contact mode is under-damped (zeta = {zeta:.2f} at the assumed ke = "
+                f"{ke:.0e} N/m): the impact peak is set by the approach speed and the contact "
+                "stiffness, which the paper does not give (sweep: figures/sensitivity.md)"
+            )
+        else:
+            why_ov = (
+                f"the contact mode is over-damped (zeta = {zeta:.2f} at the assumed ke = "
+                f"{ke:.0e} N/m): the force creeps up and the peak is the adaptive law's "
+                "wind-up on that slow rise, set by eta, the stiffness and the approach "
+                "(sweep: figures/sensitivity.md)"
+            )
         out.append(
             _claim(
                 fig,
@@ -676,10 +703,8 @@ def experiment_claims(results: dict, seeds: list[dict]) -> list[Claim]:
                 f"median {ov['median']:.0f} % (peak {fd0 * (1 + ov['median'] / 100):.1f} N), "
                 f"range {ov['min']:.0f}-{ov['max']:.0f} %",
                 40.0 <= ov["median"] <= 80.0,
-                "the contact transient depends on the approach speed and the contact "
-                "stiffness, which the paper does not give, and on the adaptive law's "
-                "wind-up while the force rises (sweep: figures/sensitivity.md)",
-                {"overshoot_pct": ov},
+                why_ov,
+                {"overshoot_pct": ov, "zeta": zeta, "ke": ke},
             )
         )
         hold = (res.t >= res.params["t_move"] - 0.5) & (res.t < res.params["t_move"])

@@ -16,6 +16,7 @@ legend entries.  Fig. 1, the control structure, is drawn from code.
 from __future__ import annotations
 
 from collections.abc import Callable, Iterable, Mapping
+from dataclasses import dataclass
 from pathlib import Path
 
 import matplotlib.pyplot as plt
@@ -26,6 +27,9 @@ from matplotlib.patches import FancyArrowPatch, FancyBboxPatch, Rectangle
 from .simulate import SimulationResult
 
 __all__ = [
+    "Series",
+    "FigureData",
+    "figure_data",
     "FIGURES",
     "FIGURE_RUNS",
     "figure_names",
@@ -41,6 +45,60 @@ __all__ = [
 DPI = 100
 
 Results = Mapping[str, SimulationResult]
+
+
+@dataclass(frozen=True)
+class Series:
+    """One curve of a figure: its legend label, its data and its line style."""
+
+    label: str
+    x: np.ndarray
+    y: np.ndarray
+    style: str = "-"
+
+
+@dataclass(frozen=True)
+class FigureData:
+    """The numbers a figure draws (:func:`figure_data`), kept apart from the drawing.
+
+    Attributes
+    ----------
+    name, title, xlabel, ylabel : str
+    series : tuple of Series
+        The curves, in drawing order.
+    xlim, ylim : tuple of float
+        The axis limits.
+    spans : tuple of (str, float, float)
+        Shaded time windows ``(label, t0, t1)`` (the traverse of Figs. 15/17).
+    """
+
+    name: str
+    title: str
+    xlabel: str
+    ylabel: str
+    series: tuple[Series, ...]
+    xlim: tuple[float, float]
+    ylim: tuple[float, float]
+    spans: tuple[tuple[str, float, float], ...] = ()
+
+    @property
+    def labels(self) -> list[str]:
+        """The curves' legend labels."""
+        return [c.label for c in self.series]
+
+    def get(self, label: str) -> Series:
+        """The curve labelled ``label``.
+
+        Raises
+        ------
+        KeyError
+            If no curve has that label.
+        """
+        for c in self.series:
+            if c.label == label:
+                return c
+        raise KeyError(f"{self.name} has no curve {label!r}; it has {self.labels}")
+
 
 #: Scenario runs each figure needs (Fig. 1 needs none).
 FIGURE_RUNS: dict[str, tuple[str, ...]] = {
@@ -186,31 +244,53 @@ def _force_axes(title: str, size=(6.4, 3.6)):
     return fig, ax
 
 
-def _force_plot(title: str, runs: list[tuple[SimulationResult, str]], ylim=(0, 50)) -> Figure:
-    fig, ax = _force_axes(title)
-    styles = ["-", "--", "-.", ":"]
-    for i, (res, label) in enumerate(runs):
-        ax.plot(res.t, res.fe, styles[i % 4], lw=0.9, label=label)
+_STYLES = ("-", "--", "-.", ":")
+
+
+def _force_data(
+    name: str, title: str, runs: list[tuple[SimulationResult, str]], ylim=(0.0, 50.0)
+) -> FigureData:
+    """Contact force f_e of each run and the desired force of the first."""
+    series = [Series(label, res.t, res.fe, _STYLES[i % 4]) for i, (res, label) in enumerate(runs)]
     res0 = runs[0][0]
-    ax.plot(res0.t, res0.fd, "k:", lw=0.9, label="desired force")
-    ax.set_xlim(0, res0.t[-1])
-    ax.set_ylim(*ylim)
-    ax.legend(fontsize=8, loc="upper right")
-    fig.tight_layout()
-    return fig
+    series.append(Series("desired force", res0.t, res0.fd, "k:"))
+    return FigureData(
+        name, title, "time (s)", "force (N)", tuple(series), (0.0, float(res0.t[-1])), ylim
+    )
 
 
-def _position_plot(title: str, res: SimulationResult) -> Figure:
+def _position_data(name: str, title: str, res: SimulationResult) -> FigureData:
+    """Robot position x, the true wall x_e and the controller's estimate x_e'."""
+    series = (
+        Series("robot position x", res.t, res.X[:, 0], "-"),
+        Series("environment position $x_e$", res.t, res.xe, "--"),
+        Series("estimated position $x_e'$", res.t, res.xe_est, ":"),
+    )
+    lo = float(min(np.min(c.y) for c in series))
+    hi = float(max(np.max(c.y) for c in series))
+    pad = 0.05 * (hi - lo) + 1e-6
+    return FigureData(
+        name, title, "time (s)", "position x (m)", series, (0.0, float(res.t[-1])),
+        (lo - pad, hi + pad),
+    )  # fmt: skip
+
+
+def _draw_curves(data: FigureData, legend_loc: str = "upper right") -> Figure:
     fig, ax = plt.subplots(figsize=(6.4, 3.6))
-    ax.plot(res.t, res.X[:, 0], "-", lw=1.0, label="robot position x")
-    ax.plot(res.t, res.xe, "--", lw=1.0, label="environment position $x_e$")
-    ax.plot(res.t, res.xe_est, ":", lw=1.0, label="estimated position $x_e'$")
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("position x (m)")
-    ax.set_title(title, fontsize=10)
-    ax.set_xlim(0, res.t[-1])
+    for label, t0, t1 in data.spans:
+        ax.axvspan(t0, t1, color="C2", alpha=0.08, label=label)
+    for c in data.series:
+        if c.style == "band":  # y holds the lower and the upper edge
+            ax.fill_between(c.x, c.y[0], c.y[1], color="C1", alpha=0.15, label=c.label)
+        else:
+            ax.plot(c.x, c.y, c.style, lw=0.9, label=c.label)
+    ax.set_xlabel(data.xlabel)
+    ax.set_ylabel(data.ylabel)
+    ax.set_title(data.title, fontsize=10)
     ax.grid(True, alpha=0.3)
-    ax.legend(fontsize=8, loc="lower right")
+    ax.set_xlim(*data.xlim)
+    ax.set_ylim(*data.ylim)
+    ax.legend(fontsize=8, loc=legend_loc)
     fig.tight_layout()
     return fig
 
@@ -273,9 +353,9 @@ def fig1(results: Results | None = None) -> Figure:
     return fig
 
 
-def fig2(results: Results) -> Figure:
-    """Fig. 2: dynamic uncertainty effects on force tracking (flat wall, ke (49))."""
-    return _force_plot(
+def _data_fig2(results: Results) -> FigureData:
+    return _force_data(
+        "fig2",
         "Fig. 2. Dynamic uncertainty effects on force tracking",
         [
             (results["fig2_tdc"], "compensated (robust position control)"),
@@ -284,98 +364,160 @@ def fig2(results: Results) -> Figure:
     )
 
 
-def fig3(results: Results) -> Figure:
-    """Fig. 3: force tracking with different adaptive rates (sinusoidal wall, ke (50))."""
-    return _force_plot(
+def _data_fig3(results: Results) -> FigureData:
+    return _force_data(
+        "fig3",
         "Fig. 3. Force tracking with different adaptive rates",
         [(results[f"fig3_eta{e}"], f"$\\eta$ = {e}") for e in ("0.75", "0.2", "0.05")],
     )
 
 
-def fig4(results: Results) -> Figure:
-    """Fig. 4: position tracking on the x axis when eta = 0.05."""
-    return _position_plot(
-        "Fig. 4. Position tracking on x axis when $\\eta$ = 0.05", results["fig3_eta0.05"]
+def _data_fig4(results: Results) -> FigureData:
+    return _position_data(
+        "fig4", "Fig. 4. Position tracking on x axis when $\\eta$ = 0.05", results["fig3_eta0.05"]
     )
 
 
-def fig5(results: Results) -> Figure:
-    """Fig. 5: position tracking for a flat wall with a triangle crack, adaptive law."""
-    return _position_plot(
+def _data_fig5(results: Results) -> FigureData:
+    return _position_data(
+        "fig5",
         "Fig. 5. Position tracking for a flat wall with a triangle crack (adaptive law)",
         results["fig8"],
     )
 
 
-def fig6(results: Results) -> Figure:
-    """Fig. 6: force tracking with different environment position inaccuracies dxe."""
-    return _force_plot(
+def _data_fig6(results: Results) -> FigureData:
+    return _force_data(
+        "fig6",
         "Fig. 6. Force tracking with different position inaccuracies $\\delta x_e$",
         [(results[f"fig6_dxe{d}"], f"$\\delta x_e$ = {d} m") for d in ("0.03", "0.06", "0.1")],
     )
 
 
-def fig7(results: Results) -> Figure:
-    """Fig. 7: force tracking on the crack without adaptation (x_e' unknown)."""
-    return _force_plot(
+def _data_fig7(results: Results) -> FigureData:
+    return _force_data(
+        "fig7",
         "Fig. 7. Force tracking for a flat wall with a triangle crack ($\\dot x_e$ = 0)",
         [(results["fig7"], "actual force")],
     )
 
 
-def fig8(results: Results) -> Figure:
-    """Fig. 8: force tracking on the crack with the adaptive law (eta = 0.3)."""
-    return _force_plot(
+def _data_fig8(results: Results) -> FigureData:
+    return _force_data(
+        "fig8",
         "Fig. 8. Force tracking for a flat wall with a triangle crack (adaptive law)",
         [(results["fig8"], "actual force, $\\eta$ = 0.3")],
     )
 
 
-def fig9(results: Results) -> Figure:
-    """Fig. 9: position tracking on a burr."""
-    return _position_plot(
-        "Fig. 9. Position tracking on a burr ($\\eta$ = 0.2)", results["fig12_eta0.2"]
+def _data_fig9(results: Results) -> FigureData:
+    return _position_data(
+        "fig9", "Fig. 9. Position tracking on a burr ($\\eta$ = 0.2)", results["fig12_eta0.2"]
     )
 
 
-def fig10(results: Results) -> Figure:
-    """Fig. 10: force tracking on the burr without adaptation, b = 200 and 400."""
-    return _force_plot(
+def _data_fig10(results: Results) -> FigureData:
+    return _force_data(
+        "fig10",
         "Fig. 10. Force tracking without adaptive method",
         [(results["fig10_b200"], "b = 200"), (results["fig10_b400"], "b = 400")],
     )
 
 
-def fig11(results: Results) -> Figure:
-    """Fig. 11: force tracking on the burr with eta at and above the Taylor bound."""
-    return _force_plot(
+def _data_fig11(results: Results) -> FigureData:
+    return _force_data(
+        "fig11",
         "Fig. 11. Force tracking on a burr with adaptive gains outside stability bounds",
         [(results[f"fig11_eta{e}"], f"$\\eta$ = {e}") for e in ("0.67", "0.8")],
     )
 
 
-def fig12(results: Results) -> Figure:
-    """Fig. 12: force tracking on the burr with eta inside the bound."""
-    return _force_plot(
+def _data_fig12(results: Results) -> FigureData:
+    return _force_data(
+        "fig12",
         "Fig. 12. Force tracking on a burr with adaptive gains inside stability bounds",
         [(results[f"fig12_eta{e}"], f"$\\eta$ = {e}") for e in ("0.05", "0.2", "0.5")],
     )
 
 
-def fig13(results: Results) -> Figure:
-    """Fig. 13: force tracking on the burr with the desired force raised to 40 N."""
-    return _force_plot(
+def _data_fig13(results: Results) -> FigureData:
+    return _force_data(
+        "fig13",
         "Fig. 13. Force tracking on a burr with increased force",
         [(results["fig13"], "actual force")],
-        ylim=(0, 60),
+        ylim=(0.0, 60.0),
     )
 
 
-def _setup(name: str, title: str) -> Figure:
-    """Side view (x-z plane) of the six-axis arm over the surface of experiment ``name``."""
+def fig2(results: Results) -> Figure:
+    """Fig. 2: dynamic uncertainty effects on force tracking (flat wall, ke (49))."""
+    return _draw_curves(_data_fig2(results))
+
+
+def fig3(results: Results) -> Figure:
+    """Fig. 3: force tracking with different adaptive rates (sinusoidal wall, ke (50))."""
+    return _draw_curves(_data_fig3(results))
+
+
+def fig4(results: Results) -> Figure:
+    """Fig. 4: position tracking on the x axis when eta = 0.05."""
+    return _draw_curves(_data_fig4(results), "lower right")
+
+
+def fig5(results: Results) -> Figure:
+    """Fig. 5: position tracking for a flat wall with a triangle crack, adaptive law."""
+    return _draw_curves(_data_fig5(results), "lower right")
+
+
+def fig6(results: Results) -> Figure:
+    """Fig. 6: force tracking with different environment position inaccuracies dxe."""
+    return _draw_curves(_data_fig6(results))
+
+
+def fig7(results: Results) -> Figure:
+    """Fig. 7: force tracking on the crack without adaptation (x_e' unknown)."""
+    return _draw_curves(_data_fig7(results))
+
+
+def fig8(results: Results) -> Figure:
+    """Fig. 8: force tracking on the crack with the adaptive law (eta = 0.3)."""
+    return _draw_curves(_data_fig8(results))
+
+
+def fig9(results: Results) -> Figure:
+    """Fig. 9: position tracking on a burr."""
+    return _draw_curves(_data_fig9(results), "lower right")
+
+
+def fig10(results: Results) -> Figure:
+    """Fig. 10: force tracking on the burr without adaptation, b = 200 and 400."""
+    return _draw_curves(_data_fig10(results))
+
+
+def fig11(results: Results) -> Figure:
+    """Fig. 11: force tracking on the burr with eta at and above the Taylor bound."""
+    return _draw_curves(_data_fig11(results))
+
+
+def fig12(results: Results) -> Figure:
+    """Fig. 12: force tracking on the burr with eta inside the bound."""
+    return _draw_curves(_data_fig12(results))
+
+
+def fig13(results: Results) -> Figure:
+    """Fig. 13: force tracking on the burr with the desired force raised to 40 N."""
+    return _draw_curves(_data_fig13(results))
+
+
+def _setup_data(name: str, fig: str, title: str) -> FigureData:
+    """Side view (x-z) of the six-axis arm over the surface of experiment ``name``.
+
+    Curves: the links (base to wrist centre) and the tool (wrist centre to tip) in the
+    start pose and at the end of the traverse, and the surface profile.
+    """
     from .arm6 import true_arm6
     from .experiments import R_DOWN, experiment, start_pose
-    from .parameters import FD_EXPERIMENT, TRAVEL_EXPERIMENT
+    from .parameters import TRAVEL_EXPERIMENT
 
     exp = experiment(name)
     arm = true_arm6()
@@ -386,88 +528,195 @@ def _setup(name: str, title: str) -> Figure:
     T1[:3, :3] = np.reshape(R_DOWN, (3, 3))
     T1[:3, 3] = (exp.x0 + L, exp.y0, z_end)
     q1 = arm.ikine(T1, q0)
-    fig, ax = plt.subplots(figsize=(6.4, 4.8))
-    ax.add_patch(Rectangle((-0.12, 0.0), 0.24, float(arm.frames(q0)[1, 2]), color="0.8"))
+    series = []
     for q, style, label in ((q0, "-", "start pose"), (q1, ":", "end of the traverse")):
         P = arm.frames(q)
-        ax.plot(P[:7, 0], P[:7, 2], "o" + style, color="C0", lw=3, ms=4, label=label)
-        ax.plot(P[6:, 0], P[6:, 2], style, color="C3", lw=2)
+        series.append(Series(label, P[:7, 0], P[:7, 2], "o" + style))
+        series.append(Series(f"tool, {label}", P[6:, 0], P[6:, 2], style))
     x = np.linspace(exp.x0 - 0.15, exp.x0 + L + 0.15, 200)
-    zs = exp.surface.profile(x)
-    ax.fill_between(x, zs - 0.04, zs, color="0.6", alpha=0.6, lw=0)
-    ax.plot(x, zs, "k-", lw=1.2, label=f"surface, k_e = {exp.surface.ke:.0e} N/m (assumed)")
+    series.append(
+        Series(
+            f"surface, k_e = {exp.surface.ke:.0e} N/m (assumed)",
+            x,
+            np.asarray(exp.surface.profile(x), dtype=float),
+            "k-",
+        )
+    )
+    return FigureData(fig, title, "x (m)", "z (m)", tuple(series), (-0.2, 1.0), (0.0, 1.1))
+
+
+def _draw_setup(data: FigureData, name: str) -> Figure:
+    from .arm6 import true_arm6
+    from .experiments import experiment, start_pose
+    from .parameters import FD_EXPERIMENT, TRAVEL_EXPERIMENT
+
+    exp = experiment(name)
+    arm = true_arm6()
+    L = TRAVEL_EXPERIMENT["distance"]
+    z0 = float(exp.surface.height(exp.x0, exp.y0))
+    z_end = float(exp.surface.height(exp.x0 + L, exp.y0))
+    fig, ax = plt.subplots(figsize=(6.4, 4.8))
+    pedestal = float(arm.frames(start_pose(exp, arm))[1, 2])
+    ax.add_patch(Rectangle((-0.12, 0.0), 0.24, pedestal, color="0.8"))
+    for c in data.series:
+        if c.label.startswith("tool"):
+            ax.plot(c.x, c.y, c.style, color="C3", lw=2)
+        elif c.label.startswith("surface"):
+            ax.fill_between(c.x, c.y - 0.04, c.y, color="0.6", alpha=0.6, lw=0)
+            ax.plot(c.x, c.y, c.style, lw=1.2, label=c.label)
+        else:
+            ax.plot(c.x, c.y, c.style, color="C0", lw=3, ms=4, label=c.label)
     ax.annotate(
         "",
         xy=(exp.x0 + L, z_end + 0.03),
-        xytext=(exp.x0, float(exp.surface.height(exp.x0, exp.y0)) + 0.03),
+        xytext=(exp.x0, z0 + 0.03),
         arrowprops=dict(arrowstyle="->", color="C2"),
     )
     ax.text(exp.x0 + 0.5 * L, z_end + 0.06, "25 cm in 15 s", color="C2", ha="center")
     ax.annotate(
         f"f_d = {FD_EXPERIMENT[2]:g} N",
-        xy=(exp.x0, float(exp.surface.height(exp.x0, exp.y0))),
-        xytext=(exp.x0 - 0.33, float(exp.surface.height(exp.x0, exp.y0)) + 0.05),
+        xy=(exp.x0, z0),
+        xytext=(exp.x0 - 0.33, z0 + 0.05),
         arrowprops=dict(arrowstyle="->", color="C1"),
         color="C1",
     )
     ax.set_aspect("equal")
-    ax.set_xlim(-0.2, 1.0)
-    ax.set_ylim(0.0, 1.1)
-    ax.set_xlabel("x (m)")
-    ax.set_ylabel("z (m)")
-    ax.set_title(title, fontsize=10)
+    ax.set_xlim(*data.xlim)
+    ax.set_ylim(*data.ylim)
+    ax.set_xlabel(data.xlabel)
+    ax.set_ylabel(data.ylabel)
+    ax.set_title(data.title, fontsize=10)
     ax.grid(True, alpha=0.3)
     ax.legend(fontsize=8, loc="upper right")
     fig.tight_layout()
     return fig
 
 
-def _experiment_plot(title: str, res) -> Figure:
-    """Measured f_z (the sensor's reading, the paper's sign) of a simulated experiment."""
+def _experiment_data(name: str, title: str, res) -> FigureData:
+    """Measured f_z (the sensor's reading, the paper's sign) of a simulated experiment,
+    the desired force and the +-20 % band over the traverse."""
     from .parameters import TRAVEL_EXPERIMENT
 
-    fig, ax = _force_axes(title)
     t_move = res.params["t_move"]
     t_end = t_move + TRAVEL_EXPERIMENT["duration"]
     fd = -float(res.fd[-1])
-    ax.axvspan(t_move, t_end, color="C2", alpha=0.08, label="traverse, 25 cm along x")
-    ax.fill_between(
-        [t_move, t_end], [1.2 * fd] * 2, [0.8 * fd] * 2, color="C1", alpha=0.15, label="+-20 %"
+    band = np.array([[1.2 * fd] * 2, [0.8 * fd] * 2])
+    series = (
+        Series("+-20 %", np.array([t_move, t_end]), band, "band"),
+        Series("measured force f_z (simulated)", res.t, -res.f, "-"),
+        Series("desired force", res.t, -res.fd, "k:"),
     )
-    ax.plot(res.t, -res.f, "-", lw=0.8, label="measured force f_z (simulated)")
-    ax.plot(res.t, -res.fd, "k:", lw=0.9, label="desired force")
-    ax.set_xlim(0, res.t[-1])
-    ax.set_ylim(min(-70.0, 1.1 * float(np.min(-res.f))), 10.0)
-    ax.set_ylabel("force f_z (N)")
-    ax.legend(fontsize=8, loc="lower right")
-    fig.tight_layout()
-    return fig
+    ylim = (min(-70.0, 1.1 * float(np.min(-res.f))), 10.0)
+    return FigureData(
+        name,
+        title,
+        "time (s)",
+        "force f_z (N)",
+        series,
+        (0.0, float(res.t[-1])),
+        ylim,
+        spans=(("traverse, 25 cm along x", t_move, t_end),),
+    )
 
 
-def fig14(results: Results | None = None) -> Figure:
-    """Fig. 14: the flat-surface set-up, drawn from the model."""
-    return _setup("exp_flat", "Fig. 14. Set-up (model): PUMA 560 over the flat hard surface")
+def _data_fig14(results: Results | None = None) -> FigureData:
+    return _setup_data(
+        "exp_flat", "fig14", "Fig. 14. Set-up (model): PUMA 560 over the flat hard surface"
+    )
 
 
-def fig15(results: Results) -> Figure:
-    """Fig. 15: force on the flat surface, simulated counterpart of the experiment."""
-    return _experiment_plot(
+def _data_fig15(results: Results) -> FigureData:
+    return _experiment_data(
+        "fig15",
         "Fig. 15. Flat surface, eta = 0.001 (simulation, not the measured data)",
         results["exp_flat"],
     )
 
 
+def _data_fig16(results: Results | None = None) -> FigureData:
+    return _setup_data(
+        "exp_curved", "fig16", "Fig. 16. Set-up (model): PUMA 560 over the curved sheet"
+    )
+
+
+def _data_fig17(results: Results) -> FigureData:
+    return _experiment_data(
+        "fig17",
+        "Fig. 17. Curved sheet, eta = 0.02 (simulation, not the measured data)",
+        results["exp_curved"],
+    )
+
+
+def fig14(results: Results | None = None) -> Figure:
+    """Fig. 14: the flat-surface set-up, drawn from the model."""
+    return _draw_setup(_data_fig14(), "exp_flat")
+
+
+def fig15(results: Results) -> Figure:
+    """Fig. 15: force on the flat surface, simulated counterpart of the experiment."""
+    return _draw_curves(_data_fig15(results), "lower right")
+
+
 def fig16(results: Results | None = None) -> Figure:
     """Fig. 16: the curved-sheet set-up, drawn from the model."""
-    return _setup("exp_curved", "Fig. 16. Set-up (model): PUMA 560 over the curved sheet")
+    return _draw_setup(_data_fig16(), "exp_curved")
 
 
 def fig17(results: Results) -> Figure:
     """Fig. 17: force on the curved sheet, simulated counterpart of the experiment."""
-    return _experiment_plot(
-        "Fig. 17. Curved sheet, eta = 0.02 (simulation, not the measured data)",
-        results["exp_curved"],
-    )
+    return _draw_curves(_data_fig17(results), "lower right")
+
+
+_DATA: dict[str, Callable[..., FigureData]] = {
+    "fig2": _data_fig2,
+    "fig3": _data_fig3,
+    "fig4": _data_fig4,
+    "fig5": _data_fig5,
+    "fig6": _data_fig6,
+    "fig7": _data_fig7,
+    "fig8": _data_fig8,
+    "fig9": _data_fig9,
+    "fig10": _data_fig10,
+    "fig11": _data_fig11,
+    "fig12": _data_fig12,
+    "fig13": _data_fig13,
+    "fig14": _data_fig14,
+    "fig15": _data_fig15,
+    "fig16": _data_fig16,
+    "fig17": _data_fig17,
+}
+
+
+def figure_data(name: str, results: dict | None = None) -> FigureData:
+    """The series figure ``name`` draws (Figs. 2-17), running the scenarios it needs.
+
+    Parameters
+    ----------
+    name : str
+        ``"fig2"`` ... ``"fig17"`` (Fig. 1 is a diagram and draws no data).
+    results : dict, optional
+        Scenario name -> result already computed (shared and updated in place).
+
+    Returns
+    -------
+    FigureData
+
+    Raises
+    ------
+    ValueError
+        For an unknown figure name, or ``"fig1"``.
+
+    Examples
+    --------
+    >>> data = figure_data("fig14")
+    >>> data.labels[0], data.xlim
+    ('start pose', (-0.2, 1.0))
+    """
+    _check_name(name)
+    if name not in _DATA:
+        raise ValueError(f"{name!r} is a diagram drawn from code; it draws no data series")
+    results = results_for([name], cache=results)
+    return _DATA[name](results)
 
 
 #: Figure name -> plotting function.

@@ -116,9 +116,7 @@ def _coulomb(A: list, r: list, qd: list, c: tuple, hs: float) -> list:
     f = [c[i] * ((qd[i] > 0.0) - (qd[i] < 0.0)) for i in range(n)]
     a = matvec(A, [r[i] - f[i] for i in range(n)], n)
     S = [
-        i
-        for i in range(n)
-        if c[i] != 0.0 and (qd[i] == 0.0 or (qd[i] + hs * a[i]) * qd[i] <= 0.0)
+        i for i in range(n) if c[i] != 0.0 and (qd[i] == 0.0 or (qd[i] + hs * a[i]) * qd[i] <= 0.0)
     ]
     if not S:
         return f

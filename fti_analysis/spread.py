@@ -136,8 +136,12 @@ def within(spread: Mapping[str, float], key: str, fresh: float, committed: float
     True
     >>> within({"run/x/m": 0.01}, "run/x/m", 10.2, 10.0)
     False
+    >>> within({"run/x/m": 0.0}, "run/x/m", float("inf"), float("inf"))
+    True
     """
     fresh, committed = float(fresh), float(committed)
+    if fresh == committed:  # also both infinite with the same sign
+        return True
     if math.isnan(fresh) or math.isnan(committed):
         return math.isnan(fresh) and math.isnan(committed)
     return abs(fresh - committed) <= tolerance(spread, key, committed)

@@ -28,3 +28,12 @@ def experiment_runs():
         for seed in EXPERIMENT_SEEDS:
             out[seed_key(name, seed)] = run_experiment(variant(name, "seed", seed))
     return out
+
+
+@pytest.fixture(scope="session")
+def section7_runs():
+    """Every Sec. VII scenario the claims and the figures need, run once per session."""
+    from fti_analysis.claims import CLAIM_RUNS
+    from fti_analysis.scenarios import run
+
+    return {name: run(name) for name in CLAIM_RUNS}

@@ -27,6 +27,7 @@ from fti_analysis.experiments import (
 )
 from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
 from fti_analysis.simulate6 import experiment_metrics, simulate6
+from fti_analysis.spread import read_spread, within
 
 B_Z = IMPEDANCE_EXPERIMENT.b[2]
 ROOT = Path(__file__).resolve().parents[1]
@@ -189,15 +190,74 @@ def test_setup_figures_draw_the_tip_above_the_surface():
         plt.close(fig)
 
 
+SWEEP_ROWS = read_sensitivity(ROOT / "figures" / "sensitivity.csv")
+SPREAD = read_spread(ROOT / "figures" / "spread.json")
+
+
+def _row(name, field, value=None):
+    (r,) = [
+        r
+        for r in SWEEP_ROWS
+        if r["experiment"] == name
+        and r["field"] == field
+        and (value is None or r["value"] == value)
+    ]
+    return r
+
+
 def test_committed_sensitivity_sweep_matches_the_nominal_runs(runs):
-    rows = read_sensitivity(ROOT / "figures" / "sensitivity.csv")
-    assert len(rows) == 2 * (1 + sum(len(v) for _, v in SWEEP.values()))
+    assert len(SWEEP_ROWS) == 2 * (1 + sum(len(v) for _, v in SWEEP.values()))
     for name in EXPERIMENTS:
-        (nominal,) = [r for r in rows if r["experiment"] == name and r["field"] == "nominal"]
+        nominal = _row(name, "nominal")
         for key in ("overshoot_pct", "settling_time", "band_motion_pct", "rms_motion"):
-            assert nominal[key] == pytest.approx(runs[name].metrics[key], rel=1e-5, abs=1e-9)
+            fresh = runs[name].metrics[key]
+            assert within(SPREAD, f"run/{name}/{key}", fresh, nominal[key]), (name, key)
     md = (ROOT / "figures" / "sensitivity.md").read_text(encoding="utf-8")
-    assert md == sensitivity_markdown(rows) + "\n"
+    assert md == sensitivity_markdown(SWEEP_ROWS) + "\n"
+
+
+#: The sweep rows that notebook 06 and the claims rest on, re-run here.
+ASSERTED = [
+    ("exp_flat", "t_approach", 0.75),
+    ("exp_flat", "t_approach", 3.0),
+    ("exp_flat", "t_approach", 6.0),
+    ("exp_flat", "ke", 0.3),
+    ("exp_flat", "ke", 3.0),
+    ("exp_curved", "friction", 0.0),
+]
+
+
+@pytest.fixture(scope="module")
+def asserted_rows():
+    return {(n, f, v): run_experiment(variant(n, f, v)) for n, f, v in ASSERTED}
+
+
+@pytest.mark.parametrize("name,field,value", ASSERTED)
+def test_committed_sweep_row_agrees_with_a_fresh_run(asserted_rows, name, field, value):
+    res, row = asserted_rows[(name, field, value)], _row(name, field, value)
+    assert not res.diverged and not row["diverged"]
+    for key in ("overshoot_pct", "settling_time", "band_motion_pct", "rms_motion"):
+        spread_key = f"sweep/{name}/{field}={value:g}/{key}"
+        assert within(SPREAD, spread_key, res.metrics[key], row[key]), (spread_key, row[key])
+    assert bool(res.metrics["settled"]) == bool(row["settled"])
+
+
+def test_slower_approach_and_softer_contact_give_less_overshoot(runs, asserted_rows):
+    # the ranking the notebook and the claims' reason state, on fresh runs: overshoot
+    # falls with the approach time (0.75, 1.5 = nominal, 3, 6 s) and rises with k_e
+    by_time = [asserted_rows[("exp_flat", "t_approach", 0.75)], runs["exp_flat"]] + [
+        asserted_rows[("exp_flat", "t_approach", t)] for t in (3.0, 6.0)
+    ]
+    ov = [r.metrics["overshoot_pct"] for r in by_time]
+    assert ov == sorted(ov, reverse=True) and ov[0] - ov[-1] > 100.0
+    soft, stiff = (asserted_rows[("exp_flat", "ke", k)].metrics["overshoot_pct"] for k in (0.3, 3))
+    assert soft < runs["exp_flat"].metrics["overshoot_pct"] < stiff
+
+
+def test_sheet_without_joint_friction_settles(runs, asserted_rows):
+    res = asserted_rows[("exp_curved", "friction", 0.0)]
+    assert res.metrics["settled"] == 1.0 and runs["exp_curved"].metrics["settled"] == 0.0
+    assert res.metrics["settling_time"] < 1.5
 
 
 def test_sensitivity_csv_round_trip(tmp_path):
