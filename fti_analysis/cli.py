@@ -127,7 +127,13 @@ def _cmd_errata(args: argparse.Namespace) -> int:
 def _cmd_seeds(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from .experiments import SEEDS, seed_distribution, write_sensitivity
+    from .experiments import (
+        SEEDS,
+        read_sensitivity,
+        seed_distribution,
+        seeds_markdown,
+        write_sensitivity,
+    )
 
     seeds = tuple(range(args.n)) if args.n is not None else SEEDS
     print(f"seed distribution of the Sec. VIII experiments: {len(seeds)} seeds each")
@@ -145,6 +151,13 @@ def _cmd_seeds(args: argparse.Namespace) -> int:
     out.parent.mkdir(parents=True, exist_ok=True)
     write_sensitivity(rows, out)
     print(f"written {out}")
+    table = seeds_markdown(read_sensitivity(out))  # as written, with the CSV's rounding
+    print(table)
+    if args.readme:
+        from .claims import write_readme_table
+
+        write_readme_table(args.readme, table, marker="seeds")
+        print(f"seed table written to {args.readme}")
     return 0
 
 
@@ -217,6 +230,12 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--out", default="figures/seeds.csv", help="CSV file (default: %(default)s)")
     p.add_argument("--n", type=int, default=None, help="seeds 0 .. n-1 (default: 20)")
+    p.add_argument(
+        "--readme",
+        default=None,
+        metavar="README",
+        help="replace the table between the seeds markers of this README",
+    )
     p.add_argument("--jobs", type=int, default=2, help="worker processes (default: 2)")
     p.set_defaults(func=_cmd_seeds)
 

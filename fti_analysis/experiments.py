@@ -62,6 +62,7 @@ __all__ = [
     "write_sensitivity",
     "read_sensitivity",
     "sensitivity_markdown",
+    "seeds_markdown",
 ]
 
 #: Tool-down orientation of the probe (frame 6 z axis along -z of the base), the
@@ -626,5 +627,57 @@ def sensitivity_markdown(rows: list[dict]) -> str:
         lines.append(
             f"| {r['experiment']} | {label} | {value} | {r['overshoot_pct']:.0f} | {ts} | "
             f"{r['band_motion_pct']:.1f} |"
+        )
+    return "\n".join(lines)
+
+
+def seeds_markdown(rows: list[dict]) -> str:
+    """The seed distribution against what the paper reports, as a markdown table.
+
+    Parameters
+    ----------
+    rows : list of dict
+        From :func:`seed_distribution` or :func:`read_sensitivity` of
+        ``figures/seeds.csv``.
+
+    Returns
+    -------
+    str
+        One row for the paper, one per experiment: median and range of the overshoot,
+        of the settling time (seeds that do not settle before the traverse counted),
+        and the 90th percentile, median and range of the band during the traverse.
+
+    Raises
+    ------
+    ValueError
+        If an experiment has no seed rows.
+    """
+    lines = [
+        "| | overshoot at contact | settling into ±5 % | largest deviation during the traverse |",
+        "|---|---|---|---|",
+        "| paper (both surfaces, measured) | ≈ 60 % | ≈ 2 s | within ±20 % |",
+    ]
+    for name, label in (("exp_flat", "flat"), ("exp_curved", "curved")):
+        rs = [r for r in rows if r["experiment"] == name and r["field"] == "seed"]
+        if not rs:
+            raise ValueError(f"rows hold no seed runs of {name!r}")
+        exp = EXPERIMENTS[name]
+        ov = np.array([r["overshoot_pct"] for r in rs])
+        band = np.array([r["band_motion_pct"] for r in rs])
+        ts = np.array([r["settling_time"] if r["settled"] else np.inf for r in rs])
+        n_set = int(np.isfinite(ts).sum())
+        if n_set:
+            fin = ts[np.isfinite(ts)]
+            med = np.median(ts)
+            settle = (f"median {med:.2f} s" if np.isfinite(med) else "median: not settled") + (
+                f" ({fin.min():.2f}-{fin.max():.2f} s; {n_set} of {len(rs)} seeds settle)"
+            )
+        else:
+            settle = f"not before the traverse (0 of {len(rs)} seeds settle)"
+        lines.append(
+            f"| simulated, {label}, k_e = {exp.surface.ke:.0e} N/m, η = {exp.eta:g} "
+            f"({len(rs)} noise seeds) | median {np.median(ov):.0f} % ({ov.min():.0f}-"
+            f"{ov.max():.0f} %) | {settle} | 90th percentile {np.percentile(band, 90):.1f} %, "
+            f"median {np.median(band):.1f} % ({band.min():.1f}-{band.max():.1f} %) |"
         )
     return "\n".join(lines)

@@ -42,6 +42,7 @@ from IPython.display import Markdown, display
 
 from fti_analysis import figures
 from fti_analysis.arm6 import nominal_arm6, true_arm6
+from fti_analysis.claims import read_claims
 from fti_analysis.experiments import (
     ASSUMPTIONS,
     EXPERIMENTS,
@@ -53,9 +54,22 @@ from fti_analysis.experiments import (
     start_pose,
 )
 from fti_analysis.parameters import IMPEDANCE_EXPERIMENT, T_EXPERIMENT
+from fti_analysis.spread import read_spread, within
 from fti_analysis.stability import exact_eta_bound, taylor_eta_bound
 
 ROOT = Path.cwd().parent if Path.cwd().name == "notebooks" else Path.cwd()
+# committed results: the seed distribution, the sweep, the claims, and the measured
+# numerical spread of every number that comes from a stick-slip run
+SEEDS = read_sensitivity(ROOT / "figures" / "seeds.csv")
+rows = read_sensitivity(ROOT / "figures" / "sensitivity.csv")
+CLAIMS = [c for c in read_claims(ROOT / "figures" / "claims.json") if "(sim.)" in c.figure]
+SPREAD = read_spread(ROOT / "figures" / "spread.json")
+
+
+def row(name, field, value=None):
+    (r,) = [r for r in rows + SEEDS if r["experiment"] == name and r["field"] == field
+            and (value is None or r["value"] == value)]
+    return r
 
 # %% [markdown]
 # ## 1. What comes from the paper, what is assumed
@@ -144,7 +158,11 @@ plt.show()
 # %% [markdown]
 # ## 4. The simulated experiments (Figs. 15 and 17)
 # Each run is 20 s of the six-axis loop at 200 Hz (RK4 with 8 substeps a period),
-# about 18 s of computing.
+# a few seconds of computing.  The joints' stick/slip friction makes some of the
+# numbers sensitive: a 1e-12 rad change of the start pose moves them
+# (`benchmarks/bench_spread.py` measures it, `figures/spread.json`).  So the tables
+# below show the committed results (seed 0 of `figures/seeds.csv`), and each fresh run
+# is checked against them within three times that measured spread.
 
 # %%
 runs = {name: run_experiment(name) for name in EXPERIMENTS}
@@ -165,26 +183,33 @@ print(f"{'':>11} {'overshoot':>10} {'settling':>9} {'band in motion':>15}")
 print(f"{'paper':>11} {PAPER_REPORTS['overshoot_pct']:9.0f}% "
       f"{PAPER_REPORTS['settling_time']:8.1f}s {PAPER_REPORTS['band_motion_pct']:13.0f} %")
 for name, res in runs.items():
-    mt = res.metrics
+    mt = row(name, "seed", 0.0)  # committed seed-0 run
+    for key in ("overshoot_pct", "settling_time", "band_motion_pct", "rms_motion"):
+        assert within(SPREAD, f"run/{name}/{key}", res.metrics[key], mt[key]), (name, key)
+    assert bool(mt["settled"]) == bool(res.metrics["settled"])
     flag = "" if mt["settled"] else "*"
     print(f"{name:>11} {mt['overshoot_pct']:9.0f}% {mt['settling_time']:8.2f}s{flag} "
           f"{mt['band_motion_pct']:13.1f} %")
 print("* not settled into +-5 % before the traverse starts")
+print("fresh runs agree with the committed ones within 3 x the measured spread")
 
 # %% [markdown]
 # The claims table (`fti-analysis claims`, rows of Figs. 15 and 17; `tests/test_claims.py`
-# re-runs them and checks that this committed table is current) also checks the band on
-# two further sensor-noise seeds, whose runs are in the sweep below.
+# re-runs them and checks the committed values within the measured spread) decides
+# each claim on the distribution over 20 sensor-noise seeds (`fti-analysis seeds`,
+# `figures/seeds.csv`): the median for the "approximately" claims, the 90th percentile
+# for the ±20 % band.
 
 # %%
 table = (ROOT / "figures" / "claims.md").read_text(encoding="utf-8").splitlines()
 sim_rows = table[:2] + [line for line in table if "(sim.)" in line]
 display(Markdown("\n".join(sim_rows)))
-for name, fig in (("exp_flat", "Fig. 15"), ("exp_curved", "Fig. 17")):
-    (row,) = [line for line in sim_rows if line.startswith(f"| {fig} (sim.) | the initial")]
-    assert f"| {runs[name].metrics['overshoot_pct']:.0f} % (peak" in row  # table is current
-print(sum(line.endswith("| reproduced |") for line in sim_rows), "of", len(sim_rows) - 2,
-      "reproduced")
+for name, fig in (("exp_flat", "Fig. 15 (sim.)"), ("exp_curved", "Fig. 17 (sim.)")):
+    (c,) = [c for c in CLAIMS if c.figure == fig and "overshoot" in c.claim]
+    ov = sorted(r["overshoot_pct"] for r in SEEDS if r["experiment"] == name)
+    assert c.values["overshoot_pct"]["median"] == float(np.median(ov))  # table is current
+print(sum(c.passed for c in CLAIMS), "of", len(CLAIMS), "reproduced")
+assert sum(line.endswith("| reproduced |") for line in sim_rows) == sum(c.passed for c in CLAIMS)
 
 # %% [markdown]
 # ## 5. The contact transient: two different mechanisms
@@ -199,36 +224,33 @@ print(sum(line.endswith("| reproduced |") for line in sim_rows), "of", len(sim_r
 for name, exp in EXPERIMENTS.items():
     zeta = b[2] / (2.0 * np.sqrt(m[2] * exp.surface.ke))
     print(f"{name}: k_e = {exp.surface.ke:.0e} N/m, contact damping ratio {zeta:.2f}, "
-          f"overshoot {runs[name].metrics['overshoot_pct']:.0f} %")
-rows = read_sensitivity(ROOT / "figures" / "sensitivity.csv")
-
-
-def row(name, field, value=None):
-    (r,) = [r for r in rows if r["experiment"] == name and r["field"] == field
-            and (value is None or r["value"] == value)]
-    return r
-
-
+          f"overshoot {row(name, 'seed', 0.0)['overshoot_pct']:.0f} %")
 assert row("exp_curved", "eta", 0.0)["overshoot_pct"] < 5.0
 assert row("exp_flat", "eta", 0.0)["overshoot_pct"] > 50.0  # the flat peak is the impact
 
 # %% [markdown]
-# **Settling.**  On the flat surface the force is back within ±5 % 1.3 s after contact
-# (the paper: about 2 s).  On the sheet it stays off: with the arm at rest the force
-# line (41) would put the force at f = f_d + bΩ, but the force stays short of f_d while
-# bΩ sweeps through zero and grows — the joints' Coulomb friction holds the arm while
+# **Settling.**  On the flat surface the force is back within ±5 % in about a second
+# (the median over the seeds, in the claims table above; the paper: about 2 s); the
+# distribution is bimodal, as a stick/slip event during the hold takes the force out
+# of the band or not.  On the sheet it stays off: with the arm at rest the force line
+# (41) would put the force at f = f_d + bΩ, but the force stays short of f_d while bΩ
+# sweeps through zero and grows — the joints' Coulomb friction holds the arm while
 # (17) keeps winding Ω up.  Without joint friction the sheet settles (sweep row
 # friction × 0).
 
 # %%
-for name, res in runs.items():
-    exp = EXPERIMENTS[name]
+for name, fig in (("exp_flat", "Fig. 15 (sim.)"), ("exp_curved", "Fig. 17 (sim.)")):
+    res, exp = runs[name], EXPERIMENTS[name]
+    (c,) = [c for c in CLAIMS if c.figure == fig and "settles" in c.claim]
     hold = (res.t >= exp.t_move - 0.5) & (res.t < exp.t_move)
-    b_omega = b[2] * res.omega[hold]
-    short = (res.fd[hold] - res.f[hold]).mean()
-    print(f"{name}: over the last 0.5 s of the hold f_d - f = {short:+.2f} N on average; "
-          f"b*Omega goes from {b_omega[0]:+.2f} to {b_omega[-1]:+.2f} N "
-          f"(the force line at rest: f_d - f = -b*Omega)")
+    short, b_omega = (res.fd[hold] - res.f[hold]).mean(), b[2] * res.omega[hold][-1]
+    key = f"claim/{fig}: {c.claim}/"
+    assert within(SPREAD, key + "hold_error", short, c.values["hold_error"])
+    assert within(SPREAD, key + "b_omega", b_omega, c.values["b_omega"])
+    print(f"{name}: over the last 0.5 s of the hold f_d - f = {c.values['hold_error']:+.2f} N "
+          f"on average; b*Omega = {c.values['b_omega']:+.2f} N at its end "
+          f"(the force line at rest: f_d - f = -b*Omega); settled in "
+          f"{c.values['n_settled']} of {c.values['settling_time']['n']} seeds")
 flat, curved = runs["exp_flat"], runs["exp_curved"]
 assert flat.metrics["settled"] == 1.0 and curved.metrics["settled"] == 0.0
 hold = (curved.t >= 3.5) & (curved.t < 4.0)
@@ -241,30 +263,35 @@ assert row("exp_curved", "friction", 0.0)["settled"] == 1.0
 # (η = 0) the error is b times the sheet's vertical speed under the tip (tested in
 # `tests/test_experiments.py`).  On the flat surface the force stays within a few
 # percent once sliding — but as the traverse starts from rest the joints stick and
-# break away, and the size of that stick-slip dip depends on the noise realization.
+# break away, and the size of that stick-slip dip depends on the noise realization
+# (and on last-bit differences): single seeds leave the band, the 90th percentile
+# stays inside it.
 
 # %%
 for name in EXPERIMENTS:
-    seeds = [row(name, "nominal")] + [row(name, "seed", k) for k in (1.0, 2.0)]
-    print(f"{name}: band in motion for noise seeds 0, 1, 2: "
-          + ", ".join(f"{r['band_motion_pct']:.1f} %" for r in seeds)
-          + f"; without adaptation {row(name, 'eta', 0.0)['band_motion_pct']:.1f} %, "
+    bands = np.array([r["band_motion_pct"] for r in SEEDS if r["experiment"] == name])
+    print(f"{name}: band in motion over {bands.size} noise seeds: median "
+          f"{np.median(bands):.1f} %, 90th percentile {np.percentile(bands, 90):.1f} %, "
+          f"range {bands.min():.1f}-{bands.max():.1f} %; without adaptation "
+          f"{row(name, 'eta', 0.0)['band_motion_pct']:.1f} %, "
           f"friction x 2 {row(name, 'friction', 2.0)['band_motion_pct']:.1f} %")
 assert row("exp_curved", "eta", 0.0)["band_motion_pct"] > 20.0
-assert max(row("exp_flat", "seed", k)["band_motion_pct"] for k in (1.0, 2.0)) > 20.0
+flat_bands = [r["band_motion_pct"] for r in SEEDS if r["experiment"] == "exp_flat"]
+assert max(flat_bands) > 20.0 and np.percentile(flat_bands, 90) < 20.0
 
 # %% [markdown]
 # ## 7. Which assumption moves the result most: the sensitivity sweep
 # `fti-analysis sensitivity` re-runs both experiments with one assumption changed at
 # a time (46 runs, about 7 minutes on two cores; committed as
 # `figures/sensitivity.csv` and `figures/sensitivity.md`).  The nominal rows are the
-# runs above, checked here to the CSV's 6 digits.
+# runs above, checked here within the measured spread; `tests/test_experiments.py`
+# re-runs the rows behind the ranking below.
 
 # %%
 for name, res in runs.items():
     nom = row(name, "nominal")
     for key in ("overshoot_pct", "settling_time", "band_motion_pct"):
-        assert abs(nom[key] - res.metrics[key]) <= 1e-5 * abs(res.metrics[key]) + 1e-9
+        assert within(SPREAD, f"run/{name}/{key}", res.metrics[key], nom[key])
 display(Markdown(sensitivity_markdown(rows)))
 
 # %%

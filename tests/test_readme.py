@@ -47,3 +47,88 @@ def test_readme_errata_table_is_generated_from_errata():
     section = _section("errata")
     assert section == errata_markdown()
     assert section.count("\n| (") == len(errata())  # one row per erratum
+
+
+def test_readme_seed_table_is_generated_from_the_committed_seeds():
+    from fti_analysis.experiments import read_sensitivity, seeds_markdown
+
+    assert _section("seeds") == seeds_markdown(read_sensitivity(ROOT / "figures" / "seeds.csv"))
+
+
+def test_readme_experiment_numbers_are_the_committed_results():
+    # every number quoted in the prose of the Sec. VIII section, at the digits quoted,
+    # from the committed sweep, seeds and claims (which the tests check against fresh runs)
+    import math
+
+    from fti_analysis.claims import read_claims
+    from fti_analysis.experiments import EXPERIMENTS, read_sensitivity
+    from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
+
+    rows = read_sensitivity(ROOT / "figures" / "sensitivity.csv")
+    seeds = read_sensitivity(ROOT / "figures" / "seeds.csv")
+    claims = read_claims(ROOT / "figures" / "claims.json")
+
+    def row(name, field, value):
+        (r,) = [
+            r for r in rows if (r["experiment"], r["field"], r["value"]) == (name, field, value)
+        ]
+        return r
+
+    m, b = IMPEDANCE_EXPERIMENT.m[2], IMPEDANCE_EXPERIMENT.b[2]
+    zeta = {n: b / (2 * math.sqrt(m * e.surface.ke)) for n, e in EXPERIMENTS.items()}
+    (hold,) = [c for c in claims if c.figure == "Fig. 17 (sim.)" and "settles" in c.claim]
+    frictionless = row("exp_curved", "friction", 0.0)
+    quoted = {
+        f"has damping ratio {zeta['exp_flat']:.2f}:": True,
+        f"the mode is over-damped ({zeta['exp_curved']:.2f})": True,
+        f"({row('exp_flat', 't_approach', 0.75)['overshoot_pct']:.0f} % at 0.75 s, "
+        f"{row('exp_flat', 't_approach', 6.0)['overshoot_pct']:.0f} % at 6 s)": True,
+        f"(× 0.3 … × 3: {row('exp_flat', 'ke', 0.3)['overshoot_pct']:.0f} % … "
+        f"{row('exp_flat', 'ke', 3.0)['overshoot_pct']:.0f} %)": True,
+        f"the {row('exp_curved', 'nominal', None)['overshoot_pct']:.0f} % overshoot": True,
+        f"({row('exp_curved', 'eta', 0.0)['overshoot_pct']:.0f} % without adaptation)": True,
+        f"holds the arm {hold.values['hold_error']:.1f} N short of f_d": True,
+        f"without friction it settles in {frictionless['settling_time']:.2f} s": bool(
+            frictionless["settled"]
+        ),
+        f"reaches {row('exp_curved', 'eta', 0.0)['band_motion_pct']:.0f} %": True,
+        f"dips it by up to "
+        f"{max(r['band_motion_pct'] for r in seeds if r['experiment'] == 'exp_flat'):.0f} %": True,
+        f"{len(rows)}-run sweep": True,
+        f"over {len(seeds) // 2} noise seeds": True,
+    }  # fmt: skip
+    for text, holds in quoted.items():
+        assert holds and text in " ".join(README.split()), text
+
+
+def test_readme_front_page_numbers_are_computed():
+    # the summary bullets at the top of the README, each from the library or the
+    # committed claims (which the claims tests check against fresh runs)
+    import numpy as np
+
+    from fti_analysis import closed_loop as cl
+    from fti_analysis.claims import read_claims
+    from fti_analysis.errata import errata
+    from fti_analysis.experiments import read_sensitivity
+    from fti_analysis.parameters import DESIGN_POINTS
+    from fti_analysis.stability import exact_eta_bound, taylor_eta_bound
+
+    text = " ".join(README.split())
+    assert f"with {len(errata())} printed slips" in text
+    margins = []
+    for key in ("fig3", "fig8", "fig10_b200", "fig11_12"):
+        p = DESIGN_POINTS[key]
+        kes = np.linspace(min(p.ke), max(p.ke), 11)
+        star = min(float(exact_eta_bound(p.m, p.b, ke, p.lam)) for ke in kes)
+        margins.append(100.0 * (star / taylor_eta_bound(p.m, p.b, p.lam) - 1.0))
+    assert f"is safe, {min(margins):.0f}–{max(margins):.0f} % conservative" in text
+    lin = cl.linearize(cl.operating_point("fig8", T=0.005, ke=80_000.0))
+    taylor8 = taylor_eta_bound(1.0, 440.0, 0.005)
+    assert f"the true bound ({cl.closed_loop_eta_bound(lin):.2f}) is below" in text
+    assert f"below the Taylor bound ({taylor8:.4f})" in text
+    claims = read_claims(ROOT / "figures" / "claims.json")
+    sec7 = [c for c in claims if "(sim.)" not in c.figure]
+    n_ok = sum(c.passed for c in sec7)
+    assert f"{n_ok} of the {len(sec7)} simulation claims of Figs. 2–13 reproduce" in text
+    n_seeds = len(read_sensitivity(ROOT / "figures" / "seeds.csv")) // 2
+    assert f"decided on {n_seeds} sensor-noise seeds" in text
