@@ -132,3 +132,67 @@ def test_readme_front_page_numbers_are_computed():
     assert f"{n_ok} of the {len(sec7)} simulation claims of Figs. 2–13 reproduce" in text
     n_seeds = len(read_sensitivity(ROOT / "figures" / "seeds.csv")) // 2
     assert f"decided on {n_seeds} sensor-noise seeds" in text
+
+
+def _table_after(heading: str) -> list[list[str]]:
+    """Cells of the first markdown table after the line starting with ``heading``."""
+    lines = README[README.index(heading) :].splitlines()
+    start = next(i for i, ln in enumerate(lines) if ln.startswith("|"))
+    rows = []
+    for ln in lines[start + 2 :]:
+        if not ln.startswith("|"):
+            break
+        rows.append([c.strip() for c in ln.strip("|").split("|")])
+    return rows
+
+
+def test_readme_stability_table_is_computed():
+    import numpy as np
+
+    from fti_analysis.parameters import DESIGN_POINTS
+    from fti_analysis.stability import exact_eta_bound, stability_verdict, taylor_eta_bound
+
+    short = {"stable": "st", "oscillatory": "osc", "unstable": "unst"}
+    rows = _table_after("What it shows (notebook `notebooks/02_exact_stability.ipynb`)")
+    assert len(rows) == len(DESIGN_POINTS)
+    for cells, p in zip(rows, DESIGN_POINTS.values(), strict=True):
+        assert cells[0] == p.figure.replace("Figs. 10-13", "Figs. 11–12")
+        kes = np.linspace(*p.ke, 11)
+        assert cells[1] == f"{p.b:.0f}"
+        assert cells[2] == f"{taylor_eta_bound(p.m, p.b, p.lam):.4f}"
+        assert cells[3] == f"{float(np.min(exact_eta_bound(p.m, p.b, kes, p.lam))):.4f}"
+        ed = float(np.min(exact_eta_bound(p.m, p.b, kes, p.lam, model="digital")))
+        assert cells[4] in ((f"{ed:.4f}",) if ed > 0 else ("0", "0 (marginal)"))
+        for eta in p.etas:
+            vs = short[stability_verdict(eta, p.m, p.b, kes, p.lam)]
+            vd = short[stability_verdict(eta, p.m, p.b, kes, p.lam, model="digital")]
+            assert f"{eta:g} " in cells[5]
+            entry = cells[5].split(f"{eta:g} ", 1)[1].split(";")[0].replace("*", "")
+            assert entry.split("/")[1:] == [vs, vd], (p.name, eta, entry)
+
+
+def test_readme_robot_loop_table_is_computed():
+    from fti_analysis import closed_loop as cl
+    from fti_analysis.parameters import DESIGN_POINTS
+    from fti_analysis.stability import exact_eta_bound, taylor_eta_bound
+
+    rows = _table_after("(notebook `notebooks/05_puma_closed_loop.ipynb`):")
+    points = {"Fig. 3": "fig3", "Fig. 8": "fig8_crack", "Fig. 12": "fig12_eta0.2"}
+    design = {"Fig. 3": "fig3", "Fig. 8": "fig8", "Fig. 12": "fig11_12"}
+    assert [r[0] for r in rows] == list(points)
+    for cells in rows:
+        p = DESIGN_POINTS[design[cells[0]]]
+        sc = {"Fig. 3": "fig3_eta0.2", "Fig. 8": "fig8", "Fig. 12": "fig12_eta0.2"}[cells[0]]
+        assert cells[1] == f"{p.b:.0f}"
+        assert cells[2] == " / ".join(f"{ke / 1e3:.0f}k" for ke in p.ke)
+        for col, T in ((3, 0.005), (4, 0.001), (5, 0.0001)):
+            stars = [
+                cl.closed_loop_eta_bound(cl.linearize(cl.operating_point(sc, T=T, ke=ke)))
+                for ke in p.ke
+            ]
+            assert cells[col].replace("*", "") == " / ".join(f"{s:.3f}" for s in stars), (
+                cells[0], T)  # fmt: skip
+        taylor = taylor_eta_bound(p.m, p.b, p.lam)
+        assert cells[6] in (f"{taylor:.3f}", f"{taylor:.4f}")
+        sampled = [float(exact_eta_bound(p.m, p.b, ke, p.lam)) for ke in p.ke]
+        assert cells[7] == " / ".join(f"{s:.3f}" for s in sampled)
