@@ -196,3 +196,31 @@ def test_readme_robot_loop_table_is_computed():
         assert cells[6] in (f"{taylor:.3f}", f"{taylor:.4f}")
         sampled = [float(exact_eta_bound(p.m, p.b, ke, p.lam)) for ke in p.ke]
         assert cells[7] == " / ".join(f"{s:.3f}" for s in sampled)
+
+
+def test_readme_robot_loop_prose_numbers_are_computed():
+    import numpy as np
+
+    from fti_analysis import closed_loop as cl
+    from fti_analysis.parameters import DESIGN_POINTS
+    from fti_analysis.stability import exact_eta_bound, taylor_eta_bound
+
+    text = " ".join(README.split())
+    op8 = cl.operating_point("fig8", T=0.001)
+    ev = cl.tdc_eigenvalues(op8.q)
+    assert ", ".join(f"{e:.3f}" for e in np.sort(ev.eigenvalues)) + " for the" in text
+    assert f"0 < s < {ev.stable_scales[1]:.2f}" in text
+    under = cl.closed_loop_eta_bound(cl.linearize(cl.operating_point("fig8", b=100.0)))
+    assert f"η* = {under:.3f} below its Taylor bound {taylor_eta_bound(1, 100, 0.005):.3f}" in text
+    # robot vs 1-D sampled at 10 kHz (within 1 %) and 1 kHz (4-7 % higher)
+    pts = {"fig3_eta0.2": "fig3", "fig8": "fig8", "fig12_eta0.2": "fig11_12"}
+    d10, d1 = [], []
+    for sc, key in pts.items():
+        p = DESIGN_POINTS[key]
+        for ke in p.ke:
+            one_d = float(exact_eta_bound(p.m, p.b, ke, p.lam))
+            for T, out in ((0.0001, d10), (0.001, d1)):
+                lin = cl.linearize(cl.operating_point(sc, T=T, ke=ke))
+                out.append(100.0 * (cl.closed_loop_eta_bound(lin) / one_d - 1.0))
+    assert max(abs(v) for v in d10) < 1.0 and "(within 1 %)" in text
+    assert f"η* is {min(d1):.0f}–{max(d1):.0f} % higher" in text
