@@ -337,14 +337,19 @@ def evaluate_claims(
     rc = {e: rms_window(r, _tc(r)) for e, r in f3.items()}
     rg = {e: rings(r) for e, r in f3.items()}
     os_ = {e: r.metrics["overshoot"] for e, r in f3.items()}
-    bound = float(exact_eta_bound(1.0, 600.0, 40_000.0, 0.005, model="sampled"))
+    sc3 = scenario("fig3_eta0.75")
+    ke3 = float(_KE[sc3.stiffness](_tc(f3["0.75"])))
+    bound = float(
+        exact_eta_bound(sc3.gains.m[0], sc3.gains.b[0], ke3, sc3.lam, model="sampled")
+    )
+    kind3 = "decaying, not growing" if sc3.eta < bound else "growing"
     out.append(
         _claim(
             "Fig. 3",
             "eta = 0.75 (the Taylor bound) gives quite oscillatory force tracking",
             "force-error reversals (+-1 N) within 0.5 s of contact: eta = 0.75 >= 3 x eta = 0.2",
             f"{rg['0.75']} vs {rg['0.2']} reversals (exact sampled bound "
-            f"eta* = {bound:.3f} at ke = 40 000: decaying, not growing, oscillation)",
+            f"eta* = {bound:.3f} at the contact's ke = {ke3:.0f} N/m: {kind3}, oscillation)",
             rg["0.75"] >= 3 * max(rg["0.2"], 1),
             "",
             {"rings": rg, "exact_bound": bound},
@@ -538,7 +543,12 @@ def evaluate_claims(
     # Fig. 11
     e67, e8, e2 = R["fig11_eta0.67"], R["fig11_eta0.8"], R["fig12_eta0.2"]
     o = [osc_window(r, 2.0, 3.0) for r in (e67, e8, e2)]
-    bound4 = float(exact_eta_bound(1.0, 400.0, 40_000.0, 0.005, model="sampled"))
+    sc11 = scenario("fig11_eta0.8")
+    ke11 = float(_KE[sc11.stiffness](2.0))  # the flat wall before the burr, 2-3 s
+    bound4 = float(
+        exact_eta_bound(sc11.gains.m[0], sc11.gains.b[0], ke11, sc11.lam, model="sampled")
+    )
+    fate = {e: "decays" if e < bound4 else "grows" for e in (0.67, 0.8)}
     out.append(
         _claim(
             "Fig. 11",
@@ -546,8 +556,9 @@ def evaluate_claims(
             "force-error oscillation on the flat wall before the burr (2-3 s) > 1 N for "
             "both, > 10 x that of eta = 0.2, and smaller for 0.67 than for 0.8",
             f"eta=0.67: {o[0]:.2f} N, eta=0.8: {o[1]:.2f} N, eta=0.2: {o[2]:.3f} N "
-            f"(exact sampled bound eta* = {bound4:.3f}: 0.67 decays, 0.8 grows into "
-            f"contact loss, {e8.metrics['contact_losses']:.0f} losses)",
+            f"(exact sampled bound eta* = {bound4:.3f} at ke = {ke11:.0f} N/m: 0.67 "
+            f"{fate[0.67]}, 0.8 {fate[0.8]}, {e8.metrics['contact_losses']:.0f} contact "
+            "losses)",
             o[0] > 1 and o[1] > 1 and min(o[:2]) > 10 * o[2] and o[0] < o[1],
             "",
             {"osc": o, "exact_bound": bound4},

@@ -432,8 +432,11 @@ def experiment_metrics(
     out["overshoot_pct"] = float(100.0 * (np.max(f[w]) - fd0) / fd0)
     hold = (t >= tc) & (t < t_move)
     outside = np.nonzero(hold & (np.abs(f - fd) > band * fd0))[0]
-    back = float(t[outside[-1] + 1]) if outside.size else tc  # first sample back inside
-    out["settling_time"] = back - tc
+    if outside.size and outside[-1] + 1 >= t.size:  # never back inside: the run stopped out
+        back = math.inf  # of the band (a diverged run ends there)
+    else:
+        back = float(t[outside[-1] + 1]) if outside.size else tc  # first sample back inside
+    out["settling_time"] = back - tc if math.isfinite(back) else nan
     out["settled"] = float(back <= t_move - hold_in_band)
     m = (t >= t_move) & (t <= t_end)
     if m.any():

@@ -80,6 +80,19 @@ def test_metrics_on_a_hand_built_force_record():
     assert m["contact_losses"] == 0.0
 
 
+def test_metrics_of_a_run_that_stops_out_of_the_band_say_it_never_settled():
+    # a diverged run ends during the hold with the force out of the band: no settling
+    # time (NaN, not an index past the end), not settled, no traverse metrics
+    t = np.round(np.arange(0, 2.0001, 0.005), 10)
+    f = np.where(t >= 1.0, 35.0, 0.0)
+    res = _fake(t, f, f > 1.0)
+    res.diverged, res.t_diverged = True, 2.0
+    m = experiment_metrics(res, t_move=4.0, t_end=19.0)
+    assert math.isnan(m["settling_time"]) and m["settled"] == 0.0
+    assert m["overshoot_pct"] == pytest.approx(75.0) and math.isnan(m["band_motion_pct"])
+    assert m["t_diverged"] == 2.0
+
+
 def test_metrics_without_contact_are_nan():
     t = np.arange(0, 1, 0.005)
     m = experiment_metrics(_fake(t, np.zeros_like(t), np.zeros(len(t), bool)), 0.5, 0.9)
