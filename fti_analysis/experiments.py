@@ -133,11 +133,11 @@ class Experiment:
         (default 1 N, ten times the default sensor noise).
     n_sub : int
         Runge-Kutta substeps per 5 ms control period (default 8, 0.625 ms).  With the
-        joints' Coulomb friction the stick/slip events need them
-        (``benchmarks/bench_experiments.py``, flat surface): the force held while the
-        joints stick is 19.981 / 20.333 / 19.947 / 19.943 N with 2 / 4 / 8 / 16
-        substeps, and the largest deviation once the traverse starts 2.00 / 4.68 /
-        0.12 / 0.27 N: 8 and 16 agree, fewer do not.
+        joints' Coulomb friction the stick/slip events need them: on the flat surface
+        the force held while the joints stick and the deviation once the traverse
+        starts agree for 8 and 16 substeps and not for 2 or 4
+        (``benchmarks/bench_experiments.py`` prints the study; a test holds 8 against
+        16).
     """
 
     name: str

@@ -75,7 +75,7 @@ def spread_of(samples: Iterable[float]) -> float:
 
 
 def write_spread(table: Mapping[str, Mapping[str, float]], path: str | Path) -> None:
-    """Write ``{key: {variant: value}}`` with the spread of each key as JSON.
+    """Write ``{key: {variant: value}}`` with the spread of each key as JSON (12 digits).
 
     Parameters
     ----------
@@ -85,9 +85,12 @@ def write_spread(table: Mapping[str, Mapping[str, float]], path: str | Path) -> 
     """
     out = {}
     for key in sorted(table):
-        vals = {k: float(v) for k, v in table[key].items()}
-        out[key] = {"spread": spread_of(vals.values()), "values": vals}
-    Path(path).write_text(json.dumps(out, indent=1, sort_keys=True) + "\n", encoding="utf-8")
+        vals = {k: float(f"{float(v):.12g}") for k, v in table[key].items()}
+        spread = spread_of(float(v) for v in table[key].values())
+        # the values of every variant where they differ; one value where all agree
+        out[key] = {"spread": spread, "values": vals if spread else {"all": vals.popitem()[1]}}
+    text = json.dumps(out, indent=0, sort_keys=True, separators=(",", ":"))
+    Path(path).write_text(text + "\n", encoding="utf-8")
 
 
 def read_spread(path: str | Path) -> dict[str, float]:

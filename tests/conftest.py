@@ -18,7 +18,7 @@ settings.load_profile("fti")
 @pytest.fixture(scope="session")
 def experiment_runs():
     """The two simulated experiments of Sec. VIII and their runs with the other
-    sensor-noise seeds of the claims (about 18 s each), run once per session and shared
+    sensor-noise seeds the tests re-run (a few seconds each), run once per session and shared
     by the tests of experiments, claims and figures."""
     from fti_analysis.claims import EXPERIMENT_SEEDS, seed_key
     from fti_analysis.experiments import EXPERIMENTS, run_experiment, variant

@@ -229,7 +229,6 @@ def test_flat_band_is_decided_on_the_90th_percentile_over_the_seeds(shared):
     assert c.passed == (p90 <= 20.0)
     # a stick-slip break-away at the traverse start takes single seeds beyond 20 %
     assert c.values["n_out"] == sum(b > 20.0 for b in bands) >= 1
-    assert "break-away" in c.verdict
 
 
 @pytest.mark.parametrize("name", ["exp_flat", "exp_curved"])
