@@ -282,7 +282,7 @@ assert max(flat_bands) > 20.0 and np.percentile(flat_bands, 90) < 20.0
 # %% [markdown]
 # ## 7. Which assumption moves the result most: the sensitivity sweep
 # `fti-analysis sensitivity` re-runs both experiments with one assumption changed at
-# a time (46 runs, about 7 minutes on two cores; committed as
+# a time (46 runs; committed as
 # `figures/sensitivity.csv` and `figures/sensitivity.md`).  The nominal rows are the
 # runs above, checked here within the measured spread; `tests/test_experiments.py`
 # re-runs the rows behind the ranking below.
