@@ -224,3 +224,26 @@ def test_readme_robot_loop_prose_numbers_are_computed():
                 out.append(100.0 * (cl.closed_loop_eta_bound(lin) / one_d - 1.0))
     assert max(abs(v) for v in d10) < 1.0 and "(within 1 %)" in text
     assert f"η* is {min(d1):.0f}–{max(d1):.0f} % higher" in text
+
+
+def test_readme_simulation_numbers_are_computed():
+    import numpy as np
+
+    from fti_analysis.claims import CLAIM_RUNS, evaluate_claims, read_claims
+    from fti_analysis.scenarios import run, scenario
+
+    text = " ".join(README.split())
+    # RK4 substeps: the largest change of the force over the crack scenario, 1 -> 4 substeps
+    dfe = np.max(np.abs(run("fig8").fe - run("fig8", n_sub=4).fe))
+    assert f"1 → 4 substeps changes the force by ≤ {np.ceil(dfe * 100) / 100:.2f} N" in text
+    b = scenario("fig3_eta0.2").gains.b[0]
+    assert f"the discrete pole 1 − bT/m = {1 - b * 0.005:g} for b = {b:g}".replace("-", "−") in text
+    slow = run("fig3_eta0.2", T=0.005, model="exact")
+    assert slow.diverged and f"that run diverges at {slow.t_diverged:.3f} s" in text
+    sec7 = [c for c in read_claims(ROOT / "figures" / "claims.json") if "(sim.)" not in c.figure]
+    at200 = evaluate_claims({n: run(n, T=0.005) for n in CLAIM_RUNS}, experiments=False)
+    n1, n200 = sum(c.passed for c in sec7), sum(c.passed for c in at200)
+    assert (
+        f"{n1} of the {len(sec7)} claims reproduce at 1 kHz, {n200} of {len(at200)} at 200 Hz"
+        in (text)
+    )
