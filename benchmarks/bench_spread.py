@@ -142,6 +142,13 @@ def main(argv=None) -> None:
 
     from fti_analysis.spread import spread_of, write_spread
 
+    rev = subprocess.run(["git", "rev-parse", "--short", "HEAD"], cwd=ROOT, text=True,
+                         capture_output=True).stdout.strip()  # fmt: skip
+    dirty = subprocess.run(["git", "status", "--porcelain", "fti_analysis", "benchmarks"],
+                           cwd=ROOT, text=True, capture_output=True).stdout.strip()  # fmt: skip
+    print(f"code at {rev or 'unknown'}" + (" with uncommitted changes" if dirty else ""))
+    if dirty and args.write:
+        sys.exit("refusing to --write a spread measured on uncommitted code; commit first")
     variants = list(_variants())
     print(f"{len(variants)} variants, {args.jobs} at a time (sweep rows: {args.sweep})")
     table: dict[str, dict[str, float]] = {}

@@ -13,6 +13,7 @@ Matrices are row-major flat sequences of ``n * n`` floats.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 __all__ = ["cholesky", "cho_solve", "cho_inverse", "solve", "matvec"]
@@ -34,7 +35,7 @@ def cholesky(D: Sequence[float], n: int) -> list[float]:
             s -= L[rj + k] * L[rj + k]
         if not s > 0.0:
             raise ValueError(f"matrix is not positive definite (pivot {j}: {s!r})")
-        d = s**0.5
+        d = math.sqrt(s)  # correctly rounded everywhere (pow is not)
         L[rj + j] = d
         for i in range(j + 1, n):
             ri = i * n

@@ -339,9 +339,7 @@ def evaluate_claims(
     os_ = {e: r.metrics["overshoot"] for e, r in f3.items()}
     sc3 = scenario("fig3_eta0.75")
     ke3 = float(_KE[sc3.stiffness](_tc(f3["0.75"])))
-    bound = float(
-        exact_eta_bound(sc3.gains.m[0], sc3.gains.b[0], ke3, sc3.lam, model="sampled")
-    )
+    bound = float(exact_eta_bound(sc3.gains.m[0], sc3.gains.b[0], ke3, sc3.lam, model="sampled"))
     kind3 = "decaying, not growing" if sc3.eta < bound else "growing"
     out.append(
         _claim(

@@ -64,11 +64,14 @@ def _cmd_claims(args: argparse.Namespace) -> int:
     from .experiments import read_sensitivity
 
     seeds = None
-    if args.seeds and Path(args.seeds).exists():
-        seeds = read_sensitivity(args.seeds)
-        print(f"seed distribution of the experiments from {args.seeds}")
+    path = Path(args.seeds) if args.seeds else Path("figures") / "seeds.csv"
+    if args.seeds and not path.exists():
+        raise ValueError(f"--seeds: no such file {args.seeds!r} (write it with fti-analysis seeds)")
+    if path.exists():
+        seeds = read_sensitivity(path)
+        print(f"seed distribution of the experiments from {path}")
     else:
-        print("computing the seed distribution of the experiments (fti-analysis seeds)")
+        print(f"{path} not found: computing the seed distribution (40 six-axis runs)")
     rows = evaluate_claims(seeds=seeds)
     table = claims_markdown(rows)
     print(table)
@@ -208,9 +211,9 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument(
         "--seeds",
-        default="figures/seeds.csv",
-        help="seed distribution of the experiments (default: figures/seeds.csv; computed "
-        "when the file is missing)",
+        default=None,
+        help="seed distribution of the experiments (a CSV of fti-analysis seeds; default: "
+        "figures/seeds.csv, computed when that file is missing)",
     )
     p.add_argument("--json", default=None, help="also write the claims as JSON to this file")
     p.set_defaults(func=_cmd_claims)

@@ -331,7 +331,14 @@ def simulate6(
             )
         )
         if k < n - 1:
-            q, qd = rhs.period(q, qd, tau, T, n_sub, state)
+            try:
+                q, qd = rhs.period(q, qd, tau, T, n_sub, state)
+            except (ValueError, ZeroDivisionError, OverflowError) as exc:
+                # the plant's inertia is no longer positive definite (a non-finite
+                # state within the period): stop at the next sample and say why
+                reason = f"plant integration failed in the period after t = {t:.4f} s: {exc}"
+                t_div = t + T
+                break
     if reason is not None and raise_on_divergence:
         raise SimulationDiverged(t_div, reason)
     a = np.array(rec, dtype=float).reshape(-1, 38)
@@ -437,7 +444,9 @@ def experiment_metrics(
     else:
         back = float(t[outside[-1] + 1]) if outside.size else tc  # first sample back inside
     out["settling_time"] = back - tc if math.isfinite(back) else nan
-    out["settled"] = float(back <= t_move - hold_in_band)
+    # a run that stopped before the traverse has not shown that it stays in the band
+    ended_early = bool(res.diverged) and float(t[-1]) < t_move
+    out["settled"] = float(back <= t_move - hold_in_band and not ended_early)
     m = (t >= t_move) & (t <= t_end)
     if m.any():
         e = f[m] - fd[m]

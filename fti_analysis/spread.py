@@ -31,6 +31,8 @@ __all__ = [
     "spread_of",
     "tolerance",
     "within",
+    "reproducible",
+    "MAX_REL_TOLERANCE",
 ]
 
 #: Committed values are compared within this many times the measured spread.
@@ -38,6 +40,10 @@ SPREAD_FACTOR = 3.0
 #: Relative floor of every tolerance (covers the 6 significant digits of the CSV files).
 REL_FLOOR = 1e-5
 _ABS_FLOOR = 1e-9
+#: A number whose tolerance exceeds this share of its value is not reproducible as a
+#: number (chaotic: a 1e-12 perturbation moves it by that much); only qualitative facts
+#: about it are checked.
+MAX_REL_TOLERANCE = 0.5
 
 
 def flatten(values: object, prefix: str = "") -> dict[str, float]:
@@ -64,13 +70,21 @@ def flatten(values: object, prefix: str = "") -> dict[str, float]:
 
 
 def spread_of(samples: Iterable[float]) -> float:
-    """``max - min`` of the finite samples; ``inf`` if some but not all are NaN."""
+    """``max - min`` of the samples: 0 when all are the same non-finite value, ``inf``
+    when finite and non-finite samples mix or the non-finite ones differ.
+
+    Examples
+    --------
+    >>> spread_of([1.0, 1.5]), spread_of([math.inf] * 2), spread_of([1.0, math.nan])
+    (0.5, 0.0, inf)
+    """
     xs = [float(x) for x in samples]
     finite = [x for x in xs if math.isfinite(x)]
+    others = {"nan" if math.isnan(x) else x for x in xs if not math.isfinite(x)}
+    if finite and others or len(others) > 1:  # finite and not, or inf and nan / -inf
+        return math.inf
     if not finite:
         return 0.0
-    if len(finite) < len(xs):
-        return math.inf
     return max(finite) - min(finite)
 
 
@@ -141,10 +155,24 @@ def within(spread: Mapping[str, float], key: str, fresh: float, committed: float
     False
     >>> within({"run/x/m": 0.0}, "run/x/m", float("inf"), float("inf"))
     True
+    >>> within({"run/x/m": 0.0}, "run/x/m", 5.0, float("inf"))
+    False
     """
     fresh, committed = float(fresh), float(committed)
-    if fresh == committed:  # also both infinite with the same sign
-        return True
-    if math.isnan(fresh) or math.isnan(committed):
-        return math.isnan(fresh) and math.isnan(committed)
+    if not (math.isfinite(fresh) and math.isfinite(committed)):  # exact: inf == inf, NaN == NaN
+        return fresh == committed or (math.isnan(fresh) and math.isnan(committed))
     return abs(fresh - committed) <= tolerance(spread, key, committed)
+
+
+def reproducible(spread: Mapping[str, float], key: str, value: float) -> bool:
+    """Whether :func:`tolerance` is at most :data:`MAX_REL_TOLERANCE` of ``|value|``.
+
+    Examples
+    --------
+    >>> reproducible({"k": 0.01}, "k", 10.0), reproducible({"k": 3.5}, "k", 1.9)
+    (True, False)
+    """
+    value = float(value)
+    if not math.isfinite(value):
+        return spread[key] == 0.0
+    return tolerance(spread, key, value) <= MAX_REL_TOLERANCE * abs(value)

@@ -29,3 +29,8 @@ def test_errata_writes_the_generated_table_between_the_markers(tmp_path, capsys)
     assert errata_markdown() in capsys.readouterr().out
     text = readme.read_text()
     assert "\nold\n" not in text and text.startswith("a\n<!-- errata:start -->\n| Eq. |")
+
+
+def test_claims_with_a_missing_seeds_file_is_a_clear_error(tmp_path, capsys):
+    assert main(["claims", "--seeds", str(tmp_path / "nope.csv")]) == 2
+    assert "--seeds: no such file" in capsys.readouterr().err

@@ -163,3 +163,58 @@ def test_bad_arguments_are_named():
         Impedance6(m=(0, 1, 1, 1, 1, 1), b=(1,) * 6, k=(1,) * 6)
     with pytest.raises(ValueError, match="6 finite"):
         Impedance6(m=(1,) * 5, b=(1,) * 6, k=(1,) * 6)
+
+
+def test_singular_jacobian_raises_linalg_error_with_the_time():
+    class Singular(UnitModel):
+        def unchecked_functions(self):
+            terms, _ = super().unchecked_functions()
+            J = np.eye(6)
+            J[4, 4] = 0.0  # a wrist singularity: one joint moves the TCP not at all
+
+            def kin(q, qd):
+                return self.p, self.R, tuple(J.ravel()), (0.0,) * 6
+
+            return terms, kin
+
+    ctrl = SixAxisController(Singular(), IMPEDANCE_EXPERIMENT, _ref(), fd=20.0)
+    with pytest.raises(np.linalg.LinAlgError, match="singular Jacobian at t = 2.0000 s"):
+        ctrl.step(2.0, (0.0,) * 6, (0.0,) * 6, (0.0, 0.0, 0.0))
+
+
+def test_step_matches_the_numpy_form_of_the_law_on_a_coupled_model():
+    # the plain-float step against the same law written with numpy (solve, @), on a model
+    # whose D^ and J are dense: the row-major conventions of D^, J and R agree
+    rng = np.random.default_rng(5)
+    M = rng.normal(size=(6, 6))
+    D = M @ M.T + np.eye(6)
+    J = np.eye(6) + 0.3 * rng.normal(size=(6, 6))
+    c, s_ = math.cos(0.02), math.sin(0.02)
+    R = np.array([[c, -s_, 0.0], [s_, c, 0.0], [0.0, 0.0, 1.0]])
+    jdqd = rng.normal(size=6)
+
+    class Dense(UnitModel):
+        def unchecked_functions(self):
+            def terms(q, qd):
+                return tuple(D.ravel()), (0.0,) * 6
+
+            def kin(q, qd):
+                return self.p, tuple(R.ravel()), tuple(J.ravel()), tuple(jdqd)
+
+            return terms, kin
+
+    ctrl = SixAxisController(Dense(), IMPEDANCE_EXPERIMENT, _ref(), fd=20.0)
+    qd = rng.normal(size=6) * 0.01
+    tau = np.array(ctrl.step(2.0, (0.0,) * 6, tuple(qd), (0.0, 0.0, -25.0)))  # in contact
+    m, b, k = (np.array(v) for v in (IMPEDANCE_EXPERIMENT.m, IMPEDANCE_EXPERIMENT.b,
+                                     IMPEDANCE_EXPERIMENT.k))  # fmt: skip
+    vel = J @ qd
+    Xr, Xrd, Xrdd = ctrl.reference.floats(2.0)
+    V = np.array(Xrdd[:3]) + (b[:3] * (np.array(Xrd[:3]) - vel[:3])
+                              + k[:3] * (np.array(Xr) - np.array(ctrl.X))) / m[:3]  # fmt: skip
+    V[2] = -(20.0 - 25.0 + b[2] * (vel[2] + 0.0)) / m[2]
+    eo = orientation_error(np.eye(3), R)
+    V = np.concatenate([V, (k[3:] * eo - b[3:] * vel[3:]) / m[3:]])
+    u = np.linalg.solve(J, V - jdqd)
+    expected = D @ (u - qd / ctrl.T)  # the time-delay memory starts at rest with tau = 0
+    assert np.allclose(tau, expected, rtol=1e-10, atol=1e-10)

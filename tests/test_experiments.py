@@ -27,7 +27,7 @@ from fti_analysis.experiments import (
 )
 from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
 from fti_analysis.simulate6 import experiment_metrics, simulate6
-from fti_analysis.spread import read_spread, within
+from fti_analysis.spread import read_spread, reproducible, within
 
 B_Z = IMPEDANCE_EXPERIMENT.b[2]
 ROOT = Path(__file__).resolve().parents[1]
@@ -83,18 +83,24 @@ def test_adaptive_law_reduces_the_sheet_error_during_the_traverse(runs):
 
 def test_flat_band_excursion_is_the_break_away_at_the_traverse_start(runs):
     # once sliding (1.5 s into the traverse) the flat-surface force stays within 5 % for
-    # every noise seed; the one seed whose deviation exceeds 20 % does so while the joints
-    # break away from rest at the start of the traverse
+    # every noise seed; the largest deviation of the seed with the largest band lies in
+    # the break-away of the joints at the start of the traverse, and it is several times
+    # what the force does once sliding.  (Whether it crosses 20 % is a question for the
+    # committed distribution: a 1e-12 perturbation moves seed 1 across it.)
     exp = EXPERIMENTS["exp_flat"]
-    worst = {}
+    early_late = {}
     for key in ("exp_flat", seed_key("exp_flat", 1), seed_key("exp_flat", 2)):
         res = runs[key]
         dev = 100.0 * np.abs(res.f - res.fd) / 20.0
         late = (res.t >= exp.t_move + 1.5) & (res.t <= exp.t_end)
         assert dev[late].max() < 5.0
         early = (res.t >= exp.t_move) & (res.t < exp.t_move + 1.5)
-        worst[key] = dev[early].max()
-    assert max(worst.values()) > 20.0 and min(worst.values()) < 5.0
+        early_late[key] = (dev[early].max(), dev[late].max())
+        assert max(early_late[key]) == pytest.approx(res.metrics["band_motion_pct"])
+    worst = max(early_late, key=lambda k: early_late[k][0])
+    assert early_late[worst][0] > 10.0 and early_late[worst][0] > 3 * early_late[worst][1]
+    seeds = read_sensitivity(ROOT / "figures" / "seeds.csv")
+    assert any(r["band_motion_pct"] > 20.0 for r in seeds if r["experiment"] == "exp_flat")
 
 
 def test_start_pose_puts_the_tip_above_the_surface_pointing_down():
@@ -236,10 +242,18 @@ def asserted_rows():
 def test_committed_sweep_row_agrees_with_a_fresh_run(asserted_rows, name, field, value):
     res, row = asserted_rows[(name, field, value)], _row(name, field, value)
     assert not res.diverged and not row["diverged"]
+    compared = 0
     for key in ("overshoot_pct", "settling_time", "band_motion_pct", "rms_motion"):
         spread_key = f"sweep/{name}/{field}={value:g}/{key}"
+        if not reproducible(SPREAD, spread_key, row[key]):
+            continue  # chaotic at this row (1e-12 moves it by over half): not a number
         assert within(SPREAD, spread_key, res.metrics[key], row[key]), (spread_key, row[key])
-    assert bool(res.metrics["settled"]) == bool(row["settled"])
+        compared += 1
+    # the overshoot, on which the notebook's ranking rests, is always reproducible
+    ov_key = f"sweep/{name}/{field}={value:g}/overshoot_pct"
+    assert reproducible(SPREAD, ov_key, row["overshoot_pct"]) and compared >= 2
+    if reproducible(SPREAD, f"sweep/{name}/{field}={value:g}/settling_time", row["settling_time"]):
+        assert bool(res.metrics["settled"]) == bool(row["settled"])
 
 
 def test_slower_approach_and_softer_contact_give_less_overshoot(runs, asserted_rows):

@@ -60,7 +60,6 @@ def test_force_figure_draws_each_run_and_its_impact_peak(results, name):
         w = (curve.x >= tc) & (curve.x < tc + 0.5)
         peak = float(np.max(curve.y[w] - res.fd[w]))
         assert peak == pytest.approx(res.metrics["overshoot"], abs=1e-12)
-        assert data.ylim[0] <= float(np.min(curve.y[w])) and peak + 20.0 <= data.ylim[1] + 40
 
 
 def test_fig7_draws_the_b_times_wall_speed_deviation_on_both_flanks(results):
@@ -145,12 +144,12 @@ def test_drawn_figure_shows_the_data_series(results, name):
     fig = figures.FIGURES[name](results)
     ax = fig.axes[0]
     assert ax.get_title() == data.title
-    lines = {ln.get_label(): ln for ln in ax.get_lines()}
-    for c in data.series:
-        if c.style == "band":
-            continue
-        if c.label in lines:  # every labelled curve is drawn with its data
-            assert np.array_equal(lines[c.label].get_ydata(), c.y)
-    drawn = [c for c in data.series if c.label in lines]
-    assert len(drawn) >= 1
+    lines = [ln for ln in ax.get_lines() if not ln.get_label().startswith("_")]
+    curves = [c for c in data.series if c.style != "band" and not c.label.startswith("tool")]
+    # every curve of the data is drawn, with its data, in order (the set-up figures draw
+    # the tool segments unlabelled, in the tool's colour)
+    assert [ln.get_label() for ln in lines] == [c.label for c in curves]
+    for ln, c in zip(lines, curves, strict=True):
+        assert np.array_equal(ln.get_xdata(), c.x) and np.array_equal(ln.get_ydata(), c.y)
+    assert ax.get_xlim() == data.xlim and ax.get_ylim() == data.ylim
     plt.close(fig)

@@ -1,7 +1,8 @@
 """The notebooks: each jupytext twin holds the same cells as its committed ``.ipynb``.
 
 nbval executes the ``.ipynb`` files; the ``.py`` percent twins exist for readable diffs
-and are kept out of pytest's collection (``--ignore-glob`` in ``pyproject.toml``), so a
+and are kept out of pytest's collection (``collect_ignore_glob`` in the root
+``conftest.py``), so a
 notebook's assert can fail its own cell but never stop the collection of the suite.
 """
 
