@@ -100,7 +100,8 @@ def test_flat_band_excursion_is_the_break_away_at_the_traverse_start(runs):
     worst = max(early_late, key=lambda k: early_late[k][0])
     assert early_late[worst][0] > 10.0 and early_late[worst][0] > 3 * early_late[worst][1]
     seeds = read_sensitivity(ROOT / "figures" / "seeds.csv")
-    assert any(r["band_motion_pct"] > 20.0 for r in seeds if r["experiment"] == "exp_flat")
+    bands = [r["band_motion_pct"] for r in seeds if r["experiment"] == "exp_flat"]
+    assert max(bands) > 10.0 > 2 * np.median(bands)  # single seeds break away far
 
 
 def test_start_pose_puts_the_tip_above_the_surface_pointing_down():

@@ -1,0 +1,77 @@
+"""The measured-spread tolerances: flattening, spreads with non-finite values, the
+comparison rule, and the committed ``figures/spread.json`` covering what is compared."""
+
+import math
+from pathlib import Path
+
+import pytest
+
+from fti_analysis.claims import read_claims
+from fti_analysis.spread import (
+    REL_FLOOR,
+    SPREAD_FACTOR,
+    flatten,
+    read_spread,
+    reproducible,
+    spread_of,
+    tolerance,
+    within,
+    write_spread,
+)
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def test_flatten_names_nested_numbers_by_path():
+    values = {"a": {"b": [1, 2.5], "c": None}, "d": True, "e": "text"}
+    assert flatten(values) == {"a.b[0]": 1.0, "a.b[1]": 2.5, "d": 1.0}
+
+
+def test_spread_of_mixed_and_non_finite_samples():
+    assert spread_of([1.0, 3.0, 2.0]) == 2.0
+    assert spread_of([math.inf, math.inf]) == 0.0 and spread_of([math.nan] * 3) == 0.0
+    assert spread_of([1.0, math.inf]) == math.inf
+    assert spread_of([math.inf, -math.inf]) == math.inf
+    assert spread_of([math.nan, math.inf]) == math.inf
+
+
+def test_tolerance_is_three_spreads_plus_the_floor_and_unknown_keys_raise():
+    assert tolerance({"k": 0.2}, "k", 10.0) == pytest.approx(SPREAD_FACTOR * 0.2 + REL_FLOOR * 10)
+    with pytest.raises(KeyError, match="no measured spread for 'x'"):
+        tolerance({}, "x", 1.0)
+
+
+def test_within_compares_finite_values_by_tolerance_and_non_finite_exactly():
+    s = {"k": 0.1}
+    assert within(s, "k", 10.29, 10.0) and not within(s, "k", 10.31, 10.0)
+    assert within(s, "k", math.inf, math.inf) and within(s, "k", math.nan, math.nan)
+    assert not within(s, "k", 5.0, math.inf) and not within(s, "k", math.inf, 5.0)
+    assert not within(s, "k", math.nan, 5.0) and not within(s, "k", -math.inf, math.inf)
+
+
+def test_reproducible_means_a_tolerance_under_half_the_value():
+    assert reproducible({"k": 0.1}, "k", 10.0) and not reproducible({"k": 2.0}, "k", 10.0)
+    assert reproducible({"k": 0.0}, "k", math.inf) and not reproducible({"k": 1.0}, "k", math.inf)
+
+
+def test_write_read_round_trip(tmp_path):
+    table = {"a": {"x": 1.0, "y": 1.5}, "b": {"x": 2.0, "y": 2.0}}
+    write_spread(table, tmp_path / "s.json")
+    assert read_spread(tmp_path / "s.json") == {"a": 0.5, "b": 0.0}
+
+
+def test_committed_spread_covers_every_committed_claim_value_and_no_kernel_differs():
+    import json
+
+    spread = read_spread(ROOT / "figures" / "spread.json")
+    for c in read_claims(ROOT / "figures" / "claims.json"):
+        for path in flatten(c.values):
+            assert f"claim/{c.figure}: {c.claim}/{path}" in spread
+    data = json.loads((ROOT / "figures" / "spread.json").read_text(encoding="utf-8"))
+    kernels = [k for k in next(v["values"] for v in data.values() if "all" not in v["values"])
+               if k.startswith("kernel:")]  # fmt: skip
+    assert len(kernels) == 4
+    for key, entry in data.items():  # the BLAS kernel changes no committed number
+        vals = entry["values"]
+        if "all" not in vals:
+            assert len({vals[k] for k in kernels}) == 1, key
