@@ -277,7 +277,7 @@ for name in EXPERIMENTS:
           f"friction x 2 {row(name, 'friction', 2.0)['band_motion_pct']:.1f} %")
 assert row("exp_curved", "eta", 0.0)["band_motion_pct"] > 20.0
 flat_bands = [r["band_motion_pct"] for r in SEEDS if r["experiment"] == "exp_flat"]
-assert max(flat_bands) > 10.0 > 2 * np.median(flat_bands)  # single seeds break away far
+assert max(flat_bands) > max(10.0, 2.5 * np.median(flat_bands))  # single seeds break away
 assert np.percentile(flat_bands, 90) < 20.0
 
 # %% [markdown]

@@ -230,7 +230,8 @@ def test_flat_band_is_decided_on_the_90th_percentile_over_the_seeds(shared):
     assert c.values["n_out"] == sum(b > 20.0 for b in bands) <= 2
     # a stick-slip break-away at the traverse start takes single seeds several times
     # beyond the median (whether one crosses 20 % is chaotic: a last-bit change moves it)
-    assert c.values["band_motion_pct"]["max"] > 10.0 > 2 * c.values["band_motion_pct"]["median"]
+    dist = c.values["band_motion_pct"]
+    assert dist["max"] > max(10.0, 2.5 * dist["median"])
 
 
 @pytest.mark.parametrize("name", ["exp_flat", "exp_curved"])

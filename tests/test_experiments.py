@@ -101,7 +101,7 @@ def test_flat_band_excursion_is_the_break_away_at_the_traverse_start(runs):
     assert early_late[worst][0] > 10.0 and early_late[worst][0] > 3 * early_late[worst][1]
     seeds = read_sensitivity(ROOT / "figures" / "seeds.csv")
     bands = [r["band_motion_pct"] for r in seeds if r["experiment"] == "exp_flat"]
-    assert max(bands) > 10.0 > 2 * np.median(bands)  # single seeds break away far
+    assert max(bands) > max(10.0, 2.5 * np.median(bands))  # single seeds break away far
 
 
 def test_start_pose_puts_the_tip_above_the_surface_pointing_down():
