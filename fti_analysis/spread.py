@@ -165,14 +165,19 @@ def within(spread: Mapping[str, float], key: str, fresh: float, committed: float
 
 
 def reproducible(spread: Mapping[str, float], key: str, value: float) -> bool:
-    """Whether :func:`tolerance` is at most :data:`MAX_REL_TOLERANCE` of ``|value|``.
+    """Whether the number is the same in every variant, or :func:`tolerance` is at most
+    :data:`MAX_REL_TOLERANCE` of ``|value|``.
 
     Examples
     --------
     >>> reproducible({"k": 0.01}, "k", 10.0), reproducible({"k": 3.5}, "k", 1.9)
     (True, False)
+    >>> reproducible({"k": 0.0}, "k", 0.0)
+    True
     """
     value = float(value)
+    if spread[key] == 0.0:  # the same in every variant (also a 0 or an infinite value)
+        return True
     if not math.isfinite(value):
-        return spread[key] == 0.0
+        return False
     return tolerance(spread, key, value) <= MAX_REL_TOLERANCE * abs(value)

@@ -52,6 +52,7 @@ def test_within_compares_finite_values_by_tolerance_and_non_finite_exactly():
 def test_reproducible_means_a_tolerance_under_half_the_value():
     assert reproducible({"k": 0.1}, "k", 10.0) and not reproducible({"k": 2.0}, "k", 10.0)
     assert reproducible({"k": 0.0}, "k", math.inf) and not reproducible({"k": 1.0}, "k", math.inf)
+    assert reproducible({"k": 0.0}, "k", 0.0) and not reproducible({"k": 1e-3}, "k", 0.0)
 
 
 def test_write_read_round_trip(tmp_path):
