@@ -624,18 +624,6 @@ def evaluate_claims(
     return out
 
 
-def _dist(rows: list[dict], key: str) -> dict:
-    """Median, 90th percentile, range and count of one metric over seed rows."""
-    x = np.array([float(r[key]) for r in rows], dtype=float)
-    return {
-        "median": float(np.median(x)),
-        "p90": float(np.percentile(x, 90)),
-        "min": float(np.min(x)),
-        "max": float(np.max(x)),
-        "n": int(x.size),
-    }
-
-
 def experiment_claims(results: dict, seeds: list[dict]) -> list[Claim]:
     """The claims of Sec. VIII (Figs. 15, 17), checked on the simulated experiments.
 
@@ -674,6 +662,8 @@ def experiment_claims(results: dict, seeds: list[dict]) -> list[Claim]:
     ValueError
         If an experiment has no seed rows, or a seed run diverged.
     """
+    from .experiments import seed_statistics as _dist
+
     out = []
     for name, fig in (("exp_flat", "Fig. 15 (sim.)"), ("exp_curved", "Fig. 17 (sim.)")):
         rows = [r for r in seeds if r["experiment"] == name and r["field"] == "seed"]
@@ -724,12 +714,7 @@ def experiment_claims(results: dict, seeds: list[dict]) -> list[Claim]:
         residual = gap_hold + b_omega
         # a seed that does not settle before the traverse counts as never settling
         eff = [r["settling_time"] if r["settled"] else math.inf for r in rows]
-        ts = {
-            "median": float(np.median(eff)),
-            "min": float(min(eff)),
-            "max": float(max(eff)),
-            "n": n,
-        }
+        ts = _dist(rows, "settling_time")
         n_settled = sum(math.isfinite(v) for v in eff)
         n_fast = sum(v < 1.0 for v in eff)
         n_slow = sum(v > 3.0 for v in eff)

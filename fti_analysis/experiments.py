@@ -63,6 +63,7 @@ __all__ = [
     "read_sensitivity",
     "sensitivity_markdown",
     "seeds_markdown",
+    "seed_statistics",
 ]
 
 #: Tool-down orientation of the probe (frame 6 z axis along -z of the base), the
@@ -631,6 +632,44 @@ def sensitivity_markdown(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+def seed_statistics(rows: list[dict], key: str) -> dict:
+    """Median, 90th percentile (linear interpolation), range and count of one metric.
+
+    For ``key = "settling_time"`` a run that did not settle before the traverse
+    counts as never settling (infinite), so half the seeds unsettled make the median
+    infinite.
+
+    Parameters
+    ----------
+    rows : list of dict
+        Rows of one experiment (:func:`seed_distribution`).
+    key : str
+        A metric column.
+
+    Returns
+    -------
+    dict
+        ``median``, ``p90`` (not for the settling time), ``min``, ``max``, ``n``.
+
+    Examples
+    --------
+    >>> rows = [{"settling_time": t, "settled": s} for t, s in ((1.0, 1), (2.0, 1), (3.2, 0))]
+    >>> st = seed_statistics(rows, "settling_time")
+    >>> st["median"], st["max"]
+    (2.0, inf)
+    """
+    if key == "settling_time":
+        x = np.array([r[key] if r["settled"] else np.inf for r in rows], dtype=float)
+    else:
+        x = np.array([float(r[key]) for r in rows], dtype=float)
+    if not x.size:
+        raise ValueError(f"rows hold no runs for {key!r}")
+    out = {"median": float(np.median(x))}
+    if key != "settling_time":  # a percentile between infinite settling times is undefined
+        out["p90"] = float(np.percentile(x, 90))
+    return {**out, "min": float(np.min(x)), "max": float(np.max(x)), "n": int(x.size)}
+
+
 def seeds_markdown(rows: list[dict]) -> str:
     """The seed distribution against what the paper reports, as a markdown table.
 
@@ -662,22 +701,21 @@ def seeds_markdown(rows: list[dict]) -> str:
         if not rs:
             raise ValueError(f"rows hold no seed runs of {name!r}")
         exp = EXPERIMENTS[name]
-        ov = np.array([r["overshoot_pct"] for r in rs])
-        band = np.array([r["band_motion_pct"] for r in rs])
-        ts = np.array([r["settling_time"] if r["settled"] else np.inf for r in rs])
-        n_set = int(np.isfinite(ts).sum())
-        if n_set:
-            fin = ts[np.isfinite(ts)]
-            med = np.median(ts)
+        ov = seed_statistics(rs, "overshoot_pct")
+        band = seed_statistics(rs, "band_motion_pct")
+        med = seed_statistics(rs, "settling_time")["median"]
+        settled = [r for r in rs if r["settled"]]
+        if settled:
+            fin = seed_statistics(settled, "settling_time")
             settle = (f"median {med:.2f} s" if np.isfinite(med) else "median: not settled") + (
-                f" ({fin.min():.2f}-{fin.max():.2f} s; {n_set} of {len(rs)} seeds settle)"
+                f" ({fin['min']:.2f}-{fin['max']:.2f} s; {len(settled)} of {len(rs)} seeds settle)"
             )
         else:
             settle = f"not before the traverse (0 of {len(rs)} seeds settle)"
         lines.append(
             f"| simulated, {label}, k_e = {exp.surface.ke:.0e} N/m, η = {exp.eta:g} "
-            f"({len(rs)} noise seeds) | median {np.median(ov):.0f} % ({ov.min():.0f}-"
-            f"{ov.max():.0f} %) | {settle} | 90th percentile {np.percentile(band, 90):.1f} %, "
-            f"median {np.median(band):.1f} % ({band.min():.1f}-{band.max():.1f} %) |"
+            f"({len(rs)} noise seeds) | median {ov['median']:.0f} % ({ov['min']:.0f}-"
+            f"{ov['max']:.0f} %) | {settle} | 90th percentile {band['p90']:.1f} %, "
+            f"median {band['median']:.1f} % ({band['min']:.1f}-{band['max']:.1f} %) |"
         )
     return "\n".join(lines)

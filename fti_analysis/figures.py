@@ -235,15 +235,6 @@ def _check_name(name: str) -> None:
         raise ValueError(f"unknown figure {name!r}; known: {', '.join(FIGURE_RUNS)}")
 
 
-def _force_axes(title: str, size=(6.4, 3.6)):
-    fig, ax = plt.subplots(figsize=size)
-    ax.set_xlabel("time (s)")
-    ax.set_ylabel("force (N)")
-    ax.set_title(title, fontsize=10)
-    ax.grid(True, alpha=0.3)
-    return fig, ax
-
-
 _STYLES = ("-", "--", "-.", ":")
 
 
