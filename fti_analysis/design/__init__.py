@@ -1,0 +1,32 @@
+"""Design your own loop: exact η bounds for the force loop as it is implemented.
+
+The exact analysis of :mod:`fti_analysis.stability` covers the paper's idealised
+loop (an ideal force measurement, (17) at the controller's rate).  This subpackage
+covers the loop as a user implements it:
+
+* the controller period T and the adaptation period λ = N T;
+* the update timing of (17): ``"literal"`` or ``"immediate"``;
+* the force sensor's first-order low-pass and its delay (:class:`Sensor`);
+* a stiffness known only as an interval.
+
+:class:`ForceLoop` gives the poles, η* (per stiffness and certified over an
+interval), the stiffness limit, the delay margin and the step response;
+:meth:`ForceLoop.design` returns a :class:`Design` report.  Throughout, ``m`` and
+``b`` are the target impedance of (41) in the force direction, not the robot's
+mass.
+"""
+
+from ._forceloop import GROUP_RANGE, MAX_TICKS_PER_PERIOD, UPDATES, ForceLoop, StepResponse
+from ._report import Design
+from ._sensor import MAX_DELAY_SAMPLES, Sensor
+
+__all__ = [
+    "Sensor",
+    "ForceLoop",
+    "Design",
+    "StepResponse",
+    "UPDATES",
+    "MAX_DELAY_SAMPLES",
+    "MAX_TICKS_PER_PERIOD",
+    "GROUP_RANGE",
+]

@@ -1,0 +1,570 @@
+"""ForceLoop: the digital force loop on one axis, as implemented, with its exact bounds."""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._validation import as_count, as_nonnegative, as_positive, samples_per_period, scalar_or_array
+from . import _loopmap
+from ._sensor import Sensor
+
+__all__ = ["ForceLoop", "StepResponse", "UPDATES", "MAX_TICKS_PER_PERIOD", "GROUP_RANGE"]
+
+#: The update timings of (17): see :class:`ForceLoop`.
+UPDATES = _loopmap.UPDATES
+
+#: The most controller ticks per adaptation period, N = λ/T, a :class:`ForceLoop`
+#: accepts (its period map is a matrix power, cheap in N, but a simulation of it is
+#: not).
+MAX_TICKS_PER_PERIOD = 100_000
+
+#: The range of the per-tick groups β_T = bT/m and κ_T = k_e T²/m within which the
+#: loop map is computed.  Outside it the map's entries lose all relative accuracy
+#: against the identity (below) or overflow in the N-th power (above); the
+#: limits are far outside any implemented loop (β_T = 1e-9 is b/m = 1e-6 s⁻¹ at
+#: 1 kHz).
+GROUP_RANGE = (1e-9, 1e6)
+
+
+def _check_update(update: object) -> str:
+    if not isinstance(update, str) or update not in UPDATES:
+        raise ValueError(f"update must be one of {UPDATES}, got {update!r}")
+    return update
+
+
+@dataclass(frozen=True)
+class StepResponse:
+    """The contact force after a step of f_d, from the exact discrete loop.
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        Controller ticks kT (s) from the step, which falls on an update instant.
+    force : numpy.ndarray
+        The true contact force at the ticks, normalised: 0 is the force before the
+        step, 1 the new set-point.
+    overshoot : float
+        max(force) - 1, as a percentage of the step (0 when it never exceeds 1).
+    settling : float
+        The first tick (s) after which the force stays within ±2 % of the step;
+        ``inf`` if it has not settled by the end of ``t``.
+    """
+
+    t: np.ndarray
+    force: np.ndarray
+    overshoot: float
+    settling: float
+
+
+class ForceLoop:
+    """The digital force loop on the force axis, as implemented; exact η bounds.
+
+    The impedance law (41) with K = 0 in contact, V = (f_d - f_meas - b ẋ + bΩ)/m,
+    is evaluated at every controller tick kT from x, ẋ and the sensor's reading, and
+    its acceleration command is held over the tick and realised exactly (the ideal
+    inner loop ẍ = V).  Ω is updated by (17) every λ = N T.  The environment is the
+    flat wall (15), f_e = k_e (x - x_e), in contact.  ``m`` and ``b`` are the
+    *target* impedance inertia and damping of (41) in the force direction, not the
+    robot's mass.
+
+    Parameters
+    ----------
+    m : float
+        Target inertia of (41) (kg), > 0.
+    b : float
+        Target damping of (41) (N s/m), > 0.
+    lam : float
+        Adaptation period λ of (17) (s), > 0.
+    T : float, optional
+        Controller period (s), with λ/T an integer N (to 1e-9); default λ (N = 1).
+    update : {"literal", "immediate"}
+        When the error enters Ω.  ``"literal"``: Ω(t) = Ω(t - λ) + η ε(t - λ)/b,
+        the error of the previous update instant (Eq. (17) as printed).
+        ``"immediate"``: the error measured at the update instant, used from that
+        instant on.
+    sensor : Sensor, optional
+        The force measurement; default ideal (no filter, no delay).
+
+    Raises
+    ------
+    ValueError, TypeError
+        For m, b, lam or T not positive and finite, λ not a whole multiple of T,
+        more than :data:`MAX_TICKS_PER_PERIOD` ticks per period, an unknown
+        ``update`` or a ``sensor`` that is not a :class:`Sensor`.
+
+    Notes
+    -----
+    The loop's state at an update instant is (x, ẋ, [filter], delay line, Ω), and
+    one period maps it linearly: M(η) = M_0 + η g rᵀ (see
+    :mod:`fti_analysis.design._loopmap`).  Its characteristic polynomial is affine
+    in η, p(z) = D(z) + η N(z), so a pole meets |z| = 1 only at the η where
+    D/N is real on the circle: the roots of a polynomial in cos θ, plus z = -1.
+    η* is the smallest of them if the loop is stable halfway below it (the number of
+    poles inside is constant between crossings).  With T = λ, no sensor and
+    ``"literal"`` the model is the ``"digital"`` one of
+    :func:`fti_analysis.stability.exact_eta_bound`.
+
+    Examples
+    --------
+    >>> loop = ForceLoop(m=50.0, b=1571.0, lam=0.005)    # Sec. VIII's z axis, 200 Hz
+    >>> round(loop.eta_bound(1e5), 4)
+    0.1267
+    >>> jr3 = Sensor(cutoff_hz=31.25, delay_samples=1)
+    >>> round(ForceLoop(50.0, 1571.0, 0.005, sensor=jr3).eta_bound(1e5), 4)
+    0.0395
+    """
+
+    def __init__(
+        self,
+        m: float,
+        b: float,
+        lam: float,
+        T: float | None = None,
+        update: str = "literal",
+        sensor: Sensor | None = None,
+    ) -> None:
+        for name, value in (("m", m), ("b", b), ("lam", lam)):
+            if np.ndim(value):
+                raise TypeError(f"{name} must be a number, got {value!r}")
+        self.m = float(as_positive("m", m))
+        self.b = float(as_positive("b", b))
+        self.lam = float(as_positive("lam", lam))
+        if T is None:
+            T = self.lam
+        elif np.ndim(T):
+            raise TypeError(f"T must be a number, got {T!r}")
+        T_ = float(as_positive("T", T))
+        if T_ > self.lam * (1 + 1e-9):
+            raise ValueError(
+                f"T must not exceed lam (lam = N T with N >= 1), got T={T!r}, lam={lam!r}"
+            )
+        self.N = samples_per_period(T_, self.lam)
+        if self.N > MAX_TICKS_PER_PERIOD:
+            raise ValueError(
+                f"lam/T = {self.N} ticks per adaptation period exceeds "
+                f"{MAX_TICKS_PER_PERIOD}: T={T!r}, lam={lam!r}"
+            )
+        self.T = self.lam / self.N
+        self.update = _check_update(update)
+        if sensor is None:
+            sensor = Sensor()
+        if not isinstance(sensor, Sensor):
+            raise TypeError(
+                f"sensor must be a fti_analysis.design.Sensor, got {type(sensor).__name__}: "
+                f"{sensor!r} (Sensor.from_force_sensor converts a simulation's ForceSensor)"
+            )
+        self.sensor = sensor
+        a = None if sensor.cutoff_hz is None else self.T / sensor.tau
+        self._st = _loopmap.Structure(self.N, a, sensor.delay_samples, self.update)
+        self._check_group("b", self.b * self.T / self.m, "beta_T = b T/m")
+
+    # ------------------------------------------------------------------ helpers
+    def __repr__(self) -> str:
+        return (
+            f"ForceLoop(m={self.m:g}, b={self.b:g}, lam={self.lam:g}, T={self.T:g}, "
+            f"update={self.update!r}, sensor={self.sensor!r})"
+        )
+
+    @property
+    def beta(self) -> float:
+        """β = bλ/m, the damping group of (16) per adaptation period."""
+        return self.b * self.lam / self.m
+
+    @property
+    def n_states(self) -> int:
+        """Dimension of the period map: 3 + [filter] + delay ticks."""
+        return self._st.n
+
+    def kappa(self, ke: ArrayLike) -> float | np.ndarray:
+        """κ = k_e λ²/m, the stiffness group per adaptation period."""
+        return scalar_or_array(self._ke(ke) * self.lam**2 / self.m)
+
+    def taylor_bound(self) -> float:
+        """The paper's bound (32), bλ/(bλ + m), for comparison (it ignores T, sensor)."""
+        return 1.0 / (1.0 + self.m / self.b / self.lam)
+
+    def _check_group(self, name: str, value, label: str) -> None:
+        lo, hi = GROUP_RANGE
+        v = np.asarray(value, float)
+        if np.any(v < lo) or np.any(v > hi):
+            raise ValueError(
+                f"{name} gives {label} outside [{lo:g}, {hi:g}] (got "
+                f"{np.min(v):.3g} .. {np.max(v):.3g}) with m={self.m:g}, b={self.b:g}, "
+                f"T={self.T:g}: the loop map is not computed accurately there"
+            )
+
+    def _ke(self, ke: ArrayLike) -> np.ndarray:
+        ke_ = as_positive("ke", ke)
+        self._check_group("ke", ke_ * self.T**2 / self.m, "kappa_T = ke T^2/m")
+        return ke_
+
+    def _groups(self, ke: np.ndarray, b: ArrayLike | None = None):
+        b_ = self.b if b is None else b
+        return np.asarray(b_, float) * self.T / self.m, ke * self.T**2 / self.m
+
+    def _matrices(self, eta: np.ndarray, ke: np.ndarray, b=None) -> np.ndarray:
+        bt, kt = self._groups(ke, b)
+        mats = self._st.period_matrix(eta, bt, kt)
+        if not np.all(np.isfinite(mats)):
+            raise ValueError(
+                f"ke up to {np.max(ke):g} N/m makes the period map overflow "
+                f"(N = {self.N} ticks of a loop far outside stability)"
+            )
+        return mats
+
+    # ------------------------------------------------------------------ public
+    def poles(self, eta: ArrayLike, ke: ArrayLike) -> np.ndarray:
+        """Z-plane poles of the λ-periodic map, every state included.
+
+        Parameters
+        ----------
+        eta : float or array_like
+            Update rate η of (17), >= 0.
+        ke : float or array_like
+            Environment stiffness k_e (N/m), > 0; broadcast against ``eta``.
+
+        Returns
+        -------
+        numpy.ndarray
+            Complex poles, shape ``broadcast_shape + (n_states,)``, sorted by
+            decreasing |z|.
+
+        Examples
+        --------
+        >>> z = ForceLoop(50.0, 1571.0, 0.005).poles(0.02, 1e5)
+        >>> z.shape, bool(np.all(np.abs(z) < 1))
+        ((3,), True)
+        """
+        eta_ = as_nonnegative("eta", eta)
+        ke_ = self._ke(ke)
+        z = np.linalg.eigvals(self._matrices(eta_, ke_))
+        order = np.argsort(-np.abs(z), axis=-1, kind="stable")
+        return np.take_along_axis(z, order, axis=-1)
+
+    def spectral_radius(self, eta: ArrayLike, ke: ArrayLike) -> float | np.ndarray:
+        """Largest |z| of :meth:`poles` (< 1: asymptotically stable).
+
+        Examples
+        --------
+        >>> loop = ForceLoop(50.0, 1571.0, 0.005)
+        >>> loop.spectral_radius(0.02, 1e5) < 1 < loop.spectral_radius(0.2, 1e5)
+        True
+        """
+        return scalar_or_array(np.max(np.abs(self.poles(eta, ke)), axis=-1))
+
+    def damping(self, eta: ArrayLike, ke: ArrayLike) -> float | np.ndarray:
+        """The smallest damping ratio ζ = -Re s/|s| over the poles, s = ln(z)/λ.
+
+        Poles on the positive real axis, and z = 0 (delay states), have ζ = 1; a
+        pole z = -r rings sample to sample and has ζ = -ln r/√(ln² r + π²).
+
+        Examples
+        --------
+        >>> round(ForceLoop(50.0, 1571.0, 0.005).damping(0.02, 1e5), 3)
+        0.27
+        """
+        return scalar_or_array(_min_damping(self.poles(eta, ke)))
+
+    def eta_bound(self, ke: ArrayLike) -> float | np.ndarray:
+        """The exact η*: every pole strictly inside |z| = 1 for 0 < η < η*.
+
+        The smallest η > 0 at which the spectral radius reaches 1; 0.0 when the
+        loop is unstable (or marginal) for every small η > 0, ``inf`` when no
+        crossing exists and the loop is stable for all η > 0.
+
+        Parameters
+        ----------
+        ke : float or array_like
+            Environment stiffness k_e (N/m), > 0; the result has its shape.
+
+        Returns
+        -------
+        float or numpy.ndarray
+
+        Examples
+        --------
+        >>> loop = ForceLoop(5.0, 800.0, 0.002)            # 500 Hz
+        >>> round(loop.taylor_bound(), 4), round(loop.eta_bound(2e5), 4)
+        (0.2424, 0.2288)
+        """
+        ke_ = self._ke(ke)
+        bt, kt = self._groups(ke_)
+        out = _loopmap.eta_bounds(self._st, np.broadcast_to(bt, ke_.shape), kt)
+        return scalar_or_array(out)
+
+    def eta_bound_over(self, ke_min: float, ke_max: float, num: int = 65) -> tuple[float, float]:
+        """η* certified over the whole stiffness interval, and the worst stiffness.
+
+        The result is min over k_e in [ke_min, ke_max] of :meth:`eta_bound`.  The
+        argument: η*(k_e) is the lowest positive crossing of the loop's crossing
+        curves Im(D conj N)(e^{jθ}; k_e) = 0 in the (k_e, θ) plane (plus z = -1),
+        and η is analytic in k_e along each branch of them.  The minimum of the
+        lower envelope therefore lies at an end of the interval, at a stationary
+        point of a branch, or where a branch is born (a fold of the curves, where
+        η* jumps down) or where the loop turns unstable for every η (η* = 0).  A
+        scan of ``num`` log-spaced stiffnesses brackets each of these between
+        neighbouring scan points, and Brent's method on the two cells around each local
+        minimum of the scan locates it (a stationary point, or the limit at a
+        jump) to 1e-12 in log k_e, off the grid.  The
+        one feature a scan cannot bracket is a branch that is born and dies
+        between two neighbouring scan points; raise ``num`` to shrink that gap.
+
+        Parameters
+        ----------
+        ke_min, ke_max : float
+            The stiffness interval (N/m), 0 < ke_min <= ke_max.
+        num : int
+            Scan points, >= 3 (default 65).
+
+        Returns
+        -------
+        (float, float)
+            η* over the interval and the stiffness at which it is reached.
+
+        Examples
+        --------
+        >>> loop = ForceLoop(50.0, 1571.0, 0.005)
+        >>> eta, ke = loop.eta_bound_over(1e4, 1e5)
+        >>> round(eta, 4), round(ke)
+        (0.1267, 100000)
+        """
+        lo, hi = self._interval(ke_min, ke_max)
+        num = as_count("num", num, minimum=3)
+        if num > 100_000:
+            raise ValueError(f"num must be at most 100000, got {num!r}")
+        if lo == hi:
+            return float(self.eta_bound(lo)), lo
+        grid = np.geomspace(lo, hi, num)
+        return _minimise_over(lambda k: np.asarray(self.eta_bound(k)), grid)
+
+    def _interval(self, ke_min, ke_max) -> tuple[float, float]:
+        for name, value in (("ke_min", ke_min), ("ke_max", ke_max)):
+            if np.ndim(value):
+                raise TypeError(f"{name} must be a number, got {value!r}")
+        lo = float(as_positive("ke_min", ke_min))
+        hi = float(as_positive("ke_max", ke_max))
+        if lo > hi:
+            raise ValueError(
+                f"ke_min must not exceed ke_max, got ke_min={ke_min!r}, ke_max={ke_max!r}"
+            )
+        self._ke(np.array([lo, hi]))
+        return lo, hi
+
+    def ke_limit(self, eta: float, ke_start: float | None = None) -> float:
+        """The largest stiffness up to which the loop is stable at this η.
+
+        Starting from ``ke_start`` (default κ = k_e λ²/m = 1e-4, a very soft
+        contact), the stiffness is doubled until the spectral radius reaches 1, then
+        the boundary is bisected to 1e-12 relative.  Returns 0.0 if the loop is
+        already unstable at ``ke_start``, and ``inf`` if it stays stable up to the
+        top of :data:`GROUP_RANGE`.
+
+        Examples
+        --------
+        >>> round(ForceLoop(50.0, 1571.0, 0.005).ke_limit(0.02))
+        558767
+        """
+        if np.ndim(eta):
+            raise TypeError(f"eta must be a number, got {eta!r}")
+        eta_ = float(as_positive("eta", eta))
+        start = 1e-4 * self.m / self.lam**2 if ke_start is None else ke_start
+        k = float(self._ke(start))
+        top = GROUP_RANGE[1] * self.m / self.T**2
+
+        def stable(ke: float) -> bool:
+            return bool(
+                _loopmap.spectral_radius_of(self._matrices(np.array(eta_), np.array(ke))) < 1.0
+            )
+
+        if not stable(k):
+            return 0.0
+        while True:
+            nxt = min(2.0 * k, top)
+            if not stable(nxt):
+                lo_k, hi_k = k, nxt
+                break
+            if nxt >= top:
+                return math.inf
+            k = nxt
+        while hi_k - lo_k > 1e-12 * hi_k:
+            mid = 0.5 * (lo_k + hi_k)
+            if stable(mid):
+                lo_k = mid
+            else:
+                hi_k = mid
+        return lo_k
+
+    def delay_margin(self, eta: float, ke: float, max_extra: int = 64) -> int:
+        """The extra whole ticks of sensor delay that keep the loop stable.
+
+        The largest j such that the loop is stable with the sensor's delay plus 0,
+        1, ..., j ticks; -1 if it is unstable already; ``max_extra`` if it is still
+        stable with that many (the search stops there).
+
+        Examples
+        --------
+        >>> ForceLoop(50.0, 1571.0, 0.005).delay_margin(0.02, 1e5)
+        2
+        """
+        if np.ndim(eta) or np.ndim(ke):
+            raise TypeError(f"eta and ke must be numbers, got eta={eta!r}, ke={ke!r}")
+        eta_ = as_nonnegative("eta", eta)
+        ke_ = self._ke(ke)
+        extra = as_count("max_extra", max_extra, minimum=0)
+        d0 = self.sensor.delay_samples
+        if d0 + extra > _sensor_max():
+            raise ValueError(
+                f"max_extra must keep the delay within {_sensor_max()} ticks, got {max_extra!r}"
+            )
+        a = None if self.sensor.cutoff_hz is None else self.T / self.sensor.tau
+        bt, kt = self._groups(ke_)
+        for j in range(extra + 1):
+            st = _loopmap.Structure(self.N, a, d0 + j, self.update)
+            rho = _loopmap.spectral_radius_of(st.period_matrix(eta_, bt, kt))
+            if not rho < 1.0:
+                return j - 1
+        return extra
+
+    def step_response(self, eta: float, ke: float, duration: float | None = None) -> StepResponse:
+        """The contact force after a step of f_d, from the exact discrete loop.
+
+        The loop rests at the old set-point (Ω = 0, the filter and the delay line
+        reading the old force); f_d steps at t = 0, an update instant.  The force
+        is the true contact force k_e (x - x_e) at every tick.
+
+        Parameters
+        ----------
+        eta : float
+            Update rate η, >= 0.
+        ke : float
+            Stiffness (N/m), > 0.
+        duration : float, optional
+            Length (s); default: long enough for the slowest pole to decay by 1e-4
+            (at most 200 000 ticks).
+
+        Examples
+        --------
+        >>> r = ForceLoop(50.0, 1571.0, 0.005).step_response(0.02, 1e5)
+        >>> round(r.overshoot, 1), round(r.settling, 3)
+        (48.7, 0.39)
+        """
+        if np.ndim(eta) or np.ndim(ke):
+            raise TypeError(f"eta and ke must be numbers, got eta={eta!r}, ke={ke!r}")
+        eta_ = float(as_nonnegative("eta", eta))
+        ke_ = self._ke(ke)
+        if duration is None:
+            rho = float(_loopmap.spectral_radius_of(self._matrices(np.array(eta_), ke_)))
+            periods = 200 if rho <= 0 else math.log(1e-4) / math.log(min(rho, 1 - 1e-9))
+            ticks = int(min(max(periods, 20) * self.N, 200_000))
+        else:
+            dur = float(as_positive("duration", duration))
+            ticks = int(math.ceil(dur / self.T))
+            if ticks > 2_000_000:
+                raise ValueError(f"duration {duration!r} s is more than 2e6 ticks of T={self.T:g}")
+        t, f = _step_force(self._st, eta_, *self._groups(ke_), ticks)
+        return _step_metrics(t * self.T, f)
+
+    def design(self, ke_min: float, ke_max: float, zeta_min: float = 0.3):
+        """A certified η/b design over a stiffness range: see :class:`Design`.
+
+        Examples
+        --------
+        >>> d = ForceLoop(50.0, 1571.0, 0.005).design(1e4, 1e5)
+        >>> round(d.eta_star, 4), d.eta < d.eta_star
+        (0.1267, True)
+        """
+        from ._report import make_design
+
+        return make_design(self, ke_min, ke_max, zeta_min)
+
+
+def _sensor_max() -> int:
+    from ._sensor import MAX_DELAY_SAMPLES
+
+    return MAX_DELAY_SAMPLES
+
+
+def _min_damping(z: np.ndarray) -> np.ndarray:
+    """ζ of the least damped pole, s = ln z (the period is the unit; ζ is scale-free)."""
+    r = np.abs(z)
+    with np.errstate(divide="ignore", invalid="ignore"):
+        s = np.log(np.where(r > 0, z, 1.0))
+        zeta = np.where(r > 0, -s.real / np.abs(s), 1.0)
+    zeta = np.where(np.isfinite(zeta), zeta, 1.0)
+    return np.min(zeta, axis=-1)
+
+
+def _minimise_over(func, grid: np.ndarray) -> tuple[float, float]:
+    """min of func on [grid[0], grid[-1]]: scan, then Brent around every local minimum."""
+    from scipy.optimize import minimize_scalar
+
+    vals = func(grid)
+    zero = np.nonzero(vals == 0.0)[0]
+    if zero.size:
+        i = int(zero[0])
+        if i == 0:
+            return 0.0, float(grid[0])
+        # the stiffness from which on the loop is unstable for every η: bisect
+        lo_x, hi_x = math.log(grid[i - 1]), math.log(grid[i])
+        while hi_x - lo_x > 1e-12:
+            mid = 0.5 * (lo_x + hi_x)
+            if float(func(np.array([math.exp(mid)]))[0]) == 0.0:
+                hi_x = mid
+            else:
+                lo_x = mid
+        return 0.0, math.exp(hi_x)
+    lg = np.log(grid)
+    best_v, best_k = float(np.min(vals)), float(grid[int(np.argmin(vals))])
+    n = len(grid)
+
+    def f_log(x: float) -> float:
+        return float(func(np.array([math.exp(x)]))[0])
+
+    for i in range(n):
+        left = vals[i - 1] if i > 0 else math.inf
+        right = vals[i + 1] if i < n - 1 else math.inf
+        if not (vals[i] <= left and vals[i] <= right):
+            continue
+        a = lg[max(i - 1, 0)]
+        b = lg[min(i + 1, n - 1)]
+        res = minimize_scalar(f_log, bounds=(a, b), method="bounded", options={"xatol": 1e-12})
+        if res.fun < best_v:
+            best_v, best_k = float(res.fun), float(math.exp(res.x))
+    return best_v, best_k
+
+
+def _step_force(st: _loopmap.Structure, eta: float, bt, kt, ticks: int):
+    a = st.tick_matrices(bt, kt)
+    u = st.u0.copy()
+    u += eta * np.outer(st.c, st.r)
+    x = np.zeros(st.n)
+    # the old equilibrium in the new set-point's deviation variables: y = -1 (the
+    # force is 1 + y), every reading -1, Ω = 0
+    x[0] = -1.0
+    x[2 if st.a is not None else 0] = -1.0
+    x[st.n_p : st.n_p + st.d] = -1.0
+    xa = np.zeros(st.na)
+    f = np.empty(ticks + 1)
+    for k in range(ticks):
+        if k % st.N == 0:
+            xa = u @ (x if k == 0 else xa[: st.n])
+        f[k] = 1.0 + xa[0]
+        xa = a @ xa
+    f[ticks] = 1.0 + xa[0]
+    return np.arange(ticks + 1, dtype=float), f
+
+
+def _step_metrics(t: np.ndarray, f: np.ndarray) -> StepResponse:
+    over = max(0.0, float(np.max(f)) - 1.0) * 100.0
+    outside = np.nonzero(np.abs(f - 1.0) > 0.02)[0]
+    if outside.size == 0:
+        settle = 0.0
+    elif outside[-1] == len(f) - 1:
+        settle = math.inf
+    else:
+        settle = float(t[outside[-1] + 1])
+    return StepResponse(t=t, force=f, overshoot=over, settling=settle)

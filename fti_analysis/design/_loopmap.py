@@ -1,0 +1,276 @@
+"""The λ-periodic map of the force loop as implemented: rate, update timing, sensor.
+
+Mechanism behind :class:`fti_analysis.design.ForceLoop` (no input checks here; they
+live in the public class).  Everything works in dimensionless form, with time
+measured in controller ticks T and every force divided by k_e (a length):
+
+    y   = x - x_e - f_d/k_e                  position error of the tip
+    y'  = T ẋ                                its velocity, per tick
+    s   = (filtered force - f_d)/k_e         the sensor filter's state
+    w_i = (reading i ticks old - f_d)/k_e    the delay line, w_1 the newest
+    u   = bΩ/k_e                             the adaptive term of (17)
+
+with the per-tick groups β_T = bT/m, κ_T = k_e T²/m, the filter's a = T/τ
+(τ = 1/(2π f_c)) and N = λ/T ticks per adaptation period.  At every tick the
+sensor is sampled (r = s, or y without a filter), pushed into the delay line, and
+the reading ρ = w_d (ρ = r without delay) enters the impedance law (41) with
+K = 0 in contact:
+
+    V = (f_d - f_meas - b ẋ + bΩ) T²/m = -κ_T ρ - β_T y' + κ_T u_eff,
+
+held over the tick and realised exactly (y'' = V), while the filter obeys
+s' = a (y - s) in continuous time.  At every N-th tick (the update instant) Ω is
+updated by (17), u ← u - η ρ:
+
+* ``"literal"``: Ω(t) = Ω(t - λ) + η ε(t - λ)/b.  The state ``u`` holds the value
+  that will be applied from the next update instant on; at an update instant
+  u_eff = u (computed one period earlier from the error then), then u ← u - η ρ.
+* ``"immediate"``: the error measured at the update instant is used from that
+  instant on: u ← u - η ρ, u_eff = u.
+
+The minimal state at an update instant, X = (y, y', [s], w_1..w_d, u), has
+dimension n = 3 + [filter] + d.  One period is
+
+    X_{k+1} = M(η) X_k = P A^N U(η) X_k,    U(η) = U_0 + η c rᵀ,
+
+with A the tick map of the augmented state (X, u_eff), U the update at the
+instant, P the projection that drops u_eff.  η enters only through the rank-one
+term, so M(η) = M_0 + η g rᵀ with g = P A^N c, and the characteristic polynomial
+is affine in η:
+
+    p(z) = D(z) + η N(z),   D = det(zI - M_0),   N(z) = -rᵀ adj(zI - M_0) g.
+
+With T = λ, no sensor and "literal" this is the ``"digital"`` model of
+:mod:`fti_analysis.stability` (state (y, y', u)).
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+from scipy.linalg import expm
+
+__all__: list[str] = []
+
+UPDATES = ("literal", "immediate")
+
+#: Candidate crossing values of η below this are the η = 0 root of the Ω integrator
+#: (its pole z = 1), not a crossing for η > 0 (as ``_sampled.ETA_ZERO_TOL``).
+ETA_ZERO_TOL = 1e-12
+
+#: A real root c = cos θ of the crossing polynomial within this of [-1, 1] counts.
+_C_TOL = 1e-9
+
+#: A leading coefficient of the crossing polynomial below this fraction of its
+#: largest one is dropped before the roots are taken (a root at c = ∞).
+_LEAD_RTOL = 1e-13
+
+
+class Structure:
+    """The ke-independent part of the loop: tick layout, filter ZOH, update vectors.
+
+    Parameters are already validated: ``N`` ticks per period (>= 1), ``a`` = T/τ or
+    None (no filter), ``d`` delay ticks (>= 0), ``update`` in :data:`UPDATES`.
+    """
+
+    def __init__(self, N: int, a: float | None, d: int, update: str) -> None:
+        self.N, self.a, self.d, self.update = N, a, d, update
+        f = 0 if a is None else 1
+        self.n_p = 2 + f  # y, y', [s]
+        self.n = self.n_p + d + 1  # minimal state (..., u)
+        self.na = self.n + 1  # augmented with u_eff
+        self.i_u = self.n_p + d
+        self.i_ueff = self.n
+        # zero-order hold of (y, y', [s]) with the held acceleration V, per tick
+        if a is None:
+            phi = np.array([[1.0, 1.0], [0.0, 1.0]])
+            gam = np.array([0.5, 1.0])
+        else:
+            cont = np.zeros((4, 4))
+            cont[0, 1] = 1.0  # y' = yp
+            cont[1, 3] = 1.0  # yp' = V
+            cont[2, 0] = a  # s' = a (y - s)
+            cont[2, 2] = -a
+            ez = expm(cont)
+            phi, gam = ez[:3, :3], ez[:3, 3]
+        self.phi, self.gam = phi, gam
+        # the reading: row over the augmented state
+        raw = np.zeros(self.na)
+        raw[2 if a is not None else 0] = 1.0  # r = s or y
+        meas = np.zeros(self.na)
+        if d > 0:
+            meas[self.n_p + d - 1] = 1.0  # w_d, the oldest
+        else:
+            meas[:] = raw
+        self.raw, self.meas = raw, meas
+        self.r = meas[: self.n].copy()  # the same row in minimal coordinates
+        # the tick map A = A0 + κ_T Ak + β_T Ab (before the plant rows get V)
+        a0 = np.zeros((self.na, self.na))
+        a0[: self.n_p, : self.n_p] = phi
+        if d > 0:
+            a0[self.n_p, :] = raw  # w_1 <- r
+            for i in range(1, d):
+                a0[self.n_p + i, self.n_p + i - 1] = 1.0  # w_{i+1} <- w_i
+        a0[self.i_u, self.i_u] = 1.0
+        a0[self.i_ueff, self.i_ueff] = 1.0
+        vk = -meas.copy()
+        vk[self.i_ueff] += 1.0  # V = κ_T (u_eff - ρ) - β_T y'
+        vb = np.zeros(self.na)
+        vb[1] = -1.0
+        ak = np.zeros_like(a0)
+        ab = np.zeros_like(a0)
+        ak[: self.n_p, :] = np.outer(gam, vk)
+        ab[: self.n_p, :] = np.outer(gam, vb)
+        self.a0, self.ak, self.ab = a0, ak, ab
+        # the update at the instant: U(η) = U0 + η c rᵀ
+        u0 = np.zeros((self.na, self.n))
+        u0[: self.n, : self.n] = np.eye(self.n)
+        u0[self.i_ueff, self.i_u] = 1.0  # u_eff = u (before the update)
+        c = np.zeros(self.na)
+        c[self.i_u] = -1.0
+        if update == "immediate":
+            c[self.i_ueff] = -1.0
+        self.u0, self.c = u0, c
+
+    def tick_matrices(self, beta_t: np.ndarray, kappa_t: np.ndarray) -> np.ndarray:
+        """The augmented tick map A, shape broadcast + (na, na)."""
+        bt = np.asarray(beta_t, float)[..., None, None]
+        kt = np.asarray(kappa_t, float)[..., None, None]
+        return self.a0 + kt * self.ak + bt * self.ab
+
+    def period_maps(self, beta_t, kappa_t) -> tuple[np.ndarray, np.ndarray]:
+        """(M_0, g): shapes (..., n, n) and (..., n); M(η) = M_0 + η g rᵀ."""
+        a = self.tick_matrices(beta_t, kappa_t)
+        an = np.linalg.matrix_power(a, self.N) if self.N > 1 else a
+        pan = an[..., : self.n, :]
+        m0 = pan @ self.u0
+        g = pan @ self.c
+        return m0, g
+
+    def period_matrix(self, eta, beta_t, kappa_t) -> np.ndarray:
+        """M(η), broadcast over η, β_T, κ_T."""
+        eta = np.asarray(eta, float)
+        m0, g = self.period_maps(beta_t, kappa_t)
+        return m0 + eta[..., None, None] * g[..., :, None] * self.r
+
+    def polynomials(self, m0: np.ndarray, g: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """Ascending coefficients of D (n + 1 of them, monic) and N (n)."""
+        n = self.n
+        lam = np.linalg.eigvals(m0)
+        # D(z) = Π (z - λ_i), descending expansion then reversed
+        desc = np.zeros(m0.shape[:-2] + (n + 1,), complex)
+        desc[..., 0] = 1.0
+        for i in range(n):
+            desc[..., 1 : i + 2] = desc[..., 1 : i + 2] - lam[..., i, None] * desc[..., : i + 1]
+        dcoef = desc.real  # descending: z^n ... z^0
+        # rᵀ adj(zI - M0) g = Σ_{k=0}^{n-1} z^{n-1-k} Σ_{j<=k} c_j h_{k-j}, h_i = rᵀ M0^i g
+        h = np.zeros(m0.shape[:-2] + (n,))
+        v = g
+        for i in range(n):
+            h[..., i] = v @ self.r
+            v = np.einsum("...ij,...j->...i", m0, v)
+        ndesc = np.zeros(m0.shape[:-2] + (n,))
+        for k in range(n):
+            ndesc[..., k] = np.sum(dcoef[..., : k + 1] * h[..., k::-1], axis=-1)
+        return dcoef[..., ::-1], -ndesc[..., ::-1]
+
+
+def _crossing_polynomial(dc: np.ndarray, nc: np.ndarray) -> np.ndarray:
+    """Power-basis coefficients (ascending, in c = cos θ) of Im(D conj N)/sin θ on |z| = 1.
+
+    On z = e^{jθ}, D(z) conj N(z) = Σ_k q_k e^{jkθ} with q_k = Σ_{i-l=k} d_i n_l, so its
+    imaginary part is Σ_{k>=1} (q_k - q_{-k}) sin kθ = sin θ Σ (q_k - q_{-k}) U_{k-1}(c).
+    """
+    n = dc.shape[-1] - 1
+    corr = np.zeros(dc.shape[:-1] + (2 * n,))  # index k + (n - 1), k = -(n-1)..n
+    for i in range(n + 1):
+        for l in range(n):
+            corr[..., i - l + n - 1] += dc[..., i] * nc[..., l]
+    coef = np.zeros(dc.shape[:-1] + (max(n, 1),))
+    # U_{k-1} in the power basis by the recurrence U_{k+1} = 2c U_k - U_{k-1}
+    u_prev = np.zeros(n + 1)
+    u_cur = np.zeros(n + 1)
+    u_cur[0] = 1.0  # U_0
+    for k in range(1, n + 1):
+        qk = corr[..., k + n - 1] - (corr[..., -k + n - 1] if k <= n - 1 else 0.0)
+        coef = coef + qk[..., None] * u_cur[:n]
+        u_next = np.zeros(n + 1)
+        u_next[1:] = 2.0 * u_cur[:-1]
+        u_next -= u_prev
+        u_prev, u_cur = u_cur, u_next
+    return coef
+
+
+def _real_roots_in_unit(coef: np.ndarray) -> list[np.ndarray]:
+    """Real roots in [-1, 1] of each ascending polynomial row (a list, one array per row)."""
+    flat = coef.reshape(-1, coef.shape[-1])
+    out = []
+    for row in flat:
+        scale = np.max(np.abs(row))
+        if not scale > 0:
+            out.append(np.empty(0))
+            continue
+        r = row / scale
+        top = len(r) - 1
+        while top > 0 and abs(r[top]) < _LEAD_RTOL:
+            top -= 1
+        if top == 0:
+            out.append(np.empty(0))
+            continue
+        roots = np.roots(r[top::-1])
+        real = roots[np.abs(roots.imag) <= 1e-7 * np.maximum(1.0, np.abs(roots.real))].real
+        real = real[np.abs(real) <= 1.0 + _C_TOL]
+        out.append(np.clip(real, -1.0, 1.0))
+    return out
+
+
+def _polyval(coef: np.ndarray, z):
+    out = np.zeros(np.broadcast_shapes(coef.shape[:-1], np.shape(z)), complex)
+    for k in range(coef.shape[-1] - 1, -1, -1):
+        out = out * z + coef[..., k]
+    return out
+
+
+def crossing_etas(dc: np.ndarray, nc: np.ndarray) -> list[np.ndarray]:
+    """Every η > 0 at which D + η N has a root on |z| = 1, per leading-shape element.
+
+    z = -1 gives η = -D(-1)/N(-1); z = e^{±jθ}, 0 < θ < π, gives the real roots c of
+    :func:`_crossing_polynomial`, where D/N is real and η = -D/N.  z = 1 is the
+    integrator's root at η = 0 and is left out.  Each η returned is a true crossing:
+    D + η N vanishes there.
+    """
+    dcf = dc.reshape(-1, dc.shape[-1])
+    ncf = nc.reshape(-1, nc.shape[-1])
+    roots = _real_roots_in_unit(_crossing_polynomial(dcf, ncf))
+    out = []
+    for i, cs in enumerate(roots):
+        zs = np.concatenate([[-1.0 + 0j], cs + 1j * np.sqrt(np.maximum(0.0, 1.0 - cs * cs))])
+        num = _polyval(dcf[i], zs)
+        den = _polyval(ncf[i], zs)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            eta = -(num / den).real
+        eta = eta[np.isfinite(eta) & (eta > ETA_ZERO_TOL)]
+        out.append(np.sort(eta))
+    return out
+
+
+def spectral_radius_of(mats: np.ndarray) -> np.ndarray:
+    return np.max(np.abs(np.linalg.eigvals(mats)), axis=-1)
+
+
+def eta_bounds(st: Structure, beta_t: np.ndarray, kappa_t: np.ndarray) -> np.ndarray:
+    """η* for each (β_T, κ_T) pair of the flat inputs: the first crossing if the loop is
+    stable below it, else 0; inf when no crossing exists and the loop is stable."""
+    beta_t, kappa_t = np.broadcast_arrays(np.asarray(beta_t, float), np.asarray(kappa_t, float))
+    shape = beta_t.shape
+    bt, kt = beta_t.ravel(), kappa_t.ravel()
+    m0, g = st.period_maps(bt, kt)
+    dc, nc = st.polynomials(m0, g)
+    cands = crossing_etas(dc, nc)
+    eta1 = np.array([c[0] if len(c) else math.inf for c in cands])
+    probe = np.where(np.isfinite(eta1), 0.5 * eta1, 1.0)
+    mats = m0 + probe[:, None, None] * g[:, :, None] * st.r
+    stable = spectral_radius_of(mats) < 1.0
+    out = np.where(stable, eta1, 0.0)
+    return out.reshape(shape)
