@@ -164,7 +164,8 @@ class Design:
             ("worst decay rate", f"{self.decay_rate:.4g} 1/s"),
             (
                 "worst damping",
-                f"{self.zeta:.3f} (required {self.zeta_min:g}: {'met' if self.zeta_met else 'NOT met'})",
+                f"{self.zeta:.3f} (required {self.zeta_min:g}: "
+                + ("met)" if self.zeta_met else "NOT met)"),
             ),
             ("stable b range at eta", f"{self.b_range[0]:.4g} .. {self.b_range[1]:.4g} N s/m"),
         ]

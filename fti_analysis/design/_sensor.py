@@ -60,7 +60,8 @@ class Sensor:
         d = as_count("delay_samples", self.delay_samples, minimum=0)
         if d > MAX_DELAY_SAMPLES:
             raise ValueError(
-                f"delay_samples must be at most {MAX_DELAY_SAMPLES} ticks, got {self.delay_samples!r}"
+                f"delay_samples must be at most {MAX_DELAY_SAMPLES} ticks, "
+                f"got {self.delay_samples!r}"
             )
         object.__setattr__(self, "delay_samples", d)
 
