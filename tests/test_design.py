@@ -1,0 +1,392 @@
+"""The design layer: ForceLoop's exact bounds against independent references.
+
+References, none of which uses the crossing algebra of ``design._loopmap``:
+
+* ``_simulate``: a brute-force time-domain simulation of the loop as implemented,
+  written here in physical units from the text of :class:`ForceLoop` (RK4 on the
+  plant and the sensor filter, a deque for the delay line, Eq. (17) with an explicit
+  error history for the "literal" timing);
+* ``_naive_bound``: a scan of η with a general eigenvalue call, then bisection;
+* :mod:`fti_analysis.stability`'s ``"digital"`` model (T = λ, ideal sensor, literal).
+"""
+
+from __future__ import annotations
+
+import math
+from collections import deque
+
+import numpy as np
+import pytest
+
+from fti_analysis.design import ForceLoop, Sensor
+from fti_analysis.stability import closed_loop_poles, exact_eta_bound, taylor_eta_bound
+
+
+def _simulate(loop: ForceLoop, eta: float, ke: float, periods: int, substeps: int = 8):
+    """Contact force at every tick after a step of f_d from 10 N to 11 N, normalised.
+
+    The loop rests at the old set-point: x = 10/ke, ẋ = 0, the filter and every
+    delayed reading at 10 N, Ω = 0, the stored error 0.  No contact loss (the model
+    is the linear one of the analysis).
+    """
+    m, b, T, N = loop.m, loop.b, loop.T, loop.N
+    cut, d = loop.sensor.cutoff_hz, loop.sensor.delay_samples
+    tau = None if cut is None else 1.0 / (2.0 * math.pi * cut)
+    fd0, fd = 10.0, 11.0
+    x, v, yf = fd0 / ke, 0.0, fd0
+    line = deque([fd0] * d)  # readings, newest first
+    omega, stored = 0.0, 0.0
+    h = T / substeps
+    out = []
+
+    def rhs(x, v, yf, acc):
+        return v, acc, 0.0 if tau is None else (ke * x - yf) / tau
+
+    for k in range(periods * N):
+        sample = ke * x if tau is None else yf
+        line.appendleft(sample)
+        reading = line.pop() if d > 0 else line.popleft()
+        err = fd - reading
+        if k % N == 0:
+            if loop.update == "literal":  # Ω(t) = Ω(t - λ) + η ε(t - λ)/b
+                omega += eta * stored / b
+                stored = err
+            else:
+                omega += eta * err / b
+        acc = (fd - reading - b * v + b * omega) / m  # (41) with K = 0, held
+        out.append((ke * x - fd0) / (fd - fd0))
+        for _ in range(substeps):
+            k1 = rhs(x, v, yf, acc)
+            k2 = rhs(x + 0.5 * h * k1[0], v + 0.5 * h * k1[1], yf + 0.5 * h * k1[2], acc)
+            k3 = rhs(x + 0.5 * h * k2[0], v + 0.5 * h * k2[1], yf + 0.5 * h * k2[2], acc)
+            k4 = rhs(x + h * k3[0], v + h * k3[1], yf + h * k3[2], acc)
+            x += h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
+            v += h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
+            yf += h / 6 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2])
+    return np.array(out)
+
+
+def _naive_bound(loop: ForceLoop, ke: float, eta_max: float = 4.0, num: int = 2000) -> float:
+    etas = np.linspace(0.0, eta_max, num + 1)[1:]
+    rho = np.asarray(loop.spectral_radius(etas, ke))
+    bad = np.nonzero(rho >= 1.0)[0]
+    if bad.size == 0:
+        return math.inf
+    if bad[0] == 0:
+        return 0.0
+    lo, hi = etas[bad[0] - 1], etas[bad[0]]
+    while hi - lo > 1e-13:
+        mid = 0.5 * (lo + hi)
+        if loop.spectral_radius(mid, ke) >= 1.0:
+            hi = mid
+        else:
+            lo = mid
+    return 0.5 * (lo + hi)
+
+
+def _random_configs(n: int, seed: int):
+    """Random loops with eta* in (0, inf) at a random stiffness: the 8 combinations of
+    update timing, filter or none and delay (1-2 ticks) or none, in turn, with 1-4
+    ticks per adaptation period."""
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < n:
+        kind = len(out) % 8
+        lam = 0.005
+        N = 1 + len(out) % 4 if len(out) < 8 else int(rng.integers(1, 5))
+        m = float(10 ** rng.uniform(0, 2))
+        beta = float(rng.uniform(0.2, 1.8))
+        cut = float(rng.uniform(20.0, 150.0)) if kind & 2 else None
+        d = int(rng.integers(1, 3)) if kind & 4 else 0
+        update = ("literal", "immediate")[kind & 1]
+        loop = ForceLoop(m, beta * m / lam, lam, T=lam / N, update=update, sensor=Sensor(cut, d))
+        ke = float(10 ** rng.uniform(-2.5, -0.3)) * m / lam**2
+        eta = loop.eta_bound(ke)
+        if 0.0 < eta < math.inf:
+            out.append((loop, ke, eta))
+    return out
+
+
+CONFIGS = _random_configs(24, seed=20261215)
+
+
+def test_random_configs_cover_both_timings_filters_and_delays():
+    kinds = {
+        (c[0].update, c[0].sensor.cutoff_hz is None, c[0].sensor.delay_samples > 0) for c in CONFIGS
+    }
+    assert len(kinds) == 8
+    assert {c[0].N for c in CONFIGS} == {1, 2, 3, 4}
+
+
+def test_ideal_loop_at_one_tick_per_period_is_the_digital_model_of_stability():
+    rng = np.random.default_rng(3)
+    for _ in range(30):
+        m, lam = float(10 ** rng.uniform(-1, 2)), float(10 ** rng.uniform(-3.5, -1.5))
+        b = float(rng.uniform(0.05, 3.0)) * m / lam
+        ke = float(10 ** rng.uniform(-3, 0.7)) * m / lam**2
+        eta = float(rng.uniform(0, 1.5))
+        loop = ForceLoop(m, b, lam)
+        ref = closed_loop_poles(eta, m, b, ke, lam, model="digital")
+        np.testing.assert_allclose(
+            np.sort_complex(loop.poles(eta, ke)), np.sort_complex(ref), atol=1e-12
+        )
+        assert loop.eta_bound(ke) == pytest.approx(
+            exact_eta_bound(m, b, ke, lam, "digital"), rel=1e-10, abs=1e-14
+        )
+
+
+@pytest.mark.parametrize("i", range(len(CONFIGS)))
+def test_eta_bound_equals_a_naive_eigenvalue_bisection(i):
+    loop, ke, eta = CONFIGS[i]
+    assert eta == pytest.approx(_naive_bound(loop, ke), rel=1e-9)
+
+
+@pytest.mark.parametrize("i", range(len(CONFIGS)))
+def test_brute_force_simulation_matches_the_exact_step_response(i):
+    loop, ke, eta = CONFIGS[i]
+    ref = _simulate(loop, 0.5 * eta, ke, periods=60)
+    got = loop.step_response(0.5 * eta, ke, duration=60 * loop.lam).force[: len(ref)]
+    assert len(got) == len(ref)
+    np.testing.assert_allclose(got, ref, atol=2e-7 * max(1.0, np.max(np.abs(ref))))
+
+
+@pytest.mark.parametrize("i", range(len(CONFIGS)))
+def test_brute_force_simulation_decays_below_eta_star_and_grows_above(i):
+    """At 0.8 eta* and 1.25 eta* the simulated force error shrinks / grows between two
+    late windows of the run; the run is long enough for a factor of about 16 at the
+    predicted spectral radius (at most 3000 periods)."""
+    loop, ke, eta = CONFIGS[i]
+    for factor, grows in ((0.8, False), (1.25, True)):
+        rho = float(loop.spectral_radius(factor * eta, ke))
+        assert bool(rho > 1.0) is grows
+        periods = int(np.clip(math.log(1e3) / abs(math.log(rho)), 50, 3000))
+        err = np.abs(_simulate(loop, factor * eta, ke, periods, substeps=4) - 1.0)
+        n = len(err)
+        early = np.max(err[int(0.5 * n) : int(0.6 * n)])
+        late = np.max(err[int(0.9 * n) :])
+        assert bool(late > early) is grows, (factor, rho, early, late)
+
+
+def test_unstable_for_every_eta_is_seen_by_simulation():
+    """The Sec. VIII loop with the JR3-like sensor at 2e5 N/m: eta* = 0, and the
+    simulated force grows even at eta = 1e-4."""
+    loop = ForceLoop(50.0, 1571.0, 0.005, sensor=Sensor(31.25, 1))
+    assert loop.eta_bound(2e5) == 0.0
+    err = np.abs(_simulate(loop, 1e-4, 2e5, 400, substeps=4) - 1.0)
+    assert np.max(err[-40:]) > 10 * np.max(err[200:240])
+
+
+def test_taylor_bound_and_the_exact_bound_of_the_issue_example():
+    """m = 5, b = 800 at 500 Hz: the Taylor bound (32) prints 0.2424, the exact digital
+    bound at ke = 2e5 is 0.2288 (the numbers quoted in the design issue)."""
+    loop = ForceLoop(5.0, 800.0, 0.002)
+    assert loop.taylor_bound() == pytest.approx(taylor_eta_bound(5.0, 800.0, 0.002), rel=1e-15)
+    assert round(loop.taylor_bound(), 4) == 0.2424
+    assert round(loop.eta_bound(2e5), 4) == 0.2288
+    assert loop.eta_bound(2e5) == pytest.approx(
+        exact_eta_bound(5.0, 800.0, 2e5, 0.002, "digital"), rel=1e-12
+    )
+
+
+def _interval_configs(n: int, seed: int):
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < n:
+        i = len(out)
+        lam, N = 0.005, int(rng.integers(1, 4))
+        m = float(10 ** rng.uniform(0, 2))
+        beta = float(rng.uniform(0.3, 1.8))
+        cut = None if i % 2 == 0 else float(rng.uniform(25.0, 120.0))
+        loop = ForceLoop(
+            m,
+            beta * m / lam,
+            lam,
+            T=lam / N,
+            update=("literal", "immediate")[(i // 2) % 2],
+            sensor=Sensor(cut, int(rng.integers(0, 3))),
+        )
+        k0 = float(10 ** rng.uniform(-3, -1)) * m / lam**2
+        k1 = k0 * float(10 ** rng.uniform(0.5, 2))
+        if loop.eta_bound(k0) > 0:
+            out.append((loop, k0, k1))
+    return out
+
+
+@pytest.mark.parametrize("case", _interval_configs(20, seed=7), ids=lambda c: repr(c[0])[:40])
+def test_eta_bound_over_matches_a_dense_stiffness_scan(case):
+    """Against 4001 log-spaced stiffnesses: never above the dense minimum (it finds
+    minima off the grid), and below it by no more than the dense grid can miss."""
+    loop, k0, k1 = case
+    eta, ke_w = loop.eta_bound_over(k0, k1)
+    dense_k = np.geomspace(k0, k1, 4001)
+    dense = np.asarray(loop.eta_bound(dense_k))
+    assert k0 <= ke_w <= k1
+    if dense.min() == 0.0:
+        assert eta == 0.0
+        first = dense_k[np.argmax(dense == 0.0)]
+        assert first / 1.002 <= ke_w <= first * 1.000001
+        assert loop.eta_bound(ke_w * (1 + 1e-9)) == 0.0
+        return
+    assert eta <= dense.min() * (1 + 1e-9)
+    assert eta >= dense.min() * (1 - 1e-4)
+    assert loop.eta_bound(ke_w) == pytest.approx(eta, rel=1e-9)
+
+
+def test_ke_limit_is_the_stability_boundary_in_stiffness():
+    for loop, ke, eta in CONFIGS[:8]:
+        lim = loop.ke_limit(0.5 * eta)
+        assert lim > ke  # stable at ke for eta/2 < eta*(ke)
+        if math.isfinite(lim):
+            assert loop.spectral_radius(0.5 * eta, lim * (1 - 1e-9)) < 1.0
+            assert loop.spectral_radius(0.5 * eta, lim * (1 + 1e-9)) >= 1.0 - 1e-12
+
+
+def test_delay_margin_agrees_with_the_bound_of_longer_delays():
+    for loop, ke, eta in CONFIGS[:8]:
+        e = 0.5 * eta
+        j = loop.delay_margin(e, ke)
+        s = loop.sensor
+        longer = [
+            ForceLoop(
+                loop.m,
+                loop.b,
+                loop.lam,
+                loop.T,
+                loop.update,
+                Sensor(s.cutoff_hz, s.delay_samples + i),
+            )
+            for i in range(j + 2)
+        ]
+        assert all(lp.spectral_radius(e, ke) < 1.0 for lp in longer[: j + 1])
+        assert longer[j + 1].spectral_radius(e, ke) >= 1.0
+
+
+def test_delay_margin_simulated_one_tick_past_it_grows():
+    loop, ke, eta = CONFIGS[1]
+    j = loop.delay_margin(0.5 * eta, ke)
+    s = loop.sensor
+    past = ForceLoop(
+        loop.m, loop.b, loop.lam, loop.T, loop.update, Sensor(s.cutoff_hz, s.delay_samples + j + 1)
+    )
+    err = np.abs(_simulate(past, 0.5 * eta, ke, 1500, substeps=4) - 1.0)
+    assert np.max(err[-150:]) > np.max(err[750:900])
+
+
+def test_filter_and_delay_shrink_eta_star_for_the_section_viii_loop():
+    ideal = ForceLoop(50.0, 1571.0, 0.005)
+    jr3 = ForceLoop(50.0, 1571.0, 0.005, sensor=Sensor(31.25, 1))
+    kes = np.geomspace(1e4, 1e5, 9)
+    assert np.all(np.asarray(jr3.eta_bound(kes)) < np.asarray(ideal.eta_bound(kes)))
+
+
+def test_step_response_metrics_from_the_trace():
+    r = ForceLoop(50.0, 1571.0, 0.005).step_response(0.02, 1e5)
+    assert r.overshoot == pytest.approx(100 * (r.force.max() - 1), rel=1e-12)
+    i = int(round(r.settling / 0.005))
+    assert np.all(np.abs(r.force[i:] - 1) <= 0.02) and abs(r.force[i - 1] - 1) > 0.02
+
+
+def test_design_recommendation_is_the_best_worst_case_decay_with_damping():
+    loop = ForceLoop(50.0, 1571.0, 0.005, T=0.001)
+    d = loop.design(1e4, 5e4, zeta_min=0.3)
+    assert 0 < d.eta < d.eta_star
+    assert d.eta_star == pytest.approx(loop.eta_bound_over(1e4, 5e4)[0], rel=1e-12)
+    # no scanned eta that meets the damping decays faster (worst case over the range)
+    feas = d.zeta_grid >= d.zeta_min
+    if d.zeta_met:
+        assert d.decay_rate >= np.max(d.decay_grid[feas]) * (1 - 1e-12)
+        assert d.zeta >= d.zeta_min
+    # recompute the worst decay at eta on a denser stiffness grid: the report's is no better
+    kes = np.geomspace(1e4, 5e4, 201)
+    rho = np.max(np.asarray(loop.spectral_radius(d.eta, kes)))
+    assert -math.log(rho) / loop.lam == pytest.approx(d.decay_rate, rel=2e-3)
+    # the b range: stable just inside both edges, unstable just outside
+    for b, inside in (
+        (d.b_range[0] * 1.001, True),
+        (d.b_range[0] * 0.999, False),
+        (d.b_range[1] * 0.999, True),
+        (d.b_range[1] * 1.001, False),
+    ):
+        lp = ForceLoop(50.0, b, 0.005, T=0.001)
+        stable = np.all(np.asarray(lp.spectral_radius(d.eta, np.geomspace(1e4, 5e4, 33))) < 1.0)
+        assert bool(stable) is inside
+    md = d._repr_markdown_()
+    assert f"{d.eta:.4g}" in md and "| quantity | value |" in md
+    assert d.as_dict()["eta_star"] == d.eta_star
+
+
+def test_design_flags_a_range_where_the_loop_is_unstable_for_every_eta():
+    loop = ForceLoop(50.0, 1571.0, 0.005, sensor=Sensor(31.25, 1))
+    d = loop.design(1e4, 1e6)
+    assert d.eta is None and d.eta_star == 0.0
+    assert 1e5 < d.ke_worst < 2e5
+    assert loop.eta_bound(d.ke_worst * 0.999) > 0.0 and loop.eta_bound(d.ke_worst * 1.001) == 0.0
+    assert any(f"{d.ke_worst:.4g}" in n for n in d.notes)
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"T": 0.003}, "lam must be an integer multiple of T"),
+        ({"T": 0.01}, "T must not exceed lam"),
+        ({"update": "later"}, "update"),
+        ({"m": 0.0}, "m"),
+        ({"b": -1.0}, "b"),
+        ({"lam": math.nan}, "lam"),
+        ({"m": math.inf}, "m"),
+        ({"sensor": "jr3"}, "sensor"),
+    ],
+)
+def test_bad_loop_parameters_raise_naming_them(kwargs, name):
+    args = {"m": 50.0, "b": 1571.0, "lam": 0.005} | kwargs
+    with pytest.raises((ValueError, TypeError), match=name):
+        ForceLoop(**args)
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"cutoff_hz": 0.0}, "cutoff_hz"),
+        ({"cutoff_hz": -5.0}, "cutoff_hz"),
+        ({"cutoff_hz": math.nan}, "cutoff_hz"),
+        ({"delay_samples": -1}, "delay_samples"),
+        ({"delay_samples": 1.5}, "delay_samples"),
+        ({"delay_samples": True}, "delay_samples"),
+        ({"delay_samples": 10**9}, "delay_samples"),
+    ],
+)
+def test_bad_sensor_parameters_raise_naming_them(kwargs, name):
+    with pytest.raises((ValueError, TypeError), match=name):
+        Sensor(**kwargs)
+
+
+def test_bad_stiffness_and_eta_raise_naming_them():
+    loop = ForceLoop(50.0, 1571.0, 0.005)
+    with pytest.raises(ValueError, match="ke_min must not exceed ke_max"):
+        loop.eta_bound_over(1e5, 1e4)
+    with pytest.raises(ValueError, match="ke"):
+        loop.eta_bound(-1.0)
+    with pytest.raises(ValueError, match="ke"):
+        loop.eta_bound(1e300)
+    with pytest.raises(ValueError, match="eta"):
+        loop.poles(-0.1, 1e5)
+    with pytest.raises(ValueError, match="zeta_min"):
+        loop.design(1e4, 1e5, zeta_min=1.5)
+
+
+def test_eta_bound_over_finds_an_interior_minimum_off_the_grid():
+    """N = 4 ticks per period, immediate update, beta = 1.437: eta*(ke) has a smooth
+    interior minimum near kappa = 9.24 (ke = 3.696e5 N/m); even a 3-point scan finds it
+    to the digits of a 20001-point brute-force scan."""
+    loop = ForceLoop(1.0, 1.437 / 0.005, 0.005, T=0.005 / 4, update="immediate")
+    k0, k1 = 8 * 4e4, 9.9 * 4e4
+    dense_k = np.geomspace(k0, k1, 20001)
+    dense = np.asarray(loop.eta_bound(dense_k))
+    i = int(np.argmin(dense))
+    assert 0 < i < len(dense) - 1  # interior
+    assert dense.min() < 0.75 * min(dense[0], dense[-1])
+    for num in (3, 5, 65):
+        eta, ke = loop.eta_bound_over(k0, k1, num=num)
+        assert eta <= dense.min() * (1 + 1e-12)
+        assert eta == pytest.approx(dense.min(), rel=1e-9)
+        assert ke == pytest.approx(dense_k[i], rel=1e-3)
