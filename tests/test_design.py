@@ -390,3 +390,27 @@ def test_eta_bound_over_finds_an_interior_minimum_off_the_grid():
         assert eta <= dense.min() * (1 + 1e-12)
         assert eta == pytest.approx(dense.min(), rel=1e-9)
         assert ke == pytest.approx(dense_k[i], rel=1e-3)
+
+
+def test_eta_chart_is_the_digital_chart_for_the_ideal_loop_and_matches_force_loops():
+    from fti_analysis.design import eta_chart
+    from fti_analysis.stability import stability_chart
+
+    beta, kappa = np.linspace(0.1, 2.5, 9), np.geomspace(1e-3, 3.0, 7)
+    ideal = eta_chart(beta, kappa, lam=0.005)
+    np.testing.assert_allclose(
+        ideal.eta_star, stability_chart(beta, kappa, "digital").eta_star, rtol=1e-10, atol=1e-14
+    )
+    sensor = Sensor(31.25, 1)
+    chart = eta_chart(beta, kappa, lam=0.005, T=0.001, update="immediate", sensor=sensor)
+    for i in (0, 3, 6):
+        for j in (1, 4, 8):
+            m = 10.0
+            loop = ForceLoop(
+                m, beta[j] * m / 0.005, 0.005, T=0.001, update="immediate", sensor=sensor
+            )
+            assert chart.eta_star[i, j] == pytest.approx(
+                loop.eta_bound(kappa[i] * m / 0.005**2), rel=1e-10, abs=1e-14
+            )
+    with pytest.raises(ValueError, match="beta"):
+        eta_chart([[1.0]], kappa, lam=0.005)

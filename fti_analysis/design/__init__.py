@@ -16,6 +16,7 @@ interval), the stiffness limit, the delay margin and the step response;
 mass.
 """
 
+from ._chart import eta_chart
 from ._forceloop import GROUP_RANGE, MAX_TICKS_PER_PERIOD, UPDATES, ForceLoop, StepResponse
 from ._report import Design
 from ._sensor import MAX_DELAY_SAMPLES, Sensor
@@ -24,6 +25,7 @@ __all__ = [
     "Sensor",
     "ForceLoop",
     "Design",
+    "eta_chart",
     "StepResponse",
     "UPDATES",
     "MAX_DELAY_SAMPLES",

@@ -309,7 +309,7 @@ class ForceLoop:
         scan of ``num`` log-spaced stiffnesses brackets each of these between
         neighbouring scan points, and Brent's method on the two cells around each local
         minimum of the scan locates it (a stationary point, or the limit at a
-        jump) to 1e-12 in log k_e, off the grid.  The
+        jump) to 1e-8 in log k_e (η to about 1e-15 at a smooth minimum), off the grid.  The
         one feature a scan cannot bracket is a branch that is born and dies
         between two neighbouring scan points; raise ``num`` to shrink that gap.
 
@@ -531,7 +531,7 @@ def _minimise_over(func, grid: np.ndarray) -> tuple[float, float]:
             continue
         a = lg[max(i - 1, 0)]
         b = lg[min(i + 1, n - 1)]
-        res = minimize_scalar(f_log, bounds=(a, b), method="bounded", options={"xatol": 1e-12})
+        res = minimize_scalar(f_log, bounds=(a, b), method="bounded", options={"xatol": 1e-8})
         if res.fun < best_v:
             best_v, best_k = float(res.fun), float(math.exp(res.x))
     return best_v, best_k

@@ -1,0 +1,79 @@
+"""η* of the loop as implemented over a grid of the dimensionless groups (β, κ)."""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._validation import as_positive
+from . import _loopmap
+from ._forceloop import GROUP_RANGE, ForceLoop
+from ._sensor import Sensor
+
+__all__ = ["eta_chart"]
+
+
+def eta_chart(
+    beta: ArrayLike,
+    kappa: ArrayLike,
+    lam: float,
+    T: float | None = None,
+    update: str = "literal",
+    sensor: Sensor | None = None,
+):
+    """η* over a grid of β = bλ/m and κ = k_e λ²/m, for the loop as implemented.
+
+    With T = λ, no sensor and ``"literal"`` it is
+    :func:`fti_analysis.stability.stability_chart` of the ``"digital"`` model.  The
+    groups alone do not fix the sensor's filter, whose time constant is absolute, so
+    λ is a parameter: the chart holds for any m, b, k_e with these groups at this λ.
+
+    Parameters
+    ----------
+    beta, kappa : array_like
+        1-D values of β and κ, > 0.
+    lam : float
+        Adaptation period λ (s), > 0.
+    T, update, sensor
+        As in :class:`ForceLoop`.
+
+    Returns
+    -------
+    fti_analysis.stability.StabilityChart
+        η* with rows κ and columns β, the Taylor curve β/(β + 1), and ``model``
+        naming the implementation.
+
+    Raises
+    ------
+    ValueError, TypeError
+        As :class:`ForceLoop`, or for β, κ not 1-D and positive, or outside
+        :data:`GROUP_RANGE` per tick.
+
+    Examples
+    --------
+    >>> c = eta_chart([0.1571, 1.0], [0.05, 0.2], lam=0.005)   # Sec. VIII at 1e5 N/m
+    >>> c.eta_star.shape, round(float(c.eta_star[0, 0]), 4)
+    ((2, 2), 0.1267)
+    """
+    from ..stability import StabilityChart
+
+    beta_ = as_positive("beta", beta)
+    kappa_ = as_positive("kappa", kappa)
+    for name, arr in (("beta", beta_), ("kappa", kappa_)):
+        if arr.ndim != 1:
+            raise ValueError(f"{name} must be one-dimensional, got shape {arr.shape}")
+    # a loop with m = 1 and b = β/λ carries the structure and the checks
+    loop = ForceLoop(1.0, float(beta_[0]) / lam, lam, T=T, update=update, sensor=sensor)
+    n = loop.N
+    lo, hi = GROUP_RANGE
+    for name, arr in (("beta", beta_ / n), ("kappa", kappa_ / n**2)):
+        if np.any(arr < lo) or np.any(arr > hi):
+            raise ValueError(
+                f"{name} per tick must lie in [{lo:g}, {hi:g}], "
+                f"got {arr.min():.3g} .. {arr.max():.3g}"
+            )
+    eta = _loopmap.eta_bounds(loop._st, beta_[None, :] / n, kappa_[:, None] / n**2)
+    label = f"implemented: T = lam/{n}, update {loop.update}, sensor {loop.sensor.describe()}"
+    return StabilityChart(
+        beta=beta_, kappa=kappa_, eta_star=eta, taylor=beta_ / (beta_ + 1.0), model=label
+    )
