@@ -3,23 +3,111 @@
 from __future__ import annotations
 
 import argparse
+import math
 import sys
 from collections.abc import Sequence
 
-from .parameters import DESIGN_POINTS, LAM_PAPER, M_SIM
+import numpy as np
+
+from .parameters import (
+    B_EXPERIMENT_Z,
+    DESIGN_POINTS,
+    KE_EXPERIMENT,
+    LAM_PAPER,
+    M_EXPERIMENT,
+    M_SIM,
+)
 
 __all__ = ["main", "build_parser"]
 
 _FIG3 = DESIGN_POINTS["fig3"]
 
 
+def _parse_ke(text: str) -> tuple[float, float]:
+    """``--ke``: one stiffness ``4e4`` or an interval ``1e4:1e6`` (N/m)."""
+    parts = text.split(":")
+    if len(parts) not in (1, 2):
+        raise ValueError(f"--ke must be a value or LO:HI, got {text!r}")
+    try:
+        vals = [float(p) for p in parts]
+    except ValueError:
+        raise ValueError(f"--ke must be a number or LO:HI of numbers, got {text!r}") from None
+    lo, hi = vals[0], vals[-1]
+    if not all(math.isfinite(v) and v > 0 for v in vals):
+        raise ValueError(f"--ke must be positive and finite, got {text!r}")
+    if lo > hi:
+        raise ValueError(f"--ke: LO must not exceed HI, got {text!r}")
+    return lo, hi
+
+
+def _loop_from_args(args: argparse.Namespace):
+    from .design import ForceLoop, Sensor
+
+    if args.rate is not None and not (math.isfinite(args.rate) and args.rate > 0):
+        raise ValueError(f"--rate must be a positive frequency in Hz, got {args.rate!r}")
+    T = None if args.rate is None else 1.0 / args.rate
+    sensor = Sensor(cutoff_hz=args.sensor_cutoff, delay_samples=args.sensor_delay)
+    return ForceLoop(args.m, args.b, args.lam, T=T, update=args.update, sensor=sensor)
+
+
+def _exact_lines(m: float, b: float, lam: float, ke: tuple[float, float], loop) -> list:
+    """(label, eta*, worst ke, note) for the "sampled" model and the loop as implemented."""
+    from .design._forceloop import _minimise_over
+    from .stability import exact_eta_bound
+
+    lo, hi = ke
+    if lo == hi:
+        sampled = (float(exact_eta_bound(m, b, lo, lam, "sampled")), lo)
+    else:
+        grid = np.geomspace(lo, hi, 65)
+        sampled = _minimise_over(
+            lambda k: np.asarray(exact_eta_bound(m, b, k, lam, "sampled")), grid
+        )
+    digital = loop.eta_bound_over(lo, hi)
+    rate = 1.0 / loop.T
+    return [
+        ("sampled", "impedance (16) in continuous time, Omega updated every lam", *sampled),
+        (
+            "digital",
+            f"the loop as implemented: {rate:g} Hz, update {loop.update}, "
+            f"sensor {loop.sensor.describe()}",
+            *digital,
+        ),
+    ]
+
+
+def _fmt_eta(eta: float, ke_w: float) -> str:
+    if eta == 0.0:
+        return (
+            f"eta* = 0: unstable for every eta > 0 at ke = {ke_w:.4g} N/m "
+            "(the softest such stiffness of the range)"
+        )
+    if math.isinf(eta):
+        return "no bound: stable for every eta > 0"
+    return f"eta* = {eta:.4f}  (worst at ke = {ke_w:.4g} N/m)"
+
+
 def _cmd_bounds(args: argparse.Namespace) -> int:
     from .stability import taylor_eta_bound
 
+    ke = _parse_ke(args.ke)
+    loop = _loop_from_args(args)
     eta = taylor_eta_bound(args.m, args.b, args.lam)
-    print("Taylor bound (32): eta < b*lam/(b*lam + m)")
+    lines = _exact_lines(args.m, args.b, args.lam, ke, loop)
+    print("Taylor bound (32): eta < b*lam/(b*lam + m)   [it sees no rate, sensor or ke]")
     print(f"  m = {args.m:g} kg, b = {args.b:g} N s/m, lam = {args.lam:g} s")
     print(f"  eta < {eta:.4f}")
+    span = f"ke = {ke[0]:g} N/m" if ke[0] == ke[1] else f"ke = {ke[0]:g} .. {ke[1]:g} N/m"
+    print(f"Exact bounds (no Taylor step) over {span}:")
+    for name, what, eta_x, ke_w in lines:
+        print(f"  {name:<8} ({what}):")
+        print(f"           {_fmt_eta(eta_x, ke_w)}")
+    for name, _, eta_x, _ in lines:
+        if eta > eta_x:
+            print(
+                f"warning: the Taylor bound {eta:.4f} exceeds the exact {name} bound "
+                f"{eta_x:.4f}: it is NOT safe for the {name} loop"
+            )
     if args.paper:
         print()
         print("Paper design points (m, b, lam) -> Taylor bound, eta used:")
@@ -30,6 +118,27 @@ def _cmd_bounds(args: argparse.Namespace) -> int:
                 f"  {point.figure:<12} m={point.m:g} b={point.b:g} lam={point.lam:g}"
                 f"  ->  eta < {bound:.4f}   (paper used eta = {etas})"
             )
+            from .design import ForceLoop
+
+            pl = ForceLoop(point.m, point.b, point.lam)
+            ex = _exact_lines(point.m, point.b, point.lam, (min(point.ke), max(point.ke)), pl)
+            print(
+                f"  {'':<12} exact over ke {min(point.ke):g} .. {max(point.ke):g}: "
+                f"sampled {ex[0][2]:.4f}, digital at {1 / point.lam:g} Hz {ex[1][2]:.4f}"
+            )
+    return 0
+
+
+def _cmd_design(args: argparse.Namespace) -> int:
+    import json
+
+    ke = _parse_ke(args.ke)
+    loop = _loop_from_args(args)
+    design = loop.design(ke[0], ke[1], zeta_min=args.zeta_min)
+    if args.json:
+        print(json.dumps(design.as_dict(), indent=2))
+    else:
+        print(design)
     return 0
 
 
@@ -164,6 +273,24 @@ def _cmd_seeds(args: argparse.Namespace) -> int:
     return 0
 
 
+def _loop_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--rate", type=float, default=None, help="controller rate 1/T in Hz (default: 1/lam)"
+    )
+    p.add_argument(
+        "--sensor-cutoff", type=float, default=None, help="sensor low-pass cut-off in Hz (none)"
+    )
+    p.add_argument(
+        "--sensor-delay", type=int, default=0, help="sensor delay in controller ticks (0)"
+    )
+    p.add_argument(
+        "--update",
+        default="literal",
+        choices=("literal", "immediate"),
+        help="error timing of the adaptive law (17) (default: literal, as printed)",
+    )
+
+
 def build_parser() -> argparse.ArgumentParser:
     """Return the argument parser of ``fti-analysis`` with all subcommands."""
     parser = argparse.ArgumentParser(
@@ -175,18 +302,51 @@ def build_parser() -> argparse.ArgumentParser:
     )
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
-    p = sub.add_parser("bounds", help="print the Taylor bound (32) on the update rate eta")
+    p = sub.add_parser(
+        "bounds",
+        help="print the Taylor bound (32) and the exact bounds on eta, for the loop as implemented",
+    )
     p.add_argument("--m", type=float, default=M_SIM, help="target inertia m (default: 1, Fig. 3)")
     p.add_argument(
         "--b", type=float, default=_FIG3.b, help="target damping b (default: 600, Fig. 3)"
     )
     p.add_argument(
-        "--lam", type=float, default=LAM_PAPER, help="sampling period lambda in s (default: 0.005)"
+        "--lam",
+        type=float,
+        default=LAM_PAPER,
+        help="adaptation period lambda in s (default: 0.005)",
     )
+    p.add_argument(
+        "--ke",
+        default=f"{min(_FIG3.ke):g}:{max(_FIG3.ke):g}",
+        help="stiffness in N/m, a value or LO:HI (default: %(default)s, Fig. 3's schedule (50))",
+    )
+    _loop_arguments(p)
     p.add_argument(
         "--paper", action="store_true", help="also list the bound for every paper design point"
     )
     p.set_defaults(func=_cmd_bounds)
+
+    p = sub.add_parser(
+        "design",
+        help="a certified eta/b design of the loop as implemented, over a stiffness range",
+    )
+    p.add_argument("--m", type=float, default=M_EXPERIMENT, help="target inertia m (default: 50)")
+    p.add_argument(
+        "--b", type=float, default=B_EXPERIMENT_Z, help="target damping b (default: 1571)"
+    )
+    p.add_argument(
+        "--lam", type=float, default=LAM_PAPER, help="adaptation period in s (default: 0.005)"
+    )
+    p.add_argument(
+        "--ke",
+        default=f"{KE_EXPERIMENT[0]:g}:{KE_EXPERIMENT[1]:g}",
+        help="stiffness range LO:HI in N/m (default: %(default)s, assumed for Sec. VIII)",
+    )
+    _loop_arguments(p)
+    p.add_argument("--zeta-min", type=float, default=0.3, help="least damping of every pole (0.3)")
+    p.add_argument("--json", action="store_true", help="print the design as JSON")
+    p.set_defaults(func=_cmd_design)
 
     p = sub.add_parser(
         "figures", help="simulate and write the paper's Figs. 1-17 as PNG (one line per figure)"

@@ -1,5 +1,7 @@
 """The console script: the bounds subcommand prints the paper's numbers; errors are clear."""
 
+import pytest
+
 from fti_analysis.cli import main
 
 
@@ -34,3 +36,102 @@ def test_errata_writes_the_generated_table_between_the_markers(tmp_path, capsys)
 def test_claims_with_a_missing_seeds_file_is_a_clear_error(tmp_path, capsys):
     assert main(["claims", "--seeds", str(tmp_path / "nope.csv")]) == 2
     assert "--seeds: no such file" in capsys.readouterr().err
+
+
+def test_bounds_prints_exact_bounds_beside_taylor_and_warns_when_taylor_is_unsafe(capsys):
+    """m = 5, b = 800 at 500 Hz on ke = 2e5: Taylor 0.2424 > exact digital 0.2288."""
+    from fti_analysis.stability import exact_eta_bound
+
+    assert main(["bounds", "--m", "5", "--b", "800", "--lam", "0.002", "--ke", "2e5"]) == 0
+    out = capsys.readouterr().out
+    assert "eta < 0.2424" in out
+    assert f"eta* = {exact_eta_bound(5, 800, 2e5, 0.002, 'digital'):.4f}" in out
+    assert "eta* = 0.2288" in out
+    assert f"eta* = {exact_eta_bound(5, 800, 2e5, 0.002, 'sampled'):.4f}" in out
+    assert "warning: the Taylor bound 0.2424 exceeds the exact digital bound 0.2288" in out
+    assert "exact sampled bound" not in out  # 0.2551 > 0.2424: no warning for that one
+
+
+def test_bounds_with_rate_sensor_and_range_uses_the_implemented_loop(capsys):
+    from fti_analysis.design import ForceLoop, Sensor
+
+    argv = [
+        "bounds",
+        "--m",
+        "50",
+        "--b",
+        "1571",
+        "--ke",
+        "1e4:1e5",
+        "--rate",
+        "1000",
+        "--sensor-cutoff",
+        "31.25",
+        "--sensor-delay",
+        "1",
+        "--update",
+        "immediate",
+    ]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    loop = ForceLoop(50, 1571, 0.005, T=0.001, update="immediate", sensor=Sensor(31.25, 1))
+    eta, ke = loop.eta_bound_over(1e4, 1e5)
+    assert f"eta* = {eta:.4f}  (worst at ke = {ke:.4g} N/m)" in out
+    assert "1000 Hz, update immediate, sensor low-pass 31.25 Hz, 1-tick delay" in out
+
+
+@pytest.mark.parametrize(
+    "extra, text",
+    [
+        (["--ke", "1e5:1e4"], "--ke: LO must not exceed HI"),
+        (["--ke", "abc"], "--ke must be a number"),
+        (["--ke", "-4"], "--ke must be positive"),
+        (["--rate", "300"], "lam must be an integer multiple of T"),
+        (["--rate", "0"], "--rate must be a positive"),
+        (["--sensor-cutoff", "-1"], "cutoff_hz must be positive"),
+        (["--sensor-delay", "-2"], "delay_samples must be >= 0"),
+    ],
+)
+def test_bounds_and_design_bad_loop_options_exit_2_naming_them(extra, text, capsys):
+    for cmd in ("bounds", "design"):
+        assert main([cmd, *extra]) == 2
+        assert text in capsys.readouterr().err
+
+
+def test_design_json_is_the_library_design(capsys):
+    import json
+
+    from fti_analysis.design import ForceLoop, Sensor
+
+    argv = [
+        "design",
+        "--m",
+        "50",
+        "--b",
+        "1571",
+        "--lam",
+        "0.005",
+        "--rate",
+        "200",
+        "--ke",
+        "1e4:1e5",
+        "--sensor-cutoff",
+        "31.25",
+        "--sensor-delay",
+        "1",
+        "--json",
+    ]
+    assert main(argv) == 0
+    got = json.loads(capsys.readouterr().out)
+    ref = ForceLoop(50, 1571, 0.005, T=0.005, sensor=Sensor(31.25, 1)).design(1e4, 1e5)
+    assert got["eta_star"] == ref.eta_star and got["eta"] == ref.eta
+    assert got["b_range"] == list(ref.b_range)
+    assert got["loop"]["sensor_delay_samples"] == 1
+
+
+def test_design_table_flags_the_sec_viii_range_as_unstable_with_the_jr3_sensor(capsys):
+    argv = ["design", "--sensor-cutoff", "31.25", "--sensor-delay", "1"]
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "recommended eta            none: unstable for every eta" in out
+    assert "Taylor bound (32)          0.1358  (UNSAFE: above eta*)" in out

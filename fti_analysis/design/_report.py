@@ -288,9 +288,9 @@ def make_design(loop: ForceLoop, ke_min, ke_max, zeta_min) -> Design:
     empty = np.empty(0)
     if eta_star == 0.0:
         notes.append(
-            f"the loop is unstable for every eta > 0 from ke = {ke_worst:.4g} N/m on "
-            f"(inside the range {lo:g} .. {hi:g}); the Taylor bound (32), {taylor:.4g}, "
-            "does not see this"
+            f"the loop is unstable for every eta > 0 at ke = {ke_worst:.4g} N/m, the softest "
+            f"such stiffness of the range {lo:g} .. {hi:g}; the Taylor bound (32), "
+            f"{taylor:.4g}, does not see this"
         )
         return Design(
             loop,
