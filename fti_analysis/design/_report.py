@@ -212,7 +212,7 @@ class Design:
         if self.eta is not None:
             ax1.axvline(self.eta, color="k", ls="--", lw=1, label=f"eta = {self.eta:.3g}")
         ax1.axvline(self.eta_star, color="r", lw=1, label=f"eta* = {self.eta_star:.3g}")
-        ax1.legend(loc="upper left", fontsize=8)
+        ax1.legend(loc="center right", fontsize=8)
         for label, ke, s in (
             ("slowest", self.ke_slowest, self.step_slowest),
             ("fastest", self.ke_fastest, self.step_fastest),
