@@ -80,7 +80,8 @@ def main() -> None:
     rows.append(("design 1e4..1e5", t_design, 1.0, float("nan"), float("nan")))
     d = LOOP.design(1e4, 1e5)
     print(
-        f"design: eta* {d.eta_star:.4f}, recommended eta {d.eta:.4f}, b {d.b_range[0]:.0f}..{d.b_range[1]:.0f}"
+        f"design: eta* {d.eta_star:.4f}, recommended eta {d.eta:.4f}, "
+        f"b {d.b_range[0]:.0f}..{d.b_range[1]:.0f}"
     )
 
     beta = np.geomspace(0.02, 3.0, 128)

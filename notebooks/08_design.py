@@ -130,7 +130,7 @@ beta = np.geomspace(0.02, 2.5, 64)
 kappa = np.geomspace(1e-3, 3.0, 64)
 charts = {name: eta_chart(beta, kappa, lam=lam, sensor=sensors[name]) for name in ("ideal", "JR3-like")}
 fig, axes = plt.subplots(1, 2, figsize=(11, 4), sharey=True)
-for ax, (name, chart) in zip(axes, charts.items()):
+for ax, (name, chart) in zip(axes, charts.items(), strict=True):
     mesh = ax.pcolormesh(beta, kappa, chart.eta_star, shading="auto", vmin=0, vmax=0.8)
     ax.contour(beta, kappa, chart.taylor[None, :] - chart.eta_star, [0.0], colors="w")
     ax.plot([b * lam / m] * 2, [k * lam**2 / m for k in KE_EXPERIMENT], "ro-")

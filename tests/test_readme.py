@@ -247,3 +247,114 @@ def test_readme_simulation_numbers_are_computed():
         f"{n1} of the {len(sec7)} claims reproduce at 1 kHz, {n200} of {len(at200)} at 200 Hz"
         in (text)
     )
+
+
+def _design_section() -> str:
+    start = README.index("### Design your own loop")
+    return README[start : README.index("### The PUMA 560 arm")]
+
+
+def test_readme_design_numbers_are_computed():
+    """Every number of the design section and of its front-page bullet, at the digits quoted."""
+    import numpy as np
+
+    from fti_analysis.design import ForceLoop, Sensor, eta_chart
+
+    text = _design_section()
+    front = README[: README.index("## Set up and run")]
+    jr3 = Sensor(31.25, 1)
+    loops = {
+        ("ideal", "literal"): ForceLoop(50.0, 1571.0, 0.005),
+        ("ideal", "immediate"): ForceLoop(50.0, 1571.0, 0.005, update="immediate"),
+        ("JR3-like", "literal"): ForceLoop(50.0, 1571.0, 0.005, sensor=jr3),
+        ("JR3-like", "immediate"): ForceLoop(50.0, 1571.0, 0.005, update="immediate", sensor=jr3),
+    }
+    for (sensor, upd), loop in loops.items():
+        e = loop.eta_bound(np.array([1e4, 1e5]))
+        zero = loop.eta_bound_over(1e4, 1e6)
+        assert zero[0] == 0.0
+        row = (
+            f"| {sensor} | 200 Hz, {upd} | {e[0]:.4f} | {e[1]:.4f} | {loop.taylor_bound():.4f} "
+            f"| {zero[1] / 1e5:.3f}e5 N/m |"
+        )
+        assert row in text, row
+    real = loops[("JR3-like", "literal")]
+    ideal = loops[("ideal", "literal")]
+    assert f"# {real.taylor_bound():.4f}: the bound (32)" in text
+    assert f"# {real.eta_bound(1e5):.4f}: exact" in text
+    assert f"# {ideal.eta_bound(1e5):.4f} with an ideal sensor" in text
+    eta0, ke0 = real.eta_bound_over(1e4, 1e6)
+    assert (
+        f"# ({eta0:.1f}, {ke0 / 1e5:.3f}e5): unstable for every eta from {ke0 / 1e3:.1f} kN/m"
+        in text
+    )
+    assert f"# {real.ke_limit(0.02) / 1e5:.3f}e5 N/m: where the curved sheet's eta" in text
+    assert (
+        f"above {ke0 / 1e5:.3f}e5 N/m, and at 1e5 N/m its η* is {real.eta_bound(1e5):.4f} "
+        f"where the Taylor bound says {real.taylor_bound():.4f}"
+    ) in " ".join(front.split())
+    # filter and delay costs
+    cost = {
+        name: round(
+            100
+            * (1 - ForceLoop(50.0, 1571.0, 0.005, sensor=s).eta_bound(1e5) / ideal.eta_bound(1e5))
+        )
+        for name, s in (("filter", Sensor(31.25)), ("delay", Sensor(None, 1)), ("both", jr3))
+    }
+    flat = " ".join(text.split())
+    assert (
+        f"the filter alone costs {cost['filter']} % of η*, the delay alone {cost['delay']} %, "
+        f"both together {cost['both']} %"
+    ) in flat
+    beta, kappa = np.geomspace(0.02, 2.5, 64), np.geomspace(1e-3, 3.0, 64)
+    share = {
+        n: round(100 * float(np.mean(c.taylor[None, :] > c.eta_star)))
+        for n, c in (
+            ("jr3", eta_chart(beta, kappa, lam=0.005, sensor=jr3)),
+            ("ideal", eta_chart(beta, kappa, lam=0.005)),
+        )
+    }
+    assert share["jr3"] == 100 and f"({share['ideal']} % of it with an ideal one)" in flat
+    l5 = ForceLoop(5.0, 800.0, 0.002)
+    assert (
+        f"Taylor says {l5.taylor_bound():.4f} and the exact bound is {l5.eta_bound(2e5):.4f}"
+        in flat
+    )
+    assert f"η = 0.02 (curved sheet) is stable up to {real.ke_limit(0.02) / 1e5:.3f}e5 N/m" in flat
+    assert f"η = 0.001 (flat) up to {real.ke_limit(0.001) / 1e5:.3f}e5 N/m" in flat
+    assert f"Above {ke0 / 1e5:.3f}e5 N/m no η helps" in flat
+    imm = loops[("ideal", "immediate")].eta_bound(1e5) > ideal.eta_bound(1e5)
+    imm_jr3 = loops[("JR3-like", "immediate")].eta_bound(1e5) < real.eta_bound(1e5)
+    assert imm and imm_jr3 and "raises η* with an ideal sensor but lowers it slightly" in flat
+    d1, d2 = real.design(1e4, 1e5), ForceLoop(50.0, 3142.0, 0.005, sensor=jr3).design(1e4, 1e5)
+    assert not d1.zeta_met and f"the best worst case is {d1.zeta:.3f}" in flat
+    assert (
+        d2.zeta_met
+        and (
+            f"η* = {d2.eta_star:.4f}, the recommended η = {d2.eta:.4f} keeps damping {d2.zeta:.3f}"
+        )
+        in flat
+    )
+
+
+def test_readme_design_benchmark_numbers_are_the_committed_benchmark_output():
+    out = (ROOT / "benchmarks" / "results" / "bench_design.txt").read_text(encoding="utf-8")
+    flat = " ".join(_design_section().split())
+    rows = {line.split("  ")[0].strip(): line.split() for line in out.splitlines() if "ms" in line}
+    one, per = rows["eta_bound, one k_e"], rows["eta_bound, per k_e of 40"]
+    assert (
+        f"`eta_bound` {one[3].removesuffix('ms')} ms for one k_e and {per[5].removesuffix('ms')} ms"
+        in flat
+    )
+    over = rows["eta_bound_over 1e4..1e5"]
+    assert f"`eta_bound_over` {float(over[2].removesuffix('ms')):.0f} ms" in flat
+    des = rows["design 1e4..1e5"]
+    assert f"`design` {float(des[2].removesuffix('ms')):.0f} ms" in flat
+    chart = rows["eta_chart 128 x 128"]
+    assert f"`eta_chart` {float(chart[4].removesuffix('ms')) / 1e3:.1f} s" in flat
+    ratios = [int(r[-2].removesuffix("x")) for k, r in rows.items() if k.startswith("eta_bound,")]
+    assert f"{min(ratios)}–{max(ratios)}× slower, and agrees to {one[-1]}" in flat
+    assert (
+        f"naive bisection on eigenvalues takes {float(one[-3].removesuffix('ms')):.1f} ms a value"
+        in flat
+    )
