@@ -52,6 +52,7 @@ __all__ = [
     "PAPER_REPORTS",
     "experiment",
     "start_pose",
+    "force_axis_inertia",
     "build",
     "run_experiment",
     "SWEEP",
@@ -268,6 +269,47 @@ def start_pose(exp: Experiment, arm: Arm6 | None = None) -> np.ndarray:
     T[:3, :3] = np.array(R_DOWN).reshape(3, 3)
     T[:3, 3] = (exp.x0, exp.y0, z)
     return arm.ikine(T, Q_NOMINAL6)
+
+
+def force_axis_inertia(exp: Experiment | str) -> tuple[float, float]:
+    """The robot's inertia along the force axis (z) at the start pose, and the TDC's model of it.
+
+    For :class:`fti_analysis.design.ForceLoop` with ``inner="tdc"``: a one-axis
+    picture of the six-axis loop.  With (42), τ_k = τ_{k-1} + D̂ (u_k - q̈_{k-1}),
+    the task acceleration along z obeys
+    ẍ_k ≈ ẍ_{k-1} + (J D⁻¹ D̂ J⁻¹)_zz (V_k - ẍ_{k-1}) - (J D⁻¹ Jᵀ)_zz Δf_k, whose
+    one-axis model m_r ẍ = τ - f_e with τ_k = τ_{k-1} + m̂ (V_k - ẍ_{k-1}) has
+    m_r = 1/(J D⁻¹ Jᵀ)_zz and m̂ = m_r (J D⁻¹ D̂ J⁻¹)_zz (the cross-coupling to the
+    other axes, held by their own impedance, is left out).
+
+    Parameters
+    ----------
+    exp : Experiment or str
+        The experiment (its tool mass and start pose).
+
+    Returns
+    -------
+    (float, float)
+        ``(robot_mass, model_mass)`` in kg: the real arm with the tool, and the
+        controller's nominal model.
+
+    Examples
+    --------
+    >>> mr, mhat = force_axis_inertia("exp_flat")
+    >>> round(mr, 2), round(mhat, 2)
+    (15.78, 14.78)
+    """
+    from .arm6 import nominal_arm6, true_arm6
+
+    exp = experiment(exp) if isinstance(exp, str) else exp
+    plant = true_arm6(tool_mass=exp.tool_mass)
+    q = start_pose(exp, plant)
+    J = plant.jacobian(q)
+    D, D_hat = plant.inertia(q), nominal_arm6().inertia(q)
+    mobility = J @ np.linalg.solve(D, J.T)
+    coupling = J @ np.linalg.solve(D, D_hat) @ np.linalg.inv(J)
+    m_r = 1.0 / float(mobility[2, 2])
+    return m_r, m_r * float(coupling[2, 2])
 
 
 def build(exp: Experiment) -> tuple[Arm6, SixAxisController, np.ndarray]:

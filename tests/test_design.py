@@ -26,20 +26,25 @@ def _simulate(loop: ForceLoop, eta: float, ke: float, periods: int, substeps: in
     """Contact force at every tick after a step of f_d from 10 N to 11 N, normalised.
 
     The loop rests at the old set-point: x = 10/ke, ẋ = 0, the filter and every
-    delayed reading at 10 N, Ω = 0, the stored error 0.  No contact loss (the model
-    is the linear one of the analysis).
+    delayed reading at 10 N, Ω = 0, the stored error 0 (and, with time-delay control,
+    the torque memory at 10 N and the previous velocity 0).  No contact loss (the
+    model is the linear one of the analysis).
     """
     m, b, T, N = loop.m, loop.b, loop.T, loop.N
     cut, d = loop.sensor.cutoff_hz, loop.sensor.delay_samples
     tau = None if cut is None else 1.0 / (2.0 * math.pi * cut)
+    tdc = loop.inner == "tdc"
     fd0, fd = 10.0, 11.0
     x, v, yf = fd0 / ke, 0.0, fd0
     line = deque([fd0] * d)  # readings, newest first
     omega, stored = 0.0, 0.0
+    torque_prev, v_prev = fd0, 0.0  # (42)'s memory: the force that held the old set-point
     h = T / substeps
     out = []
 
-    def rhs(x, v, yf, acc):
+    def rhs(x, v, yf, cmd):
+        # ideal: ẍ = V; time-delay control: m_r ẍ = τ - k_e x (the robot pressed on the wall)
+        acc = (cmd - ke * x) / loop.robot_mass if tdc else cmd
         return v, acc, 0.0 if tau is None else (ke * x - yf) / tau
 
     for k in range(periods * N):
@@ -54,12 +59,17 @@ def _simulate(loop: ForceLoop, eta: float, ke: float, periods: int, substeps: in
             else:
                 omega += eta * err / b
         acc = (fd - reading - b * v + b * omega) / m  # (41) with K = 0, held
+        if tdc:  # (42): τ = τ(t - T) + m̂ (V - (ẋ - ẋ(t - T))/T)
+            cmd = torque_prev + loop.model_mass * (acc - (v - v_prev) / T)
+            torque_prev, v_prev = cmd, v
+        else:
+            cmd = acc
         out.append((ke * x - fd0) / (fd - fd0))
         for _ in range(substeps):
-            k1 = rhs(x, v, yf, acc)
-            k2 = rhs(x + 0.5 * h * k1[0], v + 0.5 * h * k1[1], yf + 0.5 * h * k1[2], acc)
-            k3 = rhs(x + 0.5 * h * k2[0], v + 0.5 * h * k2[1], yf + 0.5 * h * k2[2], acc)
-            k4 = rhs(x + h * k3[0], v + h * k3[1], yf + h * k3[2], acc)
+            k1 = rhs(x, v, yf, cmd)
+            k2 = rhs(x + 0.5 * h * k1[0], v + 0.5 * h * k1[1], yf + 0.5 * h * k1[2], cmd)
+            k3 = rhs(x + 0.5 * h * k2[0], v + 0.5 * h * k2[1], yf + 0.5 * h * k2[2], cmd)
+            k4 = rhs(x + h * k3[0], v + h * k3[1], yf + h * k3[2], cmd)
             x += h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
             v += h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
             yf += h / 6 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2])
@@ -107,14 +117,47 @@ def _random_configs(n: int, seed: int):
     return out
 
 
-CONFIGS = _random_configs(24, seed=20261215)
+def _tdc_configs(n: int, seed: int):
+    """Random loops with time-delay control (42): robot and model inertia 0.2-2 times
+    the target one, both timings, with and without filter and delay."""
+    rng = np.random.default_rng(seed)
+    out = []
+    while len(out) < n:
+        kind = len(out) % 8
+        lam, N = 0.005, int(rng.integers(1, 4))
+        m = float(10 ** rng.uniform(0, 2))
+        mr = m * float(10 ** rng.uniform(-0.7, 0.3))
+        loop = ForceLoop(
+            m,
+            float(rng.uniform(0.2, 1.8)) * m / lam,
+            lam,
+            T=lam / N,
+            update=("literal", "immediate")[kind & 1],
+            sensor=Sensor(
+                float(rng.uniform(20.0, 150.0)) if kind & 2 else None,
+                int(rng.integers(1, 3)) if kind & 4 else 0,
+            ),
+            inner="tdc",
+            robot_mass=mr,
+            model_mass=mr * float(rng.uniform(0.7, 1.3)),
+        )
+        ke = float(10 ** rng.uniform(-2.5, -0.3)) * m / lam**2
+        eta = loop.eta_bound(ke)
+        if 0.0 < eta < 4.0:
+            out.append((loop, ke, eta))
+    return out
 
 
-def test_random_configs_cover_both_timings_filters_and_delays():
+CONFIGS = _random_configs(24, seed=20261215) + _tdc_configs(8, seed=42)
+
+
+def test_random_configs_cover_both_timings_filters_delays_and_inner_loops():
+    assert sum(c[0].inner == "tdc" for c in CONFIGS) == 8
     kinds = {
         (c[0].update, c[0].sensor.cutoff_hz is None, c[0].sensor.delay_samples > 0) for c in CONFIGS
     }
     assert len(kinds) == 8
+    assert {c[0].inner for c in CONFIGS} == {"ideal", "tdc"}
     assert {c[0].N for c in CONFIGS} == {1, 2, 3, 4}
 
 
@@ -414,3 +457,86 @@ def test_eta_chart_is_the_digital_chart_for_the_ideal_loop_and_matches_force_loo
             )
     with pytest.raises(ValueError, match="beta"):
         eta_chart([[1.0]], kappa, lam=0.005)
+
+
+def test_tdc_inner_loop_tends_to_the_ideal_one_at_fast_sampling():
+    """Time-delay control (42) realises V with an error of order T: the gap between its
+    eta* and the ideal inner loop's shrinks about linearly with the controller period."""
+    gaps = []
+    for T in (0.001, 0.0002):
+        tdc = ForceLoop(50.0, 1571.0, 0.005, T=T, inner="tdc", robot_mass=15.0)
+        ideal = ForceLoop(50.0, 1571.0, 0.005, T=T)
+        gaps.append(abs(tdc.eta_bound(1e5) / ideal.eta_bound(1e5) - 1))
+    assert gaps[1] < 0.05 and gaps[1] < 0.3 * gaps[0]
+
+
+def test_force_axis_inertia_is_the_apparent_mass_of_the_arm_at_the_start_pose():
+    """m_r = 1/(J D^-1 J^T)_zz, checked by forward dynamics: a 1 N push along z at the
+    tip, at rest, gravity held by the motors, gives the tip the acceleration 1/m_r."""
+    from fti_analysis.arm6 import true_arm6
+    from fti_analysis.experiments import experiment, force_axis_inertia, start_pose
+
+    exp = experiment("exp_flat")
+    mr, mhat = force_axis_inertia(exp)
+    arm = true_arm6(tool_mass=exp.tool_mass)
+    q = start_pose(exp, arm)
+    # the torque that holds the arm against gravity; at rest no friction acts
+    qdd = arm.forward_dynamics(q, np.zeros(6), arm.gravity(q), wrench=[0, 0, -1.0, 0, 0, 0])
+    assert (arm.jacobian(q) @ qdd)[2] == pytest.approx(1.0 / mr, rel=1e-9)
+    # the controller's model lacks the 1 kg tool, which sits on the axis
+    assert mhat == pytest.approx(mr - exp.tool_mass, rel=1e-6)
+
+
+def test_section_viii_with_tdc_is_stable_where_the_six_axis_simulation_settles():
+    """The sweep's flat run at 3e5 N/m (three times nominal) settles in the six-axis
+    simulation (committed figures/sensitivity.csv); with the ideal inner loop the
+    analysis calls that stiffness unstable for every eta, with the one-axis TDC model
+    at the arm's apparent mass it is stable at the paper's eta = 0.001."""
+    from pathlib import Path
+
+    from fti_analysis.experiments import force_axis_inertia, read_sensitivity
+
+    rows = read_sensitivity(Path(__file__).resolve().parents[1] / "figures" / "sensitivity.csv")
+    row = next(
+        r for r in rows if (r["experiment"], r["field"], r["value"]) == ("exp_flat", "ke", 3.0)
+    )
+    assert row["settled"] and not row["diverged"]
+    jr3 = Sensor(31.25, 1)
+    mr, mhat = force_axis_inertia("exp_flat")
+    tdc = ForceLoop(50.0, 1571.0, 0.005, sensor=jr3, inner="tdc", robot_mass=mr, model_mass=mhat)
+    ideal = ForceLoop(50.0, 1571.0, 0.005, sensor=jr3)
+    assert ideal.eta_bound(3e5) == 0.0
+    assert tdc.eta_bound(3e5) > 0.001 and tdc.spectral_radius(0.001, 3e5) < 1.0
+
+
+@pytest.mark.parametrize(
+    "kwargs, name",
+    [
+        ({"inner": "pid"}, "inner"),
+        ({"inner": "tdc"}, "robot_mass"),
+        ({"inner": "tdc", "robot_mass": -1.0}, "robot_mass"),
+        ({"inner": "tdc", "robot_mass": 10.0, "model_mass": 0.0}, "model_mass"),
+        ({"robot_mass": 10.0}, "robot_mass"),
+    ],
+)
+def test_bad_inner_loop_parameters_raise_naming_them(kwargs, name):
+    with pytest.raises((ValueError, TypeError), match=name):
+        ForceLoop(50.0, 1571.0, 0.005, **kwargs)
+
+
+def test_expm_batched_matches_scipy_on_the_tdc_plant_over_the_stiffness_range():
+    from scipy.linalg import expm
+
+    from fti_analysis.design._loopmap import Structure, expm_batched
+
+    for a in (None, 0.98):
+        st = Structure(1, a, 0, "literal", "tdc", 50.0 / 15.0, 50.0 / 14.0)
+        rho = np.geomspace(1e-6, 50.0, 300)  # k_e T^2 / m_r: soft wall to 2.5e6 N/m at 200 Hz
+        n = st.n_p + 1
+        cont = np.zeros((rho.size, n, n))
+        cont[:, 0, 1] = 1.0
+        cont[:, 1, 0], cont[:, 1, st.n_p] = -rho, rho
+        if a is not None:
+            cont[:, 2, 0], cont[:, 2, 2] = a, -a
+        ref = np.array([expm(c) for c in cont])
+        np.testing.assert_allclose(expm_batched(cont), ref, rtol=1e-11, atol=1e-13)

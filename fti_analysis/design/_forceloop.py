@@ -88,6 +88,17 @@ class ForceLoop:
         instant on.
     sensor : Sensor, optional
         The force measurement; default ideal (no filter, no delay).
+    inner : {"ideal", "tdc"}
+        The inner loop.  ``"ideal"`` (default): the command is realised exactly,
+        ẍ = V over the tick.  ``"tdc"``: time-delay control (42) on a robot of
+        inertia ``robot_mass`` pressed on the wall, m_r ẍ = τ - f_e, with
+        τ_k = τ_{k-1} + m̂ (V_k - (ẋ_k - ẋ_{k-1})/T) held over the tick.
+    robot_mass : float, optional
+        For ``"tdc"``: the robot's effective inertia along the force axis at the
+        pose (kg), e.g. 1/(J D⁻¹ Jᵀ) for that direction.
+    model_mass : float, optional
+        For ``"tdc"``: the controller's model of it, m̂ (the D̂ of (42)); default
+        ``robot_mass``.
 
     Raises
     ------
@@ -126,6 +137,9 @@ class ForceLoop:
         T: float | None = None,
         update: str = "literal",
         sensor: Sensor | None = None,
+        inner: str = "ideal",
+        robot_mass: float | None = None,
+        model_mass: float | None = None,
     ) -> None:
         for name, value in (("m", m), ("b", b), ("lam", lam)):
             if np.ndim(value):
@@ -158,15 +172,52 @@ class ForceLoop:
                 f"{sensor!r} (Sensor.from_force_sensor converts a simulation's ForceSensor)"
             )
         self.sensor = sensor
-        a = None if sensor.cutoff_hz is None else self.T / sensor.tau
-        self._st = _loopmap.Structure(self.N, a, sensor.delay_samples, self.update)
+        if not isinstance(inner, str) or inner not in _loopmap.INNERS:
+            raise ValueError(f"inner must be one of {_loopmap.INNERS}, got {inner!r}")
+        self.inner = inner
+        if inner == "ideal":
+            if robot_mass is not None or model_mass is not None:
+                raise ValueError(
+                    "robot_mass and model_mass describe the time-delay inner loop: pass "
+                    f"inner='tdc' with them (got robot_mass={robot_mass!r}, "
+                    f"model_mass={model_mass!r})"
+                )
+            self.robot_mass = self.model_mass = None
+        else:
+            if robot_mass is None:
+                raise ValueError(
+                    "inner='tdc' needs robot_mass, the robot's inertia along the force axis (kg)"
+                )
+            for name, value in (("robot_mass", robot_mass), ("model_mass", model_mass)):
+                if np.ndim(value):
+                    raise TypeError(f"{name} must be a number, got {value!r}")
+            self.robot_mass = float(as_positive("robot_mass", robot_mass))
+            self.model_mass = (
+                self.robot_mass
+                if model_mass is None
+                else float(as_positive("model_mass", model_mass))
+            )
+        self._st = self._structure(sensor.delay_samples)
         self._check_group("b", self.b * self.T / self.m, "beta_T = b T/m")
 
     # ------------------------------------------------------------------ helpers
+    def _structure(self, delay: int) -> _loopmap.Structure:
+        a = None if self.sensor.cutoff_hz is None else self.T / self.sensor.tau
+        if self.inner == "ideal":
+            return _loopmap.Structure(self.N, a, delay, self.update)
+        return _loopmap.Structure(
+            self.N, a, delay, self.update, "tdc", self.m / self.robot_mass, self.m / self.model_mass
+        )
+
     def __repr__(self) -> str:
+        inner = (
+            ""
+            if self.inner == "ideal"
+            else f", inner='tdc', robot_mass={self.robot_mass:g}, model_mass={self.model_mass:g}"
+        )
         return (
             f"ForceLoop(m={self.m:g}, b={self.b:g}, lam={self.lam:g}, T={self.T:g}, "
-            f"update={self.update!r}, sensor={self.sensor!r})"
+            f"update={self.update!r}, sensor={self.sensor!r}{inner})"
         )
 
     @property
@@ -420,10 +471,9 @@ class ForceLoop:
             raise ValueError(
                 f"max_extra must keep the delay within {_sensor_max()} ticks, got {max_extra!r}"
             )
-        a = None if self.sensor.cutoff_hz is None else self.T / self.sensor.tau
         bt, kt = self._groups(ke_)
         for j in range(extra + 1):
-            st = _loopmap.Structure(self.N, a, d0 + j, self.update)
+            st = self._structure(d0 + j)
             rho = _loopmap.spectral_radius_of(st.period_matrix(eta_, bt, kt))
             if not rho < 1.0:
                 return j - 1
@@ -547,6 +597,8 @@ def _step_force(st: _loopmap.Structure, eta: float, bt, kt, ticks: int):
     x[0] = -1.0
     x[2 if st.a is not None else 0] = -1.0
     x[st.n_p : st.n_p + st.d] = -1.0
+    if st.inner == "tdc":
+        x[st.i_tdc] = -1.0  # the torque that held the old force
     xa = np.zeros(st.na)
     f = np.empty(ticks + 1)
     for k in range(ticks):

@@ -67,34 +67,47 @@ _C_TOL = 1e-9
 _LEAD_RTOL = 1e-13
 
 
+INNERS = ("ideal", "tdc")
+
+
 class Structure:
-    """The ke-independent part of the loop: tick layout, filter ZOH, update vectors.
+    """The loop's layout: states, filter ZOH, update vectors; the tick map per stiffness.
 
     Parameters are already validated: ``N`` ticks per period (>= 1), ``a`` = T/τ or
-    None (no filter), ``d`` delay ticks (>= 0), ``update`` in :data:`UPDATES`.
+    None (no filter), ``d`` delay ticks (>= 0), ``update`` in :data:`UPDATES`,
+    ``inner`` in :data:`INNERS`; for ``"tdc"``, ``plant_ratio`` = m/m_r and
+    ``model_ratio`` = m/m̂ (target inertia over the robot's effective inertia along
+    the force axis, and over the controller's model of it).
+
+    ``"ideal"``: the command V is realised exactly, y'' = V over the tick.
+    ``"tdc"``: time-delay control (42) on a 1-D robot of inertia m_r pressed on the
+    wall, m_r ẍ = τ - f_e: τ_k = τ_{k-1} + m̂ (V_k - (ẋ_k - ẋ_{k-1})/T), held over
+    the tick (the acceleration estimated by a backward difference of velocities).
+    In length units (τ/k_e) with ρ = k_e T²/m_r, ρ̂ = k_e T²/m̂:
+    y'' = ρ (τ̃ - y), τ̃_k = τ̃_{k-1} + (V_k - y'_k + y'_{k-1})/ρ̂.  Two more states,
+    τ̃_{k-1} and y'_{k-1}, sit before u.
     """
 
-    def __init__(self, N: int, a: float | None, d: int, update: str) -> None:
-        self.N, self.a, self.d, self.update = N, a, d, update
+    def __init__(
+        self,
+        N: int,
+        a: float | None,
+        d: int,
+        update: str,
+        inner: str = "ideal",
+        plant_ratio: float = 1.0,
+        model_ratio: float = 1.0,
+    ) -> None:
+        self.N, self.a, self.d, self.update, self.inner = N, a, d, update, inner
+        self.plant_ratio, self.model_ratio = plant_ratio, model_ratio
         f = 0 if a is None else 1
+        e = 2 if inner == "tdc" else 0
         self.n_p = 2 + f  # y, y', [s]
-        self.n = self.n_p + d + 1  # minimal state (..., u)
+        self.i_tdc = self.n_p + d  # τ̃_{k-1}, y'_{k-1} (tdc only)
+        self.i_u = self.n_p + d + e
+        self.n = self.i_u + 1  # minimal state (..., u)
         self.na = self.n + 1  # augmented with u_eff
-        self.i_u = self.n_p + d
         self.i_ueff = self.n
-        # zero-order hold of (y, y', [s]) with the held acceleration V, per tick
-        if a is None:
-            phi = np.array([[1.0, 1.0], [0.0, 1.0]])
-            gam = np.array([0.5, 1.0])
-        else:
-            cont = np.zeros((4, 4))
-            cont[0, 1] = 1.0  # y' = yp
-            cont[1, 3] = 1.0  # yp' = V
-            cont[2, 0] = a  # s' = a (y - s)
-            cont[2, 2] = -a
-            ez = expm(cont)
-            phi, gam = ez[:3, :3], ez[:3, 3]
-        self.phi, self.gam = phi, gam
         # the reading: row over the augmented state
         raw = np.zeros(self.na)
         raw[2 if a is not None else 0] = 1.0  # r = s or y
@@ -105,24 +118,25 @@ class Structure:
             meas[:] = raw
         self.raw, self.meas = raw, meas
         self.r = meas[: self.n].copy()  # the same row in minimal coordinates
-        # the tick map A = A0 + κ_T Ak + β_T Ab (before the plant rows get V)
+        # the state-shift part of the tick map (delay line, u, u_eff, y'_{k-1})
         a0 = np.zeros((self.na, self.na))
-        a0[: self.n_p, : self.n_p] = phi
         if d > 0:
             a0[self.n_p, :] = raw  # w_1 <- r
             for i in range(1, d):
                 a0[self.n_p + i, self.n_p + i - 1] = 1.0  # w_{i+1} <- w_i
         a0[self.i_u, self.i_u] = 1.0
         a0[self.i_ueff, self.i_ueff] = 1.0
+        if inner == "tdc":
+            a0[self.i_tdc + 1, 1] = 1.0  # y'_{k-1} <- y'_k
+        self.a_shift = a0
         vk = -meas.copy()
         vk[self.i_ueff] += 1.0  # V = κ_T (u_eff - ρ) - β_T y'
         vb = np.zeros(self.na)
         vb[1] = -1.0
-        ak = np.zeros_like(a0)
-        ab = np.zeros_like(a0)
-        ak[: self.n_p, :] = np.outer(gam, vk)
-        ab[: self.n_p, :] = np.outer(gam, vb)
-        self.a0, self.ak, self.ab = a0, ak, ab
+        self.vk, self.vb = vk, vb
+        if inner == "ideal":
+            phi, gam = self._zoh(None)
+            self.phi, self.gam = phi, gam
         # the update at the instant: U(η) = U0 + η c rᵀ
         u0 = np.zeros((self.na, self.n))
         u0[: self.n, : self.n] = np.eye(self.n)
@@ -133,11 +147,50 @@ class Structure:
             c[self.i_ueff] = -1.0
         self.u0, self.c = u0, c
 
+    def _zoh(self, rho: np.ndarray | None) -> tuple[np.ndarray, np.ndarray]:
+        """ZOH (Φ, Γ) of (y, y', [s]) over one tick with the held input.
+
+        Ideal (``rho`` None): input V, y'' = V.  TDC: input τ̃, y'' = ρ (τ̃ - y),
+        batched over ``rho``.  The filter s' = a (y - s) in both.
+        """
+        a, n_p = self.a, self.n_p
+        shape = () if rho is None else np.shape(rho)
+        cont = np.zeros(shape + (n_p + 1, n_p + 1))
+        cont[..., 0, 1] = 1.0
+        if rho is None:
+            cont[..., 1, n_p] = 1.0
+        else:
+            cont[..., 1, 0] = -rho
+            cont[..., 1, n_p] = rho
+        if a is not None:
+            cont[..., 2, 0] = a
+            cont[..., 2, 2] = -a
+        ez = expm(cont) if rho is None else expm_batched(cont)
+        return ez[..., :n_p, :n_p], ez[..., :n_p, n_p]
+
     def tick_matrices(self, beta_t: np.ndarray, kappa_t: np.ndarray) -> np.ndarray:
         """The augmented tick map A, shape broadcast + (na, na)."""
-        bt = np.asarray(beta_t, float)[..., None, None]
-        kt = np.asarray(kappa_t, float)[..., None, None]
-        return self.a0 + kt * self.ak + bt * self.ab
+        bt, kt = np.broadcast_arrays(np.asarray(beta_t, float), np.asarray(kappa_t, float))
+        vrow = kt[..., None] * self.vk + bt[..., None] * self.vb  # V as a row
+        out = np.broadcast_to(self.a_shift, bt.shape + self.a_shift.shape).copy()
+        if self.inner == "ideal":
+            phi, gam = self.phi, self.gam
+            out[..., : self.n_p, : self.n_p] += phi
+            out[..., : self.n_p, :] += gam[..., :, None] * vrow[..., None, :]
+            return out
+        # TDC: τ̃_k = τ̃_{k-1} + (V - y'_k + y'_{k-1}) / ρ̂, then the plant with τ̃_k held
+        rho = kt * self.plant_ratio
+        rho_hat = kt * self.model_ratio
+        trow = vrow.copy()
+        trow[..., 1] -= 1.0
+        trow[..., self.i_tdc + 1] += 1.0
+        trow = trow / rho_hat[..., None]
+        trow[..., self.i_tdc] += 1.0
+        phi, gam = self._zoh(rho)
+        out[..., : self.n_p, : self.n_p] += phi
+        out[..., : self.n_p, :] += gam[..., :, None] * trow[..., None, :]
+        out[..., self.i_tdc, :] = trow
+        return out
 
     def period_maps(self, beta_t, kappa_t) -> tuple[np.ndarray, np.ndarray]:
         """(M_0, g): shapes (..., n, n) and (..., n); M(η) = M_0 + η g rᵀ."""
@@ -174,6 +227,30 @@ class Structure:
         for k in range(n):
             ndesc[..., k] = np.sum(dcoef[..., : k + 1] * h[..., k::-1], axis=-1)
         return dcoef[..., ::-1], -ndesc[..., ::-1]
+
+
+#: Taylor degree of :func:`expm_batched` after scaling to a norm <= 1/2: the
+#: remainder is below 0.5^19/19! ≈ 2e-23 relative.
+_EXPM_DEGREE = 18
+
+
+def expm_batched(a: np.ndarray) -> np.ndarray:
+    """exp of a stack of small matrices (..., n, n): scaling, Taylor, squaring.
+
+    One scaling for the whole stack (by its largest ∞-norm), so that the stack is one
+    numpy product per step; ``scipy.linalg.expm`` loops over the stack in Python and
+    costs about 100 times more here.  Checked against it in the tests.
+    """
+    norm = float(np.max(np.sum(np.abs(a), axis=-1))) if a.size else 0.0
+    sq = max(0, int(math.ceil(math.log2(norm))) + 1) if norm > 0 else 0
+    x = a / 2.0**sq
+    eye = np.broadcast_to(np.eye(a.shape[-1]), a.shape)
+    out = eye + x / _EXPM_DEGREE
+    for k in range(_EXPM_DEGREE - 1, 0, -1):
+        out = eye + (x @ out) / k
+    for _ in range(sq):
+        out = out @ out
+    return out
 
 
 def _crossing_polynomial(dc: np.ndarray, nc: np.ndarray) -> np.ndarray:
