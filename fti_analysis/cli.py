@@ -47,7 +47,16 @@ def _loop_from_args(args: argparse.Namespace):
         raise ValueError(f"--rate must be a positive frequency in Hz, got {args.rate!r}")
     T = None if args.rate is None else 1.0 / args.rate
     sensor = Sensor(cutoff_hz=args.sensor_cutoff, delay_samples=args.sensor_delay)
-    return ForceLoop(args.m, args.b, args.lam, T=T, update=args.update, sensor=sensor)
+    if args.inner == "ideal" and (args.robot_mass is not None or args.model_mass is not None):
+        raise ValueError("--robot-mass and --model-mass need --inner tdc")
+    tdc = (
+        {}
+        if args.inner == "ideal"
+        else {"robot_mass": args.robot_mass, "model_mass": args.model_mass}
+    )
+    return ForceLoop(
+        args.m, args.b, args.lam, T=T, update=args.update, sensor=sensor, inner=args.inner, **tdc
+    )
 
 
 def _exact_lines(m: float, b: float, lam: float, ke: tuple[float, float], loop) -> list:
@@ -70,7 +79,12 @@ def _exact_lines(m: float, b: float, lam: float, ke: tuple[float, float], loop) 
         (
             "digital",
             f"the loop as implemented: {rate:g} Hz, update {loop.update}, "
-            f"sensor {loop.sensor.describe()}",
+            f"sensor {loop.sensor.describe()}"
+            + (
+                ""
+                if loop.inner == "ideal"
+                else f", TDC inner loop on {loop.robot_mass:g} kg (model {loop.model_mass:g} kg)"
+            ),
             *digital,
         ),
     ]
@@ -288,6 +302,24 @@ def _loop_arguments(p: argparse.ArgumentParser) -> None:
         default="literal",
         choices=("literal", "immediate"),
         help="error timing of the adaptive law (17) (default: literal, as printed)",
+    )
+    p.add_argument(
+        "--inner",
+        default="ideal",
+        choices=("ideal", "tdc"),
+        help="inner loop: ideal (the command realised exactly) or tdc, time-delay control (42)",
+    )
+    p.add_argument(
+        "--robot-mass",
+        type=float,
+        default=None,
+        help="with --inner tdc: the robot's inertia along the force axis in kg",
+    )
+    p.add_argument(
+        "--model-mass",
+        type=float,
+        default=None,
+        help="with --inner tdc: the controller's model of it (default: --robot-mass)",
     )
 
 

@@ -135,3 +135,37 @@ def test_design_table_flags_the_sec_viii_range_as_unstable_with_the_jr3_sensor(c
     out = capsys.readouterr().out
     assert "recommended eta            none: unstable for every eta" in out
     assert "Taylor bound (32)          0.1358  (UNSAFE: above eta*)" in out
+
+
+def test_bounds_and_design_take_the_tdc_inner_loop(capsys):
+    import json
+
+    from fti_analysis.design import ForceLoop, Sensor
+
+    tdc = [
+        "--sensor-cutoff",
+        "31.25",
+        "--sensor-delay",
+        "1",
+        "--inner",
+        "tdc",
+        "--robot-mass",
+        "15.78",
+        "--model-mass",
+        "14.78",
+    ]
+    assert main(["bounds", "--m", "50", "--b", "1571", "--ke", "1e4:1e6", *tdc]) == 0
+    loop = ForceLoop(
+        50, 1571, 0.005, sensor=Sensor(31.25, 1), inner="tdc", robot_mass=15.78, model_mass=14.78
+    )
+    eta, ke = loop.eta_bound_over(1e4, 1e6)
+    out = capsys.readouterr().out
+    assert f"eta* = {eta:.4f}  (worst at ke = {ke:.4g} N/m)" in out
+    assert "TDC inner loop on 15.78 kg (model 14.78 kg)" in out
+    assert main(["design", *tdc, "--json"]) == 0
+    got = json.loads(capsys.readouterr().out)
+    assert got["loop"]["inner"] == "tdc" and got["eta_star"] == loop.eta_bound_over(1e4, 1e6)[0]
+    assert main(["bounds", "--robot-mass", "3"]) == 2
+    assert "--robot-mass and --model-mass need --inner tdc" in capsys.readouterr().err
+    assert main(["bounds", "--inner", "tdc"]) == 2
+    assert "needs robot_mass" in capsys.readouterr().err

@@ -116,6 +116,9 @@ class Design:
                 "update": loop.update,
                 "sensor_cutoff_hz": loop.sensor.cutoff_hz,
                 "sensor_delay_samples": loop.sensor.delay_samples,
+                "inner": loop.inner,
+                "robot_mass": loop.robot_mass,
+                "model_mass": loop.model_mass,
             },
             "ke_range": [self.ke_min, self.ke_max],
             "zeta_min": self.zeta_min,
@@ -144,6 +147,13 @@ class Design:
                 f"T = {loop.T:g} s ({1 / loop.T:g} Hz), update {loop.update}",
             ),
             ("sensor", loop.sensor.describe()),
+            (
+                "inner loop",
+                "ideal (command realised exactly)"
+                if loop.inner == "ideal"
+                else f"time-delay control (42) on {loop.robot_mass:g} kg, "
+                f"model {loop.model_mass:g} kg",
+            ),
             ("stiffness range", f"{self.ke_min:g} .. {self.ke_max:g} N/m"),
             (
                 "exact eta* over the range",
