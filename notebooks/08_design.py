@@ -23,7 +23,8 @@
 #
 # * the impedance law (41) with $K = 0$ in contact, evaluated at every controller
 #   tick $T$ from $x$, $\dot x$ and the **sensor's reading**, its acceleration
-#   command held over the tick and realised exactly (an ideal inner loop);
+#   command held over the tick and realised exactly (an ideal inner loop), or by
+#   time-delay control (42) on a robot of given inertia (`inner="tdc"`);
 # * $\Omega$ updated by (17) every $\lambda = N T$, with the error of the previous
 #   update instant (`"literal"`, Eq. (17) as printed) or of the current one
 #   (`"immediate"`);
@@ -42,7 +43,7 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from fti_analysis.design import ForceLoop, Sensor, eta_chart
-from fti_analysis.experiments import read_sensitivity
+from fti_analysis.experiments import force_axis_inertia, read_sensitivity
 from fti_analysis.parameters import (
     B_EXPERIMENT_Z,
     EXPERIMENT_POINTS,
@@ -81,10 +82,11 @@ assert real < loops["delay only"].eta_bound(1e5) < ideal
 # %% [markdown]
 # ## 2. Are the paper's η = 0.02 (curved sheet) and η = 0.001 (flat) safe?
 #
-# `ke_limit(eta)` is the stiffness up to which the loop stays stable.  Over the
-# assumed range $10^4 \ldots 10^6$ N/m neither is safe with the JR3-like sensor: above
-# a stiffness the loop is unstable **for every η** (the impedance loop itself, with
-# the filter's and the delay's lag, loses stability; the adaptation cannot help).
+# `ke_limit(eta)` is the stiffness up to which the loop stays stable.  With the ideal
+# inner loop, over the assumed range $10^4 \ldots 10^6$ N/m neither is safe with the
+# JR3-like sensor: above a stiffness the loop is unstable **for every η** (the
+# impedance loop itself, with the filter's and the delay's lag, loses stability; the
+# adaptation cannot help).
 
 # %%
 etas = {name: EXPERIMENT_POINTS[name].etas[0] for name in ("exp_curved", "exp_flat")}
@@ -102,19 +104,36 @@ for e in etas.values():  # both are safe at the nominal 1e5 N/m of the simulatio
 # **But the simulated experiments do not lose stability there.**  The sensitivity
 # sweep of notebook 06 (committed in `figures/sensitivity.csv`) runs the flat
 # experiment at three times the nominal stiffness, 3e5 N/m, and it settles.  The
-# difference is the inner loop: `ForceLoop` realises the command exactly
-# ($\ddot x = V$), while the simulations use time-delay control (42), whose
-# $\tau(t - T)$ term cancels the contact force of the previous tick and so changes
-# the force loop's dynamics at high stiffness.  The robot-level analysis with the
-# same sensor and update options is the next step (issue 13, item 5).
+# difference is the inner loop: the analysis above realises the command exactly
+# ($\ddot x = V$), while the simulations use time-delay control (42),
+# $\tau = \tau(t - T) + \hat D(u - \ddot q(t - T))$, whose torque memory carries the
+# previous tick's contact force.  `ForceLoop(inner="tdc")` models (42) on one axis: a
+# robot of inertia $m_r$ pressed on the wall, $m_r \ddot x = \tau - f_e$, with the
+# controller's model $\hat m$.  `experiments.force_axis_inertia` gives both for the
+# PUMA 560 at the experiments' start pose: $m_r = 1/(J D^{-1} J^T)_{zz}$, and
+# $\hat m$ from the nominal model, which lacks the 1 kg tool.
 
 # %%
 rows = read_sensitivity("../figures/sensitivity.csv")
 row = next(r for r in rows if r["experiment"] == "exp_flat" and r["field"] == "ke" and r["value"] == 3.0)
+mr, mhat = force_axis_inertia("exp_flat")
+tdc = ForceLoop(m, b, lam, sensor=jr3, inner="tdc", robot_mass=mr, model_mass=mhat)
 print(f"six-axis simulation, flat, ke x 3 = 3e5 N/m: settled = {bool(row['settled'])}, "
       f"band = {row['band_motion_pct']:.1f} %, diverged = {row['diverged']}")
-print(f"ForceLoop (ideal inner loop) at 3e5 N/m: eta* = {loops['JR3-like'].eta_bound(3e5):g}")
+print(f"apparent inertia along z: m_r = {mr:.2f} kg, controller's model {mhat:.2f} kg")
+print(f"eta* at 3e5 N/m: ideal inner loop {loops['JR3-like'].eta_bound(3e5):g}, "
+      f"TDC {tdc.eta_bound(3e5):.4f}")
+eta_tdc, ke_tdc = tdc.eta_bound_over(*KE_EXPERIMENT)
+print(f"TDC over {KE_EXPERIMENT[0]:g}..{KE_EXPERIMENT[1]:g}: eta* = {eta_tdc:.4f} (worst at {ke_tdc:.3g} N/m); "
+      + ", ".join(f"{k} eta = {e:g} {'safe' if e < eta_tdc else 'NOT safe'}" for k, e in etas.items()))
 assert row["settled"] and not row["diverged"] and loops["JR3-like"].eta_bound(3e5) == 0.0
+assert tdc.eta_bound(3e5) > etas["exp_flat"] and all(e < eta_tdc for e in etas.values())
+
+# %% [markdown]
+# So for the loop the simulations actually run, both of the paper's η are safe over
+# the whole assumed range.  The one-axis picture leaves out the coupling to the other
+# axes; the robot-level analysis with the same sensor and update options is the next
+# step (the architecture issue, then issue 13's item 5).
 
 # %% [markdown]
 # ## 3. The chart η*(β, κ) with and without the filter and the delay
@@ -177,9 +196,10 @@ assert ("JR3-like", "200 Hz", "immediate") not in better  # the fresh error does
 # `design(ke_min, ke_max)` recommends the η that maximises the worst-case decay rate
 # over the range while every pole keeps a damping ratio ≥ ζ_min, the b range that
 # keeps it stable at that η, and the predicted force step at the slowest and the
-# fastest stiffness (exact discrete response).  With the paper's $b_z = 1571$ no η
-# reaches ζ ≥ 0.3 with the JR3-like sensor: the impedance poles themselves ring.  The
-# paper's $b = 3142$ of the $x$ and $y$ axes does.
+# fastest stiffness (exact discrete response).  With the ideal inner loop and the
+# paper's $b_z = 1571$ no η reaches ζ ≥ 0.3 with the JR3-like sensor: the impedance
+# poles themselves ring.  The paper's $b = 3142$ of the $x$ and $y$ axes does; so does
+# $b_z = 1571$ with the TDC inner loop, over the whole assumed range.
 
 # %%
 designs = {bz: ForceLoop(m, bz, lam, sensor=jr3).design(1e4, 1e5, zeta_min=0.3) for bz in (b, 2 * b)}
@@ -189,6 +209,11 @@ for bz, d in designs.items():
           f"{d.step_slowest.overshoot:.0f} %, settling {d.step_slowest.settling:.2f} s")
 assert not designs[b].zeta_met and designs[2 * b].zeta_met
 assert designs[2 * b].eta_star > designs[b].eta_star
+design_tdc = tdc.design(*KE_EXPERIMENT, zeta_min=0.3)
+print(f"TDC, b = {b:g}, over {KE_EXPERIMENT[0]:g}..{KE_EXPERIMENT[1]:g}: eta* = {design_tdc.eta_star:.4f}, "
+      f"recommended eta = {design_tdc.eta:.4f}, worst damping {design_tdc.zeta:.3f} "
+      f"({'met' if design_tdc.zeta_met else 'not met'})")
+assert design_tdc.zeta_met
 design = designs[2 * b]
 design
 
