@@ -290,7 +290,8 @@ def test_readme_design_numbers_are_computed():
     )
     assert f"# {real.ke_limit(0.02) / 1e5:.3f}e5 N/m: where the curved sheet's eta" in text
     assert (
-        f"above {ke0 / 1e5:.3f}e5 N/m, and at 1e5 N/m its η* is {real.eta_bound(1e5):.4f} "
+        "loop the Sec. VIII loop at 200 Hz is unstable for every η above "
+        f"{ke0 / 1e5:.3f}e5 N/m, and at 1e5 N/m its η* is {real.eta_bound(1e5):.4f} "
         f"where the Taylor bound says {real.taylor_bound():.4f}"
     ) in " ".join(front.split())
     # filter and delay costs
@@ -326,6 +327,21 @@ def test_readme_design_numbers_are_computed():
     imm = loops[("ideal", "immediate")].eta_bound(1e5) > ideal.eta_bound(1e5)
     imm_jr3 = loops[("JR3-like", "immediate")].eta_bound(1e5) < real.eta_bound(1e5)
     assert imm and imm_jr3 and "raises η* with an ideal sensor but lowers it slightly" in flat
+    from fti_analysis.experiments import force_axis_inertia
+
+    mr, mhat = force_axis_inertia("exp_flat")
+    tdc = ForceLoop(50.0, 1571.0, 0.005, sensor=jr3, inner="tdc", robot_mass=mr, model_mass=mhat)
+    eta_tdc = tdc.eta_bound_over(1e4, 1e6)
+    assert eta_tdc[1] == 1e4 and 0.02 < eta_tdc[0]
+    assert (
+        f"(`experiments.force_axis_inertia`: {mr:.2f} kg, the controller's model "
+        f"{mhat:.2f} kg without the 1 kg tool) gives η* = {tdc.eta_bound(3e5):.4f} at "
+        f"3e5 N/m and {eta_tdc[0]:.4f} over the whole 1e4–1e6 N/m, worst at the soft end"
+    ) in flat
+    assert (
+        "with the time-delay inner loop (42) the simulations run, η* is "
+        f"{eta_tdc[0]:.4f} over the whole assumed 1e4–1e6 N/m"
+    ) in " ".join(front.split())
     d1, d2 = real.design(1e4, 1e5), ForceLoop(50.0, 3142.0, 0.005, sensor=jr3).design(1e4, 1e5)
     assert not d1.zeta_met and f"the best worst case is {d1.zeta:.3f}" in flat
     assert (
