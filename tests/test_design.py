@@ -452,8 +452,10 @@ def test_eta_chart_is_the_digital_chart_for_the_ideal_loop_and_matches_force_loo
             loop = ForceLoop(
                 m, beta[j] * m / 0.005, 0.005, T=0.001, update="immediate", sensor=sensor
             )
+            # rel 1e-8: the groups differ by rounding between the two routes, and the
+            # chart against single calls measured up to 2e-10 under three OpenBLAS kernels
             assert chart.eta_star[i, j] == pytest.approx(
-                loop.eta_bound(kappa[i] * m / 0.005**2), rel=1e-10, abs=1e-14
+                loop.eta_bound(kappa[i] * m / 0.005**2), rel=1e-8, abs=1e-14
             )
     with pytest.raises(ValueError, match="beta"):
         eta_chart([[1.0]], kappa, lam=0.005)

@@ -27,7 +27,7 @@ _B_GRID = 121
 _ETA_CAP = 10.0
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, repr=False)
 class Design:
     """A certified design of the force loop over a stiffness interval.
 
@@ -92,6 +92,14 @@ class Design:
     decay_grid: np.ndarray = field(repr=False)
     zeta_grid: np.ndarray = field(repr=False)
     notes: tuple[str, ...] = ()
+
+    def __repr__(self) -> str:
+        eta = "None" if self.eta is None else f"{self.eta:.4g}"
+        return (
+            f"Design(eta_star={self.eta_star:.4g}, eta={eta}, ke={self.ke_min:g}..{self.ke_max:g}, "
+            f"zeta={self.zeta:.3f}, zeta_met={self.zeta_met}, "
+            f"b_range=({self.b_range[0]:.4g}, {self.b_range[1]:.4g}))"
+        )
 
     def as_dict(self) -> dict:
         """The numbers of the report as plain Python values (for JSON)."""
