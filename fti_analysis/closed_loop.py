@@ -651,21 +651,27 @@ def closed_loop_eta_bound(
 ) -> float:
     """The exact η bound of the robot loop: spectral radius < 1 for all 0 < η < η*.
 
-    A scan of ``num`` values over (0, eta_max] locates the first η with spectral
-    radius >= 1; bisection refines it to a relative ``rtol``.  0.0 when the loop is
-    unstable for the smallest scanned η (at η = 0 the Ω integrator of (17) sits on
-    z = 1); ``inf`` when no crossing occurs below ``eta_max``.
+    The scan locates the first η with spectral radius >= 1: a geometric ladder
+    η_0·2^k from η_0 = 1e-6·min(1, eta_max) up to eta_max/num (so that a small η*
+    is found whatever eta_max is), then ``num`` uniform values over (0, eta_max]; no
+    gap of the scan is wider than eta_max/num.  Bisection refines the first crossing
+    to a relative ``rtol``.  0.0 when the loop is unstable already at η_0 (at η = 0
+    the Ω integrator of (17) sits on z = 1); ``inf`` when no crossing occurs below
+    ``eta_max``.
 
     Parameters
     ----------
     lin : LoopLinearization
         From :func:`linearize` (the monodromy is affine in η: no re-linearization).
     eta_max : float
-        Upper end of the scan.
+        Upper end of the scan, finite and > 0.
     num : int
-        Scan points, >= 2 (a stable island narrower than eta_max/num may be missed).
+        Uniform scan points, >= 2 (a stable island narrower than eta_max/num may be
+        missed).
     rtol : float
-        Relative resolution of the bisection (> 0).
+        Relative resolution of the bisection, finite, in (0, 1).  The bisection stops
+        at ``max(rtol * η*, 4 ulp(η*))``: an rtol below about 1e-15 is accepted but
+        gives a few ulps, the resolution of floating point.
 
     Returns
     -------
@@ -675,7 +681,8 @@ def closed_loop_eta_bound(
     Raises
     ------
     ValueError
-        If eta_max or rtol is not positive or num is not an integer >= 2.
+        If eta_max is not finite and positive, rtol is not finite and in (0, 1), or
+        num is not an integer >= 2.
 
     Examples
     --------
@@ -686,9 +693,14 @@ def closed_loop_eta_bound(
     eta_max = float(as_positive("eta_max", eta_max))
     num = as_count("num", num, 2)
     rtol = float(as_positive("rtol", rtol))
+    if rtol >= 1.0:
+        raise ValueError(f"rtol must be below 1 (a relative resolution), got {rtol!r}")
     grid = np.linspace(0.0, eta_max, num + 1)[1:]
-    # a tiny first point: stability for small eta (rho -> 1 from below as eta -> 0)
-    grid = np.concatenate([[eta_max * 1e-6], grid])
+    # a geometric ladder below the first uniform point: stability for small eta
+    # (rho -> 1 from below as eta -> 0), and a first crossing below eta_max/num
+    eta0 = 1e-6 * min(1.0, eta_max)
+    ladder = eta0 * 2.0 ** np.arange(max(1, math.ceil(math.log2(grid[0] / eta0))))
+    grid = np.concatenate([ladder[ladder < grid[0]], grid])
     lo = 0.0
     for eta in grid:
         if lin.spectral_radius(eta) >= 1.0:
@@ -699,7 +711,8 @@ def closed_loop_eta_bound(
         return math.inf
     if lo == 0.0:
         return 0.0
-    while hi - lo > rtol * hi:
+    # stop at rtol, or at a few ulps: below that the midpoint equals lo or hi
+    while hi - lo > max(rtol * hi, 4.0 * float(np.spacing(hi))):
         mid = 0.5 * (lo + hi)
         if lin.spectral_radius(mid) < 1.0:
             lo = mid
