@@ -74,12 +74,17 @@ def taylor_eta_bound(m: ArrayLike, b: ArrayLike, lam: ArrayLike) -> float | np.n
     Returns
     -------
     float or numpy.ndarray
-        bλ/(bλ + m), broadcast over the inputs; a float for scalar inputs.
+        bλ/(bλ + m), broadcast over the inputs; a float for scalar inputs.  Computed
+        without intermediate overflow or underflow, so that it is in [0, 1] for every
+        finite positive input (1.0 for m = 1, b = λ = 1e200; 0.0 where the true value
+        is below the smallest float, e.g. 1e-900 for m = 1e300, b = λ = 1e-300).
 
     Raises
     ------
     ValueError
         If any of m, b, lam is not finite and positive.
+    TypeError
+        If any of them is not a real number (complex and boolean values included).
 
     Examples
     --------
@@ -91,8 +96,22 @@ def taylor_eta_bound(m: ArrayLike, b: ArrayLike, lam: ArrayLike) -> float | np.n
     m_ = as_positive("m", m)
     b_ = as_positive("b", b)
     lam_ = as_positive("lam", lam)
-    blam = b_ * lam_
-    return scalar_or_array(blam / (blam + m_))
+    with np.errstate(all="ignore"):
+        blam = b_ * lam_
+        direct = blam / (blam + m_)
+        # q = bλ/m from mantissas and exponents, so that no intermediate product or
+        # quotient overflows (b λ = inf for b = λ = 1e200) or underflows (b λ = 0 for
+        # b = λ = 1e-300); q/(1 + q) = 1/(1 + 1/q) is then evaluated on the side that
+        # stays finite.
+        fm, em = np.frexp(m_)
+        fb, eb = np.frexp(b_)
+        fl, el = np.frexp(lam_)
+        q = np.ldexp(fb * fl / fm, eb + el - em)
+        robust = np.where(q <= 1.0, q / (1.0 + q), 1.0 / (1.0 + 1.0 / q))
+    # the plain formula wherever b λ is a normal float and b λ + m finite (it is then
+    # accurate to a few ulps; kept so that ordinary results do not change)
+    plain = (blam >= np.finfo(float).tiny) & np.isfinite(blam + m_)
+    return scalar_or_array(np.where(plain, direct, robust))
 
 
 def _check_model(model: str) -> str:

@@ -7,11 +7,16 @@ computation (exact rationals, python-control's c2d, the robot loop's own eigenva
 
 import math
 import time
+import warnings
+from fractions import Fraction
 
 import numpy as np
 import pytest
 
 from fti_analysis import closed_loop as cl
+from fti_analysis.stability import (
+    taylor_eta_bound,
+)
 
 # --------------------------------------------------------------------------- closed loop
 
@@ -88,3 +93,43 @@ def test_eta_bound_does_not_depend_on_eta_max(lin8, eta8, eta_max):
 def test_eta_bound_below_eta_star_is_inf_and_default_unchanged(lin8, eta8):
     assert cl.closed_loop_eta_bound(lin8, eta_max=0.5) == math.inf
     assert cl.closed_loop_eta_bound(lin8) == pytest.approx(eta8, rel=1e-6)
+
+
+# --------------------------------------------------------------------------- Taylor bound
+
+
+def _taylor_exact(m, b, lam):
+    """bλ/(bλ + m) in exact rationals, rounded once."""
+    m, b, lam = Fraction(m), Fraction(b), Fraction(lam)
+    return float(b * lam / (b * lam + m))
+
+
+@pytest.mark.parametrize(
+    ("m", "b", "lam"),
+    [
+        (1.0, 600.0, 0.005),  # Fig. 3: 0.75
+        (1.0, 1e200, 1e200),  # b λ overflows: was inf/inf = NaN, is 1.0
+        (1e300, 1e-300, 1e-300),  # true value 1e-900 is below the smallest float: 0.0
+        (1e300, 1e300, 1e-300),  # 1e-300, a tiny positive number
+        (1e300, 1e-300, 1e300),  # m/b overflows on the way: still 1e-300
+        (1e-300, 1e300, 1e300),  # 1.0
+        (1.0, 1e-200, 1e-200),  # b λ underflows: 1e-400 -> 0.0
+        (1e-320, 1e-160, 1e-160),  # subnormal m
+    ],
+)
+def test_taylor_bound_is_finite_and_correctly_rounded_at_extremes(m, b, lam):
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        got = taylor_eta_bound(m, b, lam)
+    assert isinstance(got, float) and 0.0 <= got <= 1.0
+    assert got == pytest.approx(_taylor_exact(m, b, lam), rel=4e-16, abs=0.0)
+
+
+def test_taylor_bound_extreme_values_exactly():
+    assert taylor_eta_bound(1.0, 1e200, 1e200) == 1.0
+    assert taylor_eta_bound(1.0, 600.0, 0.005) == 0.75
+    assert taylor_eta_bound(1e300, 1e-300, 1e-300) == 0.0  # 1e-900 rounds to 0
+    assert 0.0 < taylor_eta_bound(1e300, 1e300, 1e-300) == pytest.approx(1e-300, rel=1e-15)
+    arr = taylor_eta_bound(np.array([1.0, 1.0, 1e300]), np.array([600.0, 1e200, 1.0]), 0.005)
+    assert not np.any(np.isnan(arr))
+    assert arr.tolist() == [0.75, 1.0, pytest.approx(5e-303, rel=1e-15)]
