@@ -18,11 +18,38 @@ __all__ = [
 
 
 def _as_real_array(name: str, value: ArrayLike) -> np.ndarray:
+    """``value`` as a float array, or raise naming ``name``.
+
+    TypeError for what is not a real number or an array of them: booleans, strings,
+    complex numbers and complex arrays (numpy would otherwise keep only their real
+    part), arrays of strings or booleans, and object arrays holding something that is
+    not a real number (None, a list, ...).  ValueError for NaN or infinity, including
+    a Python integer too large for a float.
+    """
     if isinstance(value, bool | np.bool_ | str | bytes):
         raise TypeError(f"{name} must be a real number, got {value!r}")
+    if isinstance(value, complex | np.complexfloating):
+        raise TypeError(f"{name} must be a real number, got the complex number {value!r}")
     try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
+        raw = np.asarray(value)
+    except (TypeError, ValueError) as exc:  # e.g. a ragged nested list
+        raise TypeError(f"{name} must be a real number or array of them, got {value!r}") from exc
+    if raw.dtype.kind == "c":
+        raise TypeError(f"{name} must be real, got a complex array {value!r}")
+    if raw.dtype.kind not in "iufO":  # bool, str, bytes, datetime, void, ...
+        raise TypeError(
+            f"{name} must be a real number or array of them, got dtype {raw.dtype}: {value!r}"
+        )
+    if raw.dtype.kind == "O" and any(
+        x is None or isinstance(x, bool | np.bool_ | str | bytes | complex | np.complexfloating)
+        for x in raw.flat
+    ):  # numpy would turn None into NaN, "1" into 1.0 and drop an imaginary part
+        raise TypeError(f"{name} must be a real number or array of them, got {value!r}")
+    try:
+        arr = raw.astype(float, copy=False)
+    except OverflowError as exc:  # a Python int beyond the float range
+        raise ValueError(f"{name} must be finite (no NaN or infinity), got {value!r}") from exc
+    except (TypeError, ValueError) as exc:  # object arrays holding None, complex, ...
         raise TypeError(f"{name} must be a real number or array of them, got {value!r}") from exc
     if not np.all(np.isfinite(arr)):
         raise ValueError(f"{name} must be finite (no NaN or infinity), got {value!r}")

@@ -15,6 +15,9 @@ import pytest
 
 from fti_analysis import closed_loop as cl
 from fti_analysis.stability import (
+    closed_loop_poles,
+    exact_eta_bound,
+    spectral_radius,
     taylor_eta_bound,
 )
 
@@ -133,3 +136,45 @@ def test_taylor_bound_extreme_values_exactly():
     arr = taylor_eta_bound(np.array([1.0, 1.0, 1e300]), np.array([600.0, 1e200, 1.0]), 0.005)
     assert not np.any(np.isnan(arr))
     assert arr.tolist() == [0.75, 1.0, pytest.approx(5e-303, rel=1e-15)]
+
+
+# --------------------------------------------------------------------------- complex input
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [
+        np.array([1 + 2j]),  # was [0.75] with a ComplexWarning
+        np.array([1 + 0j]),  # a complex dtype, even with zero imaginary part
+        1 + 2j,
+        np.complex128(1.0),
+        [1.0, 2j],
+        np.array([None]),
+        np.array([1.0, None], dtype=object),
+        None,
+        [None],
+        np.array([True]),
+        ["1.0"],
+    ],
+)
+def test_non_real_input_is_a_type_error_naming_the_parameter(bad):
+    with pytest.raises(TypeError, match="^m must be"):
+        taylor_eta_bound(bad, 600.0, 0.005)
+    with pytest.raises(TypeError, match="^ke must be"):
+        exact_eta_bound(1.0, 600.0, bad, 0.005)
+    with pytest.raises(TypeError, match="^eta must be"):
+        closed_loop_poles(bad, 1.0, 600.0, 40_000.0, 0.005)
+    with pytest.raises(TypeError, match="^lam must be"):
+        spectral_radius(0.2, 1.0, 600.0, 40_000.0, bad)
+
+
+def test_real_arrays_of_every_numeric_dtype_are_still_accepted():
+    ref = taylor_eta_bound(1.0, 600.0, 0.005)
+    for m in (1, np.int8(1), np.float32(1.0), np.array([1], dtype=np.uint16), [Fraction(1)]):
+        assert np.all(taylor_eta_bound(m, 600.0, 0.005) == ref)
+    assert taylor_eta_bound(np.array([1.0], dtype=object), 600, 0.005).tolist() == [0.75]
+
+
+def test_python_int_beyond_float_range_is_a_value_error():
+    with pytest.raises(ValueError, match="^b must be finite"):
+        taylor_eta_bound(1.0, 10**400, 0.005)
