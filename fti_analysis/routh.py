@@ -28,6 +28,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 from typing import Any
 
+import numpy as np
 import sympy as sp
 
 __all__ = [
@@ -106,8 +107,24 @@ class RouthCount:
 
 def _rational(c: Any) -> sp.Expr:
     """Sympify, turning floats into the rationals their decimal form shows (0.1 -> 1/10)."""
+    if isinstance(c, complex | np.complexfloating):
+        raise TypeError(f"complex coefficient {c!r}")
     c = sp.sympify(c)
+    if not isinstance(c, sp.Expr):  # None, a boolean, a sympy container, ...
+        raise TypeError(f"not a number or expression: {c!r}")
     return sp.nsimplify(c, rational=True) if c.has(sp.Float) else c
+
+
+def _is_scalar(c: Any) -> bool:
+    """True unless ``c`` is a sequence or array (a row of a 2-D or ragged input)."""
+    if isinstance(c, sp.Basic | str | bytes):
+        return not isinstance(c, sp.MatrixBase | sp.NDimArray | sp.Tuple)
+    if isinstance(c, list | tuple | set | frozenset | dict):
+        return False
+    try:
+        return np.ndim(c) == 0
+    except ValueError:  # a ragged nested sequence
+        return False
 
 
 def _coefficients(
@@ -133,10 +150,25 @@ def _coefficients(
                 f"poly must be a sympy polynomial or a coefficient sequence, got {poly!r}"
             ) from exc
         var = sp.Symbol("s") if s is None else s
+        for c in coeffs:
+            if not _is_scalar(c):
+                raise ValueError(
+                    "poly must be a flat (1-D) sequence of coefficients, got the entry "
+                    f"{c!r} in {poly!r}"
+                )
     try:
         coeffs = [_rational(c) for c in coeffs]
     except (TypeError, sp.SympifyError) as exc:
-        raise TypeError(f"poly must have sympy-compatible coefficients, got {poly!r}") from exc
+        raise TypeError(
+            f"poly must have real, sympy-compatible coefficients, got {poly!r} ({exc})"
+        ) from exc
+    for c in coeffs:
+        if c.has(sp.nan, sp.zoo, sp.oo, -sp.oo):
+            raise ValueError(
+                f"poly must have finite coefficients (no NaN or infinity), got {poly!r}"
+            )
+        if c.is_real is False:
+            raise TypeError(f"poly must have real coefficients, got {c} in {poly!r}")
     while coeffs and coeffs[0] == 0:
         coeffs.pop(0)
     if len(coeffs) < 2:
@@ -168,9 +200,11 @@ def routh_table(poly: sp.Expr | sp.Poly | Sequence, s: sp.Symbol | None = None) 
     Raises
     ------
     TypeError
-        If ``poly`` is not a polynomial in ``s``.
+        If ``poly`` is not a polynomial in ``s``, or has a coefficient that is not
+        real (``1j``).
     ValueError
-        If its degree is below 1.
+        If its degree is below 1, a coefficient is NaN or infinite, or a sequence
+        ``poly`` is not flat (a nested, 2-D or ragged sequence).
 
     Examples
     --------
@@ -242,9 +276,11 @@ def routh_array(poly: sp.Expr | sp.Poly | Sequence, s: sp.Symbol | None = None) 
     Raises
     ------
     TypeError
-        If ``poly`` is not a polynomial in ``s``.
+        If ``poly`` is not a polynomial in ``s``, or has a coefficient that is not
+        real (``1j``).
     ValueError
-        If its degree is below 1.
+        If its degree is below 1, a coefficient is NaN or infinite, or a sequence
+        ``poly`` is not flat (a nested, 2-D or ragged sequence).
 
     Examples
     --------
@@ -300,9 +336,11 @@ def routh_conditions(poly: sp.Expr | sp.Poly | Sequence, s: sp.Symbol | None = N
     Raises
     ------
     TypeError
-        If ``poly`` is not a polynomial in ``s``.
+        If ``poly`` is not a polynomial in ``s``, or has a coefficient that is not
+        real (``1j``).
     ValueError
-        If its degree is below 1.
+        If its degree is below 1, a coefficient is NaN or infinite, or a sequence
+        ``poly`` is not flat (a nested, 2-D or ragged sequence).
 
     Examples
     --------
@@ -379,7 +417,8 @@ def routh_count(poly: sp.Expr | sp.Poly | Sequence, s: sp.Symbol | None = None) 
     TypeError
         If a coefficient is not a real number.
     ValueError
-        If the degree is below 1.
+        If the degree is below 1, a coefficient is NaN or infinite, or a sequence
+        ``poly`` is not flat (a nested, 2-D or ragged sequence).
 
     Examples
     --------
@@ -420,9 +459,10 @@ def routh_rhp_count(poly: sp.Expr | sp.Poly | Sequence, s: sp.Symbol | None = No
     Raises
     ------
     TypeError
-        If a coefficient is not numeric.
+        If a coefficient is not a real number.
     ValueError
-        If the degree is below 1.
+        If the degree is below 1, a coefficient is NaN or infinite, or a sequence
+        ``poly`` is not flat (a nested, 2-D or ragged sequence).
 
     Examples
     --------

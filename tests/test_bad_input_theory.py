@@ -12,8 +12,10 @@ from fractions import Fraction
 
 import numpy as np
 import pytest
+import sympy as sp
 
 from fti_analysis import closed_loop as cl
+from fti_analysis.routh import routh_array, routh_conditions, routh_count, routh_table
 from fti_analysis.stability import (
     closed_loop_poles,
     exact_eta_bound,
@@ -178,3 +180,60 @@ def test_real_arrays_of_every_numeric_dtype_are_still_accepted():
 def test_python_int_beyond_float_range_is_a_value_error():
     with pytest.raises(ValueError, match="^b must be finite"):
         taylor_eta_bound(1.0, 10**400, 0.005)
+
+
+# --------------------------------------------------------------------------- Routh
+
+
+s = sp.Symbol("s")
+
+
+@pytest.mark.parametrize(
+    "poly",
+    [
+        [1, float("nan"), 2],  # was a NaN matrix
+        [1, np.inf, 2],
+        [1, 2, -np.inf],
+        s**2 + sp.oo * s + 1,
+        sp.Poly([1, sp.nan, 1], s),
+    ],
+)
+def test_routh_rejects_nan_and_infinite_coefficients_naming_poly(poly):
+    var = s if isinstance(poly, sp.Basic) else None
+    for f in (routh_array, routh_table, routh_conditions, routh_count):
+        with pytest.raises(ValueError, match="^poly must have finite coefficients"):
+            f(poly, var)
+
+
+@pytest.mark.parametrize(
+    "poly", [[1, 1j, 1], [1, 1 + 0j, 1], [1, np.complex128(2.0), 1], s**2 + sp.I * s + 1]
+)
+def test_routh_rejects_complex_coefficients_naming_poly(poly):
+    # was: routh_array([1, 1j, 1]) returned the array of s^2 + j s + 1
+    var = s if isinstance(poly, sp.Basic) else None
+    for f in (routh_array, routh_table, routh_conditions, routh_count):
+        with pytest.raises(TypeError, match="^poly must have real"):
+            f(poly, var)
+
+
+@pytest.mark.parametrize(
+    "poly", [[[1, 2], [3]], [[1, 2], [3, 4]], np.array([[1.0, 2.0], [3.0, 4.0]]), [1, [2], 3]]
+)
+def test_routh_rejects_nested_input_naming_poly(poly):
+    # was: routh_count([[1, 2], [3]]) crashed with an AttributeError
+    for f in (routh_array, routh_count):
+        with pytest.raises(ValueError, match="^poly must be a flat"):
+            f(poly)
+
+
+def test_routh_still_accepts_numpy_and_symbolic_coefficients():
+    a = sp.Symbol("a")
+    assert routh_count(np.array([1.0, 3.0, 3.0, 1.0])).lhp == 3  # (s + 1)^3
+    assert routh_count([1, np.float64(2.0), np.int64(1)]).lhp == 2  # (s + 1)^2
+    assert routh_array([1, a, 1]).tolist() == [[1, 1], [a, 0], [1, 0]]
+
+
+@pytest.mark.parametrize("poly", [[1, None, 1], [1, True, 1]])
+def test_routh_rejects_non_numbers_naming_poly(poly):
+    with pytest.raises(TypeError, match="^poly must have real"):
+        routh_array(poly)
