@@ -523,7 +523,7 @@ def stable_periods(
     model : {"sampled", "digital"}
         Which discrete model; default "digital".
     lam_range : (float, float)
-        Search range of λ in seconds.
+        Search range (lo, hi) of λ in seconds: finite, positive, lo < hi.
     num : int
         Grid points, an integer >= 3; intervals narrower than the grid spacing may be
         missed.
@@ -536,7 +536,8 @@ def stable_periods(
     Raises
     ------
     ValueError
-        If a parameter is out of range or NaN, or the model is unknown.
+        If a parameter is out of range or NaN, lam_range is not a pair (lo, hi) of
+        positive finite numbers with lo < hi, or the model is unknown.
 
     Examples
     --------
@@ -549,7 +550,10 @@ def stable_periods(
     m_ = float(as_positive("m", m))
     b_ = float(as_positive("b", b))
     ke_ = np.atleast_1d(as_positive("ke", ke)).ravel()
-    lo, hi = (float(v) for v in as_positive("lam_range", lam_range))
+    rng = as_positive("lam_range", lam_range)
+    if rng.shape != (2,):
+        raise ValueError(f"lam_range must be a pair (lo, hi) of periods in s, got {lam_range!r}")
+    lo, hi = (float(v) for v in rng)
     if not lo < hi:
         raise ValueError(f"lam_range must be increasing, got {lam_range!r}")
 

@@ -20,6 +20,7 @@ from fti_analysis.stability import (
     closed_loop_poles,
     exact_eta_bound,
     spectral_radius,
+    stable_periods,
     taylor_eta_bound,
 )
 
@@ -237,3 +238,23 @@ def test_routh_still_accepts_numpy_and_symbolic_coefficients():
 def test_routh_rejects_non_numbers_naming_poly(poly):
     with pytest.raises(TypeError, match="^poly must have real"):
         routh_array(poly)
+
+
+# --------------------------------------------------------------------------- stable_periods
+
+
+@pytest.mark.parametrize(
+    "bad",
+    [(1e-3,), (1e-3, 1e-2, 1e-1), [[1e-4, 1e-2]], 1e-3, (0.0, 1e-2), (1e-4, np.inf)],
+)
+def test_stable_periods_rejects_a_lam_range_that_is_not_a_positive_pair(bad):
+    # was: (1e-3,) crashed with "not enough values to unpack"
+    with pytest.raises(ValueError, match="^lam_range must be"):
+        stable_periods(0.2, 1.0, 600.0, 40_000.0, lam_range=bad)
+
+
+def test_stable_periods_rejects_a_decreasing_lam_range():
+    with pytest.raises(ValueError, match="^lam_range must be increasing"):
+        stable_periods(0.2, 1.0, 600.0, 40_000.0, lam_range=(2e-3, 1e-4))
+    sp_ = stable_periods(0.2, 1.0, 600.0, 40_000.0, lam_range=np.array([1e-4, 2e-3]))
+    assert sp_.largest == pytest.approx(2e-3)
