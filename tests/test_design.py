@@ -542,3 +542,42 @@ def test_expm_batched_matches_scipy_on_the_tdc_plant_over_the_stiffness_range():
             cont[:, 2, 0], cont[:, 2, 2] = a, -a
         ref = np.array([expm(c) for c in cont])
         np.testing.assert_allclose(expm_batched(cont), ref, rtol=1e-11, atol=1e-13)
+
+
+@pytest.mark.parametrize(
+    "call, name",
+    [
+        (lambda L: L.poles(2e6, 1e5), "eta must be at most"),
+        (lambda L: L.eta_bound(np.full(300_000, 1e5)), "ke holds 300000 values"),
+        (lambda L: L.step_response(0.2, 1e5), "unstable at eta=0.2"),
+        (lambda L: L.step_response(0.01, 1e5, duration=1e300), "duration"),
+        (lambda L: L.delay_margin(0.01, 1e5, max_extra=10**6), "max_extra"),
+        (lambda L: ForceLoop(50.0, 1571.0, 0.005, sensor=Sensor(1e300)), r"cutoff_hz = 1e\+300 Hz"),
+        (
+            lambda L: ForceLoop(50.0, 1571.0, 0.005, inner="tdc", robot_mass=1e-300).eta_bound(1e5),
+            "robot_mass",
+        ),
+        (lambda L: ForceLoop(1e-300, 1571.0, 0.005), "beta_T"),
+        (lambda L: ForceLoop(50.0, 1571.0, 0.005, T=1e-9), "ticks per adaptation period"),
+    ],
+)
+def test_work_sizes_and_ranges_are_refused_up_front(call, name):
+    loop = ForceLoop(50.0, 1571.0, 0.005)
+    with pytest.raises(ValueError, match=name):
+        call(loop)
+
+
+def test_a_diverging_step_response_is_cut_and_says_when():
+    r = ForceLoop(50.0, 1571.0, 0.005).step_response(0.2, 1e5, duration=20.0)
+    assert r.diverged_at is not None and 1.0 < r.diverged_at < 20.0
+    assert r.settling == math.inf and abs(r.force[-1]) >= 1e12 and np.all(np.isfinite(r.force))
+    rho = ForceLoop(50.0, 1571.0, 0.005).spectral_radius(0.2, 1e5)
+    # growth by rho per period: 1e12 is reached after about ln(1e12)/ln(rho) periods
+    assert r.diverged_at == pytest.approx(math.log(1e12) / math.log(rho) * 0.005, rel=0.15)
+
+
+def test_chart_size_is_capped():
+    from fti_analysis.design import eta_chart
+
+    with pytest.raises(ValueError, match="at most 262144"):
+        eta_chart(np.linspace(0.1, 1, 600), np.linspace(0.1, 1, 600), lam=0.005)

@@ -16,8 +16,16 @@ interval), the stiffness limit, the delay margin and the step response;
 mass.
 """
 
-from ._chart import eta_chart
-from ._forceloop import GROUP_RANGE, MAX_TICKS_PER_PERIOD, UPDATES, ForceLoop, StepResponse
+from ._chart import MAX_CHART_POINTS, eta_chart
+from ._forceloop import (
+    ETA_MAX,
+    GROUP_RANGE,
+    MAX_POINTS,
+    MAX_TICKS_PER_PERIOD,
+    UPDATES,
+    ForceLoop,
+    StepResponse,
+)
 from ._report import Design
 from ._sensor import MAX_DELAY_SAMPLES, Sensor
 
@@ -31,4 +39,7 @@ __all__ = [
     "MAX_DELAY_SAMPLES",
     "MAX_TICKS_PER_PERIOD",
     "GROUP_RANGE",
+    "ETA_MAX",
+    "MAX_POINTS",
+    "MAX_CHART_POINTS",
 ]

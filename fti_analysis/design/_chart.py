@@ -10,7 +10,10 @@ from . import _loopmap
 from ._forceloop import GROUP_RANGE, ForceLoop
 from ._sensor import Sensor
 
-__all__ = ["eta_chart"]
+__all__ = ["eta_chart", "MAX_CHART_POINTS"]
+
+#: The largest chart :func:`eta_chart` computes (points of the β × κ grid).
+MAX_CHART_POINTS = 512 * 512
 
 
 def eta_chart(
@@ -62,6 +65,11 @@ def eta_chart(
     for name, arr in (("beta", beta_), ("kappa", kappa_)):
         if arr.ndim != 1:
             raise ValueError(f"{name} must be one-dimensional, got shape {arr.shape}")
+    if beta_.size * kappa_.size > MAX_CHART_POINTS:
+        raise ValueError(
+            f"beta x kappa is a grid of {beta_.size * kappa_.size} points; at most "
+            f"{MAX_CHART_POINTS} (512 x 512, about 20 s)"
+        )
     # a loop with m = 1 and b = β/λ carries the structure and the checks
     loop = ForceLoop(1.0, float(beta_[0]) / lam, lam, T=T, update=update, sensor=sensor)
     n = loop.N

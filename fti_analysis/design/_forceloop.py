@@ -12,7 +12,15 @@ from .._validation import as_count, as_nonnegative, as_positive, samples_per_per
 from . import _loopmap
 from ._sensor import Sensor
 
-__all__ = ["ForceLoop", "StepResponse", "UPDATES", "MAX_TICKS_PER_PERIOD", "GROUP_RANGE"]
+__all__ = [
+    "ForceLoop",
+    "StepResponse",
+    "UPDATES",
+    "MAX_TICKS_PER_PERIOD",
+    "GROUP_RANGE",
+    "ETA_MAX",
+    "MAX_POINTS",
+]
 
 #: The update timings of (17): see :class:`ForceLoop`.
 UPDATES = _loopmap.UPDATES
@@ -28,6 +36,14 @@ MAX_TICKS_PER_PERIOD = 100_000
 #: limits are far outside any implemented loop (β_T = 1e-9 is b/m = 1e-6 s⁻¹ at
 #: 1 kHz).
 GROUP_RANGE = (1e-9, 1e6)
+
+#: The largest update rate η accepted (η* of a loop is of order 1; beyond this the
+#: period map's entries approach overflow).
+ETA_MAX = 1e6
+
+#: The most stiffness values (or broadcast (η, k_e) pairs) one call evaluates: about
+#: 6 s of :meth:`ForceLoop.eta_bound` on this project's 2-core machine.
+MAX_POINTS = 200_000
 
 
 def _check_update(update: object) -> str:
@@ -52,12 +68,16 @@ class StepResponse:
     settling : float
         The first tick (s) after which the force stays within ±2 % of the step;
         ``inf`` if it has not settled by the end of ``t``.
+    diverged_at : float or None
+        For an unstable loop, the tick (s) at which the force passed 1e12 times the
+        step and the response was cut there; None otherwise.
     """
 
     t: np.ndarray
     force: np.ndarray
     overshoot: float
     settling: float
+    diverged_at: float | None = None
 
 
 class ForceLoop:
@@ -197,6 +217,15 @@ class ForceLoop:
                 if model_mass is None
                 else float(as_positive("model_mass", model_mass))
             )
+        if sensor.cutoff_hz is not None:
+            lo, hi = GROUP_RANGE
+            a = self.T / sensor.tau
+            if not lo <= a <= hi:
+                raise ValueError(
+                    f"cutoff_hz = {sensor.cutoff_hz:g} Hz gives T/tau = {a:.3g} outside "
+                    f"[{lo:g}, {hi:g}] at T = {self.T:g} s (a cut-off far above the rate is "
+                    "no filter: pass cutoff_hz=None)"
+                )
         self._st = self._structure(sensor.delay_samples)
         self._check_group("b", self.b * self.T / self.m, "beta_T = b T/m")
 
@@ -250,8 +279,21 @@ class ForceLoop:
 
     def _ke(self, ke: ArrayLike) -> np.ndarray:
         ke_ = as_positive("ke", ke)
+        if ke_.size > MAX_POINTS:
+            raise ValueError(f"ke holds {ke_.size} values; at most {MAX_POINTS} per call")
         self._check_group("ke", ke_ * self.T**2 / self.m, "kappa_T = ke T^2/m")
+        if self.inner == "tdc":
+            for mass, label in ((self.robot_mass, "robot_mass"), (self.model_mass, "model_mass")):
+                self._check_group("ke", ke_ * self.T**2 / mass, f"ke T^2/{label}")
         return ke_
+
+    def _eta(self, eta: ArrayLike, positive: bool = False) -> np.ndarray:
+        eta_ = as_positive("eta", eta) if positive else as_nonnegative("eta", eta)
+        if np.any(eta_ > ETA_MAX):
+            raise ValueError(f"eta must be at most {ETA_MAX:g}, got {eta!r}")
+        if eta_.size > MAX_POINTS:
+            raise ValueError(f"eta holds {eta_.size} values; at most {MAX_POINTS} per call")
+        return eta_
 
     def _groups(self, ke: np.ndarray, b: ArrayLike | None = None):
         b_ = self.b if b is None else b
@@ -290,8 +332,10 @@ class ForceLoop:
         >>> z.shape, bool(np.all(np.abs(z) < 1))
         ((3,), True)
         """
-        eta_ = as_nonnegative("eta", eta)
+        eta_ = self._eta(eta)
         ke_ = self._ke(ke)
+        if np.broadcast(eta_, ke_).size > MAX_POINTS:
+            raise ValueError(f"eta and ke broadcast to more than {MAX_POINTS} points")
         z = np.linalg.eigvals(self._matrices(eta_, ke_))
         order = np.argsort(-np.abs(z), axis=-1, kind="stable")
         return np.take_along_axis(z, order, axis=-1)
@@ -421,7 +465,7 @@ class ForceLoop:
         """
         if np.ndim(eta):
             raise TypeError(f"eta must be a number, got {eta!r}")
-        eta_ = float(as_positive("eta", eta))
+        eta_ = float(self._eta(eta, positive=True))
         start = 1e-4 * self.m / self.lam**2 if ke_start is None else ke_start
         k = float(self._ke(start))
         top = GROUP_RANGE[1] * self.m / self.T**2
@@ -463,7 +507,7 @@ class ForceLoop:
         """
         if np.ndim(eta) or np.ndim(ke):
             raise TypeError(f"eta and ke must be numbers, got eta={eta!r}, ke={ke!r}")
-        eta_ = as_nonnegative("eta", eta)
+        eta_ = self._eta(eta)
         ke_ = self._ke(ke)
         extra = as_count("max_extra", max_extra, minimum=0)
         d0 = self.sensor.delay_samples
@@ -504,10 +548,15 @@ class ForceLoop:
         """
         if np.ndim(eta) or np.ndim(ke):
             raise TypeError(f"eta and ke must be numbers, got eta={eta!r}, ke={ke!r}")
-        eta_ = float(as_nonnegative("eta", eta))
+        eta_ = float(self._eta(eta))
         ke_ = self._ke(ke)
         if duration is None:
             rho = float(_loopmap.spectral_radius_of(self._matrices(np.array(eta_), ke_)))
+            if rho >= 1.0:
+                raise ValueError(
+                    f"the loop is unstable at eta={eta_:g}, ke={float(ke_):g} (spectral radius "
+                    f"{rho:.6g} per period): pass a duration to see it diverge"
+                )
             periods = 200 if rho <= 0 else math.log(1e-4) / math.log(min(rho, 1 - 1e-9))
             ticks = int(min(max(periods, 20) * self.N, 200_000))
         else:
@@ -516,7 +565,10 @@ class ForceLoop:
             if ticks > 2_000_000:
                 raise ValueError(f"duration {duration!r} s is more than 2e6 ticks of T={self.T:g}")
         t, f = _step_force(self._st, eta_, *self._groups(ke_), ticks)
-        return _step_metrics(t * self.T, f)
+        out = _step_metrics(t * self.T, f)
+        if len(t) < ticks + 1:  # cut where it diverged
+            return StepResponse(out.t, out.force, out.overshoot, math.inf, float(t[-1] * self.T))
+        return out
 
     def design(self, ke_min: float, ke_max: float, zeta_min: float = 0.3):
         """A certified η/b design over a stiffness range: see :class:`Design`.
@@ -587,6 +639,10 @@ def _minimise_over(func, grid: np.ndarray) -> tuple[float, float]:
     return best_v, best_k
 
 
+#: A step response whose force passes this many steps is cut there (diverged).
+_DIVERGED = 1e12
+
+
 def _step_force(st: _loopmap.Structure, eta: float, bt, kt, ticks: int):
     a = st.tick_matrices(bt, kt)
     u = st.u0.copy()
@@ -605,6 +661,8 @@ def _step_force(st: _loopmap.Structure, eta: float, bt, kt, ticks: int):
         if k % st.N == 0:
             xa = u @ (x if k == 0 else xa[: st.n])
         f[k] = 1.0 + xa[0]
+        if not abs(f[k]) < _DIVERGED:
+            return np.arange(k + 1, dtype=float), f[: k + 1]
         xa = a @ xa
     f[ticks] = 1.0 + xa[0]
     return np.arange(ticks + 1, dtype=float), f
