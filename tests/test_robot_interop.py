@@ -1,0 +1,429 @@
+"""fti_analysis.robot against independent references: roboticstoolbox and pinocchio.
+
+* roboticstoolbox DH models (UR5, UR10, Panda (modified DH), Puma560, and made-up
+  arms with offsets, a base, a tool and tilted gravity) through
+  :func:`from_roboticstoolbox`: ``inertia``, ``rne`` (with and without friction),
+  ``gravload``, ``jacob0``, ``jacob0_dot`` and ``fkine``;
+* pinocchio (``rnea``, ``crba``, ``computeJointJacobians`` + ``getFrameJacobian`` in
+  ``LOCAL_WORLD_ALIGNED``, the classical frame acceleration and ``oMf``) on the
+  KUKA KR16-2 URDF of rtb-data, on a made-up 7-joint URDF with oblique axes, rotated
+  inertia frames, a lumped fixed link and a side branch, and on the URDFs that
+  :func:`to_urdf` writes for the PUMA 560 and the Panda;
+* the kinematics-only URDFs of rtb-data (LBR iiwa, IRB 140, PUMA 560) and the errors.
+
+D, h, J, J'q' and the pose agree to 1e-9 relative (in practice about 1e-15).  These
+tests need roboticstoolbox and pinocchio (the ``dev`` extra) and fail without them.
+"""
+
+from __future__ import annotations
+
+import math
+import sys
+from pathlib import Path
+
+import numpy as np
+import pinocchio as pin
+import pytest
+import roboticstoolbox as rtb
+import rtbdata
+from spatialmath import SE3
+
+from fti_analysis import puma560
+from fti_analysis.robot import (
+    DHLink,
+    JointFriction,
+    SerialArm,
+    Tool,
+    from_roboticstoolbox,
+    from_urdf,
+    to_urdf,
+)
+
+RTB_XACRO = Path(rtbdata.__path__[0]) / "xacro"
+KR16 = RTB_XACRO / "kuka_description" / "kuka_kr16" / "urdf" / "kr16_2.urdf"
+RTOL = 1e-9
+
+
+def _rel(a, b) -> float:
+    a, b = np.asarray(a, dtype=float), np.asarray(b, dtype=float)
+    assert a.shape == b.shape, (a.shape, b.shape)
+    return float(np.max(np.abs(a - b)) / max(float(np.max(np.abs(b))), 1e-300))
+
+
+def _states(n: int, seed: int, count: int = 4):
+    rng = np.random.default_rng(seed)
+    for _ in range(count):
+        yield rng.uniform(-2.5, 2.5, n), rng.uniform(-1.5, 1.5, n), rng.uniform(-2.0, 2.0, n)
+
+
+# --- roboticstoolbox -------------------------------------------------------------------------
+def _check_against_toolbox(arm: SerialArm, robot, seed: int) -> None:
+    n = robot.n
+    bare = robot.nofriction(coulomb=True, viscous=True)
+    for q, qd, qdd in _states(n, seed):
+        assert _rel(arm.inertia(q), robot.inertia(q)) < RTOL
+        assert _rel(arm.h(q, qd), bare.rne(q, qd, np.zeros(n))) < RTOL
+        tau = arm.inverse_dynamics(q, qd, qdd) + arm.friction(qd)
+        assert _rel(tau, robot.rne(q, qd, qdd)) < RTOL  # the toolbox's rne adds friction
+        assert _rel(arm.gravity(q), robot.gravload(q)) < RTOL
+        assert _rel(arm.jacobian(q), robot.jacob0(q)) < RTOL
+        assert _rel(arm.jdot_qdot(q, qd), robot.jacob0_dot(q, qd) @ qd) < RTOL
+        assert _rel(arm.fkine(q), robot.fkine(q).A) < RTOL
+
+
+@pytest.mark.parametrize("model", ["UR5", "UR10", "Panda", "Puma560"])
+def test_toolbox_dh_models_match_inertia_rne_gravload_jacob0_fkine(model):
+    robot = getattr(rtb.models.DH, model)()
+    arm = from_roboticstoolbox(robot)
+    assert arm.n == robot.n
+    assert arm.links[0].convention == ("modified" if robot.mdh else "standard")
+    _check_against_toolbox(arm, robot, seed=sum(map(ord, model)))
+
+
+def test_toolbox_puma560_is_the_package_puma_with_the_toolbox_friction():
+    arm = from_roboticstoolbox(rtb.models.DH.Puma560())
+    ours = SerialArm(puma560.LINKS6)
+    for q, qd, _ in _states(6, seed=1):
+        assert _rel(arm.inertia(q), ours.inertia(q)) < 1e-14
+        assert _rel(arm.h(q, qd), ours.h(q, qd)) < 1e-14
+    # Tc is asymmetric at the motor: joint 1 sees |G| Tc+ and |G| |Tc-|
+    f = arm.joint_friction[0]
+    assert f.coulomb == pytest.approx(62.6111 * 0.395)
+    assert f.coulomb_neg == pytest.approx(62.6111 * 0.435)
+    assert f.viscous == pytest.approx(1.48e-3 * 62.6111**2)
+    np.testing.assert_allclose(arm.qlim, rtb.models.DH.Puma560().qlim.T)
+
+
+def _made_up_robot(link_cls, seed: int, flip: bool = False):
+    rng = np.random.default_rng(seed)
+    links = []
+    for k in range(5):
+        A = rng.normal(size=(3, 3))
+        links.append(
+            link_cls(
+                d=rng.uniform(-0.3, 0.3),
+                a=rng.uniform(-0.3, 0.3),
+                alpha=rng.uniform(-3.0, 3.0),
+                offset=rng.uniform(-1.0, 1.0),
+                flip=flip and k % 2 == 1,
+                m=rng.uniform(1.0, 3.0),
+                r=rng.uniform(-0.1, 0.1, 3),
+                I=0.01 * (A @ A.T) + 0.01 * np.eye(3),
+                Jm=rng.uniform(0.0, 2e-4),
+                G=rng.uniform(-80.0, 80.0),
+                B=rng.uniform(0.0, 1e-3),
+                Tc=[rng.uniform(0.0, 0.3), -rng.uniform(0.0, 0.3)],
+            )
+        )
+    return rtb.DHRobot(
+        links,
+        base=SE3.Trans(0.1, -0.2, 0.3) * SE3.RPY(0.2, -0.3, 0.5),
+        tool=SE3.Trans(0.01, 0.02, 0.15) * SE3.Rx(0.4),
+        gravity=[0.5, -1.0, -9.7],
+        name=f"made-up {link_cls.__name__}",
+    )
+
+
+@pytest.mark.parametrize("link_cls", [rtb.RevoluteDH, rtb.RevoluteMDH])
+def test_made_up_toolbox_arm_with_offsets_base_tool_and_tilted_gravity_matches(link_cls):
+    robot = _made_up_robot(link_cls, seed=5)
+    arm = from_roboticstoolbox(robot)
+    assert arm.base is not None and arm.tool.tcp != (0.0, 0.0, 0.0)
+    _check_against_toolbox(arm, robot, seed=6)
+
+
+@pytest.mark.parametrize("link_cls", [rtb.RevoluteDH, rtb.RevoluteMDH])
+def test_flipped_joints_match_the_toolbox_kinematics_and_link_jacobian_inertia(link_cls):
+    """Flipped joints: the pose and J are the toolbox's; D is checked independently.
+
+    The toolbox's ``rne`` (and so its ``inertia``) ignores ``flip`` (roboticstoolbox
+    1.5: D off by order 1 for flipped joints), so D is rebuilt here from the link
+    frames of ``fkine_all``: ``sum m Jv^T Jv + Jw^T R I R^T Jw`` + armature, with the
+    link Jacobians by central differences.
+    """
+    robot = _made_up_robot(link_cls, seed=7, flip=True)
+    robot.base = SE3()
+    arm = from_roboticstoolbox(robot)
+    n, eps = robot.n, 1e-6
+    for q, qd, _ in _states(n, seed=8, count=2):
+        assert _rel(arm.fkine(q), robot.fkine(q).A) < RTOL
+        assert _rel(arm.jacobian(q), robot.jacob0(q)) < RTOL
+        assert _rel(arm.jdot_qdot(q, qd), robot.jacob0_dot(q, qd) @ qd) < RTOL
+        frames = [T.A for T in robot.fkine_all(q)][1:]
+        D = np.diag(arm.armature)
+        for i, link in enumerate(robot.links):
+            Jv, Jw = np.zeros((3, n)), np.zeros((3, n))
+            for k in range(n):
+                dq = np.zeros(n)
+                dq[k] = eps
+                Tp, Tm = robot.fkine_all(q + dq)[i + 1].A, robot.fkine_all(q - dq)[i + 1].A
+                Jv[:, k] = ((Tp[:3, :3] - Tm[:3, :3]) @ link.r + Tp[:3, 3] - Tm[:3, 3]) / (2 * eps)
+                W = (Tp[:3, :3] - Tm[:3, :3]) / (2 * eps) @ frames[i][:3, :3].T
+                Jw[:, k] = (W[2, 1], W[0, 2], W[1, 0])
+            R = frames[i][:3, :3]
+            D = D + link.m * Jv.T @ Jv + Jw.T @ R @ link.I @ R.T @ Jw
+        assert _rel(arm.inertia(q), D) < 1e-8  # central differences: about 1e-10
+
+
+def test_toolbox_prismatic_joint_is_refused_naming_it():
+    with pytest.raises(ValueError, match=r"joint 3 \('link3'\) is prismatic"):
+        from_roboticstoolbox(rtb.models.DH.Stanford())
+
+
+def test_toolbox_nan_parameter_names_the_field_and_the_link():
+    robot = rtb.models.DH.Puma560()
+    robot.links[2].a = float("nan")
+    with pytest.raises(ValueError, match=r"DHLink 'link3': field a must be finite"):
+        from_roboticstoolbox(robot)
+
+
+def test_from_roboticstoolbox_refuses_what_is_not_a_dh_robot():
+    with pytest.raises(TypeError, match="robot must be a roboticstoolbox DHRobot, got dict"):
+        from_roboticstoolbox({})
+
+
+# --- pinocchio ----------------------------------------------------------------------------------
+def _pin_terms(model, data, fid, q, qd, ids=None):
+    """pinocchio's D (upper triangle mirrored: pin < 3 filled only that), h, J, J'q', pose."""
+    nv = model.nv
+    h = pin.rnea(model, data, q, qd, np.zeros(nv))
+    M = pin.crba(model, data, q)
+    M = np.triu(M) + np.triu(M, 1).T
+    pin.computeJointJacobians(model, data, q)
+    pin.updateFramePlacements(model, data)
+    J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+    T = data.oMf[fid].homogeneous.copy()
+    pin.forwardKinematics(model, data, q, qd, np.zeros(nv))
+    a = pin.getFrameClassicalAcceleration(
+        model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+    ).vector
+    if ids is not None:
+        M, h, J = M[np.ix_(ids, ids)], h[ids], J[:, ids]
+    return M, h, J, np.array(a), T
+
+
+def _check_against_pinocchio(arm, model, tip, seed, ids=None, count=4):
+    data = model.createData()
+    fid = model.getFrameId(tip)
+    errors = {}
+    for q, qd, _ in _states(arm.n, seed, count):
+        qp, vp = np.zeros(model.nq), np.zeros(model.nv)
+        idx = list(range(arm.n)) if ids is None else ids
+        qp[idx], vp[idx] = q, qd
+        M, h, J, a, T = _pin_terms(model, data, fid, qp, vp, ids)
+        for key, ours, ref in (
+            ("D", arm.inertia(q), M),
+            ("h", arm.h(q, qd), h),
+            ("J", arm.jacobian(q), J),
+            ("jdqd", arm.jdot_qdot(q, qd), a),
+            ("T", arm.fkine(q), T),
+        ):
+            errors[key] = max(errors.get(key, 0.0), _rel(ours, ref))
+    assert max(errors.values()) < RTOL, errors
+    return errors
+
+
+def test_pinocchio_crba_is_full_symmetric_in_this_version():
+    model = pin.buildModelFromUrdf(str(KR16))
+    M = pin.crba(model, model.createData(), np.array([0.1, 0.2, -0.3, 0.4, 0.5, 0.6]))
+    if int(pin.__version__.split(".")[0]) >= 3:
+        np.testing.assert_array_equal(M, M.T)
+
+
+def test_kr16_urdf_matches_pinocchio_rnea_crba_jacobian_acceleration_and_pose():
+    arm = from_urdf(KR16, "tool0")
+    assert arm.n == 6 and arm.has_dynamics and arm.name == "kuka_kr16_2"
+    _check_against_pinocchio(arm, pin.buildModelFromUrdf(str(KR16)), "tool0", seed=16)
+    np.testing.assert_allclose(arm.qlim[0], [-3.22885911619, 3.22885911619])
+
+
+def test_kr16_with_a_tool_matches_pinocchio_with_the_tool_body_appended():
+    inertia = np.array([[0.02, 0.001, 0.0], [0.001, 0.03, 0.002], [0.0, 0.002, 0.01]])
+    tool = Tool(3.0, (0.01, -0.02, 0.08), (0.0, 0.0, 0.2), inertia, rotation=np.eye(3))
+    arm = from_urdf(KR16, "tool0", tool=tool)
+    model = pin.buildModelFromUrdf(str(KR16))
+    tip = model.frames[model.getFrameId("tool0")]
+    body = pin.Inertia(3.0, np.array(tool.com), inertia)
+    model.appendBodyToJoint(tip.parentJoint, body, tip.placement)
+    model.addFrame(
+        pin.Frame(
+            "tcp",
+            tip.parentJoint,
+            tip.placement * pin.SE3(np.eye(3), np.array(tool.tcp)),
+            pin.FrameType.OP_FRAME,
+        )
+    )
+    _check_against_pinocchio(arm, model, "tcp", seed=17)
+
+
+def _synthetic_urdf(path: Path, seed: int) -> list[str]:
+    """A 7-joint URDF with oblique axes, rotated inertial frames, a lumped fixed link,
+    a side branch and a tilted tip; returns the names of the chain's joints."""
+    rng = np.random.default_rng(seed)
+
+    def vec(v):
+        return " ".join(repr(float(x)) for x in v)
+
+    def inertial():
+        A = rng.normal(size=(3, 3))
+        Ic = 0.02 * (A @ A.T) + 0.005 * np.eye(3)
+        return (
+            f'<inertial><origin xyz="{vec(rng.uniform(-0.1, 0.1, 3))}" '
+            f'rpy="{vec(rng.uniform(-1, 1, 3))}"/><mass value="{rng.uniform(0.5, 4):.6f}"/>'
+            f'<inertia ixx="{Ic[0, 0]!r}" iyy="{Ic[1, 1]!r}" izz="{Ic[2, 2]!r}" '
+            f'ixy="{Ic[0, 1]!r}" iyz="{Ic[1, 2]!r}" ixz="{Ic[0, 2]!r}"/></inertial>'
+        )
+
+    def joint(name, parent, child, jtype="revolute", axis=None, extra=""):
+        axis = rng.normal(size=3) if axis is None else np.array(axis, dtype=float)
+        return (
+            f'<joint name="{name}" type="{jtype}"><parent link="{parent}"/>'
+            f'<child link="{child}"/><origin xyz="{vec(rng.uniform(-0.3, 0.3, 3))}" '
+            f'rpy="{vec(rng.uniform(-3, 3, 3))}"/><axis xyz="{vec(axis)}"/>'
+            f'<limit lower="-3" upper="3" effort="1" velocity="1"/>{extra}</joint>'
+        )
+
+    axes = [(0, 0, 1), (0, -1, 0), None, (1, 0, 0), None, (0, 0, -1), None]
+    parts = [f'<link name="base">{inertial()}</link>']
+    names = []
+    for i, axis in enumerate(axes):
+        parts.append(f'<link name="l{i + 1}">{inertial()}</link>')
+        dyn = '<dynamics damping="0.25" friction="0.5"/>' if i == 1 else ""
+        parts.append(
+            joint(f"j{i + 1}", "base" if i == 0 else f"l{i}", f"l{i + 1}", axis=axis, extra=dyn)
+        )
+        names.append(f"j{i + 1}")
+    parts += [
+        f'<link name="cover">{inertial()}</link>',
+        joint("cover_fixed", "l4", "cover", "fixed"),
+        f'<link name="side">{inertial()}</link>',
+        joint("side_joint", "l3", "side"),
+        '<link name="ee"/>',
+        joint("ee_fixed", "l7", "ee", "fixed"),
+    ]
+    path.write_text('<?xml version="1.0"?>\n<robot name="synthetic">' + "".join(parts) + "</robot>")
+    return names
+
+
+def test_synthetic_urdf_with_oblique_axes_branch_and_lumped_link_matches_pinocchio(tmp_path):
+    path = tmp_path / "synthetic.urdf"
+    names = _synthetic_urdf(path, seed=3)
+    arm = from_urdf(path, "ee")
+    assert arm.n == 7 and arm.has_dynamics
+    model = pin.buildModelFromUrdf(str(path))  # with the side joint, held at q = 0
+    ids = [model.idx_vs[model.getJointId(name)] for name in names]
+    _check_against_pinocchio(arm, model, "ee", seed=4, ids=ids)
+    assert arm.joint_friction[1] == JointFriction(coulomb=0.5, viscous=0.25)
+
+
+@pytest.mark.parametrize(
+    "relpath, tip, n",
+    [
+        ("kuka_description/kuka_lbr_iiwa/urdf/lbr_iiwa_14_r820.urdf", "tool0", 7),
+        ("abb_irb140_description/urdf/irb140.urdf", "tool0", 6),
+        ("unimation_puma560_description/urdf/puma560_robot.urdf", "link7", 6),
+    ],
+)
+def test_urdf_without_inertia_loads_for_kinematics_and_refuses_dynamics(relpath, tip, n):
+    path = RTB_XACRO / relpath
+    arm = from_urdf(path, tip)
+    assert arm.n == n and not arm.has_dynamics
+    model = pin.buildModelFromUrdf(str(path))
+    data = model.createData()
+    fid = model.getFrameId(tip)
+    for q, qd, _ in _states(n, seed=n):
+        pin.computeJointJacobians(model, data, q)
+        pin.updateFramePlacements(model, data)
+        J = pin.getFrameJacobian(model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED)
+        assert _rel(arm.fkine(q), data.oMf[fid].homogeneous) < RTOL
+        assert _rel(arm.jacobian(q), J) < RTOL
+        pin.forwardKinematics(model, data, q, qd, np.zeros(n))
+        a = pin.getFrameClassicalAcceleration(
+            model, data, fid, pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
+        ).vector
+        assert _rel(arm.jdot_qdot(q, qd), a) < RTOL
+    with pytest.raises(ValueError, match=r"no inertial data for links '.*dynamics refused"):
+        arm.inertia(np.zeros(n))
+    with pytest.raises(ValueError, match="no inertial data"):
+        arm.unchecked_functions()[0]((0.0,) * n, (0.0,) * n)
+
+
+def _puma_dh() -> SerialArm:
+    coulomb, viscous = puma560.joint_friction6()
+    return SerialArm(
+        puma560.LINKS6,
+        tool=Tool(1.0, (0.0, 0.0, 0.1), (0.0, 0.0, 0.2)),
+        friction=[JointFriction(c, v) for c, v in zip(coulomb, viscous, strict=True)],
+        name="puma 560",
+    )
+
+
+@pytest.mark.parametrize("which", ["puma", "panda"])
+def test_to_urdf_round_trip_gives_the_same_arm(tmp_path, which):
+    arm = _puma_dh() if which == "puma" else from_roboticstoolbox(rtb.models.DH.Panda())
+    path = to_urdf(arm, tmp_path / f"{which}.urdf")
+    back = from_urdf(path, "tcp", armature=arm.armature, gravity=arm.gravity_vector)
+    assert back.n == arm.n and back.joint_friction == arm.joint_friction
+    np.testing.assert_allclose(back.qlim, arm.qlim)
+    for q, qd, _ in _states(arm.n, seed=12):
+        assert _rel(back.inertia(q), arm.inertia(q)) < RTOL
+        assert _rel(back.h(q, qd), arm.h(q, qd)) < RTOL
+        assert _rel(back.jacobian(q), arm.jacobian(q)) < RTOL
+        assert _rel(back.jdot_qdot(q, qd), arm.jdot_qdot(q, qd)) < RTOL
+        assert _rel(back.fkine(q), arm.fkine(q)) < RTOL
+
+
+def test_puma_dh_arm_matches_pinocchio_on_its_urdf(tmp_path):
+    """The standard-DH kernels against pinocchio (armature off: URDF has none)."""
+    arm = SerialArm(
+        puma560.LINKS6, tool=Tool(1.0, (0.0, 0.0, 0.1), (0.0, 0.0, 0.2)), armature=np.zeros(6)
+    )
+    path = to_urdf(arm, tmp_path / "puma.urdf")
+    _check_against_pinocchio(arm, pin.buildModelFromUrdf(str(path)), "tcp", seed=13)
+
+
+# --- URDF errors ----------------------------------------------------------------------------------
+def test_unknown_tip_names_it_and_lists_the_links():
+    with pytest.raises(
+        ValueError,
+        match=r"tip link 'flange' is not a link of kr16_2.urdf; its links are: "
+        r"base_link, link_1, .*tool0",
+    ):
+        from_urdf(KR16, "flange")
+
+
+def test_tip_that_no_joint_moves_is_refused():
+    with pytest.raises(ValueError, match="no joint of kr16_2.urdf moves the tip link 'base'"):
+        from_urdf(KR16, "base")
+
+
+def test_unexpanded_xacro_and_missing_file_are_refused(tmp_path):
+    with pytest.raises(ValueError, match="unexpanded xacro file"):
+        from_urdf(KR16.with_name("kr16_2.xacro"), "tool0")
+    with pytest.raises(FileNotFoundError, match="no URDF file at"):
+        from_urdf(tmp_path / "none.urdf", "tool0")
+
+
+def test_prismatic_urdf_joint_is_refused_naming_it(tmp_path):
+    path = tmp_path / "slide.urdf"
+    path.write_text(
+        '<robot name="slide"><link name="a"/><link name="b"><inertial><mass value="1"/>'
+        '<inertia ixx="1" iyy="1" izz="1" ixy="0" iyz="0" ixz="0"/></inertial></link>'
+        '<joint name="rail" type="prismatic"><parent link="a"/><child link="b"/>'
+        '<axis xyz="1 0 0"/><limit lower="0" upper="1" effort="1" velocity="1"/></joint></robot>'
+    )
+    with pytest.raises(ValueError, match=r"joint 'rail' of slide.urdf is prismatic"):
+        from_urdf(path, "b")
+
+
+def test_missing_pinocchio_is_an_import_error_naming_the_urdf_extra(monkeypatch):
+    monkeypatch.setitem(sys.modules, "pinocchio", None)
+    with pytest.raises(ImportError, match=r"pip install 'fti-analysis\[urdf\]'"):
+        from_urdf(KR16, "tool0")
+
+
+def test_to_urdf_refuses_asymmetric_coulomb_friction(tmp_path):
+    arm = SerialArm([DHLink(a=0.3, m=1.0)], friction=[JointFriction(1.0, 0.1, 2.0)])
+    with pytest.raises(ValueError, match="asymmetric Coulomb friction"):
+        to_urdf(arm, tmp_path / "x.urdf")
+    assert not math.isnan(arm.inertia([0.0])[0, 0])
