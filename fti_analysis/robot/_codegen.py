@@ -574,12 +574,26 @@ def _pre_post(link: DHLink | FrameLink) -> tuple[_Frame, _Frame]:
     return _compose(_compose((twist, shift), turn), flip), flip
 
 
+def _snap(x: float) -> float:
+    """0 and +-1 for values within 1e-15 of them (rounding noise, as in :func:`_cos_sin`)."""
+    for k in (0.0, 1.0, -1.0):
+        if abs(x - k) < 1e-15:
+            return k
+    return float(x) + 0.0
+
+
 def _as_rot(R: np.ndarray) -> _Rot:
-    return tuple(tuple(float(v) + 0.0 for v in row) for row in R)  # type: ignore[return-value]
+    """A rotation as nested tuples, rounding noise snapped (pinocchio's rpy gives 6e-17)."""
+    return tuple(tuple(_snap(v) for v in row) for row in R)  # type: ignore[return-value]
 
 
 def _as_vec(p: np.ndarray) -> _Vec3:
     return tuple(float(v) + 0.0 for v in p)  # type: ignore[return-value]
+
+
+def _as_shift(p: np.ndarray) -> _Vec3:
+    """A translation, sub-femtometre rounding noise (from rotated offsets) set to 0."""
+    return tuple(0.0 if abs(v) < 1e-15 else float(v) + 0.0 for v in p)  # type: ignore[return-value]
 
 
 def _sym(i6: Sequence[float]) -> np.ndarray:
@@ -622,7 +636,7 @@ def build_chain(
         out.append(
             _LinkConst(
                 R=_as_rot(R),
-                p=_as_vec(p),
+                p=_as_shift(p),
                 m=float(m),
                 h=_as_vec(h),
                 inertia=tuple(
@@ -635,7 +649,7 @@ def build_chain(
     flange = posts[-1] if posts[-1] is not None else (np.eye(3), np.zeros(3))
     return _Chain(
         links=tuple(out),
-        flange=(_as_rot(flange[0]), _as_vec(flange[1])),
-        tcp=(_as_rot(np.array(tool.rotation)), _as_vec(np.array(tool.tcp))),
+        flange=(_as_rot(flange[0]), _as_shift(flange[1])),
+        tcp=(_as_rot(np.array(tool.rotation)), _as_shift(np.array(tool.tcp))),
         acc0=_as_vec(-np.asarray(gravity, dtype=float)),
     )
