@@ -420,3 +420,32 @@ def test_asymmetric_coulomb_friction_and_zero_at_rest():
     arm = SerialArm([DHLink(a=0.5, m=1.0)] * 2, friction=[JointFriction(1.0, 0.5, 2.0)] * 2)
     np.testing.assert_array_equal(arm.friction([0.5, -0.5]), [1.25, -2.25])
     np.testing.assert_array_equal(arm.friction([0.0, 0.0]), [0.0, 0.0])
+
+
+@pytest.mark.parametrize("key", list(_ARMS))
+def test_pinocchio_backend_gives_the_generated_kernels_results(key):
+    arm = _ARMS[key]()
+    other = SerialArm(
+        arm.links,
+        tool=arm.tool,
+        friction=arm.joint_friction,
+        armature=arm.armature,
+        gravity=arm.gravity_vector,
+        base=arm.base,
+        backend="pinocchio",
+    )
+    t_a, k_a = arm.unchecked_functions()
+    t_b, k_b = other.unchecked_functions()
+    for q, qd, qdd in _states(arm.n, seed=30, count=3):
+        qt, vt = tuple(q.tolist()), tuple(qd.tolist())
+        for x, y in zip(t_a(qt, vt) + k_a(qt, vt), t_b(qt, vt) + k_b(qt, vt), strict=True):
+            np.testing.assert_allclose(y, x, rtol=1e-12, atol=1e-12 * (1 + np.abs(x).max()))
+        for name in ("gravity", "frames"):
+            np.testing.assert_allclose(getattr(other, name)(q), getattr(arm, name)(q), atol=1e-12)
+        np.testing.assert_allclose(other.coriolis(q, qd), arm.coriolis(q, qd), atol=1e-11)
+        np.testing.assert_allclose(
+            other.inverse_dynamics(q, qd, qdd), arm.inverse_dynamics(q, qd, qdd), atol=1e-11
+        )
+        assert other.energy(q, qd) == pytest.approx(arm.energy(q, qd), rel=1e-12, abs=1e-12)
+    with pytest.raises(ValueError, match="backend must be 'codegen' or 'pinocchio', got 'c'"):
+        SerialArm(arm.links, backend="c")

@@ -11,6 +11,10 @@
   :func:`to_urdf` writes for the PUMA 560 and the Panda;
 * the kinematics-only URDFs of rtb-data (LBR iiwa, IRB 140, PUMA 560) and the errors.
 
+URDF arms are checked with both backends: ``backend="codegen"`` (the converted frame
+links on the generated kernels: the independent check) and ``backend="pinocchio"``
+(the default of :func:`from_urdf`).
+
 D, h, J, J'q' and the pose agree to 1e-9 relative (in practice about 1e-15).  These
 tests need roboticstoolbox and pinocchio (the ``dev`` extra) and fail without them.
 """
@@ -230,17 +234,19 @@ def test_pinocchio_crba_is_full_symmetric_in_this_version():
         np.testing.assert_array_equal(M, M.T)
 
 
-def test_kr16_urdf_matches_pinocchio_rnea_crba_jacobian_acceleration_and_pose():
-    arm = from_urdf(KR16, "tool0")
+@pytest.mark.parametrize("backend", ["codegen", "pinocchio"])
+def test_kr16_urdf_matches_pinocchio_rnea_crba_jacobian_acceleration_and_pose(backend):
+    arm = from_urdf(KR16, "tool0", backend=backend)
     assert arm.n == 6 and arm.has_dynamics and arm.name == "kuka_kr16_2"
     _check_against_pinocchio(arm, pin.buildModelFromUrdf(str(KR16)), "tool0", seed=16)
     np.testing.assert_allclose(arm.qlim[0], [-3.22885911619, 3.22885911619])
 
 
-def test_kr16_with_a_tool_matches_pinocchio_with_the_tool_body_appended():
+@pytest.mark.parametrize("backend", ["codegen", "pinocchio"])
+def test_kr16_with_a_tool_matches_pinocchio_with_the_tool_body_appended(backend):
     inertia = np.array([[0.02, 0.001, 0.0], [0.001, 0.03, 0.002], [0.0, 0.002, 0.01]])
     tool = Tool(3.0, (0.01, -0.02, 0.08), (0.0, 0.0, 0.2), inertia, rotation=np.eye(3))
-    arm = from_urdf(KR16, "tool0", tool=tool)
+    arm = from_urdf(KR16, "tool0", tool=tool, backend=backend)
     model = pin.buildModelFromUrdf(str(KR16))
     tip = model.frames[model.getFrameId("tool0")]
     body = pin.Inertia(3.0, np.array(tool.com), inertia)
@@ -305,10 +311,13 @@ def _synthetic_urdf(path: Path, seed: int) -> list[str]:
     return names
 
 
-def test_synthetic_urdf_with_oblique_axes_branch_and_lumped_link_matches_pinocchio(tmp_path):
+@pytest.mark.parametrize("backend", ["codegen", "pinocchio"])
+def test_synthetic_urdf_with_oblique_axes_branch_and_lumped_link_matches_pinocchio(
+    tmp_path, backend
+):
     path = tmp_path / "synthetic.urdf"
     names = _synthetic_urdf(path, seed=3)
-    arm = from_urdf(path, "ee")
+    arm = from_urdf(path, "ee", backend=backend)
     assert arm.n == 7 and arm.has_dynamics
     model = pin.buildModelFromUrdf(str(path))  # with the side joint, held at q = 0
     ids = [model.idx_vs[model.getJointId(name)] for name in names]
@@ -326,7 +335,7 @@ def test_synthetic_urdf_with_oblique_axes_branch_and_lumped_link_matches_pinocch
 )
 def test_urdf_without_inertia_loads_for_kinematics_and_refuses_dynamics(relpath, tip, n):
     path = RTB_XACRO / relpath
-    arm = from_urdf(path, tip)
+    arm = from_urdf(path, tip, backend="codegen")
     assert arm.n == n and not arm.has_dynamics
     model = pin.buildModelFromUrdf(str(path))
     data = model.createData()
@@ -362,7 +371,9 @@ def _puma_dh() -> SerialArm:
 def test_to_urdf_round_trip_gives_the_same_arm(tmp_path, which):
     arm = _puma_dh() if which == "puma" else from_roboticstoolbox(rtb.models.DH.Panda())
     path = to_urdf(arm, tmp_path / f"{which}.urdf")
-    back = from_urdf(path, "tcp", armature=arm.armature, gravity=arm.gravity_vector)
+    back = from_urdf(
+        path, "tcp", armature=arm.armature, gravity=arm.gravity_vector, backend="codegen"
+    )
     assert back.n == arm.n and back.joint_friction == arm.joint_friction
     np.testing.assert_allclose(back.qlim, arm.qlim)
     for q, qd, _ in _states(arm.n, seed=12):

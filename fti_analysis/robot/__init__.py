@@ -2,12 +2,14 @@
 
 The public names live here; the implementation is in private modules
 (:mod:`~fti_analysis.robot.dh`, :mod:`~fti_analysis.robot.serial`,
-:mod:`~fti_analysis.robot._codegen`, :mod:`~fti_analysis.robot.interop`).
+:mod:`~fti_analysis.robot._codegen`, :mod:`~fti_analysis.robot._pinocchio`,
+:mod:`~fti_analysis.robot.interop`).
 
 * :class:`DHLink` (standard or modified DH), :class:`FrameLink` (general joint
   frames), :class:`Tool`, :class:`JointFriction`: frozen data, checked on creation;
 * :class:`SerialArm`: pose, Jacobian, ``J' q'``, ``D``, ``h``, friction, forward and
-  inverse dynamics, energy, inverse kinematics, and the fast unchecked kernels;
+  inverse dynamics, energy, inverse kinematics, and the fast unchecked kernels
+  (generated straight-line Python, or pinocchio with ``backend="pinocchio"``);
 * :func:`from_roboticstoolbox`, :func:`from_urdf` (through pinocchio, the ``urdf``
   extra) and :func:`to_urdf`.
 

@@ -9,19 +9,24 @@
   :class:`~fti_analysis.robot.FrameLink` objects: each joint's placement (rotation and
   translation) and axis, and each body's inertia as pinocchio merged it (links fixed
   to a body are lumped into it, joints off the chain are locked at zero).  The result
-  is an ordinary :class:`~fti_analysis.robot.SerialArm` with the same generated
-  kernels as a DH arm.
+  is an ordinary :class:`~fti_analysis.robot.SerialArm`, as for a DH arm.
 
-  Why a conversion and not a pinocchio-backed arm: measured in
-  ``benchmarks/bench_robot.py`` (2-core machine, pin 4.1), the generated ``terms`` +
-  ``kin`` of the KUKA KR16-2 take about 16 us a call against about 21 us for
-  pinocchio's ``rnea`` + ``crba`` + ``computeJointJacobians`` + frame Jacobian and
-  acceleration called from Python with the conversions to the same tuples; for the
-  7-dof Panda about 26 us against 23 us.  At equal speed the conversion wins on the
-  rest: pinocchio is needed only while loading, a URDF arm and a DH arm share one
-  code path (the same checks, the same friction, tool and armature handling, the
-  same ``unchecked_functions`` contract), and the results do not depend on a C++
-  build.
+  Why a conversion, and why pinocchio evaluates it by default: measured in
+  ``benchmarks/bench_robot.py`` (2-core x86-64, pin 4.1; the numbers are in
+  ``benchmarks/results/bench_robot.txt``), the generated ``terms`` + ``kin`` take
+  about 10 us a call for the 6-joint KR16-2 and 27 us for the 7-joint Panda;
+  pinocchio's own ``rnea`` + ``crba`` + ``computeJointJacobians`` called from Python
+  take 2.3 us, 5 us with the frame Jacobian and classical acceleration that ``kin``
+  also returns, and 8-9 us behind SerialArm's contract (tuples in and out).  So
+  pinocchio is the faster evaluator from about six joints on (1.3x at 6, 3x at 7) and
+  :func:`from_urdf` uses it by default (``backend="pinocchio"``).  The conversion
+  stays all the same: the URDF becomes :class:`~fti_analysis.robot.FrameLink` objects
+  in an ordinary :class:`~fti_analysis.robot.SerialArm`, so the checks, the friction,
+  tool and armature handling, ``ikine`` and the ``unchecked_functions`` contract are
+  those of every arm whichever backend evaluates; ``backend="codegen"`` runs the
+  same arm on the generated kernels (no pinocchio at run time, and the independent
+  check of pinocchio in the tests); and any SerialArm, from a DH table or a toolbox
+  model, can take ``backend="pinocchio"`` too.
 * :func:`to_urdf` writes a :class:`~fti_analysis.robot.SerialArm` as a URDF (frames
   ``i'``, joint axes along z, the tool lumped into the last link, the flange and the
   TCP as fixed child links); :func:`from_urdf` reads it back.
@@ -46,6 +51,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from ._pinocchio import import_pinocchio
 from .dh import DHLink, FrameLink, JointFriction, Tool
 from .serial import GRAVITY, SerialArm
 
@@ -53,7 +59,7 @@ __all__ = ["from_roboticstoolbox", "from_urdf", "to_urdf"]
 
 
 # --- roboticstoolbox ---------------------------------------------------------------
-def from_roboticstoolbox(robot: Any) -> SerialArm:
+def from_roboticstoolbox(robot: Any, *, backend: str = "codegen") -> SerialArm:
     """A :class:`SerialArm` from a roboticstoolbox ``DHRobot``.
 
     Parameters
@@ -65,6 +71,8 @@ def from_roboticstoolbox(robot: Any) -> SerialArm:
         and ``Tc = (Tc+, Tc-)`` (Coulomb, at the motor) reflected through ``|G|`` as the
         toolbox's ``Link.friction`` does; ``robot.gravity``, ``robot.base`` and
         ``robot.tool`` (the TCP frame).
+    backend : {"codegen", "pinocchio"}, optional
+        Who evaluates the kernels (see :class:`SerialArm`); default the generated code.
 
     Returns
     -------
@@ -134,21 +142,11 @@ def from_roboticstoolbox(robot: Any) -> SerialArm:
         gravity=np.asarray(robot.gravity, dtype=float),
         base=None if np.array_equal(base_T, np.eye(4)) else base_T,
         name=str(robot.name),
+        backend=backend,
     )
 
 
 # --- URDF in ---------------------------------------------------------------------------
-def _import_pinocchio() -> Any:
-    try:
-        import pinocchio
-    except ImportError as exc:  # pragma: no cover - exercised only without pin
-        raise ImportError(
-            "from_urdf needs pinocchio: install the 'urdf' extra, "
-            "pip install 'fti-analysis[urdf]' (the PyPI package 'pin')"
-        ) from exc
-    return pinocchio
-
-
 def _urdf_structure(path: Path) -> tuple[ET.Element, dict[str, bool], dict[str, ET.Element]]:
     """The parsed URDF, whether each link has ``<inertial>``, and the joints by name."""
     text = path.read_text()
@@ -205,6 +203,7 @@ def from_urdf(
     gravity: ArrayLike = GRAVITY,
     base: ArrayLike | None = None,
     name: str | None = None,
+    backend: str = "pinocchio",
 ) -> SerialArm:
     """A :class:`SerialArm` for the chain from a URDF's root link to the link ``tip``.
 
@@ -229,6 +228,9 @@ def from_urdf(
         Pose of the root link in the world frame; default identity.
     name : str, optional
         Default the URDF's robot name.
+    backend : {"pinocchio", "codegen"}, optional
+        Who evaluates the converted arm's kernels: pinocchio (default: it is loaded
+        anyway, and faster from about six joints on) or the generated code.
 
     Returns
     -------
@@ -256,7 +258,7 @@ def from_urdf(
     >>> arm.name, arm.n, arm.fkine([0.0] * 6)[:3, 3].round(3)
     ('kuka_kr16_2', 6, array([1.768, 0.   , 0.64 ]))
     """
-    pinocchio = _import_pinocchio()
+    pinocchio = import_pinocchio("from_urdf")
     path = Path(os.fspath(path))
     if not path.is_file():
         raise FileNotFoundError(f"no URDF file at {str(path)!r}")
@@ -355,6 +357,7 @@ def from_urdf(
         gravity=gravity,
         base=base,
         name=str(model.name) if name is None else name,
+        backend=backend,
     )
 
 

@@ -106,6 +106,12 @@ class SerialArm:
         Pose of the robot's base in the world frame; default identity.
     name : str, optional
         A label.
+    backend : {"codegen", "pinocchio"}, optional
+        Who evaluates the kernels: ``"codegen"`` (default), straight-line Python
+        generated for this arm (no dependency; for the PUMA 560 the arithmetic of
+        :class:`fti_analysis.arm6.Arm6`), or ``"pinocchio"``, a pinocchio model built
+        from the same constants (the ``urdf`` extra; faster from about six joints on,
+        see ``benchmarks/results/bench_robot.txt``).  Both have the same contracts.
 
     Attributes
     ----------
@@ -116,6 +122,8 @@ class SerialArm:
     joint_friction : tuple of JointFriction
     armature, gravity_vector, qlim : numpy.ndarray
         Read-only; ``qlim`` has shape (n, 2), rad (infinite where unlimited).
+    backend : str
+        As given.
     has_dynamics : bool
         False when some link has no inertial data (a URDF without ``<inertial>``):
         the kinematics work, the dynamics raise ValueError naming those links.
@@ -151,6 +159,7 @@ class SerialArm:
         gravity: ArrayLike = GRAVITY,
         base: ArrayLike | None = None,
         name: str = "",
+        backend: str = "codegen",
     ) -> None:
         if isinstance(links, DHLink | FrameLink) or not isinstance(links, Sequence):
             raise TypeError(f"links must be a sequence of DHLink or FrameLink, got {links!r}")
@@ -203,7 +212,15 @@ class SerialArm:
         )
         self.has_dynamics = not self._no_inertia
         self._chain = build_chain(links, tool, self.armature, self.gravity_vector, self.base)
-        self._f = compile_chain(self._chain)
+        if backend == "codegen":
+            self._f = compile_chain(self._chain)
+        elif backend == "pinocchio":
+            from ._pinocchio import pinocchio_functions
+
+            self._f = pinocchio_functions(self._chain)
+        else:
+            raise ValueError(f"backend must be 'codegen' or 'pinocchio', got {backend!r}")
+        self.backend = backend
 
     def __repr__(self) -> str:
         label = f"{self.name!r}, " if self.name else ""
@@ -214,7 +231,7 @@ class SerialArm:
 
     @property
     def source(self) -> str:
-        """The generated Python source of the kernels (for inspection)."""
+        """The generated Python source of the kernels (for inspection; codegen backend)."""
         return self._f["source"]  # type: ignore[return-value]
 
     def _require_dynamics(self) -> None:
