@@ -215,6 +215,7 @@ def _check_against_pinocchio(arm, model, tip, seed, ids=None, count=4):
         idx = list(range(arm.n)) if ids is None else ids
         qp[idx], vp[idx] = q, qd
         M, h, J, a, T = _pin_terms(model, data, fid, qp, vp, ids)
+        assert np.all(np.diag(M) > 0.0) and np.any(h), "a reference without dynamics"
         for key, ours, ref in (
             ("D", arm.inertia(q), M),
             ("h", arm.h(q, qd), h),
@@ -276,8 +277,9 @@ def _synthetic_urdf(path: Path, seed: int) -> list[str]:
         return (
             f'<inertial><origin xyz="{vec(rng.uniform(-0.1, 0.1, 3))}" '
             f'rpy="{vec(rng.uniform(-1, 1, 3))}"/><mass value="{rng.uniform(0.5, 4):.6f}"/>'
-            f'<inertia ixx="{Ic[0, 0]!r}" iyy="{Ic[1, 1]!r}" izz="{Ic[2, 2]!r}" '
-            f'ixy="{Ic[0, 1]!r}" iyz="{Ic[1, 2]!r}" ixz="{Ic[0, 2]!r}"/></inertial>'
+            f'<inertia ixx="{float(Ic[0, 0])!r}" iyy="{float(Ic[1, 1])!r}" '
+            f'izz="{float(Ic[2, 2])!r}" ixy="{float(Ic[0, 1])!r}" iyz="{float(Ic[1, 2])!r}" '
+            f'ixz="{float(Ic[0, 2])!r}"/></inertial>'
         )
 
     def joint(name, parent, child, jtype="revolute", axis=None, extra=""):
