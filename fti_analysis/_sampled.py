@@ -41,6 +41,29 @@ ETA_ZERO_TOL = 1e-12
 #: as zero: a pole on z = -1 up to rounding, i.e. marginal, not stable.
 MARGINAL_RTOL = 1e-12
 
+#: The range of β = bλ/m (``BETA_RANGE``) and of κ = k_e λ²/m (``KAPPA_RANGE``) on
+#: which the closed forms here are accurate; :mod:`fti_analysis.stability` refuses
+#: groups outside it.  Measured against an independent 80-digit mpmath evaluation of
+#: the same loop (Φ = e^A from its eigenvalues, Γ = (I - Φ) e1, the characteristic
+#: cubic's roots by ``mpmath.polyroots``, η* by bisection of their largest modulus) on
+#: a half-decade grid β in [1e-10, 1e10] x κ in [1e-20, 1e10], at 600 log-uniform
+#: random points of the box and its corners (both models), and at 400 more in its
+#: least accurate corner β in [1e-8, 1e-6], κ in [1e-3, 1e8].  Inside the box: η*
+#: within 3.4e-8 relative (worst at β ~ 1e-8 with κ >~ 1, a lightly damped loop; the
+#: error grows like ~4e-16/β), poles and spectral radius within 1.6e-8 of max(1, |z|)
+#: (worst where two poles meet near z = 1: the sqrt(eps) sensitivity of a double
+#: eigenvalue).  Outside it: η* loses accuracy below β = 1e-8 (1e-6 at β = 1e-10),
+#: and η* ≈ β falls under ETA_ZERO_TOL at β ~ 1e-12 and reads 0.0; above β ~ 1e15 η*
+#: is 0.0 or 1.0 at random (the limit is ≈ 1), and near 1e300 the matrices hold inf
+#: and NaN (the upper limit 1e8 keeps a wide margin: η* is still right to 1e-14 at
+#: 1e15); below κ = 1e-12, Φ = I + O(κ) loses κ to rounding and the pole and radius
+#: errors reach 2e-6 at κ = 1e-16 (η* itself, from Φ - I, holds to κ ~ 1e-100);
+#: above κ = 1e8 the phase √κ per sample carries an error ~1e-16 √κ and η* errors
+#: pass 1e-8 at small β.  For scale: the test suite uses β >= 7e-8, κ >= 6e-12; the
+#: paper's points have β ~ 0.1-10, κ ~ 0.05-10.
+BETA_RANGE = (1e-8, 1e8)
+KAPPA_RANGE = (1e-12, 1e8)
+
 # Eigenvalues s1, s2 count as close when |s1 - s2| <= 2 _CLOSE max(1, β/2); the
 # Taylor series of the divided difference then converges like _CLOSE^(2k).
 _CLOSE = 0.25

@@ -12,7 +12,13 @@ none of which uses the Taylor step e^{-λs} ≈ 1 - λs of (29):
 
 The poles of both discrete models depend only on η and the dimensionless groups
 β = bλ/m and κ = k_e λ²/m (time measured in samples), hence
-:func:`stability_chart` over (β, κ).
+:func:`stability_chart` over (β, κ).  The closed forms are accurate for β in
+:data:`BETA_RANGE` and κ in :data:`KAPPA_RANGE` (1e-8 <= β <= 1e8,
+1e-12 <= κ <= 1e8, measured against 80-digit arithmetic, see ``_sampled``); the
+functions of the discrete models (and :func:`stable_periods` at the ends of its λ
+range) raise ValueError outside them, naming the group and the parameters, and
+:func:`quasipolynomial_roots` outside the narrower :data:`QP_BETA_RANGE`,
+:data:`QP_KAPPA_RANGE`.
 """
 
 from __future__ import annotations
@@ -29,6 +35,10 @@ from ._validation import as_count, as_finite, as_nonnegative, as_positive, scala
 __all__ = [
     "taylor_eta_bound",
     "MODELS",
+    "BETA_RANGE",
+    "KAPPA_RANGE",
+    "QP_BETA_RANGE",
+    "QP_KAPPA_RANGE",
     "ZETA_OSCILLATORY",
     "closed_loop_poles",
     "spectral_radius",
@@ -46,6 +56,23 @@ __all__ = [
 
 #: The discrete-time models of the loop: see the module docstring.
 MODELS = _sampled.MODELS
+
+#: Accepted range of β = bλ/m: the closed forms are accurate on it (η* to 3.4e-8
+#: relative, poles to 1.6e-8) -- how it was measured is in ``_sampled.BETA_RANGE``.
+BETA_RANGE = _sampled.BETA_RANGE
+#: Accepted range of κ = k_e λ²/m, measured as :data:`BETA_RANGE`.
+KAPPA_RANGE = _sampled.KAPPA_RANGE
+
+#: :func:`quasipolynomial_roots` accepts β and κ in these narrower ranges, set by its
+#: cost: the contour and the fallback Newton grid grow with the strip width
+#: ≈ β + sqrt(κη) (samples⁻¹).  Measured on a decade grid β in [1e-8, 1e4] x κ in
+#: [1e-12, 1e8] x η in {0, 1e-8, 1e-3, 0.3, 1, 3}, default band: every call inside
+#: returns (or raises RuntimeError) within 25 s on one core, most within 0.1 s
+#: (the slow ones have κη >~ 1e5);
+#: β = 1e4 takes > 30 s where the fallback grid is needed, and at β = 1e8 the contour
+#: alone would need ~1e9 points (> 10 GB); κ = 1e7 with η >= 1 takes > 30 s.
+QP_BETA_RANGE = (BETA_RANGE[0], 1e3)
+QP_KAPPA_RANGE = (KAPPA_RANGE[0], 1e6)
 
 #: A stable loop counts as "oscillatory" when one of its poles, mapped to s = ln(z)/λ,
 #: has a damping ratio ζ = -Re s/|s| below this: ζ = 0.2 is a step-response
@@ -120,12 +147,58 @@ def _check_model(model: str) -> str:
     return model
 
 
-def _groups(m: ArrayLike, b: ArrayLike, ke: ArrayLike, lam: ArrayLike):
+def _check_groups(
+    beta: np.ndarray,
+    kappa: np.ndarray,
+    where: str = "",
+    ranges: tuple = (
+        BETA_RANGE,
+        KAPPA_RANGE,
+        "BETA_RANGE, KAPPA_RANGE",
+        "the range where the closed forms are accurate",
+    ),
+    **params,
+) -> None:
+    """Raise ValueError unless every β and κ is in its range (default BETA_RANGE, KAPPA_RANGE).
+
+    ``params`` are the physical inputs m, b, ke, lam (broadcastable to the groups'
+    shape): the message names the group(s) out of range and gives β, κ and the
+    parameters at the first such entry; ``where`` is appended to it.  ``ranges`` is
+    (β range, κ range, the names of the constants that hold them, what they are).
+    """
+    (b_lo, b_hi), (k_lo, k_hi), label, reason = ranges
+    bad_b = ~((beta >= b_lo) & (beta <= b_hi))
+    bad_k = ~((kappa >= k_lo) & (kappa <= k_hi))
+    shape = np.broadcast_shapes(bad_b.shape, bad_k.shape)
+    bad_b, bad_k = np.broadcast_to(bad_b, shape), np.broadcast_to(bad_k, shape)
+    bad = bad_b | bad_k
+    if not np.any(bad):
+        return
+    i = np.unravel_index(int(np.argmax(bad)), shape)
+    names = [n for n, flag in (("beta", bad_b[i]), ("kappa", bad_k[i])) if flag]
+    vals = ", ".join(
+        f"{p}={float(np.broadcast_to(params[p], shape)[i])!r}" for p in ("m", "b", "ke", "lam")
+    )
+    raise ValueError(
+        f"{' and '.join(names)} outside {reason} "
+        f"({b_lo:g} <= beta <= {b_hi:g}, {k_lo:g} <= kappa <= {k_hi:g}: {label}): "
+        f"beta = b*lam/m = {float(np.broadcast_to(beta, shape)[i]):.6g}, "
+        f"kappa = ke*lam**2/m = {float(np.broadcast_to(kappa, shape)[i]):.6g} "
+        f"at {vals}{where}"
+    )
+
+
+def _groups(m: ArrayLike, b: ArrayLike, ke: ArrayLike, lam: ArrayLike, ranges=None):
+    """β = bλ/m and κ = k_e λ²/m from validated inputs, checked against their ranges."""
     m_ = as_positive("m", m)
     b_ = as_positive("b", b)
     ke_ = as_positive("ke", ke)
     lam_ = as_positive("lam", lam)
-    return b_ * lam_ / m_, ke_ * lam_ * lam_ / m_
+    with np.errstate(over="ignore", under="ignore"):  # inf or 0 fail the range check
+        beta, kappa = b_ * lam_ / m_, ke_ * lam_ * lam_ / m_
+    extra = {} if ranges is None else {"ranges": ranges}
+    _check_groups(beta, kappa, m=m_, b=b_, ke=ke_, lam=lam_, **extra)
+    return beta, kappa
 
 
 def closed_loop_poles(
@@ -167,8 +240,11 @@ def closed_loop_poles(
     Raises
     ------
     ValueError
-        If a parameter is out of range or NaN (the message names it), or the model
-        is unknown.
+        If a parameter is out of range or NaN (the message names it), β = bλ/m is
+        outside :data:`BETA_RANGE` or κ = k_e λ²/m outside :data:`KAPPA_RANGE` (the
+        message names beta or kappa and m, b, ke, lam), or the model is unknown.
+    TypeError
+        If a parameter is not a real number (complex included).
 
     Examples
     --------
@@ -258,7 +334,11 @@ def exact_eta_bound(
     Raises
     ------
     ValueError
-        If m, b, ke or lam is not finite and positive, or the model is unknown.
+        If m, b, ke or lam is not finite and positive, β = bλ/m is outside
+        :data:`BETA_RANGE` or κ = k_e λ²/m outside :data:`KAPPA_RANGE` (the message
+        names beta or kappa and m, b, ke, lam), or the model is unknown.
+    TypeError
+        If a parameter is not a real number (complex included).
 
     Examples
     --------
@@ -304,9 +384,9 @@ def stability_chart(beta: ArrayLike, kappa: ArrayLike, model: str = "sampled") -
     Parameters
     ----------
     beta : array_like
-        1-D values of β, > 0.
+        1-D values of β, in :data:`BETA_RANGE` ([1e-8, 1e8]).
     kappa : array_like
-        1-D values of κ, > 0.
+        1-D values of κ, in :data:`KAPPA_RANGE` ([1e-12, 1e8]).
     model : {"sampled", "digital"}
         Which discrete model.
 
@@ -318,8 +398,8 @@ def stability_chart(beta: ArrayLike, kappa: ArrayLike, model: str = "sampled") -
     Raises
     ------
     ValueError
-        If beta or kappa holds a non-positive or NaN value, is not 1-D, or the model
-        is unknown.
+        If beta or kappa holds a value outside :data:`BETA_RANGE` / :data:`KAPPA_RANGE`
+        (non-positive and NaN included), is not 1-D, or the model is unknown.
 
     Examples
     --------
@@ -332,9 +412,15 @@ def stability_chart(beta: ArrayLike, kappa: ArrayLike, model: str = "sampled") -
     _check_model(model)
     beta_ = as_positive("beta", beta)
     kappa_ = as_positive("kappa", kappa)
-    for name, arr in (("beta", beta_), ("kappa", kappa_)):
+    for name, arr, (lo, hi) in (("beta", beta_, BETA_RANGE), ("kappa", kappa_, KAPPA_RANGE)):
         if arr.ndim != 1:
             raise ValueError(f"{name} must be one-dimensional, got shape {arr.shape}")
+        bad = (arr < lo) | (arr > hi)
+        if np.any(bad):
+            raise ValueError(
+                f"{name} must be within [{lo:g}, {hi:g}] (BETA_RANGE/KAPPA_RANGE: where "
+                f"the closed forms are accurate), got {float(arr[np.argmax(bad)])!r}"
+            )
     eta = _sampled.eta_bound_groups(beta_[None, :], kappa_[:, None], model)
     return StabilityChart(
         beta=beta_, kappa=kappa_, eta_star=eta, taylor=beta_ / (beta_ + 1.0), model=model
@@ -523,7 +609,8 @@ def stable_periods(
     model : {"sampled", "digital"}
         Which discrete model; default "digital".
     lam_range : (float, float)
-        Search range (lo, hi) of λ in seconds: finite, positive, lo < hi.
+        Search range (lo, hi) of λ in seconds: finite, positive, lo < hi, with β and κ
+        in :data:`BETA_RANGE`, :data:`KAPPA_RANGE` at both ends.
     num : int
         Grid points, an integer >= 3; intervals narrower than the grid spacing may be
         missed.
@@ -537,7 +624,9 @@ def stable_periods(
     ------
     ValueError
         If a parameter is out of range or NaN, lam_range is not a pair (lo, hi) of
-        positive finite numbers with lo < hi, or the model is unknown.
+        positive finite numbers with lo < hi, β = bλ/m or κ = k_e λ²/m at an end of
+        lam_range is outside :data:`BETA_RANGE` / :data:`KAPPA_RANGE` (the message
+        names them), or the model is unknown.
 
     Examples
     --------
@@ -556,6 +645,18 @@ def stable_periods(
     lo, hi = (float(v) for v in rng)
     if not lo < hi:
         raise ValueError(f"lam_range must be increasing, got {lam_range!r}")
+    # β and κ grow with λ: both ends of the range in BETA_RANGE/KAPPA_RANGE cover the grid
+    ends = np.array([lo, hi])[:, None]
+    with np.errstate(over="ignore", under="ignore"):
+        _check_groups(
+            b_ * ends / m_,
+            ke_ * ends * ends / m_,
+            where=f" (an end of lam_range={lam_range!r})",
+            m=m_,
+            b=b_,
+            ke=ke_,
+            lam=ends,
+        )
 
     def stable(lam):
         lam = np.asarray(lam, float)[..., None]
@@ -689,9 +790,16 @@ def quasipolynomial_roots(
     Raises
     ------
     ValueError
-        If a parameter is out of range or NaN (the message names it).
+        If a parameter is out of range or NaN (the message names it), or β = bλ/m
+        is outside :data:`QP_BETA_RANGE` or κ = k_e λ²/m outside
+        :data:`QP_KAPPA_RANGE` (the message names beta or kappa and m, b, ke, lam).
+    TypeError
+        If a parameter is not a real number (complex included).
     RuntimeError
-        If the roots found do not match the certified count (not expected).
+        If the roots found do not match the certified count: Newton's method missed
+        one, or two roots closer than ``_quasipoly.DEDUP_RTOL`` were merged (seen
+        for κ/β below ~1e-8 at η ≈ 0, where the root -κ/β of P meets the chain
+        root 0, and at isolated points such as β = 100, κ = 1e6, η = 1).
 
     Examples
     --------
@@ -707,7 +815,13 @@ def quasipolynomial_roots(
     ke_ = float(as_positive("ke", ke))
     lam_ = float(as_positive("lam", lam))
     band_ = 10 * 2 * np.pi / lam_ if band is None else float(as_positive("band", band))
-    beta, kappa = b_ * lam_ / m_, ke_ * lam_ * lam_ / m_
+    qp_ranges = (
+        QP_BETA_RANGE,
+        QP_KAPPA_RANGE,
+        "QP_BETA_RANGE, QP_KAPPA_RANGE",
+        "the range that quasipolynomial_roots handles in seconds",
+    )
+    beta, kappa = (float(v) for v in _groups(m_, b_, ke_, lam_, qp_ranges))
     rs = _quasipoly.find_roots(beta, kappa, eta_, band_ * lam_)
     # Real parts below rounding (|Re| < 1e-12 |s|, dimensionless) are exactly zero: at
     # eta = 0 the chain roots sit on the imaginary axis and their computed real parts
@@ -755,7 +869,8 @@ def chain_root_estimate(
     Raises
     ------
     ValueError
-        If a parameter is out of range or NaN, or n holds 0 or a non-integer.
+        If a parameter is out of range or NaN (β and κ as in
+        :func:`closed_loop_poles`), or n holds 0 or a non-integer.
 
     Examples
     --------

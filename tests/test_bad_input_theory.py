@@ -2,24 +2,37 @@
 
 Each case was a reproducer: a hang, a wrong number, NaN, a generic crash or a complex
 value silently cut to its real part.  Numbers are checked against an independent
-computation (exact rationals, python-control's c2d, the robot loop's own eigenvalues).
+computation (exact rationals, 60-digit mpmath, python-control's c2d, the robot loop's
+own eigenvalues).
 """
 
 import math
+import re
 import time
 import warnings
 from fractions import Fraction
 
+import mpmath as mp
 import numpy as np
 import pytest
 import sympy as sp
 
+from fti_analysis import _sampled
 from fti_analysis import closed_loop as cl
 from fti_analysis.routh import routh_array, routh_conditions, routh_count, routh_table
 from fti_analysis.stability import (
+    BETA_RANGE,
+    KAPPA_RANGE,
+    QP_BETA_RANGE,
+    QP_KAPPA_RANGE,
+    chain_root_estimate,
     closed_loop_poles,
     exact_eta_bound,
+    loop_transfer,
+    quasipolynomial_roots,
     spectral_radius,
+    stability_chart,
+    stability_verdict,
     stable_periods,
     taylor_eta_bound,
 )
@@ -258,3 +271,228 @@ def test_stable_periods_rejects_a_decreasing_lam_range():
         stable_periods(0.2, 1.0, 600.0, 40_000.0, lam_range=(2e-3, 1e-4))
     sp_ = stable_periods(0.2, 1.0, 600.0, 40_000.0, lam_range=np.array([1e-4, 2e-3]))
     assert sp_.largest == pytest.approx(2e-3)
+
+
+# --------------------------------------------------------------------------- beta, kappa range
+#
+# β = bλ/m and κ = k_e λ²/m must lie in BETA_RANGE x KAPPA_RANGE ([1e-8, 1e8] x
+# [1e-12, 1e8]).  Was: exact_eta_bound(1e-16, 600, 4e4, 0.005) = 0.0, spectral_radius
+# 5.0, at m = 1e-15 about 1.0 and 0.926 with no warning, at m = 1e-300 a LinAlgError
+# or an OverflowError.  The reference just inside the range is a 60-digit mpmath
+# evaluation (Φ = e^A from its eigenvalues, the cubic's roots by polyroots): the
+# python-control c2d reference itself fails at the corners (its expm of a stiff A
+# at β = 1e8, its absolute 1e-12 bisection at η* = 1e-8).
+
+M, LAM = 2.0, 0.004
+
+
+def _physical(beta, kappa):
+    return M, beta * M / LAM, kappa * M / LAM**2, LAM
+
+
+def _mp_plant(beta, kappa, model):
+    """Φ and Γ of the one-sample map in mpmath (beta, kappa: the floats actually used)."""
+    b, k = mp.mpf(beta), mp.mpf(kappa)
+    if model == "digital":  # V = -κ y - β y' + κ u held, y'' = V
+        return [[1 - k / 2, 1 - b / 2], [-k, 1 - b]], [k / 2, k]
+    mu = b / 2
+    x = mp.sqrt(mp.mpc(mu * mu - k))
+    s1 = -k / (mu + x) if mu * mu > k else -mu + x  # the slow root, without cancellation
+    s2 = -mu - x
+    e1, e2 = mp.exp(s1), mp.exp(s2)
+    A = [[0, 1], [-k, -b]]
+    # e^A = (e^{s1} (A - s2 I) - e^{s2} (A - s1 I)) / (s1 - s2)  (distinct eigenvalues)
+    phi = [
+        [
+            mp.re((e1 * (A[i][j] - s2 * (i == j)) - e2 * (A[i][j] - s1 * (i == j))) / (s1 - s2))
+            for j in range(2)
+        ]
+        for i in range(2)
+    ]
+    return phi, [1 - phi[0][0], -phi[1][0]]
+
+
+def _mp_roots(eta, beta, kappa, model):
+    """The poles in mpmath: roots of det(zI - M) = (z - 1) D(z) + η N(z)."""
+    (p11, p12), (p21, p22) = (phi := _mp_plant(beta, kappa, model))[0]
+    g1, g2 = phi[1]
+    eta = mp.mpf(eta)
+    tr, det = p11 + p22, p11 * p22 - p12 * p21
+    coeffs = [1, -(tr + 1), det + tr + eta * g1, -det + eta * (p12 * g2 - p22 * g1)]
+    return mp.polyroots(coeffs, maxsteps=400, extraprec=300)
+
+
+def _mp_poles(eta, beta, kappa, model):
+    return np.array([complex(z) for z in _mp_roots(eta, beta, kappa, model)])
+
+
+def _mp_rho(eta, beta, kappa, model):
+    """Spectral radius in mpmath (not rounded to a float: it may be 1 - 1e-20)."""
+    return max(abs(z) for z in _mp_roots(eta, beta, kappa, model))
+
+
+def _mp_eta_star(guess, beta, kappa, model, rtol=1e-10):
+    """η* from the mpmath poles: stable below guess, then bisection of a bracket round it."""
+    for frac in (1e-6, 0.3, 0.9, 0.999):
+        assert _mp_rho(frac * guess, beta, kappa, model) < 1.0
+    lo, hi = guess * (1 - 1e-5), guess * (1 + 1e-5)
+    assert _mp_rho(lo, beta, kappa, model) < 1.0 <= _mp_rho(hi, beta, kappa, model)
+    while hi - lo > rtol * hi:
+        mid = 0.5 * (lo + hi)
+        lo, hi = (mid, hi) if _mp_rho(mid, beta, kappa, model) < 1.0 else (lo, mid)
+    return 0.5 * (lo + hi)
+
+
+CORNERS = [(bt, kp) for bt in (1.0001e-8, 0.9999e8) for kp in (1.0001e-12, 0.9999e8)]
+
+
+@pytest.mark.parametrize("model", ["sampled", "digital"])
+@pytest.mark.parametrize(("beta", "kappa"), CORNERS + [(1.0001e-8, 1.0), (0.9999e8, 1.0)])
+def test_groups_just_inside_the_range_match_an_80_digit_reference(beta, kappa, model):
+    m, b, ke, lam = _physical(beta, kappa)
+    bt, kp = b * lam / m, ke * lam * lam / m  # the groups as stability computes them
+    with mp.workdps(60):
+        star = exact_eta_bound(m, b, ke, lam, model)
+        if star > 0.0:
+            assert star == pytest.approx(_mp_eta_star(star, bt, kp, model), rel=1e-6)
+            etas = (0.5 * star, 0.999 * star)
+        else:  # digital: β > 2, or κ > 2β, is unstable for every η
+            assert model == "digital" and (beta > 2 or kappa > 2 * beta)
+            assert all(_mp_rho(e, bt, kp, model) > 1.0 for e in (1e-6, 0.01, 0.5, 1.0, 2.0))
+            etas = (0.3,)
+        for eta in etas:
+            z = closed_loop_poles(eta, m, b, ke, lam, model)
+            ref = _mp_poles(eta, bt, kp, model)
+            scale = max(1.0, float(np.max(np.abs(ref))))
+            assert np.max(np.min(np.abs(z[:, None] - ref[None, :]), axis=1)) < 1e-7 * scale
+            rho = spectral_radius(eta, m, b, ke, lam, model)
+            assert rho == pytest.approx(float(np.max(np.abs(ref))), abs=1e-7 * scale)
+
+
+def test_small_inertia_just_inside_the_range_matches_the_references():
+    # m = 3.0001e-8: beta = 0.99997e8, kappa = 3.3332e7 (the issue's loop, m near the
+    # limit); the naive c2d bound is wrong here (0.0: expm of a stiff A), mpmath is not
+    m, b, ke, lam = 3.0001e-8, 600.0, 40_000.0, 0.005
+    star = exact_eta_bound(m, b, ke, lam)
+    with mp.workdps(60):
+        ref = _mp_eta_star(star, b * lam / m, ke * lam * lam / m, "sampled")
+    assert star == pytest.approx(ref, rel=1e-6)
+    assert star == pytest.approx(1 - 1 / 3 * m / (b * lam), rel=1e-6)  # -> 1 as beta -> inf
+    # where the naive reference is accurate, inside the range
+    for beta, kappa in [(1.0001e-8, 0.9999e8), (0.9999e8, 0.9999e8), (1e4, 1.0), (1e-3, 1e6)]:
+        p = _physical(beta, kappa)
+        assert exact_eta_bound(*p) == pytest.approx(
+            _sampled.naive_eta_bound(*p, "sampled"), rel=1e-6
+        )
+
+
+def _message(beta, kappa, m, b, ke, lam):
+    names = " and ".join(
+        n
+        for n, v, (lo, hi) in (("beta", beta, BETA_RANGE), ("kappa", kappa, KAPPA_RANGE))
+        if not lo <= v <= hi
+    )
+    vals = f"at m={float(m)!r}, b={float(b)!r}, ke={float(ke)!r}, lam={float(lam)!r}"
+    return rf"^{names} outside the range .*beta = b\*lam/m = .*kappa = .*{re.escape(vals)}$"
+
+
+@pytest.mark.parametrize(
+    ("beta", "kappa"),
+    [(0.99e-8, 1.0), (1.01e8, 1.0), (1.0, 0.99e-12), (1.0, 1.01e8), (1e-9, 1e-13), (1e20, 1e20)],
+)
+def test_groups_just_outside_the_range_raise_naming_them_and_the_parameters(beta, kappa):
+    m, b, ke, lam = _physical(beta, kappa)
+    msg = _message(b * lam / m, ke * lam * lam / m, m, b, ke, lam)
+    for call in (
+        lambda: exact_eta_bound(m, b, ke, lam),
+        lambda: exact_eta_bound(m, b, ke, lam, "digital"),
+        lambda: closed_loop_poles(0.2, m, b, ke, lam),
+        lambda: spectral_radius(0.2, m, b, ke, lam),
+        lambda: stability_verdict(0.2, m, b, ke, lam),
+        lambda: stability_verdict(0.2, m, b, [ke, ke], lam),
+        lambda: loop_transfer(m, b, ke, lam),
+        lambda: chain_root_estimate(1, 0.2, m, b, ke, lam),
+        lambda: quasipolynomial_roots(0.2, m, b, ke, lam),
+    ):
+        with pytest.raises(ValueError, match=msg if beta < 1e3 else "beta"):
+            call()
+
+
+@pytest.mark.parametrize("m", [1e-16, 1e-15, 2.9999e-8, 1e-300, 1e-310])
+def test_tiny_inertia_raises_instead_of_a_wrong_bound_or_a_crash(m):
+    # was: 0.0 / 5.0 at m = 1e-16, ~1.0 / 0.926 at 1e-15; at 1e-300 exact_eta_bound 0.0,
+    # closed_loop_poles and stability_verdict LinAlgError, quasipolynomial_roots OverflowError
+    b, ke, lam = 600.0, 40_000.0, 0.005
+    for call in (
+        lambda: exact_eta_bound(m, b, ke, lam),
+        lambda: spectral_radius(0.5, m, b, ke, lam),
+        lambda: closed_loop_poles(0.5, m, b, ke, lam),
+        lambda: stability_verdict(0.5, m, b, ke, lam),
+        lambda: quasipolynomial_roots(0.5, m, b, ke, lam),
+    ):
+        with pytest.raises(ValueError, match=rf"^beta.* outside .* at m={m!r}, b=600\.0"):
+            call()
+
+
+def test_arrays_name_the_first_entry_out_of_range():
+    b = np.array([600.0, 600.0, 6e12])  # beta = 3, 3, 3e10
+    with pytest.raises(ValueError, match=r"beta = b\*lam/m = 3e\+10, .* b=6000000000000\.0"):
+        exact_eta_bound(1.0, b, 40_000.0, 0.005)
+    assert (
+        exact_eta_bound(1.0, b[:2], 40_000.0, 0.005).tolist()
+        == [pytest.approx(0.7930988826684117, rel=1e-12)] * 2
+    )
+
+
+def test_stability_chart_applies_the_same_range_naming_beta_or_kappa():
+    lo_b, hi_b = BETA_RANGE
+    lo_k, hi_k = KAPPA_RANGE
+    ch = stability_chart([lo_b, 3.0, hi_b], [lo_k, 1.0, hi_k])
+    for i, kp in enumerate([lo_k, 1.0, hi_k]):
+        for j, bt in enumerate([lo_b, 3.0, hi_b]):
+            assert ch.eta_star[i, j] == float(_sampled.eta_bound_groups(bt, kp, "sampled"))
+    assert ch.eta_star[1, 1] == pytest.approx(0.7930988826684117, rel=1e-12)
+    for beta, kappa, name in [
+        ([0.99e-8, 1.0], [1.0], "beta"),
+        ([1.0, 1.01e8], [1.0], "beta"),
+        ([1.0], [1.0, 0.99e-12], "kappa"),
+        ([1.0], [1.01e8], "kappa"),
+    ]:
+        with pytest.raises(ValueError, match=rf"^{name} must be within \["):
+            stability_chart(beta, kappa)
+
+
+def test_stable_periods_refuses_a_lam_range_whose_ends_leave_the_range():
+    # m = 100, b = 0.5: beta = 5e-9 at the default lower end lam = 1e-6
+    with pytest.raises(ValueError, match=r"^beta outside .*lam=1e-06 \(an end of lam_range="):
+        stable_periods(0.2, 100.0, 0.5, 40_000.0)
+    with pytest.raises(ValueError, match=r"^kappa outside .*lam=0\.1 \(an end of lam_range="):
+        stable_periods(0.2, 1.0, 600.0, [40_000.0, 1.1e10])
+    ok = stable_periods(0.2, 100.0, 0.5, 40_000.0, lam_range=(2.1e-6, 0.1))
+    assert ok.eta == 0.2
+
+
+@pytest.mark.parametrize(
+    ("beta", "kappa", "eta"),
+    [(0.999e3, 1.0, 0.2), (1.0001e-8, 1.0001e-12, 0.5), (0.999e3, 0.99e6, 0.2)],
+)
+def test_quasipolynomial_roots_just_inside_its_range_satisfy_28(beta, kappa, eta):
+    m, b, ke, lam = 1.0, beta / 0.005, kappa / 0.005**2, 0.005
+    qp = quasipolynomial_roots(eta, m, b, ke, lam)
+    assert qp.count == qp.roots.size == 2 * 10 + (3 if kappa < (2 * np.pi * 10.5) ** 2 else 1)
+    # (28) times (1 - e^{-λs}) e^{λs} λ²/m in samples σ = λ s (no overflow at Re σ ~ -β)
+    sig = qp.roots * lam
+    bt, kp = b * lam / m, ke * lam * lam / m
+    p = sig * sig + bt * sig + kp
+    f = p * np.expm1(sig) + kp * eta
+    scale = (np.abs(sig) ** 2 + bt * np.abs(sig) + kp) * (np.exp(sig.real) + 1) + kp * eta
+    assert np.max(np.abs(f) / scale) < 1e-10
+
+
+@pytest.mark.parametrize(("beta", "kappa"), [(1.01e3, 1.0), (1.0, 1.01e6)])
+def test_quasipolynomial_roots_refuses_groups_beyond_its_cost_range(beta, kappa):
+    m, b, ke, lam = 1.0, beta / 0.005, kappa / 0.005**2, 0.005
+    name = "beta" if beta > 1e3 else "kappa"
+    with pytest.raises(ValueError, match=rf"^{name} outside .*QP_BETA_RANGE, QP_KAPPA_RANGE"):
+        quasipolynomial_roots(0.2, m, b, ke, lam)
+    assert QP_BETA_RANGE[1] == 1e3 and QP_KAPPA_RANGE[1] == 1e6
