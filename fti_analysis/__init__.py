@@ -21,6 +21,10 @@ __version__ = "0.1.0"
 _PUBLIC: dict[str, str] = {
     "taylor_eta_bound": "stability",
     "MODELS": "stability",
+    "BETA_RANGE": "stability",
+    "KAPPA_RANGE": "stability",
+    "QP_BETA_RANGE": "stability",
+    "QP_KAPPA_RANGE": "stability",
     "ZETA_OSCILLATORY": "stability",
     "closed_loop_poles": "stability",
     "spectral_radius": "stability",
@@ -85,6 +89,9 @@ _PUBLIC: dict[str, str] = {
     "EXPERIMENTS": "experiments",
     "run_experiment": "experiments",
     "sensitivity": "experiments",
+    "ForceLoop": "design",
+    "Sensor": "design",
+    "SerialArm": "robot",
 }
 
 # Submodules reachable as attributes, e.g. ``fti_analysis.stability``.
@@ -110,6 +117,8 @@ _SUBMODULES: tuple[str, ...] = (
     "controller6",
     "simulate6",
     "experiments",
+    "design",
+    "robot",
 )
 
 __all__ = sorted(_PUBLIC) + list(_SUBMODULES)
