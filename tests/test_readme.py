@@ -374,3 +374,39 @@ def test_readme_design_benchmark_numbers_are_the_committed_benchmark_output():
         f"naive bisection on eigenvalues takes {float(one[-3].removesuffix('ms')):.1f} ms a value"
         in flat
     )
+
+
+def test_readme_robot_benchmark_numbers_are_the_committed_benchmark_output():
+    out = (ROOT / "benchmarks" / "results" / "bench_robot.txt").read_text(encoding="utf-8")
+    start = README.index("### Bring your own robot")
+    flat = " ".join(README[start : README.index("### The PUMA 560 arm")].split())
+
+    def value(label: str, after: str = "") -> str:
+        text = out[out.index(after) :] if after else out
+        line = next(x for x in text.splitlines() if x.strip().startswith(label))
+        return line.split()[-2] if line.split()[-1] == "us" else line.split()[-1]
+
+    puma = "PUMA 560 (6 dof"
+    assert (
+        f"`terms` {value('SerialArm unchecked terms', puma)} µs against `Arm6`'s "
+        f"{value('Arm6 unchecked terms', puma)} µs "
+        f"(ratio {value('ratio SerialArm / Arm6 terms', puma)})"
+    ) in flat
+    assert f"`inertia` + `rne` {value('ratio roboticstoolbox inertia+rne', puma)}× slower" in flat
+    panda = "Panda DH (7 dof"
+    assert (
+        f"take {value('ours: terms + kin', panda)} µs generated and "
+        f"{value('SerialArm(backend=', panda)} µs with the pinocchio backend, against "
+        f"{value('pinocchio rnea + crba', panda)} µs"
+    ) in flat
+    assert (
+        f"{value('ratio ours terms+kin / pinocchio rnea', panda)}× and "
+        f"{value('ratio backend=', panda)}×, so the issue's goal of 3× is missed"
+    ) in flat
+    assert "generated code: MISSED" in out
+    backend_full = float(value("SerialArm(backend=", panda)) / float(
+        value("pinocchio + frame J", panda)
+    )
+    assert (
+        f"{value('ratio ours terms+kin / pinocchio full', panda)}× and {backend_full:.2f}×"
+    ) in flat

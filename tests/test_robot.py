@@ -449,3 +449,17 @@ def test_pinocchio_backend_gives_the_generated_kernels_results(key):
         assert other.energy(q, qd) == pytest.approx(arm.energy(q, qd), rel=1e-12, abs=1e-12)
     with pytest.raises(ValueError, match="backend must be 'codegen' or 'pinocchio', got 'c'"):
         SerialArm(arm.links, backend="c")
+
+
+def test_forward_dynamics_of_a_singular_inertia_matrix_is_a_clear_error():
+    """The toolbox's UR5 has point-mass links only: joint 6 moves no inertia, D(q) is
+    singular, and forward dynamics says so instead of a bare LinAlgError."""
+    import roboticstoolbox as rtb
+
+    from fti_analysis.robot import from_roboticstoolbox
+
+    ur5 = from_roboticstoolbox(rtb.models.DH.UR5())
+    q = np.full(6, 0.3)
+    assert np.linalg.eigvalsh(ur5.inertia(q))[0] == pytest.approx(0.0, abs=1e-12)
+    with pytest.raises(ValueError, match="inertia matrix D.q. of 'UR5' is singular"):
+        ur5.forward_dynamics(q, np.zeros(6), np.zeros(6))

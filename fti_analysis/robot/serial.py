@@ -505,7 +505,22 @@ class SerialArm:
             rhs -= np.reshape(self._f["kin"](qv, qdv)[2], (6, self.n)).T @ w
         if self._has_friction:
             rhs -= self.friction(qdv)
-        return np.linalg.solve(np.reshape(D, (self.n, self.n)), rhs)
+        Dm = np.reshape(D, (self.n, self.n))
+        try:
+            chol = np.linalg.cholesky(Dm)
+        except np.linalg.LinAlgError:
+            chol = None
+        if chol is None or np.min(np.abs(np.diag(chol))) ** 2 <= 1e-12 * np.max(
+            np.abs(np.diag(Dm))
+        ):
+            w = np.linalg.eigvalsh(Dm)
+            raise ValueError(
+                f"the inertia matrix D(q) of {self.name!r} is singular at q = {list(qv)} "
+                f"(eigenvalues {w.min():.3g} .. {w.max():.3g}): a joint moves no mass or "
+                "inertia there (e.g. point-mass links on the last joint's axis); give the "
+                "links inertia or the joints armature="
+            )
+        return np.linalg.solve(Dm, rhs)
 
     def potential_energy(self, q: ArrayLike) -> float:
         """Gravitational potential energy ``-gravity . sum m_i c_i`` (J), zero at the origin.
