@@ -1,0 +1,53 @@
+"""The force-tracking controller on any serial arm of n >= 6 revolute joints.
+
+The public names live here; the implementation is in private modules
+(:mod:`~fti_analysis.controller._laws`, :mod:`~fti_analysis.controller._reference`,
+:mod:`~fti_analysis.controller._force_tracking`).
+
+* the laws as small plain-float functions: :func:`impedance_command` (13)/(41),
+  :func:`adaptive_update` (17), :func:`resolve_acceleration` (``J^{-1}``, or a
+  pseudo-inverse with null-space joint damping for n > 6), :func:`tdc_torque` (42),
+  :func:`computed_torque` (4), :func:`orientation_error`, :func:`check_direction`;
+* :class:`ForceTrackingController`, which calls them once per period;
+* :class:`ApproachReference` (and :func:`minimum_jerk`): hold a pose, move along the
+  force direction to a point beyond the environment.
+
+This generalises :class:`fti_analysis.controller6.SixAxisController` (Sec. VIII,
+PUMA 560, force along -z, literal (17), TDC): with that model, impedance, reference
+and ``direction=(0, 0, -1)`` it computes the same torques, bit for bit.
+
+Examples
+--------
+>>> from fti_analysis.controller import adaptive_update, check_direction
+>>> check_direction("direction", (1, 0, 0))
+(1.0, 0.0, 0.0)
+>>> round(adaptive_update(0.0, 20.0, 0.001, 1571.0), 10)
+1.27307e-05
+"""
+
+from ._force_tracking import INNER_LOOPS, UPDATES, ForceTrackingController
+from ._laws import (
+    adaptive_update,
+    check_direction,
+    computed_torque,
+    impedance_command,
+    orientation_error,
+    resolve_acceleration,
+    tdc_torque,
+)
+from ._reference import ApproachReference, minimum_jerk
+
+__all__ = [
+    "ForceTrackingController",
+    "ApproachReference",
+    "UPDATES",
+    "INNER_LOOPS",
+    "impedance_command",
+    "adaptive_update",
+    "resolve_acceleration",
+    "tdc_torque",
+    "computed_torque",
+    "orientation_error",
+    "check_direction",
+    "minimum_jerk",
+]

@@ -1,0 +1,292 @@
+"""ForceTrackingController: impedance (41), adaptive law (17), TDC (42) or CT (4) on n joints.
+
+The controller of :class:`fti_analysis.controller6.SixAxisController` written for any
+serial arm of ``n >= 6`` revolute joints and any force direction: the model is any
+object whose ``unchecked_functions()`` returns ``(terms, kin)`` with the contract of
+:meth:`fti_analysis.robot.SerialArm.unchecked_functions` (``terms(q, qd) -> (D, h)``,
+``kin(q, qd) -> (p, R, J, jdqd)``), e.g. a :class:`~fti_analysis.robot.SerialArm` or
+:class:`fti_analysis.arm6.Arm6`.  Each law is a function of
+:mod:`fti_analysis.controller._laws`.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._smalllinalg import matvec
+from .._validation import as_nonnegative, as_positive, samples_per_period
+from ..parameters import Impedance6
+from ._laws import (
+    adaptive_update,
+    check_direction,
+    computed_torque,
+    impedance_command,
+    orientation_error,
+    resolve_acceleration,
+    tdc_torque,
+)
+
+__all__ = ["ForceTrackingController", "UPDATES", "INNER_LOOPS"]
+
+#: Update timings of the adaptive law (17).
+UPDATES = ("literal", "immediate")
+#: Inner loops: time-delay control (42), computed torque (4).
+INNER_LOOPS = ("tdc", "ct")
+
+
+class ForceTrackingController:
+    """Force tracking on n joints: impedance (41), adaptive law (17), TDC (42) or CT (4).
+
+    Every period ``T``, from the measured ``q, q'`` and force ``F`` (the force the robot
+    exerts on the environment, base frame):
+
+    1. the pressing force ``f = n . F`` along the unit force direction ``n``, and
+       contact when ``f > contact_threshold``;
+    2. at every adaptation instant (every ``lam / T`` periods) in contact, Omega by
+       (17) (:func:`~fti_analysis.controller.adaptive_update`): ``"literal"``,
+       ``Omega(t) = Omega(t - lam) + eta (f_d - f_e)(t - lam) / b`` with the error
+       stored one adaptation period earlier (stored in free space too, as
+       :class:`~fti_analysis.controller6.SixAxisController` does), or
+       ``"immediate"``, the error of the current sample;
+    3. the task acceleration V of (13)/(41) with K -> 0 along ``n`` in contact
+       (:func:`~fti_analysis.controller.impedance_command`);
+    4. the joint acceleration ``u`` from ``J u = V - J' q'``
+       (:func:`~fti_analysis.controller.resolve_acceleration`; for n > 6 a
+       pseudo-inverse with joint damping ``null_damping`` in the null space);
+    5. the torque by time-delay control (42) or computed torque (4) on the model.
+
+    Parameters
+    ----------
+    model
+        The controller's arm model (``unchecked_functions()``, attribute ``n`` or a
+        ``qlim`` of n rows).
+    impedance : fti_analysis.parameters.Impedance6
+        Diagonal M, B, K in the base frame (x, y, z, rx, ry, rz).  Along ``n`` the force
+        line uses ``m_f = n^T M n`` and ``b_f = n^T B n`` (translation block).
+    reference
+        ``floats(t) -> (Xr, Xr', Xr'')`` and ``R0`` (9 floats), e.g.
+        :class:`~fti_analysis.controller.ApproachReference`.
+    direction : array_like, shape (3,)
+        Unit force direction ``n`` in the base frame (x in Sec. VII, ``(0, 0, -1)`` in
+        Sec. VIII).
+    fd : float
+        Desired pressing force along ``n`` (N), >= 0.
+    T : float
+        Control period (s), > 0.
+    lam : float, optional
+        Adaptation period of (17), an integer multiple of T; default T.
+    eta : float
+        Update rate of (17), >= 0.
+    update : {"literal", "immediate"}
+        Error timing of (17).
+    inner : {"tdc", "ct"}
+        Inner loop.
+    contact_threshold : float
+        Pressing force (N), > 0, above which the measured force means contact (1 N,
+        ten times the default sensor noise, as in Sec. VIII's scenarios).
+    damping : float
+        Damping of the least-squares inverse for n > 6, >= 0 (default 0: the
+        pseudo-inverse).
+    null_damping : float
+        Joint damping (1/s) of the null-space motion for n > 6, >= 0 (default 10: a
+        self-motion decays with a 0.1 s time constant).
+
+    Raises
+    ------
+    ValueError, TypeError
+        For a parameter out of its range (the message names it), fewer than 6
+        joints, or an unknown ``update``/``inner``.
+
+    Examples
+    --------
+    >>> from fti_analysis.controller import ApproachReference
+    >>> from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
+    >>> from fti_analysis.puma560 import LINKS6, Q_NOMINAL6
+    >>> from fti_analysis.robot import SerialArm, Tool
+    >>> arm = SerialArm(LINKS6, tool=Tool(tcp=(0.0, 0.0, 0.2)))
+    >>> Tq = arm.fkine(Q_NOMINAL6)
+    >>> ref = ApproachReference(Tq[:3, 3], Tq[:3, :3], (0, 0, -1), 0.02, 1.0)
+    >>> ctrl = ForceTrackingController(arm, IMPEDANCE_EXPERIMENT, ref, (0, 0, -1), fd=20.0)
+    >>> ctrl.reset(arm.gravity(Q_NOMINAL6), [0.0] * 6)
+    >>> tau = ctrl.step(0.0, Q_NOMINAL6, [0.0] * 6, (0.0, 0.0, 0.0))
+    >>> ctrl.contact, len(tau)
+    (False, 6)
+    """
+
+    def __init__(
+        self,
+        model,
+        impedance: Impedance6,
+        reference,
+        direction: ArrayLike = (0.0, 0.0, -1.0),
+        fd: float = 20.0,
+        T: float = 0.005,
+        lam: float | None = None,
+        eta: float = 0.0,
+        update: str = "literal",
+        inner: str = "tdc",
+        contact_threshold: float = 1.0,
+        damping: float = 0.0,
+        null_damping: float = 10.0,
+    ) -> None:
+        if not isinstance(impedance, Impedance6):
+            raise TypeError(f"impedance must be an Impedance6, got {impedance!r}")
+        if not (callable(getattr(reference, "floats", None)) and hasattr(reference, "R0")):
+            raise TypeError(
+                f"reference must have floats(t) and R0 (e.g. ApproachReference), got {reference!r}"
+            )
+        if not callable(getattr(model, "unchecked_functions", None)):
+            raise TypeError(f"model must have unchecked_functions(), got {model!r}")
+        if not isinstance(update, str) or update not in UPDATES:
+            raise ValueError(f"update must be one of {UPDATES}, got {update!r}")
+        if not isinstance(inner, str) or inner not in INNER_LOOPS:
+            raise ValueError(f"inner must be one of {INNER_LOOPS}, got {inner!r}")
+        self.direction = check_direction("direction", direction)
+        self.T = float(as_positive("T", T))
+        self.lam = self.T if lam is None else float(as_positive("lam", lam))
+        self.n_lam = samples_per_period(self.T, self.lam)
+        self.eta = float(as_nonnegative("eta", eta))
+        self.fd_value = float(as_nonnegative("fd", fd))
+        self.contact_threshold = float(as_positive("contact_threshold", contact_threshold))
+        self.damping = float(as_nonnegative("damping", damping))
+        self.null_damping = float(as_nonnegative("null_damping", null_damping))
+        self.update = update
+        self.inner = inner
+        self.impedance = impedance
+        self.reference = reference
+        self.model = model
+        n = getattr(model, "n", None)
+        if n is None:
+            n = len(model.qlim)
+        self.n = int(n)
+        if self.n < 6:
+            raise ValueError(
+                f"model must have at least 6 joints for 6-axis task-space control, got {self.n}"
+            )
+        self._terms, self._kin = model.unchecked_functions()
+        self._Rd = tuple(float(v) for v in np.ravel(reference.R0))
+        self._m = tuple(float(v) for v in impedance.m)
+        self._b = tuple(float(v) for v in impedance.b)
+        self._k = tuple(float(v) for v in impedance.k)
+        n0, n1, n2 = self.direction
+        #: target damping along n, the b of (17)
+        self.b_force = n0 * n0 * self._b[0] + n1 * n1 * self._b[1] + n2 * n2 * self._b[2]
+        self.reset(np.zeros(self.n), np.zeros(self.n))
+
+    def __repr__(self) -> str:
+        return (
+            f"ForceTrackingController(n={self.n}, direction={list(self.direction)}, "
+            f"fd={self.fd_value:g}, T={self.T:g}, lam={self.lam:g}, eta={self.eta:g}, "
+            f"update={self.update!r}, inner={self.inner!r})"
+        )
+
+    def reset(self, tau0: ArrayLike, qd0: ArrayLike) -> None:
+        """Start from rest: Omega = 0, no contact, the time-delay memory set.
+
+        Parameters
+        ----------
+        tau0 : array_like, shape (n,)
+            Torque applied before the first sample (N m).
+        qd0 : array_like, shape (n,)
+            Joint velocity before the first sample (rad/s).
+
+        Raises
+        ------
+        ValueError
+            For vectors that are not n long.
+        """
+        tau0 = [float(v) for v in np.ravel(tau0)]
+        qd0 = [float(v) for v in np.ravel(qd0)]
+        for name, v in (("tau0", tau0), ("qd0", qd0)):
+            if len(v) != self.n:
+                raise ValueError(f"{name} must have {self.n} entries, got {len(v)}")
+        self.k = 0
+        self.omega = 0.0
+        self._err_prev = 0.0
+        self._tau_prev = tau0
+        self._qd_prev = qd0
+        self.fd = 0.0
+        self.f = 0.0
+        self.contact = False
+        self.X = (0.0, 0.0, 0.0)
+        self.eo = (0.0, 0.0, 0.0)
+
+    def step(
+        self, t: float, q: Sequence[float], qd: Sequence[float], F: Sequence[float]
+    ) -> tuple[float, ...]:
+        """Joint torques (N m) for the period starting at ``t``.
+
+        Parameters
+        ----------
+        t : float
+            Sample time (s).
+        q, qd : sequence of n float
+            Measured joint angles (rad) and velocities (rad/s).
+        F : sequence of 3 float
+            Measured force the robot exerts on the environment (N), base frame.
+
+        Returns
+        -------
+        tuple of n float
+
+        Raises
+        ------
+        numpy.linalg.LinAlgError
+            At a singular Jacobian.
+        FloatingPointError
+            For a torque that is not finite.
+        """
+        n = self.n
+        D, h = self._terms(q, qd)
+        p, R, J, jdqd = self._kin(q, qd)
+        qd_a = [float(v) for v in qd]
+        vel = matvec(J, qd_a, 6)
+        n0, n1, n2 = self.direction
+        f = n0 * float(F[0]) + n1 * float(F[1]) + n2 * float(F[2])
+        contact = f > self.contact_threshold
+        fd = self.fd_value
+        if self.k % self.n_lam == 0 and self.eta > 0.0:
+            if self.update == "literal":
+                # Eq. (17): Omega(t) = Omega(t - lam) + eta (fd - fe)(t - lam) / b
+                if contact:
+                    self.omega = adaptive_update(self.omega, self._err_prev, self.eta, self.b_force)
+                self._err_prev = fd - f
+            elif contact:  # "immediate": the error of this sample
+                self.omega = adaptive_update(self.omega, fd - f, self.eta, self.b_force)
+        eo = orientation_error(self._Rd, R)
+        V = impedance_command(
+            p,
+            vel,
+            eo,
+            self.reference.floats(t),
+            self._m,
+            self._b,
+            self._k,
+            self.direction,
+            fd,
+            f,
+            self.omega,
+            contact,
+        )
+        a = [V[i] - jdqd[i] for i in range(6)]
+        try:
+            u = resolve_acceleration(J, a, qd_a, n, self.damping, self.null_damping)
+        except ZeroDivisionError as exc:
+            raise np.linalg.LinAlgError(f"singular Jacobian at t = {t:.4f} s") from exc
+        if self.inner == "tdc":
+            tau = tdc_torque(D, u, qd_a, self._qd_prev, self._tau_prev, self.T)
+        else:
+            tau = computed_torque(D, h, u, J, F)
+        self._tau_prev = tau
+        self._qd_prev = qd_a
+        self.k += 1
+        self.fd, self.f, self.contact = fd, f, contact
+        self.X = tuple(p)
+        self.eo = tuple(eo)
+        if not math.isfinite(math.fsum(tau)):
+            raise FloatingPointError(f"controller torque is not finite at t = {t:.4f} s")
+        return tuple(tau)

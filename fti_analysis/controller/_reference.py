@@ -1,0 +1,135 @@
+"""Task references for the force-tracking controller: approach along the force direction.
+
+A reference is any object with ``floats(t) -> ((x, y, z), (x', y', z'), (x'', y'', z''))``
+(plain float tuples, base frame) and ``R0``, the reference orientation as 9 floats
+row-major.  :class:`ApproachReference` is the general one; the Sec. VIII traverse
+:class:`fti_analysis.controller6.TraverseReference` has the same interface.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._validation import as_finite, as_nonnegative, as_positive
+from ._laws import check_direction
+
+__all__ = ["minimum_jerk", "ApproachReference"]
+
+
+def minimum_jerk(s: float) -> tuple[float, float, float]:
+    """Minimum-jerk blend ``10 s^3 - 15 s^4 + 6 s^5`` on [0, 1] and its two derivatives.
+
+    Parameters
+    ----------
+    s : float
+        Normalised time; clamped to [0, 1].
+
+    Returns
+    -------
+    tuple of 3 float
+
+    Examples
+    --------
+    >>> minimum_jerk(0.5)
+    (0.5, 1.875, 0.0)
+    """
+    if s <= 0.0:
+        return 0.0, 0.0, 0.0
+    if s >= 1.0:
+        return 1.0, 0.0, 0.0
+    return (
+        s**3 * (10.0 - 15.0 * s + 6.0 * s * s),
+        30.0 * s * s * (1.0 - s) ** 2,
+        60.0 * s * (1.0 - s) * (1.0 - 2.0 * s),
+    )
+
+
+def _rotation(name: str, value: ArrayLike) -> tuple[float, ...]:
+    R = as_finite(name, value).reshape(-1)
+    if (
+        R.shape != (9,)
+        or not np.allclose(R.reshape(3, 3) @ R.reshape(3, 3).T, np.eye(3))
+        or np.linalg.det(R.reshape(3, 3)) <= 0.0
+    ):
+        raise ValueError(f"{name} must be a rotation matrix (3 x 3 or 9 row-major), got {value!r}")
+    return tuple(float(v) for v in R)
+
+
+@dataclass(frozen=True)
+class ApproachReference:
+    """Hold a pose, then move ``distance`` along the force direction in ``t_approach``.
+
+    ``Xr(t) = p0 + distance w(t / t_approach) n`` with the minimum-jerk blend ``w``
+    (:func:`minimum_jerk`); the orientation ``R0`` is held.  Put ``p0 + distance n``
+    beyond the environment ("the end effector is commanded to move to a point
+    beyond the surface", Sec. VIII): in contact the force line of (41) replaces the
+    reference along ``n``.
+
+    Parameters
+    ----------
+    p0 : array_like, shape (3,)
+        Start position of the TCP (m), base frame.
+    R0 : array_like, shape (3, 3) or (9,)
+        Reference orientation (row-major when flat).
+    direction : array_like, shape (3,)
+        Unit force direction ``n`` (base frame).
+    distance : float
+        How far along ``n`` the reference goes (m), >= 0.
+    t_approach : float
+        Duration of the move (s), > 0.
+
+    Examples
+    --------
+    >>> ref = ApproachReference((0.4, 0.0, 0.3), np.eye(3), (0, 0, -1), 0.02, 1.0)
+    >>> [round(v, 6) for v in ref.floats(2.0)[0]]
+    [0.4, 0.0, 0.28]
+    """
+
+    p0: tuple
+    R0: tuple
+    direction: tuple = (0.0, 0.0, -1.0)
+    distance: float = 0.0
+    t_approach: float = 1.0
+
+    def __post_init__(self) -> None:
+        p0 = as_finite("p0", self.p0)
+        if p0.shape != (3,):
+            raise ValueError(f"p0 must be a 3-vector, got {self.p0!r}")
+        object.__setattr__(self, "p0", tuple(float(v) for v in p0))
+        object.__setattr__(self, "R0", _rotation("R0", self.R0))
+        object.__setattr__(self, "direction", check_direction("direction", self.direction))
+        object.__setattr__(self, "distance", float(as_nonnegative("distance", self.distance)))
+        object.__setattr__(self, "t_approach", float(as_positive("t_approach", self.t_approach)))
+
+    def floats(self, t: float) -> tuple[tuple, tuple, tuple]:
+        """Reference position, velocity and acceleration at ``t`` as float tuples.
+
+        Parameters
+        ----------
+        t : float
+            Time (s), finite.
+
+        Returns
+        -------
+        tuple
+            ``((x, y, z), (x', y', z'), (x'', y'', z''))`` (m, m/s, m/s^2).
+
+        Raises
+        ------
+        ValueError
+            For a time that is not finite.
+        """
+        if not math.isfinite(t):
+            raise ValueError(f"t must be finite, got {t!r}")
+        Ta = self.t_approach
+        w, wd, wdd = minimum_jerk(t / Ta)
+        L, n, p = self.distance, self.direction, self.p0
+        return (
+            tuple(p[i] + L * w * n[i] for i in range(3)),
+            tuple(L * wd / Ta * n[i] for i in range(3)),
+            tuple(L * wdd / (Ta * Ta) * n[i] for i in range(3)),
+        )
