@@ -1,0 +1,40 @@
+"""One simulator for any serial arm: :func:`simulate` and its :class:`SimulationResult`.
+
+The public names live here; the implementation is in private modules
+(:mod:`~fti_analysis.sim._simulate`, :mod:`~fti_analysis.sim._plant`,
+:mod:`~fti_analysis.sim._result`).
+
+* :func:`simulate`: the sampled-data loop of Fig. 1 for n joints -- RK4 substeps per
+  control period on ``D q'' + h + tau_f = tau - J^T F``, Coulomb stick/slip, the
+  environment (:mod:`fti_analysis.env`) and a sensor
+  (:class:`fti_analysis.sensor.ForceSensor`, or ideal);
+* :class:`SimulationResult`: named signals, the divergence report, ``to_dict()``,
+  ``to_pandas()``, ``plot()``; :func:`force_metrics`;
+* :class:`Plant`, :func:`coulomb_torque`, :func:`plant_friction`: the plant's
+  right-hand side and its friction.
+
+It generalises :func:`fti_analysis.simulate6.simulate6` (same operations in the same
+order for six joints): with :class:`fti_analysis.controller.ForceTrackingController`
+it repeats ``run_experiment("exp_flat")`` bit for bit (``tests/test_sim_general.py``).
+
+Examples
+--------
+>>> from fti_analysis.sim import QD_MAX, simulate
+>>> QD_MAX
+20.0
+"""
+
+from ._plant import Plant, coulomb_torque, plant_friction
+from ._result import SimulationResult, force_metrics
+from ._simulate import F_MAX, QD_MAX, simulate
+
+__all__ = [
+    "simulate",
+    "SimulationResult",
+    "force_metrics",
+    "Plant",
+    "coulomb_torque",
+    "plant_friction",
+    "QD_MAX",
+    "F_MAX",
+]

@@ -1,0 +1,275 @@
+"""SimulationResult: one run of the general simulator, with named signals; its metrics.
+
+One frozen result type for every arm (after python-control's ``TimeResponseData``):
+named signals sampled at the control period, the divergence report, ``to_dict()``,
+``to_pandas()`` and ``plot()``; :func:`force_metrics` measures the force tracking.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from .._validation import as_positive
+
+__all__ = ["SimulationResult", "force_metrics"]
+
+
+@dataclass(frozen=True)
+class SimulationResult:
+    """One run, sampled at the controller period (the part that ran, if it diverged).
+
+    Attributes
+    ----------
+    t : numpy.ndarray, shape (N,)
+        Sample times (s).
+    q, qd, tau : numpy.ndarray, shape (N, n)
+        Joint angles (rad), velocities (rad/s), torque held over the next period (N m).
+    x : numpy.ndarray, shape (N, 3)
+        TCP position (m), base frame.
+    f : numpy.ndarray, shape (N, 3)
+        True force the robot exerts on the environment at the TCP (N), base frame.
+    f_meas : numpy.ndarray, shape (N, 3)
+        The sensor's reading the controller used (N).
+    fd : numpy.ndarray, shape (N,)
+        Desired pressing force along ``direction`` (N).
+    omega : numpy.ndarray, shape (N,)
+        Adaptive term Omega of (17) (m/s).
+    contact : numpy.ndarray of bool, shape (N,)
+        The controller's contact flag.
+    direction : tuple of 3 float
+        The controller's unit force direction.
+    diverged : bool
+        Whether the run stopped early.
+    t_diverged : float or None
+        When (s): the first bad sample.
+    reason : str or None
+        Why.
+    params : dict
+        Whatever the caller stored.
+
+    Notes
+    -----
+    The arrays are read-only.  ``f_press`` and ``f_press_meas`` are the true and
+    measured pressing forces ``f . direction``.
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    tau: np.ndarray
+    x: np.ndarray
+    f: np.ndarray
+    f_meas: np.ndarray
+    fd: np.ndarray
+    omega: np.ndarray
+    contact: np.ndarray
+    direction: tuple = (0.0, 0.0, -1.0)
+    diverged: bool = False
+    t_diverged: float | None = None
+    reason: str | None = None
+    params: dict = field(default_factory=dict)
+
+    def __post_init__(self) -> None:
+        for name in ("t", "q", "qd", "tau", "x", "f", "f_meas", "fd", "omega", "contact"):
+            arr = np.array(getattr(self, name))
+            arr.flags.writeable = False
+            object.__setattr__(self, name, arr)
+
+    def __repr__(self) -> str:
+        status = (
+            f"diverged at t = {self.t_diverged:.4g} s: {self.reason}"
+            if self.diverged
+            else "completed"
+        )
+        n = self.q.shape[1] if self.q.ndim == 2 else 0
+        end = float(self.t[-1]) if self.t.size else 0.0
+        return f"SimulationResult(n={n}, samples={self.t.size}, t_end={end:g}, {status})"
+
+    @property
+    def f_press(self) -> np.ndarray:
+        """True pressing force ``f . direction`` (N), shape (N,)."""
+        return self.f @ np.array(self.direction)
+
+    @property
+    def f_press_meas(self) -> np.ndarray:
+        """Measured pressing force ``f_meas . direction`` (N), shape (N,)."""
+        return self.f_meas @ np.array(self.direction)
+
+    def metrics(self, **kwargs: Any) -> dict[str, float]:
+        """:func:`force_metrics` of this run (keyword arguments passed on)."""
+        return force_metrics(self, **kwargs)
+
+    def to_dict(self) -> dict[str, np.ndarray]:
+        """The signals as flat named columns (``q0``.., ``x_x``.., ``f_z`` ...).
+
+        Returns
+        -------
+        dict of str to numpy.ndarray
+            One 1-D array per column, all of length N.
+        """
+        out: dict[str, np.ndarray] = {"t": self.t}
+        n = self.q.shape[1] if self.q.ndim == 2 else 0
+        for name in ("q", "qd", "tau"):
+            arr = getattr(self, name)
+            for j in range(n):
+                out[f"{name}{j}"] = arr[:, j]
+        for name in ("x", "f", "f_meas"):
+            arr = getattr(self, name)
+            for j, ax in enumerate("xyz"):
+                out[f"{name}_{ax}"] = arr[:, j]
+        out["f_press"] = self.f_press
+        out["f_press_meas"] = self.f_press_meas
+        out["fd"] = self.fd
+        out["omega"] = self.omega
+        out["contact"] = self.contact
+        return out
+
+    def to_pandas(self):
+        """The signals as a ``pandas.DataFrame`` indexed by time (columns of :meth:`to_dict`).
+
+        Returns
+        -------
+        pandas.DataFrame
+
+        Raises
+        ------
+        ImportError
+            If pandas is not installed (it is not a dependency of fti-analysis; use
+            :meth:`to_dict` for the same columns as numpy arrays).
+        """
+        try:
+            import pandas as pd
+        except ImportError as exc:
+            raise ImportError(
+                "SimulationResult.to_pandas needs pandas, which is not installed "
+                "(pip install pandas); to_dict() gives the same columns as numpy arrays"
+            ) from exc
+        d = self.to_dict()
+        t = d.pop("t")
+        return pd.DataFrame(d, index=pd.Index(t, name="t"))
+
+    def plot(self, ax=None):
+        """Pressing force (true, measured, desired), Omega and TCP motion along the force.
+
+        Parameters
+        ----------
+        ax : sequence of 3 matplotlib Axes, optional
+            Where to draw; default a new Figure (not registered with pyplot).
+
+        Returns
+        -------
+        matplotlib.figure.Figure
+        """
+        if ax is None:
+            from matplotlib.figure import Figure
+
+            fig = Figure(figsize=(7.0, 6.0), layout="constrained")
+            ax = fig.subplots(3, 1, sharex=True)
+        else:
+            fig = ax[0].figure
+        t = self.t
+        ax[0].plot(t, self.f_press, label="true")
+        ax[0].plot(t, self.f_press_meas, lw=0.7, alpha=0.7, label="measured")
+        ax[0].plot(t, self.fd, "k--", lw=1.0, label="$f_d$")
+        ax[0].set_ylabel("pressing force (N)")
+        ax[0].legend(loc="best")
+        ax[1].plot(t, self.omega)
+        ax[1].set_ylabel(r"$\Omega$ (m/s)")
+        ax[2].plot(t, 1e3 * (self.x @ np.array(self.direction)))
+        ax[2].set_ylabel("TCP along n (mm)")
+        ax[2].set_xlabel("t (s)")
+        if self.diverged:
+            ax[0].set_title(f"diverged at t = {self.t_diverged:.4g} s: {self.reason}")
+        return fig
+
+
+def force_metrics(
+    result: SimulationResult,
+    *,
+    band: float = 0.05,
+    window: float = 1.0,
+    peak_window: float = 1.0,
+    measured: bool = False,
+) -> dict[str, float]:
+    """Force-tracking numbers of a run, on the part that ran.
+
+    Parameters
+    ----------
+    result : SimulationResult
+    band : float
+        Settling band, a fraction of f_d in (0, 1) (default 5 %).
+    window : float
+        Length (s), > 0, of the final window of the errors (default 1 s).
+    peak_window : float
+        Window (s), > 0, after first contact in which the peak is taken.
+    measured : bool
+        Measure the sensor's reading instead of the true force.
+
+    Returns
+    -------
+    dict
+        ``t_end`` (last sample, s); ``t_contact`` (first contact, s);
+        ``overshoot_pct`` = 100 (peak - f_d) / f_d within ``peak_window``;
+        ``settling_time`` (s from contact to the first sample after which
+        ``|f - f_d| <= band f_d`` to the end of the run; NaN if it ends outside);
+        ``mean_abs_error``, ``max_abs_error``, ``rms_error`` (N) over the last
+        ``window`` s; ``contact_losses``; ``t_diverged`` for a diverged run.  NaN
+        where undefined (no contact).
+
+    Raises
+    ------
+    ValueError
+        For parameters out of range.
+    """
+    band = float(as_positive("band", band))
+    if band >= 1.0:
+        raise ValueError(f"band must be a fraction of f_d in (0, 1), got {band!r}")
+    window = float(as_positive("window", window))
+    peak_window = float(as_positive("peak_window", peak_window))
+    nan = math.nan
+    out = dict(
+        t_end=nan,
+        t_contact=nan,
+        overshoot_pct=nan,
+        settling_time=nan,
+        mean_abs_error=nan,
+        max_abs_error=nan,
+        rms_error=nan,
+        contact_losses=nan,
+    )
+    if result.diverged:
+        out["t_diverged"] = float(result.t_diverged)
+    t = result.t
+    if t.size == 0:
+        return out
+    out["t_end"] = float(t[-1])
+    f = result.f_press_meas if measured else result.f_press
+    fd = result.fd
+    idx = np.nonzero(result.contact)[0]
+    if idx.size == 0:
+        return out
+    i0 = int(idx[0])
+    tc = float(t[i0])
+    fd0 = float(fd[i0])
+    out["t_contact"] = tc
+    if fd0 > 0.0:
+        w = (t >= tc) & (t <= tc + peak_window)
+        out["overshoot_pct"] = float(100.0 * (np.max(f[w]) - fd0) / fd0)
+    e = np.abs(f - fd)
+    after = np.arange(t.size) >= i0
+    outside = np.nonzero(after & (e > band * fd0))[0]
+    if outside.size == 0:
+        out["settling_time"] = 0.0
+    elif outside[-1] + 1 < t.size:
+        out["settling_time"] = float(t[outside[-1] + 1]) - tc
+    last = t >= t[-1] - window
+    out["mean_abs_error"] = float(np.mean(e[last]))
+    out["max_abs_error"] = float(np.max(e[last]))
+    out["rms_error"] = float(np.sqrt(np.mean(e[last] ** 2)))
+    c = result.contact[i0:].astype(int)
+    out["contact_losses"] = float(np.sum(np.diff(c) < 0))
+    return out

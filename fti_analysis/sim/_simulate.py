@@ -1,0 +1,245 @@
+"""simulate(): the sampled-data force loop for any serial arm, environment and sensor.
+
+The loop of :func:`fti_analysis.simulate6.simulate6` (Fig. 1, Sec. VIII) for n joints:
+the controller runs every ``T = controller.T`` seconds, its torque is held (zero-order
+hold), and the true plant ``D q'' + h + tau_f = tau - J_v^T F`` (Eq. (1); ``F`` the
+force the TCP exerts on the environment) is integrated by classical fourth-order
+Runge-Kutta with ``n_sub`` fixed substeps per period, Coulomb friction resolved by a
+stick/slip test at the start of each substep (:mod:`fti_analysis.sim._plant`).  The
+environment's force is evaluated at every stage; a sensor
+(:class:`fti_analysis.sensor.ForceSensor`) is driven at every substep with the
+stage-weighted mean force and read once per period; without one the controller gets
+the exact force at the sample.
+
+A run that diverges (non-finite state, a joint speed or force beyond the bounds, a
+joint limit, a controller failure, a failed integration) stops at the first bad
+sample and the result says when and why.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._validation import as_count, as_finite, as_positive
+from ..env import fast_force
+from ..simulate import SimulationDiverged
+from ._plant import Plant
+from ._result import SimulationResult
+
+__all__ = ["simulate", "QD_MAX", "F_MAX"]
+
+#: Divergence bounds (defaults): joint speed (rad/s) and contact force (N), as simulate6.
+QD_MAX = 20.0
+F_MAX = 5_000.0
+
+
+def _joints(plant: object) -> int:
+    n = getattr(plant, "n", None)
+    if n is None:
+        qlim = getattr(plant, "qlim", None)
+        if qlim is None:
+            raise TypeError(f"plant must have n or qlim (its number of joints), got {plant!r}")
+        n = len(qlim)
+    return int(n)
+
+
+def _vec(name: str, value: ArrayLike, n: int) -> np.ndarray:
+    arr = as_finite(name, value)
+    if arr.shape != (n,):
+        raise ValueError(f"{name} must have {n} entries (one per joint), got shape {arr.shape}")
+    return arr
+
+
+def simulate(
+    plant: object,
+    controller: object,
+    environment: object,
+    q0: ArrayLike,
+    duration: float,
+    sensor: object | None = None,
+    n_sub: int = 8,
+    *,
+    tau0: ArrayLike | None = None,
+    params: dict | None = None,
+    qd_max: float = QD_MAX,
+    f_max: float = F_MAX,
+    raise_on_divergence: bool = False,
+) -> SimulationResult:
+    """Run the force loop from rest at ``q0`` for ``duration`` seconds.
+
+    Parameters
+    ----------
+    plant
+        The true arm: ``unchecked_functions()`` (see
+        :meth:`fti_analysis.robot.SerialArm.unchecked_functions`), ``n`` or ``qlim``,
+        optionally ``qlim`` (joint limits), friction (``joint_friction`` or
+        ``coulomb``/``viscous``) and ``gravity(q)``; a
+        :class:`~fti_analysis.robot.SerialArm` or :class:`fti_analysis.arm6.Arm6`.
+    controller
+        ``T``, ``n``, ``reset(tau0, qd0)``, ``step(t, q, qd, F) -> tau`` and the
+        attributes ``fd``, ``omega``, ``contact`` (optionally ``direction``), e.g.
+        :class:`fti_analysis.controller.ForceTrackingController`.
+    environment
+        ``force(t, p, v)`` (:class:`fti_analysis.env.Environment`).
+    q0 : array_like, shape (n,)
+        Initial joint angles (rad) within the plant's limits; the arm starts at rest.
+    duration : float
+        Simulated time (s), > 0.
+    sensor : fti_analysis.sensor.ForceSensor, optional
+        Started afresh (its seed fixes the noise); default ideal: the exact force at
+        the sample, no delay.
+    n_sub : int
+        Runge-Kutta substeps per control period, >= 1 (default 8, as simulate6: with
+        Coulomb friction the break-away needs them).
+    tau0 : array_like, shape (n,), optional
+        Torque before t = 0 (the time-delay memory); default ``plant.gravity(q0)``, or
+        ``h(q0, 0)`` for a plant without ``gravity``.
+    params : dict, optional
+        Stored in the result.
+    qd_max, f_max : float
+        Divergence bounds on ``max |q'|`` (rad/s) and ``|F|`` (N), > 0.
+    raise_on_divergence : bool
+        Raise :class:`~fti_analysis.simulate.SimulationDiverged` instead of returning
+        the part that ran.
+
+    Returns
+    -------
+    SimulationResult
+
+    Raises
+    ------
+    ValueError
+        A non-positive duration, a bad ``n_sub``, a ``q0``/``tau0`` of the wrong
+        length or not finite, ``q0`` outside the limits, a controller for another
+        number of joints.
+    TypeError
+        A plant, controller or environment without the interface.
+    SimulationDiverged
+        Only with ``raise_on_divergence=True``.
+
+    Examples
+    --------
+    >>> from fti_analysis.controller import ApproachReference, ForceTrackingController
+    >>> from fti_analysis.env import Wall
+    >>> from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
+    >>> from fti_analysis.puma560 import LINKS6, Q_NOMINAL6
+    >>> from fti_analysis.robot import SerialArm, Tool
+    >>> arm = SerialArm(LINKS6, tool=Tool(tcp=(0.0, 0.0, 0.2)))
+    >>> T0 = arm.fkine(Q_NOMINAL6)
+    >>> wall = Wall((0, 0, 1), T0[:3, 3] - (0, 0, 0.005), ke=1e5)   # 5 mm below the TCP
+    >>> ref = ApproachReference(T0[:3, 3], T0[:3, :3], (0, 0, -1), 0.01, 0.5)
+    >>> ctrl = ForceTrackingController(arm, IMPEDANCE_EXPERIMENT, ref, (0, 0, -1), fd=20.0)
+    >>> res = simulate(arm, ctrl, wall, Q_NOMINAL6, 1.5, n_sub=2)
+    >>> res.diverged, round(float(res.f_press[-1]), 1)
+    (False, 20.0)
+    """
+    duration = float(as_positive("duration", duration))
+    n_sub = as_count("n_sub", n_sub, 1)
+    qd_max = float(as_positive("qd_max", qd_max))
+    f_max = float(as_positive("f_max", f_max))
+    if not callable(getattr(plant, "unchecked_functions", None)):
+        raise TypeError(f"plant must have unchecked_functions(), got {plant!r}")
+    for attr in ("step", "reset"):
+        if not callable(getattr(controller, attr, None)):
+            raise TypeError(f"controller must have {attr}(), got {controller!r}")
+    force = fast_force(environment)
+    n = _joints(plant)
+    q = _vec("q0", q0, n)
+    nc = getattr(controller, "n", n)
+    if nc != n:
+        raise ValueError(f"controller is for {nc} joints, the plant has {n}")
+    qlim = getattr(plant, "qlim", None)
+    qlim = np.full((n, 2), [-np.inf, np.inf]) if qlim is None else np.asarray(qlim, dtype=float)
+    bad = np.nonzero((q < qlim[:, 0]) | (q > qlim[:, 1]))[0]
+    if bad.size:
+        j = int(bad[0])
+        raise ValueError(
+            f"q0 must lie within the joint limits: joint {j + 1} at {q[j]!r} rad is outside "
+            f"[{qlim[j, 0]!r}, {qlim[j, 1]!r}]"
+        )
+    qd = np.zeros(n)
+    if tau0 is None:
+        if callable(getattr(plant, "gravity", None)):
+            tau0 = np.asarray(plant.gravity(q), dtype=float)
+        else:
+            tau0 = np.array(plant.unchecked_functions()[0](q.tolist(), [0.0] * n)[1])
+    tau0 = _vec("tau0", tau0, n)
+    T = float(controller.T)
+    direction = tuple(float(v) for v in getattr(controller, "direction", (0.0, 0.0, -1.0)))
+    steps = int(round(duration / T)) + 1
+    rhs = Plant(plant, force, n)
+    F0, _ = rhs.force(0.0, q, qd)
+    state = None if sensor is None else sensor.start(tuple(F0.tolist()), T)
+    controller.reset(tau0, qd)
+    rec: list[tuple] = []
+    reason = None
+    t_div = None
+    for k in range(steps):
+        t = k * T
+        F, p = rhs.force(t, q, qd)
+        Fm = tuple(F.tolist()) if state is None else state.read()
+        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
+            reason = "state is not finite (NaN or infinity)"
+        elif np.max(np.abs(qd)) > qd_max:
+            reason = f"joint speed {np.max(np.abs(qd)):.3g} rad/s exceeds {qd_max:g} rad/s"
+        elif np.linalg.norm(F) > f_max:
+            reason = f"contact force {np.linalg.norm(F):.4g} N exceeds {f_max:g} N"
+        else:
+            bad = np.nonzero((q < qlim[:, 0]) | (q > qlim[:, 1]))[0]
+            if bad.size:
+                j = int(bad[0])
+                reason = f"joint {j + 1} left its limits ({q[j]:.4f} rad)"
+        if reason is None:
+            try:
+                tau = np.array(controller.step(t, q.tolist(), qd.tolist(), Fm))
+            except (np.linalg.LinAlgError, FloatingPointError, ValueError, OverflowError) as exc:
+                reason = f"controller failed: {exc}"
+        if reason is not None:
+            t_div = t
+            break
+        rec.append(
+            (
+                t,
+                *q,
+                *qd,
+                *tau,
+                *p,
+                *F,
+                *Fm,
+                controller.fd,
+                controller.omega,
+                float(controller.contact),
+            )
+        )
+        if k < steps - 1:
+            try:
+                q, qd = rhs.period(t, q, qd, tau, T, n_sub, state)
+            except (ValueError, ZeroDivisionError, OverflowError) as exc:
+                # the inertia is no longer positive definite (a non-finite state within
+                # the period): stop at the next sample and say why
+                reason = f"plant integration failed in the period after t = {t:.4f} s: {exc}"
+                t_div = t + T
+                break
+    if reason is not None and raise_on_divergence:
+        raise SimulationDiverged(t_div, reason)
+    width = 1 + 3 * n + 9 + 3
+    a = np.array(rec, dtype=float).reshape(-1, width)
+    i = 1 + 3 * n
+    return SimulationResult(
+        t=a[:, 0],
+        q=a[:, 1 : 1 + n],
+        qd=a[:, 1 + n : 1 + 2 * n],
+        tau=a[:, 1 + 2 * n : i],
+        x=a[:, i : i + 3],
+        f=a[:, i + 3 : i + 6],
+        f_meas=a[:, i + 6 : i + 9],
+        fd=a[:, i + 9],
+        omega=a[:, i + 10],
+        contact=a[:, i + 11] > 0.5,
+        direction=direction,
+        diverged=reason is not None,
+        t_diverged=t_div,
+        reason=reason,
+        params=dict(params or {}),
+    )
