@@ -119,6 +119,7 @@ _SUBMODULES: tuple[str, ...] = (
     "experiments",
     "design",
     "robot",
+    "analysis",
 )
 
 __all__ = sorted(_PUBLIC) + list(_SUBMODULES)

@@ -56,6 +56,7 @@ if TYPE_CHECKING:
     from .arm import Arm
 
 from ._validation import as_count, as_finite, as_nonnegative, as_positive, samples_per_period
+from .analysis import TdcEigenvalues
 
 __all__ = [
     "STATE_NAMES",
@@ -770,32 +771,6 @@ def loop_verdict(
     return "oscillatory" if _min_damping(lin.force_poles(eta)) < zmin else "stable"
 
 
-@dataclass(frozen=True)
-class TdcEigenvalues:
-    """Eigenvalues of I - D^{-1}(q) D^ of Eq. (48), from :func:`tdc_eigenvalues`.
-
-    Attributes
-    ----------
-    eigenvalues : numpy.ndarray, shape (3,)
-        Real (D^{-1} D^ is similar to a symmetric positive definite matrix when D^ is
-        symmetric positive definite), sorted increasingly.
-    scale : float
-        The factor s of D^ = s D_model(q).
-    stable_scales : (float, float)
-        The open interval of s for which every eigenvalue lies in (-1, 1):
-        (0, 2/μ_max), μ the generalized eigenvalues of (D_model, D).
-    """
-
-    eigenvalues: np.ndarray
-    scale: float
-    stable_scales: tuple[float, float]
-
-    @property
-    def stable(self) -> bool:
-        """All eigenvalues strictly inside the unit circle."""
-        return bool(np.all(np.abs(self.eigenvalues) < 1.0))
-
-
 def tdc_eigenvalues(
     q: ArrayLike, scale: float = 1.0, plant: Arm | None = None, model: Arm | None = None
 ) -> TdcEigenvalues:
@@ -821,19 +796,12 @@ def tdc_eigenvalues(
     >>> ev.stable, bool(np.all((ev.eigenvalues > 0) & (ev.eigenvalues < 1)))
     (True, True)
     """
-    from scipy.linalg import eigh
-
+    from .analysis import tdc_eigenvalues as general
     from .arm import nominal_arm, true_arm
 
-    s = float(as_positive("scale", scale))
     plant = true_arm() if plant is None else plant
     model = nominal_arm() if model is None else model
-    D = np.asarray(plant.inertia(q), float)
-    Dm = np.asarray(model.inertia(q), float)
-    mu = eigh(Dm, D, eigvals_only=True)  # D^{-1} D_model v = mu v
-    return TdcEigenvalues(
-        eigenvalues=np.sort(1.0 - s * mu), scale=s, stable_scales=(0.0, float(2.0 / mu.max()))
-    )
+    return general(plant, model, q, scale)
 
 
 @dataclass(frozen=True)

@@ -280,7 +280,8 @@ def force_axis_inertia(exp: Experiment | str) -> tuple[float, float]:
     ẍ_k ≈ ẍ_{k-1} + (J D⁻¹ D̂ J⁻¹)_zz (V_k - ẍ_{k-1}) - (J D⁻¹ Jᵀ)_zz Δf_k, whose
     one-axis model m_r ẍ = τ - f_e with τ_k = τ_{k-1} + m̂ (V_k - ẍ_{k-1}) has
     m_r = 1/(J D⁻¹ Jᵀ)_zz and m̂ = m_r (J D⁻¹ D̂ J⁻¹)_zz (the cross-coupling to the
-    other axes, held by their own impedance, is left out).
+    other axes, held by their own impedance, is left out); computed by
+    :func:`fti_analysis.analysis.apparent_inertia`.
 
     Parameters
     ----------
@@ -299,17 +300,12 @@ def force_axis_inertia(exp: Experiment | str) -> tuple[float, float]:
     >>> round(mr, 2), round(mhat, 2)
     (15.78, 14.78)
     """
+    from .analysis import apparent_inertia
     from .arm6 import nominal_arm6, true_arm6
 
     exp = experiment(exp) if isinstance(exp, str) else exp
     plant = true_arm6(tool_mass=exp.tool_mass)
-    q = start_pose(exp, plant)
-    J = plant.jacobian(q)
-    D, D_hat = plant.inertia(q), nominal_arm6().inertia(q)
-    mobility = J @ np.linalg.solve(D, J.T)
-    coupling = J @ np.linalg.solve(D, D_hat) @ np.linalg.inv(J)
-    m_r = 1.0 / float(mobility[2, 2])
-    return m_r, m_r * float(coupling[2, 2])
+    return apparent_inertia(plant, start_pose(exp, plant), (0.0, 0.0, -1.0), nominal_arm6())
 
 
 def build(exp: Experiment) -> tuple[Arm6, SixAxisController, np.ndarray]:
