@@ -1,0 +1,185 @@
+"""The general simulator (fti_analysis.sim) and environment (fti_analysis.env).
+
+* With the general controller (force direction (0, 0, -1)) and the Sec. VIII PUMA 560,
+  surface and JR3-like sensor of ``experiments.build("exp_flat")``, :func:`simulate`
+  repeats ``simulate6`` bit for bit: same torques, forces, readings, Omega, with the
+  joints' Coulomb stick/slip and without it, and ``run_experiment("exp_flat")`` over
+  the full 20 s with the same Sec. VIII metrics.
+* A diverging run (a huge eta) stops, says when and why, and its metrics on the part
+  that ran are finite.
+* Bad input is a ValueError/TypeError naming the parameter.
+* The result's API: read-only signals, to_dict, to_pandas (pandas is not installed in
+  this venv: an ImportError naming it), plot.
+"""
+
+from __future__ import annotations
+
+import math
+import types
+
+import numpy as np
+import pytest
+
+from fti_analysis import experiments as ex
+from fti_analysis.controller import ForceTrackingController
+from fti_analysis.env import Environment, SurfaceEnvironment, Wall, fast_force
+from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
+from fti_analysis.sensor import ForceSensor
+from fti_analysis.sim import SimulationResult, coulomb_torque, force_metrics, simulate
+from fti_analysis.simulate import SimulationDiverged
+from fti_analysis.simulate6 import experiment_metrics, simulate6
+from fti_analysis.surfaces import FlatSurface
+
+
+def _general(exp, **changes):
+    """The plant, the general controller mirroring build(exp)'s SixAxisController, q0."""
+    plant, c6, q0 = ex.build(exp)
+    kw = dict(
+        direction=(0.0, 0.0, -1.0),
+        fd=c6.fd_value,
+        T=c6.T,
+        lam=c6.lam,
+        eta=c6.eta,
+        contact_threshold=c6.contact_threshold,
+    )
+    kw.update(changes)
+    ctrl = ForceTrackingController(c6.model, IMPEDANCE_EXPERIMENT, c6.reference, **kw)
+    return plant, c6, ctrl, q0
+
+
+def _wall(exp):
+    return Wall((0.0, 0.0, 1.0), (0.0, 0.0, exp.surface.z0), exp.surface.ke)
+
+
+@pytest.mark.parametrize("friction", [1.0, 0.0])
+def test_general_stack_repeats_simulate6_on_exp_flat_bit_for_bit_over_3_s(friction):
+    exp = ex.experiment("exp_flat", friction=friction)
+    plant, c6, ctrl, q0 = _general(exp)
+    old = simulate6(plant, c6, exp.surface, exp.sensor, q0, 3.0, n_sub=exp.n_sub)
+    new = simulate(plant, ctrl, _wall(exp), q0, 3.0, sensor=exp.sensor, n_sub=exp.n_sub)
+    assert not old.diverged and not new.diverged
+    assert new.t.shape == old.t.shape == (601,)
+    for a, b in ((new.f, old.F), (new.f_meas, old.F_meas), (new.tau, old.tau), (new.q, old.q)):
+        np.testing.assert_array_equal(a, b)
+    np.testing.assert_array_equal(new.x, old.X)
+    np.testing.assert_array_equal(new.omega, old.omega)
+    np.testing.assert_array_equal(new.contact, old.contact)
+    np.testing.assert_array_equal(new.f_press_meas, old.f)
+    # the run touched the surface and pressed: the comparison covers the contact
+    assert 0.7 < new.metrics()["t_contact"] < 0.9 and new.f_press.max() > 25.0
+
+
+def test_general_stack_repeats_run_experiment_exp_flat_and_its_metrics():
+    exp = ex.experiment("exp_flat")
+    ref = ex.run_experiment("exp_flat")
+    plant, _, ctrl, q0 = _general(exp)
+    # the bare FlatSurface is accepted too (wrapped in SurfaceEnvironment)
+    res = simulate(plant, ctrl, exp.surface, q0, exp.duration, sensor=exp.sensor)
+    np.testing.assert_array_equal(res.f, ref.F)
+    np.testing.assert_array_equal(res.tau, ref.tau)
+    view = types.SimpleNamespace(
+        t=res.t, f=res.f_press_meas, fd=res.fd, contact=res.contact, diverged=False
+    )
+    assert experiment_metrics(view, exp.t_move, exp.t_end) == ref.metrics
+    # plain-float arithmetic throughout: the same numbers on every machine
+    assert round(ref.metrics["overshoot_pct"], 2) == 82.76
+
+
+def test_huge_eta_diverges_with_time_reason_and_finite_metrics_on_the_part_that_ran():
+    exp = ex.experiment("exp_flat")
+    plant, _, ctrl, q0 = _general(exp, eta=1e3)
+    res = simulate(plant, ctrl, _wall(exp), q0, 3.0, sensor=ForceSensor())
+    assert res.diverged and "exceeds" in res.reason
+    assert 0.79 < res.t_diverged < 0.9  # just after contact at about 0.8 s
+    assert res.t[-1] < res.t_diverged and res.t.size == round(res.t_diverged / 0.005)
+    m = res.metrics()
+    assert m["t_diverged"] == res.t_diverged and m["t_end"] == res.t[-1]
+    for key in ("t_contact", "overshoot_pct", "mean_abs_error", "max_abs_error", "rms_error"):
+        assert math.isfinite(m[key]), key
+    assert math.isnan(m["settling_time"])  # it never settled
+    with pytest.raises(SimulationDiverged, match="exceeds"):
+        plant, _, ctrl, q0 = _general(exp, eta=1e3)
+        simulate(plant, ctrl, _wall(exp), q0, 3.0, raise_on_divergence=True)
+
+
+def test_wall_equals_flatsurface_and_any_normal_pushes_back_along_it():
+    surf = FlatSurface(z0=0.4, ke=1e5)
+    wall = Wall((0, 0, 1), (0.3, -0.2, 0.4), 1e5)
+    f_s, f_w = surf.fast(), wall.fast()
+    for p in ((0.5, 0.1, 0.3998), (0.0, 0.0, 0.41), (0.2, 0.0, 0.39)):
+        assert f_w(0.0, p, (0, 0, 0)) == f_s(*p, 0.0, 0.0, 0.0)
+    n = np.array([1.0, 2.0, -2.0]) / 3.0
+    oblique = Wall(n, (0.0, 0.0, 0.0), 2e4, damping=100.0)
+    F = oblique.force(0.0, -0.001 * n, (0.0, 0.0, 0.0))  # 1 mm in
+    np.testing.assert_allclose(F, -20.0 * n, rtol=1e-12)
+    F = oblique.force(0.0, -0.001 * n, -0.1 * n)  # moving in at 0.1 m/s: + 10 N damping
+    np.testing.assert_allclose(F, -30.0 * n, rtol=1e-12)
+    assert oblique.force(0.0, -0.001 * n, 0.5 * n).tolist() == [0.0, 0.0, 0.0]  # never pulls
+    assert isinstance(wall, Environment) and isinstance(SurfaceEnvironment(surf), Environment)
+
+
+def test_environment_with_only_force_is_wrapped():
+    class Floor:
+        def force(self, t, p, v):
+            return np.array([0.0, 0.0, -1e4 * max(-p[2], 0.0)])
+
+    assert fast_force(Floor())(0.0, (0.0, 0.0, -0.002), (0.0, 0.0, 0.0)) == (0.0, 0.0, -20.0)
+
+
+def test_asymmetric_coulomb_sticks_within_its_own_level_per_direction():
+    # one joint, D = 1: a push of 2.5 N m against a level of 3 (positive) sticks,
+    # against 2 (negative side) it breaks away at the negative level
+    assert coulomb_torque([1.0], [2.5], [0.0], (3.0,), (2.0,), 1e-3) == [2.5]
+    assert coulomb_torque([1.0], [-2.5], [0.0], (3.0,), (2.0,), 1e-3) == [-2.0]
+    assert coulomb_torque([1.0], [0.0], [1.0], (3.0,), (2.0,), 1.0) == [1.0]  # stops
+
+
+def test_bad_input_names_the_parameter():
+    exp = ex.experiment("exp_flat")
+    plant, _, ctrl, q0 = _general(exp)
+    wall = _wall(exp)
+    with pytest.raises(ValueError, match="duration"):
+        simulate(plant, ctrl, wall, q0, -1.0)
+    with pytest.raises(ValueError, match="q0 must have 6 entries"):
+        simulate(plant, ctrl, wall, q0[:5], 1.0)
+    with pytest.raises(ValueError, match="n_sub"):
+        simulate(plant, ctrl, wall, q0, 1.0, n_sub=0)
+    with pytest.raises(ValueError, match="tau0"):
+        simulate(plant, ctrl, wall, q0, 1.0, tau0=[0.0] * 7)
+    with pytest.raises(ValueError, match="q0 must lie within the joint limits"):
+        simulate(plant, ctrl, wall, q0 + np.array([10.0, 0, 0, 0, 0, 0]), 1.0)
+    with pytest.raises(TypeError, match="environment"):
+        simulate(plant, ctrl, object(), q0, 1.0)
+    with pytest.raises(TypeError, match="plant"):
+        simulate(object(), ctrl, wall, q0, 1.0)
+    with pytest.raises(ValueError, match="normal must be a unit 3-vector"):
+        Wall((0, 0, 2), (0, 0, 0), 1e4)
+    with pytest.raises(ValueError, match="ke"):
+        Wall((0, 0, 1), (0, 0, 0), -1.0)
+    with pytest.raises(ValueError, match="band"):
+        force_metrics(simulate(plant, ctrl, wall, q0, 0.01), band=1.5)
+
+
+def test_result_is_frozen_and_exports_named_columns_and_a_figure():
+    exp = ex.experiment("exp_flat", friction=0.0)
+    plant, _, ctrl, q0 = _general(exp)
+    res = simulate(plant, ctrl, _wall(exp), q0, 1.0, n_sub=2)
+    assert isinstance(res, SimulationResult) and "completed" in repr(res)
+    with pytest.raises(ValueError):
+        res.f[0, 0] = 1.0  # read-only
+    with pytest.raises(AttributeError):
+        res.diverged = True  # frozen
+    d = res.to_dict()
+    assert {"t", "q0", "q5", "x_z", "f_z", "f_meas_z", "f_press", "fd", "omega"} <= set(d)
+    assert all(len(v) == res.t.size for v in d.values())
+    try:
+        import pandas  # noqa: F401
+    except ImportError:
+        with pytest.raises(ImportError, match="pandas"):
+            res.to_pandas()
+    else:  # pragma: no cover - pandas is not installed in the project venv
+        assert list(res.to_pandas().columns) == [k for k in d if k != "t"]
+    from matplotlib.figure import Figure
+
+    fig = res.plot()
+    assert isinstance(fig, Figure) and len(fig.axes) == 3
