@@ -102,6 +102,17 @@ def test_huge_eta_diverges_with_time_reason_and_finite_metrics_on_the_part_that_
         simulate(plant, ctrl, _wall(exp), q0, 3.0, raise_on_divergence=True)
 
 
+def test_huge_stiffness_diverges_and_reports_the_errors_of_the_part_that_ran():
+    exp = ex.experiment("exp_flat")
+    plant, _, ctrl, q0 = _general(exp)
+    res = simulate(plant, ctrl, Wall((0, 0, 1), (0, 0, 0.4), 1e10), q0, 2.0)
+    assert res.diverged and res.reason.startswith("joint speed")
+    assert 0.8 < res.t_diverged < 1.0
+    m = res.metrics()
+    for key in ("t_end", "mean_abs_error", "max_abs_error", "rms_error", "peak_force"):
+        assert math.isfinite(m[key]), key
+
+
 def test_wall_equals_flatsurface_and_any_normal_pushes_back_along_it():
     surf = FlatSurface(z0=0.4, ke=1e5)
     wall = Wall((0, 0, 1), (0.3, -0.2, 0.4), 1e5)
@@ -150,6 +161,8 @@ def test_bad_input_names_the_parameter():
         simulate(plant, ctrl, wall, q0 + np.array([10.0, 0, 0, 0, 0, 0]), 1.0)
     with pytest.raises(TypeError, match="environment"):
         simulate(plant, ctrl, object(), q0, 1.0)
+    with pytest.raises(TypeError, match="sensor must be a ForceSensor"):
+        simulate(plant, ctrl, wall, q0, 1.0, sensor="JR3")
     with pytest.raises(TypeError, match="plant"):
         simulate(object(), ctrl, wall, q0, 1.0)
     with pytest.raises(ValueError, match="normal must be a unit 3-vector"):

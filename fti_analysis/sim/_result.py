@@ -216,9 +216,11 @@ def force_metrics(
         ``overshoot_pct`` = 100 (peak - f_d) / f_d within ``peak_window``;
         ``settling_time`` (s from contact to the first sample after which
         ``|f - f_d| <= band f_d`` to the end of the run; NaN if it ends outside);
-        ``mean_abs_error``, ``max_abs_error``, ``rms_error`` (N) over the last
-        ``window`` s; ``contact_losses``; ``t_diverged`` for a diverged run.  NaN
-        where undefined (no contact).
+        ``mean_abs_error``, ``max_abs_error``, ``rms_error`` (N) of ``|f - f_d|``
+        over the last ``window`` s of the part that ran (in contact or not);
+        ``peak_force`` (N, the largest pressing force); ``contact_losses``;
+        ``t_diverged`` for a diverged run.  NaN where undefined (the contact numbers
+        of a run that never touched; everything for a run without a sample).
 
     Raises
     ------
@@ -239,6 +241,7 @@ def force_metrics(
         mean_abs_error=nan,
         max_abs_error=nan,
         rms_error=nan,
+        peak_force=nan,
         contact_losses=nan,
     )
     if result.diverged:
@@ -249,6 +252,12 @@ def force_metrics(
     out["t_end"] = float(t[-1])
     f = result.f_press_meas if measured else result.f_press
     fd = result.fd
+    e = np.abs(f - fd)
+    last = t >= t[-1] - window
+    out["mean_abs_error"] = float(np.mean(e[last]))
+    out["max_abs_error"] = float(np.max(e[last]))
+    out["rms_error"] = float(np.sqrt(np.mean(e[last] ** 2)))
+    out["peak_force"] = float(np.max(f))
     idx = np.nonzero(result.contact)[0]
     if idx.size == 0:
         return out
@@ -259,17 +268,12 @@ def force_metrics(
     if fd0 > 0.0:
         w = (t >= tc) & (t <= tc + peak_window)
         out["overshoot_pct"] = float(100.0 * (np.max(f[w]) - fd0) / fd0)
-    e = np.abs(f - fd)
     after = np.arange(t.size) >= i0
     outside = np.nonzero(after & (e > band * fd0))[0]
     if outside.size == 0:
         out["settling_time"] = 0.0
     elif outside[-1] + 1 < t.size:
         out["settling_time"] = float(t[outside[-1] + 1]) - tc
-    last = t >= t[-1] - window
-    out["mean_abs_error"] = float(np.mean(e[last]))
-    out["max_abs_error"] = float(np.max(e[last]))
-    out["rms_error"] = float(np.sqrt(np.mean(e[last] ** 2)))
     c = result.contact[i0:].astype(int)
     out["contact_losses"] = float(np.sum(np.diff(c) < 0))
     return out

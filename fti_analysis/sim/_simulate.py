@@ -144,6 +144,8 @@ def simulate(
         if not callable(getattr(controller, attr, None)):
             raise TypeError(f"controller must have {attr}(), got {controller!r}")
     force = fast_force(environment)
+    if sensor is not None and not callable(getattr(sensor, "start", None)):
+        raise TypeError(f"sensor must be a ForceSensor (with start(f0, T)) or None, got {sensor!r}")
     n = _joints(plant)
     q = _vec("q0", q0, n)
     nc = getattr(controller, "n", n)
