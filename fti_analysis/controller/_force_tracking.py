@@ -249,13 +249,13 @@ class ForceTrackingController:
         f = n0 * float(F[0]) + n1 * float(F[1]) + n2 * float(F[2])
         contact = f > self.contact_threshold
         fd = self.fd_value
-        if self.k % self.n_lam == 0 and self.eta > 0.0:
+        if self.k % self.n_lam == 0:
             if self.update == "literal":
                 # Eq. (17): Omega(t) = Omega(t - lam) + eta (fd - fe)(t - lam) / b
-                if contact:
+                if self.eta > 0.0 and contact:
                     self.omega = adaptive_update(self.omega, self._err_prev, self.eta, self.b_force)
                 self._err_prev = fd - f
-            elif contact:  # "immediate": the error of this sample
+            elif self.eta > 0.0 and contact:  # "immediate": the error of this sample
                 self.omega = adaptive_update(self.omega, fd - f, self.eta, self.b_force)
         eo = orientation_error(self._Rd, R)
         V = impedance_command(

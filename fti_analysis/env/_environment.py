@@ -86,7 +86,7 @@ class Wall:
     damping: float = 0.0
 
     def __post_init__(self) -> None:
-        from ..controller._laws import check_direction
+        from ..controller import check_direction  # the same check as the force direction
 
         object.__setattr__(self, "normal", check_direction("normal", self.normal))
         object.__setattr__(self, "point", _vec3("point", self.point))
