@@ -85,6 +85,30 @@ def test_general_stack_repeats_run_experiment_exp_flat_and_its_metrics():
     assert round(ref.metrics["overshoot_pct"], 2) == 82.76
 
 
+def test_serialarm_twins_of_the_puma_give_the_same_run_bit_for_bit():
+    # the whole new stack: SerialArm plant and model, ForceTrackingController, Wall
+    from fti_analysis import puma560
+    from fti_analysis.arm6 import TOOL_COM_Z, TOOL_LENGTH
+    from fti_analysis.robot import JointFriction, SerialArm, Tool
+
+    exp = ex.experiment("exp_flat")
+    plant6, c6, q0 = ex.build(exp)
+    coulomb, viscous = puma560.joint_friction6()
+    plant = SerialArm(
+        puma560.LINKS6,
+        tool=Tool(exp.tool_mass, (0.0, 0.0, TOOL_COM_Z), (0.0, 0.0, TOOL_LENGTH)),
+        friction=[JointFriction(c, v) for c, v in zip(coulomb, viscous, strict=True)],
+    )
+    model = SerialArm(puma560.LINKS6, tool=Tool(tcp=c6.model.tcp))
+    ctrl = ForceTrackingController(
+        model, IMPEDANCE_EXPERIMENT, c6.reference, (0, 0, -1), fd=20.0, T=0.005, eta=exp.eta
+    )
+    old = simulate6(plant6, c6, exp.surface, exp.sensor, q0, 3.0)
+    new = simulate(plant, ctrl, _wall(exp), q0, 3.0, sensor=exp.sensor)
+    np.testing.assert_array_equal(new.f, old.F)
+    np.testing.assert_array_equal(new.tau, old.tau)
+
+
 def test_huge_eta_diverges_with_time_reason_and_finite_metrics_on_the_part_that_ran():
     exp = ex.experiment("exp_flat")
     plant, _, ctrl, q0 = _general(exp, eta=1e3)
