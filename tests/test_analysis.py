@@ -62,3 +62,82 @@ def test_bad_pose_input_raises_naming_it(panda, kwargs, name):
     args = {"plant": panda, "q": np.zeros(7), "direction": (0, 0, -1)} | kwargs
     with pytest.raises((ValueError, TypeError), match=name):
         apparent_inertia(**args)
+
+
+KR16_Q = [0.0, -1.3, 1.6, 0.0, 1.27, 0.0]
+
+
+@pytest.fixture(scope="module")
+def kr16():
+    from pathlib import Path
+
+    import rtbdata
+
+    from fti_analysis.robot import from_urdf
+
+    path = Path(rtbdata.__path__[0]) / "xacro/kuka_description/kuka_kr16/urdf/kr16_2.urdf"
+    return from_urdf(path, "tool0")
+
+
+def test_pose_force_loop_meets_the_ideal_force_loop_at_fast_sampling(kr16):
+    """Time-delay control realises V with an error of order T: at the KR16's pose the
+    one-axis robot loop's eta* tends to ForceLoop's ideal one as T shrinks (lam fixed)."""
+    from fti_analysis.design import ForceLoop
+
+    gaps = []
+    for n in (25, 125):
+        T = 0.005 / n
+        robot = pose_force_loop(kr16, KR16_Q, (0, 0, -1), 50.0, 1571.0, 0.005, T=T)
+        gaps.append(
+            abs(robot.eta_bound(1e5) / ForceLoop(50.0, 1571.0, 0.005, T=T).eta_bound(1e5) - 1)
+        )
+    assert gaps[1] < 0.025 and gaps[1] < 0.3 * gaps[0]
+
+
+def _pressed(plant, model, q0, eta, duration=6.0):
+    from fti_analysis.controller import ApproachReference, ForceTrackingController
+    from fti_analysis.env import Wall
+    from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
+    from fti_analysis.sensor import ForceSensor
+    from fti_analysis.sim import simulate
+
+    T0 = plant.fkine(q0)
+    n = np.array([0.0, 0.0, -1.0])
+    wall = Wall(-n, T0[:3, 3] + 0.01 * n, ke=1e5)
+    ref = ApproachReference(T0[:3, 3], T0[:3, :3], tuple(n), 0.015, 1.5)
+    ctrl = ForceTrackingController(
+        model, IMPEDANCE_EXPERIMENT, ref, tuple(n), fd=20.0, T=0.005, eta=eta
+    )
+    res = simulate(plant, ctrl, wall, q0, duration, sensor=ForceSensor(), n_sub=8)
+    err = np.abs(-res.f[:, 2] - 20.0)
+    return res, err[(res.t > 2) & (res.t < 3)].max(), err[res.t > 5].max()
+
+
+def test_pose_force_loop_eta_star_is_the_nonlinear_robot_loops_boundary(kr16):
+    """The KR16-2 (URDF) with a 0.5 kg tool its model lacks, pressed on a 1e5 N/m wall at
+    200 Hz with the JR3-like sensor by the general controller (Sec. VIII gains): at 0.9
+    eta* of the one-axis TDC loop the force error shrinks below 1 N, at 1.1 eta* it
+    grows (to more than 5 N, ten times the stable run's)."""
+    from fti_analysis.design import Sensor
+    from fti_analysis.robot import SerialArm, Tool
+
+    t = kr16.tool
+    plant = SerialArm(
+        kr16.links,
+        tool=Tool(mass=0.5, com=tuple(0.5 * np.array(t.tcp)), tcp=t.tcp, rotation=t.rotation),
+        friction=kr16.joint_friction,
+        armature=kr16.armature,
+        gravity=kr16.gravity_vector,
+        base=kr16.base,
+        name="kr16 with tool",
+        backend=kr16.backend,
+    )
+    loop = pose_force_loop(
+        plant, KR16_Q, (0, 0, -1), 50.0, 1571.0, 0.005, sensor=Sensor(31.25, 1), model=kr16
+    )
+    eta = loop.eta_bound(1e5)
+    assert 0.15 < eta < 0.3
+    res, early, late = _pressed(plant, kr16, KR16_Q, 0.9 * eta)
+    assert not res.diverged and late < 1.0 and late < early
+    res, early_u, late_u = _pressed(plant, kr16, KR16_Q, 1.1 * eta)
+    assert late_u > 5.0 and late_u > early_u and late_u > 10 * late
