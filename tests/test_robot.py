@@ -463,3 +463,26 @@ def test_forward_dynamics_of_a_singular_inertia_matrix_is_a_clear_error():
     assert np.linalg.eigvalsh(ur5.inertia(q))[0] == pytest.approx(0.0, abs=1e-12)
     with pytest.raises(ValueError, match="inertia matrix D.q. of 'UR5' is singular"):
         ur5.forward_dynamics(q, np.zeros(6), np.zeros(6))
+
+
+def test_replace_copies_the_arm_and_changes_only_what_is_given():
+    import roboticstoolbox as rtb
+
+    from fti_analysis.robot import Tool, from_roboticstoolbox
+
+    panda = from_roboticstoolbox(rtb.models.DH.Panda())
+    q = np.array([0.1, -0.4, 0.2, -1.8, 0.3, 1.6, 0.7])
+    same = panda.replace()
+    np.testing.assert_array_equal(same.inertia(q), panda.inertia(q))
+    np.testing.assert_array_equal(same.h(q, q), panda.h(q, q))
+    heavy = panda.replace(
+        tool=Tool(mass=0.5, com=(0.0, 0.0, 0.05), tcp=panda.tool.tcp, rotation=panda.tool.rotation)
+    )
+    # a point mass m at the com adds m Jc^T Jc, Jc the translational Jacobian of the com
+    # (the TCP Jacobian of an arm whose TCP is there)
+    at_com = panda.replace(tool=Tool(tcp=(0.0, 0.0, 0.05), rotation=panda.tool.rotation))
+    Jc = at_com.jacobian(q)[:3]
+    np.testing.assert_allclose(heavy.inertia(q) - panda.inertia(q), 0.5 * Jc.T @ Jc, atol=1e-12)
+    np.testing.assert_allclose(heavy.jacobian(q), panda.jacobian(q), atol=1e-15)
+    with pytest.raises(TypeError, match="unknown arguments \\['mass'\\]"):
+        panda.replace(mass=3.0)

@@ -222,6 +222,35 @@ class SerialArm:
             raise ValueError(f"backend must be 'codegen' or 'pinocchio', got {backend!r}")
         self.backend = backend
 
+    def replace(self, **changes) -> SerialArm:
+        """A copy with some constructor arguments changed (the links, tool, friction,
+        armature, gravity, base, name or backend), e.g. the plant with a tool that the
+        controller's model lacks.
+
+        Examples
+        --------
+        >>> from fti_analysis.puma560 import LINKS6
+        >>> arm = SerialArm(LINKS6, name="PUMA 560")
+        >>> arm.replace(tool=Tool(mass=1.0, tcp=(0.0, 0.0, 0.2))).tool.mass
+        1.0
+        """
+        known = ("links", "tool", "friction", "armature", "gravity", "base", "name", "backend")
+        unknown = sorted(set(changes) - set(known))
+        if unknown:
+            raise TypeError(f"replace() got unknown arguments {unknown}; known: {', '.join(known)}")
+        args = {
+            "links": self.links,
+            "tool": self.tool,
+            "friction": self.joint_friction,
+            "armature": self.armature,
+            "gravity": self.gravity_vector,
+            "base": self.base,
+            "name": self.name,
+            "backend": self.backend,
+        } | changes
+        links = args.pop("links")
+        return SerialArm(links, **args)
+
     def __repr__(self) -> str:
         label = f"{self.name!r}, " if self.name else ""
         return (
