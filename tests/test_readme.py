@@ -410,3 +410,39 @@ def test_readme_robot_benchmark_numbers_are_the_committed_benchmark_output():
     assert (
         f"{value('ratio ours terms+kin / pinocchio full', panda)}× and {backend_full:.2f}×"
     ) in flat
+
+
+def test_readme_your_robot_table_is_computed():
+    import math
+
+    import numpy as np
+    import roboticstoolbox as rtb
+    import rtbdata
+
+    from fti_analysis.analysis import pose_force_loop
+    from fti_analysis.design import ForceLoop, Sensor
+    from fti_analysis.robot import Tool, from_roboticstoolbox, from_urdf
+
+    start = README.index("### Your robot's force loop")
+    text = README[start : README.index("### The PUMA 560 arm")]
+    urdf = Path(rtbdata.__path__[0]) / "xacro/kuka_description/kuka_kr16/urdf/kr16_2.urdf"
+    arms = {
+        "Panda (roboticstoolbox, 7 joints)": (
+            from_roboticstoolbox(rtb.models.DH.Panda()),
+            [0.0, -0.3, 0.0, -2.2, 0.0, 2.0, math.pi / 4],
+        ),
+        "KUKA KR16-2 (URDF)": (from_urdf(urdf, "tool0"), [0.0, -1.3, 1.6, 0.0, 1.27, 0.0]),
+    }
+    jr3 = Sensor(31.25, 1)
+    ideal = ForceLoop(50.0, 1571.0, 0.005, sensor=jr3)
+    for label, (model, q) in arms.items():
+        t = model.tool
+        plant = model.replace(
+            tool=Tool(mass=0.5, com=tuple(0.5 * np.array(t.tcp)), tcp=t.tcp, rotation=t.rotation)
+        )
+        loop = pose_force_loop(plant, q, (0, 0, -1), 50.0, 1571.0, 0.005, sensor=jr3, model=model)
+        row = (
+            f"| {label} | {loop.robot_mass:.2f} kg | {loop.model_mass:.2f} kg | "
+            f"{loop.eta_bound(1e5):.4f} | {ideal.eta_bound(1e5):.4f} | {ideal.taylor_bound():.4f} |"
+        )
+        assert row in text, row
