@@ -17,9 +17,9 @@ from _timing import best
 
 
 def main() -> None:
-    from fti_analysis import arm6
     from fti_analysis.arm6 import Arm6, true_arm6
     from fti_analysis.puma560 import Q_NOMINAL6
+    from fti_analysis.robot._codegen import compile_chain
 
     q = np.array(Q_NOMINAL6) + np.array([0.1, -0.2, 0.3, 0.2, -0.1, 0.4])
     qd = np.array([0.3, -0.2, 0.5, 0.1, -0.4, 0.2])
@@ -51,7 +51,7 @@ def main() -> None:
     print(f"8 x (terms + kin) x 4000 periods: {per_run:.2f} s of model evaluation per run")
 
     def cold() -> None:
-        arm6._compile.cache_clear()
+        compile_chain.cache_clear()
         Arm6(tool_mass=1.0, tcp=(0.0, 0.0, 0.2))
 
     print(f"generation + compilation of a new arm {best(cold, 5, 3) * 1e3:8.1f} ms")

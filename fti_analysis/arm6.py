@@ -11,7 +11,9 @@ symbolic Lagrangian (as for the three-link :class:`fti_analysis.arm.Arm`) is too
 for six axes, so the terms come from the two classical recursions, written out once
 per arm as straight-line Python on floats (the per-link constants baked in, exact
 zeros folded away, twist cosines and sines within 1e-15 of 0 or +-1 taken exactly)
-and compiled with :func:`exec`:
+and compiled with :func:`exec` -- the generator of :mod:`fti_analysis.robot`, which
+this class uses (its :class:`~fti_analysis.robot.SerialArm` for these links gives the
+same code, bit for bit):
 
 * the recursive Newton-Euler algorithm (Luh, Walker & Paul 1980) for ``h = C q' + g``
   (the torques at ``q'' = 0``), in the frames ``i'`` = DH frame ``i - 1`` turned by
@@ -28,10 +30,7 @@ the joint friction of the toolbox's PUMA 560 (:func:`fti_analysis.puma560.joint_
 from __future__ import annotations
 
 import math
-import re
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass
-from functools import lru_cache
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -59,453 +58,32 @@ TOOL_MASS = 1.0
 #: Centre of mass of the tool on z6 (m), assumed half way along the tool.
 TOOL_COM_Z = 0.10
 
-_Num = float | str  # a value while generating code: a constant or an expression
 
+# --- the kernels: those of fti_analysis.robot.SerialArm ----------------------------
+def _functions(links, tool_mass, tool_com, tcp, motor_inertia, g0) -> dict[str, Callable]:
+    """``terms``, ``kin``, ``origins`` and ``rne(q, qd, qdd, g)`` of the six-axis chain.
 
-# --- code generation ---------------------------------------------------------------
-class _Code:
-    """Straight-line code under construction: ``let`` binds an expression to a name."""
-
-    def __init__(self) -> None:
-        self.lines: list[tuple[str, str]] = []
-
-    def let(self, x: _Num, name: str | None = None) -> _Num:
-        if isinstance(x, float) or (name is None and not x.startswith("(")):
-            return x
-        inner = _negated(x)
-        if name is None and inner is not None and not inner.startswith("("):
-            return x  # the negation of a name stays inline, to become a subtraction
-        name = name or f"t{len(self.lines)}"
-        self.lines.append((name, x))
-        return name
-
-    def vec(self, v: Sequence[_Num]) -> tuple[_Num, ...]:
-        return tuple(self.let(x) for x in v)
-
-    def function(self, signature: str, head: Sequence[str], result: str) -> str:
-        """Source of a function; assignments that the result does not need are dropped."""
-        defined = {name for name, _ in self.lines}
-        needed = set(re.findall(r"[A-Za-z_]\w*", result)) & defined
-        kept = []
-        for name, expr in reversed(self.lines):
-            if name in needed:
-                kept.append(f"    {name} = {expr}")
-                needed |= set(re.findall(r"[A-Za-z_]\w*", expr)) & defined
-        body = [f"    {line}" for line in head] + kept[::-1] + [f"    return {result}"]
-        return f"def {signature}:\n" + "\n".join(body) + "\n"
-
-
-def _negated(x: str) -> str | None:
-    """The operand of a negation ``(-y)`` made by :func:`_neg`, else None."""
-    if not x.startswith("(-"):
-        return None
-    inner = x[2:-1]
-    if re.fullmatch(r"\w+", inner):
-        return inner
-    if not inner.startswith("("):
-        return None
-    depth = 0
-    for k, ch in enumerate(inner):
-        depth += (ch == "(") - (ch == ")")
-        if depth == 0:
-            return inner if k == len(inner) - 1 else None
-    return None
-
-
-def _add(*xs: _Num) -> _Num:
-    const, plus, minus = 0.0, [], []
-    for x in xs:
-        if isinstance(x, float):
-            const += x
-        elif (inner := _negated(x)) is not None:
-            minus.append(inner)
-        else:
-            plus.append(x)
-    if not plus and not minus:
-        return const
-    if const > 0.0:
-        plus.append(repr(const))
-    elif const < 0.0:
-        minus.append(repr(-const))
-    if not plus:
-        return _neg(minus[0] if len(minus) == 1 else "(" + " + ".join(minus) + ")")
-    if len(plus) == 1 and not minus:
-        return plus[0]
-    return "(" + " + ".join(plus) + "".join(f" - {m}" for m in minus) + ")"
-
-
-def _neg(x: _Num) -> _Num:
-    if isinstance(x, float):
-        return -x
-    inner = _negated(x)
-    return inner if inner is not None else f"(-{x})"
-
-
-def _sub(a: _Num, b: _Num) -> _Num:
-    return _add(a, _neg(b))
-
-
-def _mul(*xs: _Num) -> _Num:
-    const, parts = 1.0, []
-    for x in xs:
-        if isinstance(x, float):
-            const *= x
-        elif (inner := _negated(x)) is not None:
-            const = -const
-            parts.append(inner)
-        else:
-            parts.append(x)
-    if const == 0.0:
-        return 0.0
-    if not parts:
-        return const
-    expr = parts[0] if len(parts) == 1 else "(" + "*".join(parts) + ")"
-    if const == 1.0:
-        return expr
-    if const == -1.0:
-        return _neg(expr)
-    if const < 0.0:
-        return _neg(f"({expr}*{-const!r})")
-    return f"({expr}*{const!r})"
-
-
-def _cross(a: Sequence[_Num], b: Sequence[_Num]) -> tuple[_Num, _Num, _Num]:
-    return (
-        _sub(_mul(a[1], b[2]), _mul(a[2], b[1])),
-        _sub(_mul(a[2], b[0]), _mul(a[0], b[2])),
-        _sub(_mul(a[0], b[1]), _mul(a[1], b[0])),
-    )
-
-
-def _vadd(*vs: Sequence[_Num]) -> tuple[_Num, _Num, _Num]:
-    return tuple(_add(*(v[k] for v in vs)) for k in range(3))  # type: ignore[return-value]
-
-
-def _vscale(a: _Num, v: Sequence[_Num]) -> tuple[_Num, _Num, _Num]:
-    return tuple(_mul(a, x) for x in v)  # type: ignore[return-value]
-
-
-def _symv(s: Sequence[_Num], v: Sequence[_Num]) -> tuple[_Num, _Num, _Num]:
-    """Symmetric matrix ``(xx, yy, zz, xy, yz, xz)`` times a vector."""
-    xx, yy, zz, xy, yz, xz = s
-    return (
-        _add(_mul(xx, v[0]), _mul(xy, v[1]), _mul(xz, v[2])),
-        _add(_mul(xy, v[0]), _mul(yy, v[1]), _mul(yz, v[2])),
-        _add(_mul(xz, v[0]), _mul(yz, v[1]), _mul(zz, v[2])),
-    )
-
-
-@dataclass(frozen=True)
-class _LinkConst:
-    """Per-link constants in frame i' (DH frame i-1 turned by theta_i about its z)."""
-
-    ca: float  # cos, sin of alpha_{i-1}: frame i' -> parent frame (i-1)' is Rx Rz(theta_i)
-    sa: float
-    p: tuple[float, float, float]  # origin of frame i' in frame (i-1)': (a_{i-1}, 0, d_{i-1})
-    m: float
-    h: tuple[float, float, float]  # first moment of mass m c about the origin of i'
-    inertia: tuple[float, ...]  # about the origin of i': (xx, yy, zz, xy, yz, xz)
-    armature: float
-
-
-class _Gen:
-    """The recursions of one chain, emitted as code (``c{i}``, ``s{i}``: cos, sin of q_i)."""
-
-    def __init__(self, consts: Sequence[_LinkConst]) -> None:
-        self.k = consts
-        self.n = len(consts)
-        self.code = _Code()
-        self.cs = [(f"c{i + 1}", f"s{i + 1}") for i in range(self.n)]
-        self.sq: dict[int, tuple[_Num, _Num, _Num]] = {}
-
-    def head(self, with_qd: bool) -> list[str]:
-        names = ", ".join(f"q{i + 1}" for i in range(self.n))
-        lines = [f"{names}, = q"]
-        if with_qd:
-            lines.append(", ".join(f"v{i + 1}" for i in range(self.n)) + ", = qd")
-        for i, (c, s) in enumerate(self.cs):
-            lines.append(f"{c} = cos(q{i + 1}); {s} = sin(q{i + 1})")
-        return lines
-
-    # rotations between frames i' and (i-1)': v_parent = Rx(alpha) Rz(theta_i) v_child
-    def up(self, i: int, v: Sequence[_Num]) -> tuple[_Num, ...]:
-        c, s = self.cs[i]
-        ca, sa = self.k[i].ca, self.k[i].sa
-        u = self.code.vec((_sub(_mul(c, v[0]), _mul(s, v[1])), _add(_mul(s, v[0]), _mul(c, v[1]))))
-        return self.code.vec(
-            (u[0], _sub(_mul(ca, u[1]), _mul(sa, v[2])), _add(_mul(sa, u[1]), _mul(ca, v[2])))
-        )
-
-    def down(self, i: int, v: Sequence[_Num]) -> tuple[_Num, ...]:
-        c, s = self.cs[i]
-        ca, sa = self.k[i].ca, self.k[i].sa
-        u = self.code.vec(
-            (_add(_mul(ca, v[1]), _mul(sa, v[2])), _sub(_mul(ca, v[2]), _mul(sa, v[1])))
-        )
-        return self.code.vec(
-            (_add(_mul(c, v[0]), _mul(s, u[0])), _sub(_mul(c, u[0]), _mul(s, v[0])), u[1])
-        )
-
-    def squares(self, i: int) -> tuple[_Num, _Num, _Num]:
-        if i not in self.sq:
-            c, s = self.cs[i]
-            self.sq[i] = self.code.vec((_mul(c, c), _mul(s, s), _mul(c, s)))
-        return self.sq[i]
-
-    def up_sym(self, i: int, S: Sequence[_Num]) -> tuple[_Num, ...]:
-        """Q S Q^T for a symmetric S, Q = Rx(alpha) Rz(theta_i)."""
-        c2, s2, cs = self.squares(i)
-        c, s = self.cs[i]
-        xx, yy, zz, xy, yz, xz = S
-        t = self.code.vec(
-            (
-                _add(_mul(c2, xx), _mul(-2.0, cs, xy), _mul(s2, yy)),
-                _add(_mul(s2, xx), _mul(2.0, cs, xy), _mul(c2, yy)),
-                _add(_mul(cs, _sub(xx, yy)), _mul(_sub(c2, s2), xy)),
-                _sub(_mul(c, xz), _mul(s, yz)),
-                _add(_mul(s, xz), _mul(c, yz)),
-            )
-        )
-        txx, tyy, txy, txz, tyz = t
-        ca, sa = self.k[i].ca, self.k[i].sa
-        return self.code.vec(
-            (
-                txx,
-                _add(_mul(ca * ca, tyy), _mul(-2.0 * ca * sa, tyz), _mul(sa * sa, zz)),
-                _add(_mul(sa * sa, tyy), _mul(2.0 * ca * sa, tyz), _mul(ca * ca, zz)),
-                _sub(_mul(ca, txy), _mul(sa, txz)),
-                _add(_mul(ca * sa, _sub(tyy, zz)), _mul(ca * ca - sa * sa, tyz)),
-                _add(_mul(sa, txy), _mul(ca, txz)),
-            )
-        )
-
-    def rne(self, qd: Sequence[_Num], qdd: Sequence[_Num], g: _Num) -> list[_Num]:
-        """Joint torques of inverse dynamics (gravity ``g`` along -z), armature included."""
-        code, k = self.code, self.k
-        w: tuple[_Num, ...] = (0.0, 0.0, 0.0)
-        wd: tuple[_Num, ...] = (0.0, 0.0, 0.0)
-        acc: tuple[_Num, ...] = (0.0, 0.0, g)  # the base accelerates up: gravity
-        forces, moments = [], []
-        for i in range(self.n):
-            p = k[i].p
-            acc = code.vec(_vadd(acc, _cross(wd, p), _cross(w, code.vec(_cross(w, p)))))
-            acc = self.down(i, acc)
-            wr = self.down(i, w)
-            wdr = self.down(i, wd)
-            wd = code.vec(
-                (
-                    _add(wdr[0], _mul(wr[1], qd[i])),
-                    _sub(wdr[1], _mul(wr[0], qd[i])),
-                    _add(wdr[2], qdd[i]),
-                )
-            )
-            w = code.vec((wr[0], wr[1], _add(wr[2], qd[i])))
-            m, h, inertia = k[i].m, k[i].h, k[i].inertia
-            wxh = code.vec(_cross(w, h))
-            forces.append(code.vec(_vadd(_vscale(m, acc), _cross(wd, h), _cross(w, wxh))))
-            iw = code.vec(_symv(inertia, w))
-            moments.append(code.vec(_vadd(_symv(inertia, wd), _cross(w, iw), _cross(h, acc))))
-        tau: list[_Num] = [0.0] * self.n
-        f, nn = forces[-1], moments[-1]
-        tau[-1] = code.let(_add(nn[2], _mul(k[-1].armature, qdd[-1])))
-        for i in range(self.n - 2, -1, -1):
-            fr = self.up(i + 1, f)
-            nr = self.up(i + 1, nn)
-            nn = code.vec(_vadd(moments[i], nr, _cross(k[i + 1].p, fr)))
-            f = code.vec(_vadd(forces[i], fr))
-            tau[i] = code.let(_add(nn[2], _mul(k[i].armature, qdd[i])))
-        return tau
-
-    def crba(self) -> list[list[_Num]]:
-        """The joint-space inertia matrix (composite rigid bodies in frames i')."""
-        code, k, n = self.code, self.k, self.n
-        D: list[list[_Num]] = [[0.0] * n for _ in range(n)]
-        mass = 0.0
-        h: tuple[_Num, ...] = (0.0, 0.0, 0.0)
-        S: tuple[_Num, ...] = (0.0,) * 6
-        for i in range(n - 1, -1, -1):
-            if i < n - 1:  # bring the composite of links i+1.. into frame i'
-                p = k[i + 1].p
-                hr = self.up(i + 1, h)
-                Sr = self.up_sym(i + 1, S)
-                ph = _add(_mul(p[0], hr[0]), _mul(p[1], hr[1]), _mul(p[2], hr[2]))
-                pp = p[0] * p[0] + p[1] * p[1] + p[2] * p[2]
-                S = tuple(
-                    _add(
-                        Sr[j],
-                        mass * ((pp if a == b else 0.0) - p[a] * p[b]),
-                        _mul(2.0, ph) if a == b else 0.0,
-                        _neg(_mul(p[a], hr[b])),
-                        _neg(_mul(hr[a], p[b])),
-                    )
-                    for j, (a, b) in enumerate(((0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2)))
-                )
-                h = _vadd(hr, _vscale(mass, p))
-            mass += k[i].m
-            h = code.vec(_vadd(h, k[i].h))
-            S = code.vec(tuple(_add(S[j], k[i].inertia[j]) for j in range(6)))
-            D[i][i] = code.let(_add(S[2], k[i].armature))
-            nvec: tuple[_Num, ...] = (S[5], S[4], S[2])  # I_O z
-            fvec: tuple[_Num, ...] = (_neg(h[1]), h[0], 0.0)  # z x h
-            for j in range(i - 1, -1, -1):
-                fvec = self.up(j + 1, fvec)
-                nvec = self.up(j + 1, nvec)
-                nvec = code.vec(_vadd(nvec, _cross(k[j + 1].p, fvec)))
-                D[j][i] = D[i][j] = nvec[2]
-        return D
-
-
-def _kinematics(links: Sequence[DHLink], tcp: Sequence[float]) -> tuple[_Code, list, dict]:
-    """Base-frame forward recursion: origins, axes, TCP pose, J and J' q' (q'' = 0)."""
-    code = _Code()
-    n = len(links)
-    cs = [(f"c{i + 1}", f"s{i + 1}") for i in range(n)]
-    x: tuple[_Num, ...] = (1.0, 0.0, 0.0)
-    y: tuple[_Num, ...] = (0.0, 1.0, 0.0)
-    z: tuple[_Num, ...] = (0.0, 0.0, 1.0)
-    o: tuple[_Num, ...] = (0.0, 0.0, 0.0)
-    w: tuple[_Num, ...] = (0.0, 0.0, 0.0)  # angular velocity of link i
-    al: tuple[_Num, ...] = (0.0, 0.0, 0.0)  # its angular acceleration at q'' = 0
-    acc: tuple[_Num, ...] = (0.0, 0.0, 0.0)  # acceleration of origin i at q'' = 0
-    axes, origins = [], [o]
-    for i, link in enumerate(links):
-        c, s = cs[i]
-        v = f"v{i + 1}"
-        axes.append((z, o))
-        ca, sa = _cos_sin(link.alpha)
-        x1 = code.vec(_add(_mul(c, x[r]), _mul(s, y[r])) for r in range(3))
-        y1 = code.vec(_sub(_mul(c, y[r]), _mul(s, x[r])) for r in range(3))
-        delta = code.vec(_vadd(_vscale(link.d, z), _vscale(link.a, x1)))
-        wz = _vscale(v, z)
-        al = code.vec(_vadd(al, _cross(w, wz)))
-        w = code.vec(_vadd(w, wz))
-        acc = code.vec(_vadd(acc, _cross(al, delta), _cross(w, code.vec(_cross(w, delta)))))
-        o = code.vec(_vadd(o, delta))
-        origins.append(o)
-        x = x1
-        y, z = (
-            code.vec(_add(_mul(ca, y1[r]), _mul(sa, z[r])) for r in range(3)),
-            code.vec(_sub(_mul(ca, z[r]), _mul(sa, y1[r])) for r in range(3)),
-        )
-    delta = code.vec(_vadd(_vscale(tcp[0], x), _vscale(tcp[1], y), _vscale(tcp[2], z)))
-    p = code.vec(_vadd(o, delta))
-    acc = code.vec(_vadd(acc, _cross(al, delta), _cross(w, code.vec(_cross(w, delta)))))
-    jv, jw = [], []
-    for zi, oi in axes:
-        jv.append(code.vec(_cross(zi, code.vec(_vadd(p, _vscale(-1.0, oi))))))
-        jw.append(zi)
-    out = {
-        "p": list(p),
-        "R": [col[r] for r in range(3) for col in (x, y, z)],
-        "J": [jv[c][r] for r in range(3) for c in range(n)]
-        + [jw[c][r] for r in range(3) for c in range(n)],
-        "jdqd": list(acc) + list(al),
-        "origins": [c for og in origins for c in og],
-    }
-    return code, cs, out
-
-
-def _tup(values: Sequence[_Num]) -> str:
-    return "(" + ", ".join(str(v) if isinstance(v, str) else repr(v) for v in values) + ",)"
-
-
-@lru_cache(maxsize=16)
-def _compile(
-    consts: tuple[_LinkConst, ...],
-    links: tuple[DHLink, ...],
-    tcp: tuple[float, float, float],
-    g0: float,
-) -> dict[str, Callable[..., tuple]]:
-    """Generate and compile the fast functions of one arm (cached by its constants)."""
-    n = len(consts)
-    sources = []
-    # terms(q, qd) -> (D flat, h)
-    gen = _Gen(consts)
-    D = gen.crba()
-    h = gen.rne([f"v{i + 1}" for i in range(n)], [0.0] * n, float(g0))
-    result = f"{_tup([d for row in D for d in row])}, {_tup(h)}"
-    sources.append(gen.code.function("terms(q, qd)", gen.head(True), result))
-    # rne(q, qd, qdd, g) -> tau (general inverse dynamics, armature included)
-    gen = _Gen(consts)
-    tau = gen.rne([f"v{i + 1}" for i in range(n)], [f"a{i + 1}" for i in range(n)], "g")
-    head = gen.head(True) + [", ".join(f"a{i + 1}" for i in range(n)) + ", = qdd"]
-    sources.append(gen.code.function("rne(q, qd, qdd, g)", head, _tup(tau)))
-    # kin(q, qd) -> (p, R, J, jdqd); origins(q) -> all frame origins and the TCP
-    code, cs, out = _kinematics(links, tcp)
-    head = [", ".join(f"q{i + 1}" for i in range(n)) + ", = q"]
-    head += [", ".join(f"v{i + 1}" for i in range(n)) + ", = qd"]
-    head += [f"{c} = cos(q{i + 1}); {s} = sin(q{i + 1})" for i, (c, s) in enumerate(cs)]
-    result = ", ".join(_tup(out[key]) for key in ("p", "R", "J", "jdqd"))
-    sources.append(code.function("kin(q, qd)", head, result))
-    sources.append(
-        code.function("origins(q)", head[:1] + head[2:], _tup(out["origins"] + out["p"]))
-    )
-    source = "\n\n".join(sources)
-    namespace: dict = {"cos": math.cos, "sin": math.sin}
-    exec(compile(source, f"<arm6 {len(source)} chars>", "exec"), namespace)  # noqa: S102
-    return {name: namespace[name] for name in ("terms", "rne", "kin", "origins")} | {
-        "source": source  # type: ignore[dict-item]
-    }
-
-
-def _cos_sin(alpha: float) -> tuple[float, float]:
-    """cos and sin of a DH twist, with rounding-level values snapped to 0 and +-1.
-
-    The float ``pi / 2`` of the DH tables is not exactly pi/2, so ``cos`` returns
-    6.1e-17 where the table means 0; snapping folds those terms out of the generated
-    code (about a third of it) at a change of order 1e-17 in the results.
+    The kernels are :class:`fti_analysis.robot.SerialArm`'s, generated from the same
+    recursions in the same order (bit for bit the code this module generated before,
+    ``tests/test_robot.py``); ``rne`` takes the gravitational acceleration ``g``
+    (0 or ``g0``) as before, mapped to SerialArm's gravity scale ``g / g0``.
     """
-    c, s = math.cos(alpha), math.sin(alpha)
-    snap = {0.0: 0.0, 1.0: 1.0, -1.0: -1.0}
-    c = next((v for k, v in snap.items() if abs(c - k) < 1e-15), c)
-    s = next((v for k, v in snap.items() if abs(s - k) < 1e-15), s)
-    return c, s
+    from .robot import JointFriction, SerialArm, Tool
 
+    arm = SerialArm(
+        links,
+        tool=Tool(mass=tool_mass, com=tuple(tool_com.tolist()), tcp=tuple(tcp.tolist())),
+        friction=(JointFriction(),) * len(links),
+        armature=motor_inertia,
+        gravity=(0.0, 0.0, -g0),
+    )
+    f = arm._f
+    rne = f["rne"]
 
-def _rx(alpha: float) -> np.ndarray:
-    c, s = _cos_sin(alpha)
-    return np.array([[1.0, 0.0, 0.0], [0.0, c, -s], [0.0, s, c]])
+    def rne_g(q, qd, qdd, g):
+        return rne(q, qd, qdd, g / g0 if g0 else 0.0)
 
-
-def _link_constants(
-    links: Sequence[DHLink],
-    tool_mass: float,
-    tool_com: np.ndarray,
-    armature: np.ndarray,
-) -> tuple[_LinkConst, ...]:
-    """Inertial data of each link (and the tool on the last) in its frame i'."""
-    out = []
-    for i, link in enumerate(links):
-        rot = _rx(link.alpha)
-        shift = np.array([link.a, 0.0, link.d])
-        ixx, iyy, izz, ixy, iyz, ixz = link.I
-        ic = np.array([[ixx, ixy, ixz], [ixy, iyy, iyz], [ixz, iyz, izz]])
-        masses = [(link.m, rot @ np.asarray(link.r, dtype=float) + shift, rot @ ic @ rot.T)]
-        if i == len(links) - 1 and tool_mass > 0.0:
-            masses.append((tool_mass, rot @ tool_com + shift, np.zeros((3, 3))))
-        m, h, inertia = 0.0, np.zeros(3), np.zeros((3, 3))
-        for mk, ck, ik in masses:
-            m += mk
-            h = h + mk * ck
-            inertia = inertia + ik + mk * (ck @ ck * np.eye(3) - np.outer(ck, ck))
-        prev = links[i - 1] if i > 0 else None
-        alpha_prev = prev.alpha if prev is not None else 0.0
-        p = (prev.a, 0.0, prev.d) if prev is not None else (0.0, 0.0, 0.0)
-        out.append(
-            _LinkConst(
-                ca=_cos_sin(alpha_prev)[0],
-                sa=_cos_sin(alpha_prev)[1],
-                p=tuple(float(v) for v in p),
-                m=float(m),
-                h=tuple(float(v) for v in h),
-                inertia=tuple(
-                    float(inertia[a, b])
-                    for a, b in ((0, 0), (1, 1), (2, 2), (0, 1), (1, 2), (0, 2))
-                ),
-                armature=float(armature[i]),
-            )
-        )
-    return tuple(out)
+    return {"terms": f["terms"], "kin": f["kin"], "origins": f["origins"], "rne": rne_g}
 
 
 # --- input checks ------------------------------------------------------------------
@@ -612,8 +190,9 @@ class Arm6:
         self.name = str(name)
         self.qlim = puma560.qlim(links)
         self.qlim.flags.writeable = False
-        consts = _link_constants(links, self.tool_mass, self.tool_com, self.motor_inertia)
-        self._f = _compile(consts, links, tuple(self.tcp.tolist()), self.g0)
+        self._f = _functions(
+            links, self.tool_mass, self.tool_com, self.tcp, self.motor_inertia, self.g0
+        )
         self._has_friction = bool(np.any(self.coulomb) or np.any(self.viscous))
 
     @staticmethod
