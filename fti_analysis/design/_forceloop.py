@@ -10,7 +10,7 @@ from numpy.typing import ArrayLike
 
 from .._validation import as_count, as_nonnegative, as_positive, samples_per_period, scalar_or_array
 from . import _loopmap
-from ._sensor import Sensor
+from ._sensor import MAX_DELAY_SAMPLES, Sensor
 
 __all__ = [
     "ForceLoop",
@@ -511,9 +511,9 @@ class ForceLoop:
         ke_ = self._ke(ke)
         extra = as_count("max_extra", max_extra, minimum=0)
         d0 = self.sensor.delay_samples
-        if d0 + extra > _sensor_max():
+        if d0 + extra > MAX_DELAY_SAMPLES:
             raise ValueError(
-                f"max_extra must keep the delay within {_sensor_max()} ticks, got {max_extra!r}"
+                f"max_extra must keep the delay within {MAX_DELAY_SAMPLES} ticks, got {max_extra!r}"
             )
         bt, kt = self._groups(ke_)
         for j in range(extra + 1):
@@ -582,12 +582,6 @@ class ForceLoop:
         from ._report import make_design
 
         return make_design(self, ke_min, ke_max, zeta_min)
-
-
-def _sensor_max() -> int:
-    from ._sensor import MAX_DELAY_SAMPLES
-
-    return MAX_DELAY_SAMPLES
 
 
 def _min_damping(z: np.ndarray) -> np.ndarray:
