@@ -45,6 +45,8 @@ from numpy.typing import ArrayLike
 
 from ._smalllinalg import matvec, solve
 from ._validation import as_finite, as_nonnegative, as_positive, samples_per_period
+from .controller._laws import orientation_error as _orientation_error
+from .controller._reference import minimum_jerk
 from .parameters import Impedance6
 
 __all__ = ["orientation_error", "TraverseReference", "SixAxisController"]
@@ -83,33 +85,7 @@ def orientation_error(R_d: ArrayLike, R: ArrayLike) -> np.ndarray:
     for name, M in (("R_d", R_d), ("R", R)):
         if M.shape != (3, 3):
             raise ValueError(f"{name} must be a 3 x 3 matrix, got shape {M.shape}")
-    return np.array(_orientation_error(R.ravel().tolist(), R_d.ravel().tolist()))
-
-
-def _orientation_error(R: Sequence[float], Rd: Sequence[float]) -> tuple[float, float, float]:
-    """Luh-Walker-Paul error ``0.5 sum_i r_i x rd_i`` over the columns of the row-major
-    3 x 3 rotations ``R`` (actual) and ``Rd`` (desired), in plain floats."""
-    ex = ey = ez = 0.0
-    for i in range(3):
-        a0, a1, a2 = R[i], R[3 + i], R[6 + i]
-        b0, b1, b2 = Rd[i], Rd[3 + i], Rd[6 + i]
-        ex += a1 * b2 - a2 * b1
-        ey += a2 * b0 - a0 * b2
-        ez += a0 * b1 - a1 * b0
-    return (0.5 * ex, 0.5 * ey, 0.5 * ez)
-
-
-def _quintic(s: float) -> tuple[float, float, float]:
-    """Minimum-jerk blend 10 s^3 - 15 s^4 + 6 s^5 on [0, 1] and its two derivatives."""
-    if s <= 0.0:
-        return 0.0, 0.0, 0.0
-    if s >= 1.0:
-        return 1.0, 0.0, 0.0
-    return (
-        s**3 * (10.0 - 15.0 * s + 6.0 * s * s),
-        30.0 * s * s * (1.0 - s) ** 2,
-        60.0 * s * (1.0 - s) * (1.0 - 2.0 * s),
-    )
+    return np.array(_orientation_error(R_d.ravel().tolist(), R.ravel().tolist()))
 
 
 @dataclass(frozen=True)
@@ -192,9 +168,9 @@ class TraverseReference:
         """
         if not math.isfinite(t):
             raise ValueError(f"t must be finite, got {t!r}")
-        s, sd, sdd = _quintic((t - self.t_move) / self.duration)
+        s, sd, sdd = minimum_jerk((t - self.t_move) / self.duration)
         L, D = self.distance, self.duration
-        w, wd, wdd = _quintic(t / self.t_approach)
+        w, wd, wdd = minimum_jerk(t / self.t_approach)
         H, Ta = self.z_est - self.z_start, self.t_approach
         return (
             (self.x0 + L * s, self.y0, self.z_start + H * w),
@@ -330,7 +306,7 @@ class SixAxisController:
             V[2] = -(fd - f + b[2] * (vel[2] + self.omega)) / m[2]
         else:  # Eq. (13): F_d drives the approach (fd along -z)
             V[2] -= fd / m[2]
-        eo = _orientation_error(R, self._Rd)
+        eo = _orientation_error(self._Rd, R)
         for i in range(3):
             V[3 + i] = (k[3 + i] * eo[i] - b[3 + i] * vel[3 + i]) / m[3 + i]
         try:
