@@ -22,19 +22,25 @@ from fti_analysis.design import ForceLoop, Sensor
 from fti_analysis.stability import closed_loop_poles, exact_eta_bound, taylor_eta_bound
 
 
-def _simulate(loop: ForceLoop, eta: float, ke: float, periods: int, substeps: int = 8):
+def _simulate(loop: ForceLoop, eta: float, ke: float, periods: int, substeps: int = 8, wall=None):
     """Contact force at every tick after a step of f_d from 10 N to 11 N, normalised.
 
     The loop rests at the old set-point: x = 10/ke, ẋ = 0, the filter and every
     delayed reading at 10 N, Ω = 0, the stored error 0 (and, with time-delay control,
     the torque memory at 10 N and the previous velocity 0).  No contact loss (the
     model is the linear one of the analysis).
+
+    With ``wall`` (a function t -> x_e(t), x_e(0) = 0): no step (f_d = 11 N
+    throughout, the loop resting there) and the wall moves; the result is
+    f_e - f_d (N) at every tick.
     """
     m, b, T, N = loop.m, loop.b, loop.T, loop.N
     cut, d = loop.sensor.cutoff_hz, loop.sensor.delay_samples
     tau = None if cut is None else 1.0 / (2.0 * math.pi * cut)
     tdc = loop.inner == "tdc"
-    fd0, fd = 10.0, 11.0
+    fd = 11.0
+    fd0 = fd if wall is not None else 10.0
+    xe = wall if wall is not None else (lambda t: 0.0)
     x, v, yf = fd0 / ke, 0.0, fd0
     line = deque([fd0] * d)  # readings, newest first
     omega, stored = 0.0, 0.0
@@ -42,13 +48,15 @@ def _simulate(loop: ForceLoop, eta: float, ke: float, periods: int, substeps: in
     h = T / substeps
     out = []
 
-    def rhs(x, v, yf, cmd):
-        # ideal: ẍ = V; time-delay control: m_r ẍ = τ - k_e x (the robot pressed on the wall)
-        acc = (cmd - ke * x) / loop.robot_mass if tdc else cmd
-        return v, acc, 0.0 if tau is None else (ke * x - yf) / tau
+    def rhs(t, x, v, yf, cmd):
+        # ideal: ẍ = V; time-delay control: m_r ẍ = τ - k_e (x - x_e) (pressed on the wall)
+        force = ke * (x - xe(t))
+        acc = (cmd - force) / loop.robot_mass if tdc else cmd
+        return v, acc, 0.0 if tau is None else (force - yf) / tau
 
     for k in range(periods * N):
-        sample = ke * x if tau is None else yf
+        t = k * T
+        sample = ke * (x - xe(t)) if tau is None else yf
         line.appendleft(sample)
         reading = line.pop() if d > 0 else line.popleft()
         err = fd - reading
@@ -64,12 +72,18 @@ def _simulate(loop: ForceLoop, eta: float, ke: float, periods: int, substeps: in
             torque_prev, v_prev = cmd, v
         else:
             cmd = acc
-        out.append((ke * x - fd0) / (fd - fd0))
-        for _ in range(substeps):
-            k1 = rhs(x, v, yf, cmd)
-            k2 = rhs(x + 0.5 * h * k1[0], v + 0.5 * h * k1[1], yf + 0.5 * h * k1[2], cmd)
-            k3 = rhs(x + 0.5 * h * k2[0], v + 0.5 * h * k2[1], yf + 0.5 * h * k2[2], cmd)
-            k4 = rhs(x + h * k3[0], v + h * k3[1], yf + h * k3[2], cmd)
+        force = ke * (x - xe(t))
+        out.append(force - fd if wall is not None else (force - fd0) / (fd - fd0))
+        for i in range(substeps):
+            s = t + i * h
+            k1 = rhs(s, x, v, yf, cmd)
+            k2 = rhs(
+                s + 0.5 * h, x + 0.5 * h * k1[0], v + 0.5 * h * k1[1], yf + 0.5 * h * k1[2], cmd
+            )
+            k3 = rhs(
+                s + 0.5 * h, x + 0.5 * h * k2[0], v + 0.5 * h * k2[1], yf + 0.5 * h * k2[2], cmd
+            )
+            k4 = rhs(s + h, x + h * k3[0], v + h * k3[1], yf + h * k3[2], cmd)
             x += h / 6 * (k1[0] + 2 * k2[0] + 2 * k3[0] + k4[0])
             v += h / 6 * (k1[1] + 2 * k2[1] + 2 * k3[1] + k4[1])
             yf += h / 6 * (k1[2] + 2 * k2[2] + 2 * k3[2] + k4[2])
@@ -191,6 +205,71 @@ def test_brute_force_simulation_matches_the_exact_step_response(i):
     got = loop.step_response(0.5 * eta, ke, duration=60 * loop.lam).force[: len(ref)]
     assert len(got) == len(ref)
     np.testing.assert_allclose(got, ref, atol=2e-7 * max(1.0, np.max(np.abs(ref))))
+
+
+@pytest.mark.parametrize("i", range(len(CONFIGS)))
+def test_brute_force_simulation_matches_the_exact_crack_response(i):
+    """A triangular crack (the wall runs away and back, kinks on ticks) in the
+    brute-force simulation, every configuration: sensor, delay, timing, TDC."""
+    loop, ke, eta = CONFIGS[i]
+    periods = 40
+    flank = 10 * loop.lam  # ten periods a flank
+    depth = 1e-3
+
+    def wall(t):
+        return depth * (t / flank if t <= flank else max(0.0, 2.0 - t / flank))
+
+    ref = _simulate(loop, 0.5 * eta, ke, periods, substeps=16, wall=wall)  # RK4: 4th order
+    got = loop.crack_response(
+        0.5 * eta, ke, depth=depth, flank_time=flank, duration=periods * loop.lam
+    )
+    assert got.flank_time == pytest.approx(flank, rel=1e-12)
+    np.testing.assert_allclose(got.force_error[: len(ref)], ref, atol=2e-7 * np.max(np.abs(ref)))
+    assert np.max(np.abs(ref)) > 1e-3 * ke * depth  # the crack moved the force
+
+
+def test_crack_without_adaptation_settles_at_b_times_the_wall_speed():
+    # Sec. VII-C: "delta f = f_d - f_e ~ b x_e' ... b = 440 ... 8.8 N" (Fig. 7); in the
+    # exact loop with an ideal sensor it is the steady state of (41) on a ramp, exactly
+    loop = ForceLoop(1.0, 440.0, 0.005, T=0.001)
+    r = loop.crack_response(0.0, 4e4, fd=20.0)
+    assert r.force_error[999] == pytest.approx(-440.0 * 0.02, rel=1e-9)
+    assert r.force_error[1999] == pytest.approx(440.0 * 0.02, rel=1e-9)
+    assert r.peak == pytest.approx(8.8, rel=1e-9) and r.contact_lost_at is None
+    assert abs(r.force_error[-1]) < 1e-9  # back on the flat wall
+    # with (17) the error on each flank is driven to zero, and a faster eta does it sooner
+    slow, fast = (loop.crack_response(eta, 4e4).force_error for eta in (0.05, 0.3))
+    assert abs(fast[999]) < 1e-6 < abs(slow[999]) < 8.8
+    assert abs(fast[500]) < abs(slow[500])
+
+
+def test_crack_response_reports_contact_loss_and_divergence():
+    loop = ForceLoop(1.0, 440.0, 0.005, T=0.001)
+    # 8.8 N below f_d on the flank: a desired 5 N leaves the wall, 20 N does not
+    r = loop.crack_response(0.0, 4e4, fd=5.0)
+    assert r.contact_lost_at is not None
+    i = int(round(r.contact_lost_at / loop.T))
+    assert r.force_error[i] <= -5.0 < r.force_error[i - 1]
+    assert loop.crack_response(0.0, 4e4, fd=20.0).contact_lost_at is None
+    eta = loop.eta_bound(4e4)
+    bad = loop.crack_response(1.2 * eta, 4e4, duration=600.0)
+    assert bad.diverged_at is not None and bad.peak == math.inf
+    assert len(bad.t) < 600_000
+
+
+@pytest.mark.parametrize(
+    "kwargs, match",
+    [
+        (dict(depth=0.0), "depth"),
+        (dict(flank_time=1e-5), "flank_time"),
+        (dict(fd=-1.0), "fd"),
+        (dict(duration=float("nan")), "duration"),
+        (dict(duration=1e4), "2e6 ticks"),
+    ],
+)
+def test_crack_response_bad_input(kwargs, match):
+    with pytest.raises(ValueError, match=match):
+        ForceLoop(1.0, 440.0, 0.005, T=0.001).crack_response(0.3, 4e4, **kwargs)
 
 
 @pytest.mark.parametrize("i", range(len(CONFIGS)))

@@ -23,6 +23,7 @@ from ._forceloop import (
     MAX_POINTS,
     MAX_TICKS_PER_PERIOD,
     UPDATES,
+    CrackResponse,
     ForceLoop,
     StepResponse,
 )
@@ -35,6 +36,7 @@ __all__ = [
     "Design",
     "eta_chart",
     "StepResponse",
+    "CrackResponse",
     "UPDATES",
     "MAX_DELAY_SAMPLES",
     "MAX_TICKS_PER_PERIOD",

@@ -15,6 +15,7 @@ from ._sensor import MAX_DELAY_SAMPLES, Sensor
 __all__ = [
     "ForceLoop",
     "StepResponse",
+    "CrackResponse",
     "UPDATES",
     "MAX_TICKS_PER_PERIOD",
     "GROUP_RANGE",
@@ -77,6 +78,41 @@ class StepResponse:
     force: np.ndarray
     overshoot: float
     settling: float
+    diverged_at: float | None = None
+
+
+@dataclass(frozen=True)
+class CrackResponse:
+    """The contact force while the tool crosses a triangular crack, exact discrete loop.
+
+    The wall recedes at depth/flank_time for one flank and comes back as fast on
+    the other (Sec. VII-C, Figs. 5, 7 and 8: 0.02 m deep, 1 s a flank), unknown to
+    the controller; the loop rests at f_d in contact before it.
+
+    Attributes
+    ----------
+    t : numpy.ndarray
+        Controller ticks kT (s) from the start of the crack (an update instant).
+    force_error : numpy.ndarray
+        f_e - f_d (N) at the ticks: negative while the wall runs away.
+    depth, flank_time : float
+        The crack (m, s); the flanks' kinks fall on the nearest ticks.
+    peak : float
+        max |f_e - f_d| (N).
+    contact_lost_at : float or None
+        The first tick (s) at which f_d + force_error <= 0: the tool leaves the wall
+        there and the linear loop (in contact) no longer describes it; None if it
+        stays in contact.  Always None when ``fd`` was not given.
+    diverged_at : float or None
+        For an unstable loop, where the response passed 1e12 depths and was cut.
+    """
+
+    t: np.ndarray
+    force_error: np.ndarray
+    depth: float
+    flank_time: float
+    peak: float
+    contact_lost_at: float | None = None
     diverged_at: float | None = None
 
 
@@ -570,6 +606,86 @@ class ForceLoop:
             return StepResponse(out.t, out.force, out.overshoot, math.inf, float(t[-1] * self.T))
         return out
 
+    def crack_response(
+        self,
+        eta: float,
+        ke: float,
+        fd: float | None = None,
+        depth: float = 0.02,
+        flank_time: float = 1.0,
+        duration: float | None = None,
+    ) -> CrackResponse:
+        """The force error while the tool crosses a triangular crack (Figs. 5, 7, 8).
+
+        The wall's position along the force axis runs away by ``depth`` in
+        ``flank_time`` and comes back in as long (the paper's crack: 0.02 m, 0.05 m
+        a flank crossed in 1 s, x_e' = 0.02 m/s), with the loop resting at f_d in
+        contact before it.  The wall velocity is held over each tick and changes at
+        the ticks nearest to the kinks; everything else is :meth:`step_response`'s
+        exact discrete loop, the sensor, the update timing and the inner loop
+        included.  Without adaptation (η = 0) and with an ideal sensor the error on
+        a flank settles at -b x_e' (Sec. VII-C: 440 x 0.02 = 8.8 N); (17) drives it
+        back to zero.
+
+        Parameters
+        ----------
+        eta : float
+            Update rate η, >= 0.
+        ke : float
+            Stiffness (N/m), > 0.
+        fd : float, optional
+            The desired force (N), > 0: with it, the first tick at which the tool
+            would leave the wall is reported (``contact_lost_at``).
+        depth : float
+            Crack depth (m), > 0 (default 0.02).
+        flank_time : float
+            Time to cross one flank (s), at least one tick (default 1.0).
+        duration : float, optional
+            Length (s) from the crack's start; default 3 ``flank_time``.
+
+        Examples
+        --------
+        >>> loop = ForceLoop(1.0, 440.0, 0.005, T=0.001)       # Sec. VII, Fig. 8
+        >>> r0 = loop.crack_response(0.0, 4e4)                 # Fig. 7: no adaptation
+        >>> round(float(r0.force_error[999]), 3)               # end of the first flank
+        -8.8
+        >>> r = loop.crack_response(0.3, 4e4, fd=20.0)         # Fig. 8: eta = 0.3
+        >>> abs(float(r.force_error[999])) < 1e-6, r.contact_lost_at is None
+        (True, True)
+        >>> round(r.peak, 1)                                   # at the reversal, t = 1 s
+        14.0
+        """
+        if np.ndim(eta) or np.ndim(ke):
+            raise TypeError(f"eta and ke must be numbers, got eta={eta!r}, ke={ke!r}")
+        eta_ = float(self._eta(eta))
+        ke_ = float(self._ke(ke))
+        fd_ = None if fd is None else float(as_positive("fd", fd))
+        depth_ = float(as_positive("depth", depth))
+        flank = float(as_positive("flank_time", flank_time))
+        k1 = int(round(flank / self.T))
+        if k1 < 1:
+            raise ValueError(
+                f"flank_time must be at least one tick T={self.T:g} s, got {flank_time!r}"
+            )
+        dur = 3.0 * flank if duration is None else float(as_positive("duration", duration))
+        ticks = int(math.ceil(dur / self.T - 1e-9))
+        if ticks > 2_000_000:
+            raise ValueError(f"duration {dur!r} s is more than 2e6 ticks of T={self.T:g}")
+        wall = np.zeros(ticks)
+        wall[: min(k1, ticks)] = 1.0 / k1  # in depths per tick: away, then back
+        wall[k1 : min(2 * k1, ticks)] = -1.0 / k1
+        bt, kt = self._groups(np.asarray(ke_))
+        t, y = _run_ticks(self._st, eta_, bt, kt, ticks, np.zeros(self.n_states), wall)
+        t = t * self.T
+        err = ke_ * depth_ * y
+        diverged = float(t[-1]) if len(t) < ticks + 1 else None
+        lost = None
+        if fd_ is not None:
+            off = np.nonzero(fd_ + err <= 0.0)[0]
+            lost = float(t[off[0]]) if off.size else None
+        peak = float(np.max(np.abs(err))) if diverged is None else math.inf
+        return CrackResponse(t, err, depth_, k1 * self.T, peak, lost, diverged)
+
     def design(self, ke_min: float, ke_max: float, zeta_min: float = 0.3):
         """A certified η/b design over a stiffness range: see :class:`Design`.
 
@@ -638,9 +754,6 @@ _DIVERGED = 1e12
 
 
 def _step_force(st: _loopmap.Structure, eta: float, bt, kt, ticks: int):
-    a = st.tick_matrices(bt, kt)
-    u = st.u0.copy()
-    u += eta * np.outer(st.c, st.r)
     x = np.zeros(st.n)
     # the old equilibrium in the new set-point's deviation variables: y = -1 (the
     # force is 1 + y), every reading -1, Ω = 0
@@ -649,17 +762,34 @@ def _step_force(st: _loopmap.Structure, eta: float, bt, kt, ticks: int):
     x[st.n_p : st.n_p + st.d] = -1.0
     if st.inner == "tdc":
         x[st.i_tdc] = -1.0  # the torque that held the old force
+    t, y = _run_ticks(st, eta, bt, kt, ticks, x, offset=1.0)
+    return t, 1.0 + y
+
+
+def _run_ticks(st, eta, bt, kt, ticks, x0, wall=None, offset=0.0):
+    """y (the state's first entry) at every tick from the update instant at k = 0.
+
+    ``wall``: the wall's motion per tick, e_k, with :meth:`Structure.wall_column`.
+    The run stops at the first tick where |offset + y| reaches :data:`_DIVERGED`
+    (or is not finite).
+    """
+    a = st.tick_matrices(bt, kt)
+    u = st.u0.copy()
+    u += eta * np.outer(st.c, st.r)
+    col = None if wall is None else st.wall_column(kt)
     xa = np.zeros(st.na)
-    f = np.empty(ticks + 1)
+    y = np.empty(ticks + 1)
     for k in range(ticks):
         if k % st.N == 0:
-            xa = u @ (x if k == 0 else xa[: st.n])
-        f[k] = 1.0 + xa[0]
-        if not abs(f[k]) < _DIVERGED:
-            return np.arange(k + 1, dtype=float), f[: k + 1]
+            xa = u @ (x0 if k == 0 else xa[: st.n])
+        y[k] = xa[0]
+        if not abs(offset + y[k]) < _DIVERGED:
+            return np.arange(k + 1, dtype=float), y[: k + 1]
         xa = a @ xa
-    f[ticks] = 1.0 + xa[0]
-    return np.arange(ticks + 1, dtype=float), f
+        if col is not None:
+            xa += col * wall[k]
+    y[ticks] = xa[0]
+    return np.arange(ticks + 1, dtype=float), y
 
 
 def _step_metrics(t: np.ndarray, f: np.ndarray) -> StepResponse:

@@ -168,6 +168,32 @@ class Structure:
         ez = expm(cont) if rho is None else expm_batched(cont)
         return ez[..., :n_p, :n_p], ez[..., :n_p, n_p]
 
+    def wall_column(self, kappa_t: float) -> np.ndarray:
+        """The augmented state's response over one tick to the wall moving by e per tick.
+
+        A wall that moves (x_e(t) not constant, e.g. a crack) enters only through
+        y = x - x_e - f_d/k_e: y' - e is its rate per tick while the controller's
+        velocity state y' stays the tip's, T ẋ.  With e held over the tick
+        (x_e linear in t, kinks on ticks) one tick adds ``column * e`` to the state;
+        the filter and, for ``"tdc"``, the plant see the moving y exactly.
+        """
+        a, n_p = self.a, self.n_p
+        cont = np.zeros((n_p + 2, n_p + 2))
+        cont[0, 1] = 1.0
+        cont[0, n_p + 1] = -1.0  # y' - e
+        if self.inner == "tdc":
+            rho = float(kappa_t) * self.plant_ratio
+            cont[1, 0] = -rho
+            cont[1, n_p] = rho
+        else:
+            cont[1, n_p] = 1.0
+        if a is not None:
+            cont[2, 0] = a
+            cont[2, 2] = -a
+        col = np.zeros(self.na)
+        col[:n_p] = expm(cont)[:n_p, n_p + 1]
+        return col
+
     def tick_matrices(self, beta_t: np.ndarray, kappa_t: np.ndarray) -> np.ndarray:
         """The augmented tick map A, shape broadcast + (na, na)."""
         bt, kt = np.broadcast_arrays(np.asarray(beta_t, float), np.asarray(kappa_t, float))
