@@ -137,3 +137,10 @@ def as_perturbation(name: str, value: ArrayLike, n: int) -> np.ndarray:
             f"{name} must be a number or {n} numbers, got shape {arr.shape}: {value!r}"
         )
     return np.broadcast_to(arr, (n,)).astype(float)
+
+
+def as_callback(name: str, value: object):
+    """``value`` if it is None or callable; else a TypeError naming ``name``."""
+    if value is not None and not callable(value):
+        raise TypeError(f"{name} must be callable or None, got {type(value).__name__}: {value!r}")
+    return value

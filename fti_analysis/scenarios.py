@@ -374,6 +374,7 @@ def run(
     model: str = "nominal",
     *,
     q0_perturbation: ArrayLike | None = None,
+    progress=None,
     **overrides,
 ) -> SimulationResult:
     """Simulate one scenario and attach its metrics.
@@ -395,6 +396,9 @@ def run(
         Added to the start joint angles (rad) after the wall has been placed: a
         perturbation of the initial state only, for measuring how far last-bit
         differences grow (``benchmarks/bench_spread.py``).
+    progress : callable, optional
+        Passed to :func:`fti_analysis.simulate.simulate`: ``progress(t, duration)``
+        after every control period.
     **overrides
         Fields of :class:`Scenario` to replace, e.g. ``T=0.005`` or ``eta=0.1``.
 
@@ -474,6 +478,7 @@ def run(
         n_sub=n_sub,
         params=params,
         raise_on_divergence=raise_on_divergence,
+        progress=progress,
     )
     if sc.fd_step is not None:
         res.params["t_burr_detected"] = fd.t_detected

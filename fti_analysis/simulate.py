@@ -33,7 +33,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._fastarm import inv3, raw_functions, solve3
-from ._validation import as_count, as_finite, as_positive
+from ._validation import as_callback, as_count, as_finite, as_positive
 
 if TYPE_CHECKING:
     from .arm import Arm
@@ -225,6 +225,7 @@ def simulate(
     tau0: ArrayLike | None = None,
     params: dict | None = None,
     raise_on_divergence: bool = False,
+    progress=None,
 ) -> SimulationResult:
     """Run the sampled-data loop of Fig. 1 from rest at ``q0`` for ``duration`` seconds.
 
@@ -252,6 +253,9 @@ def simulate(
         Stored in the result.
     raise_on_divergence : bool
         Raise :class:`SimulationDiverged` instead of returning a truncated result.
+    progress : callable, optional
+        Called as ``progress(t, duration)`` after every control period (for a
+        progress bar; it may raise to stop the run).
 
     Returns
     -------
@@ -269,6 +273,7 @@ def simulate(
     """
     duration = float(as_positive("duration", duration))
     n_sub = as_count("n_sub", n_sub, 1)
+    as_callback("progress", progress)
     q0 = _vec3("q0", q0)
     qlo, qhi = np.asarray(plant.qlim, dtype=float).T.tolist()
     for j in range(3):
@@ -325,6 +330,8 @@ def simulate(
                 xe_of(X[2]),
             )
         )
+        if progress is not None:
+            progress(t, duration)
         if k < n - 1:
             q, qd = rhs.period(t, q, qd, tau, T, n_sub)
     if reason is not None and raise_on_divergence:

@@ -101,3 +101,13 @@ def test_cli_figures_writes_fig1_and_rejects_unknown_names(tmp_path, capsys):
     assert "fig1:" in capsys.readouterr().out
     assert main(["figures", "fig99", "--out", str(tmp_path)]) == 2
     assert "unknown figure 'fig99'" in capsys.readouterr().err
+
+
+def test_run_reports_progress_every_period_and_the_result_is_unchanged():
+    seen = []
+    res = run("fig8", duration=0.2, progress=lambda t, d: seen.append(t))
+    ref = run("fig8", duration=0.2)
+    assert len(seen) == len(res.t) == 201 and seen[-1] == pytest.approx(0.2)
+    np.testing.assert_array_equal(res.fe, ref.fe)
+    with pytest.raises(TypeError, match="progress"):
+        run("fig8", duration=0.2, progress="bar")

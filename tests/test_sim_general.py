@@ -220,3 +220,33 @@ def test_result_is_frozen_and_exports_named_columns_and_a_figure():
 
     fig = res.plot()
     assert isinstance(fig, Figure) and len(fig.axes) == 3
+
+
+def test_progress_is_called_every_period_and_may_stop_the_run():
+    exp = ex.experiment("exp_flat")
+    plant, _, ctrl, q0 = _general(exp)
+    seen = []
+    res = simulate(
+        plant,
+        ctrl,
+        _wall(exp),
+        q0,
+        0.5,
+        sensor=exp.sensor,
+        n_sub=1,
+        progress=lambda t, d: seen.append((t, d)),
+    )
+    assert len(seen) == len(res.t) == 101
+    assert seen[-1] == (pytest.approx(0.5), 0.5) and seen[0][0] == 0.0
+
+    class Stop(Exception):
+        pass
+
+    def stop(t, d):
+        if t >= 0.1:
+            raise Stop
+
+    with pytest.raises(Stop):
+        simulate(plant, ctrl, _wall(exp), q0, 0.5, n_sub=1, progress=stop)
+    with pytest.raises(TypeError, match="progress"):
+        simulate(plant, ctrl, _wall(exp), q0, 0.5, progress=3)

@@ -21,7 +21,7 @@ from __future__ import annotations
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_count, as_finite, as_positive
+from .._validation import as_callback, as_count, as_finite, as_positive
 from ..env import fast_force
 from ..simulate import SimulationDiverged
 from ._plant import Plant
@@ -65,6 +65,7 @@ def simulate(
     qd_max: float = QD_MAX,
     f_max: float = F_MAX,
     raise_on_divergence: bool = False,
+    progress=None,
 ) -> SimulationResult:
     """Run the force loop from rest at ``q0`` for ``duration`` seconds.
 
@@ -102,6 +103,9 @@ def simulate(
     raise_on_divergence : bool
         Raise :class:`~fti_analysis.simulate.SimulationDiverged` instead of returning
         the part that ran.
+    progress : callable, optional
+        Called as ``progress(t, duration)`` after every control period (for a
+        progress bar; it may raise to stop the run).
 
     Returns
     -------
@@ -138,6 +142,7 @@ def simulate(
     n_sub = as_count("n_sub", n_sub, 1)
     qd_max = float(as_positive("qd_max", qd_max))
     f_max = float(as_positive("f_max", f_max))
+    as_callback("progress", progress)
     if not callable(getattr(plant, "unchecked_functions", None)):
         raise TypeError(f"plant must have unchecked_functions(), got {plant!r}")
     for attr in ("step", "reset"):
@@ -214,6 +219,8 @@ def simulate(
                 float(controller.contact),
             )
         )
+        if progress is not None:
+            progress(t, duration)
         if k < steps - 1:
             try:
                 q, qd = rhs.period(t, q, qd, tau, T, n_sub, state)
