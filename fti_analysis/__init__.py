@@ -92,6 +92,7 @@ _PUBLIC: dict[str, str] = {
     "ForceLoop": "design",
     "Sensor": "design",
     "SerialArm": "robot",
+    "Explorer": "explore",
 }
 
 # Submodules reachable as attributes, e.g. ``fti_analysis.stability``.
@@ -120,6 +121,7 @@ _SUBMODULES: tuple[str, ...] = (
     "design",
     "robot",
     "analysis",
+    "explore",
 )
 
 __all__ = sorted(_PUBLIC) + list(_SUBMODULES)

@@ -67,6 +67,7 @@ __all__ = [
     "SCENARIOS",
     "scenario",
     "run",
+    "stiffness_schedule",
     "run_scenario",
     "GAP",
     "V_TRAVEL",
@@ -365,6 +366,21 @@ def scenario(name: str) -> Scenario:
         raise ValueError(
             f"unknown scenario {name!r}; known: {', '.join(sorted(SCENARIOS))}"
         ) from None
+
+
+def stiffness_schedule(name_or_scenario: str | Scenario):
+    """The environment stiffness k_e(t) of a scenario: its equation's schedule.
+
+    Examples
+    --------
+    >>> ke = stiffness_schedule("fig8")          # Eq. (51)
+    >>> ke(2.9), ke(3.5)
+    (40000.0, 80000.0)
+    """
+    sc = scenario(name_or_scenario) if isinstance(name_or_scenario, str) else name_or_scenario
+    if sc.stiffness not in _KE:
+        raise ValueError(f"stiffness must be one of {', '.join(_KE)}, got {sc.stiffness!r}")
+    return _KE[sc.stiffness]
 
 
 def run(

@@ -1,0 +1,39 @@
+"""Explore live in JupyterLab: an interactive design explorer for the force loop.
+
+:class:`Explorer` is an ipywidgets app: sliders for the impedance (m, b), the
+stiffness range and its nominal value, the controller rate, λ, the update timing,
+the sensor's filter and delay, η and f_d.  Each move recomputes
+(:func:`evaluate`, from :class:`fti_analysis.design.ForceLoop`) and redraws
+together the z-plane poles, η*(k_e) with the Taylor bound (32), the exact discrete
+force step and crack responses, and the verdict with the η, stiffness and delay
+margins.  A button runs a robot task (:class:`ArmTask` for any arm of the general
+stack, :class:`ScenarioTask` for a Sec. VII scenario) in a background thread with a
+progress bar, and plots its force next to the 1-D prediction.
+
+``Explorer.preset("fig8")`` and ``Explorer.preset("exp_flat")`` start on the
+paper's designs.  Scripts and tests drive the explorer through ``.controls`` (name
+-> widget) and read ``.state``; no browser is needed.  Needs the ``lab`` extra
+(ipywidgets).
+"""
+
+from ._evaluate import CURVE_POINTS, DELAY_SEARCH, VERDICTS, evaluate
+from ._explorer import PROGRESS_INTERVAL, Explorer
+from ._presets import PRESETS
+from ._settings import INNERS, LoopSettings
+from ._tasks import ArmTask, RobotRun, RobotTask, ScenarioTask
+
+__all__ = [
+    "Explorer",
+    "LoopSettings",
+    "evaluate",
+    "RobotTask",
+    "ArmTask",
+    "ScenarioTask",
+    "RobotRun",
+    "PRESETS",
+    "VERDICTS",
+    "INNERS",
+    "CURVE_POINTS",
+    "DELAY_SEARCH",
+    "PROGRESS_INTERVAL",
+]

@@ -1,0 +1,146 @@
+"""evaluate: every number of the explorer's 1-D views for one setting."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+
+from ._settings import LoopSettings
+
+__all__ = ["evaluate", "VERDICTS", "CURVE_POINTS", "DELAY_SEARCH"]
+
+#: The verdicts of a setting, over the whole stiffness range.
+VERDICTS = ("stable", "oscillatory", "unstable")
+
+#: Stiffnesses of the η*(k_e) curve (log-spaced over the range widened 2x each way).
+CURVE_POINTS = 48
+
+#: Extra ticks of delay the delay margin searches (a larger margin reads ">= 16").
+DELAY_SEARCH = 16
+
+
+def evaluate(
+    s: LoopSettings,
+    zeta_min: float = 0.3,
+    response_time: float = 1.0,
+    crack_depth: float = 0.02,
+    crack_flank: float = 1.0,
+) -> dict:
+    """The explorer's numbers for one setting, from :class:`~fti_analysis.design.ForceLoop`.
+
+    Parameters
+    ----------
+    s : LoopSettings
+    zeta_min : float
+        Damping ratio below which a stable setting is called oscillatory.
+    response_time : float
+        Length of the step response (s).
+    crack_depth, crack_flank : float
+        The crack of the crack response (m, s a flank); default the paper's.
+
+    Returns
+    -------
+    dict
+        ``loop``, ``eta_bound`` (η* certified over [ke_min, ke_max]), ``ke_worst``,
+        ``eta_bound_nominal`` (at ``ke``), ``taylor_bound`` (32), ``ke_grid`` and
+        ``eta_curve`` (η*(k_e) over the widened range), ``poles`` (at η, ke),
+        ``poles_range`` (at η over the range), ``spectral_radius``, ``damping`` (the
+        least ζ over the range), ``ke_least_damped``, ``verdict``, ``reason``,
+        ``eta_margin`` (η*/η), ``ke_limit``, ``ke_margin`` (ke_limit/ke_max),
+        ``delay_margin`` (extra ticks at the worst stiffness), ``step``
+        (:class:`~fti_analysis.design.StepResponse`) and ``crack``
+        (:class:`~fti_analysis.design.CrackResponse`).
+
+    Raises
+    ------
+    ValueError, TypeError
+        Whatever :class:`~fti_analysis.design.ForceLoop` refuses (the message names
+        the parameter).
+
+    Examples
+    --------
+    >>> s = LoopSettings(m=1.0, b=440.0, ke_min=4e4, ke_max=8e4, ke=8e4,
+    ...                  rate_hz=1000.0, n_lam=5, eta=0.3, fd=20.0)
+    >>> out = evaluate(s)
+    >>> round(out["eta_bound"], 4), round(out["taylor_bound"], 4), out["verdict"]
+    (0.7879, 0.6875, 'stable')
+    """
+    loop = s.loop()
+    eta_star, ke_worst = loop.eta_bound_over(s.ke_min, s.ke_max)
+    lo = max(s.ke_min / 2.0, min(s.ke_min, s.ke) / 1.5)
+    hi = max(s.ke_max * 2.0, s.ke * 1.5)
+    grid = np.geomspace(lo, hi, CURVE_POINTS)
+    curve = np.asarray(loop.eta_bound(grid), float)
+    in_range = np.geomspace(s.ke_min, s.ke_max, 9) if s.ke_max > s.ke_min else np.array([s.ke])
+    poles = loop.poles(s.eta, s.ke)
+    poles_range = loop.poles(s.eta, in_range)
+    rho = float(np.max(np.abs(poles)))
+    zetas = np.asarray(loop.damping(s.eta, in_range), float).reshape(-1)
+    i_zeta = int(np.argmin(zetas))
+    zeta = float(zetas[i_zeta])
+    if s.eta >= eta_star:
+        verdict = "unstable"
+        reason = (
+            f"eta = {s.eta:.4g} >= eta* = {eta_star:.4g}: unstable at k_e = {ke_worst:.4g} N/m "
+            "in the range"
+        )
+    elif rho >= 1.0:
+        verdict = "unstable"
+        reason = (
+            f"unstable at the nominal k_e = {s.ke:.4g} N/m: spectral radius {rho:.4f} >= 1 "
+            f"(eta* there is {float(loop.eta_bound(s.ke)):.4g})"
+        )
+    elif zeta < zeta_min:
+        verdict = "oscillatory"
+        reason = (
+            f"stable over the range, but the least damped pole has zeta = {zeta:.3f} < "
+            f"{zeta_min:g} (at k_e = {in_range[i_zeta]:.4g} N/m)"
+        )
+    else:
+        verdict = "stable"
+        reason = f"stable over the range with zeta >= {zeta:.3f} (>= {zeta_min:g})"
+    if s.eta > 0:
+        ke_limit = float(loop.ke_limit(s.eta))
+        eta_margin = eta_star / s.eta
+    else:
+        ke_limit, eta_margin = math.inf, math.inf
+    delay_margin = (
+        int(loop.delay_margin(s.eta, ke_worst, max_extra=DELAY_SEARCH))
+        if verdict != "unstable"
+        else -1
+    )
+    step = loop.step_response(s.eta, s.ke, duration=response_time)
+    crack = loop.crack_response(
+        s.eta,
+        s.ke,
+        fd=s.fd,
+        depth=crack_depth,
+        flank_time=crack_flank,
+        duration=3.0 * crack_flank,
+    )
+    return {
+        "settings": s,
+        "loop": loop,
+        "eta_bound": float(eta_star),
+        "ke_worst": float(ke_worst),
+        "eta_bound_nominal": float(loop.eta_bound(s.ke)),
+        "taylor_bound": float(loop.taylor_bound()),
+        "ke_grid": grid,
+        "eta_curve": curve,
+        "ke_range_grid": in_range,
+        "poles": poles,
+        "poles_range": poles_range,
+        "spectral_radius": rho,
+        "damping": zeta,
+        "ke_least_damped": float(in_range[i_zeta]),
+        "zeta_min": float(zeta_min),
+        "verdict": verdict,
+        "reason": reason,
+        "eta_margin": float(eta_margin),
+        "ke_limit": ke_limit,
+        "ke_margin": ke_limit / s.ke_max,
+        "delay_margin": delay_margin,
+        "step": step,
+        "crack": crack,
+    }

@@ -1,0 +1,464 @@
+"""Explorer: sliders for the force loop, and every 1-D view redrawn on each move."""
+
+from __future__ import annotations
+
+import html
+import math
+import threading
+import time
+from contextlib import contextmanager
+
+import numpy as np
+
+from ..design import UPDATES
+from ._evaluate import DELAY_SEARCH, evaluate
+from ._settings import INNERS, LoopSettings
+from ._tasks import RobotTask
+from ._views import LoopViews, RobotView
+
+__all__ = ["Explorer", "PROGRESS_INTERVAL"]
+
+#: Seconds between two progress-bar updates of a robot run (at most).
+PROGRESS_INTERVAL = 0.2
+
+_VERDICT_COLOUR = {"stable": "#1a7f37", "oscillatory": "#9a6700", "unstable": "#cf222e"}
+
+
+def _fmt(v: float, unit: str = "", digits: int = 4) -> str:
+    if v == math.inf:
+        return "∞"
+    return f"{v:.{digits}g}{unit}"
+
+
+def _step_text(r) -> str:
+    if r.diverged_at is not None:
+        return f"diverges (cut at {r.diverged_at:.3g} s)"
+    settle = "not within the window" if r.settling == math.inf else f"{r.settling:.3g} s"
+    return f"overshoot {r.overshoot:.1f} %, 2 % settling {settle}"
+
+
+def _crack_text(r) -> str:
+    if r.diverged_at is not None:
+        return f"diverges (cut at {r.diverged_at:.3g} s)"
+    lost = (
+        "stays in contact"
+        if r.contact_lost_at is None
+        else f"<b>contact lost</b> at {r.contact_lost_at:.3g} s"
+    )
+    return (
+        f"{r.depth * 100:.3g} cm, {r.flank_time:.3g} s a flank: peak |f_e - f_d| "
+        f"{r.peak:.3g} N, {lost}"
+    )
+
+
+class _Cancelled(Exception):
+    pass
+
+
+class Explorer:
+    """An interactive design explorer for the force loop (ipywidgets).
+
+    Every change of a control recomputes :func:`~fti_analysis.explore.evaluate` for the
+    new :class:`LoopSettings` and redraws, together, the z-plane poles, η*(k_e) over
+    the range with the Taylor bound (32) and the chosen η, the exact discrete force
+    step and crack responses, and the verdict with its margins.  A button runs the
+    robot task (if any) in a background thread with a progress bar, then plots its
+    force next to the 1-D prediction.
+
+    Parameters
+    ----------
+    settings : LoopSettings
+        The starting point (see :meth:`preset` for the paper's).
+    task : RobotTask, optional
+        What "simulate on the robot" runs (:class:`ArmTask` or :class:`ScenarioTask`).
+    zeta_min : float
+        Damping below which a stable setting is "oscillatory" (default 0.3, as
+        :meth:`fti_analysis.design.ForceLoop.design`).
+    response_time : float
+        Length of the step response (s).
+    crack_depth, crack_flank : float
+        The crack of the crack response: default the paper's, 0.02 m and 1 s a flank.
+    title : str, optional
+        A heading.
+
+    Attributes
+    ----------
+    controls : dict
+        Name -> widget: ``m``, ``b``, ``ke_min``, ``ke_max``, ``ke``, ``rate_hz``,
+        ``n_lam``, ``update``, ``filter``, ``cutoff_hz``, ``delay``, ``eta``, ``fd``,
+        ``inner`` and the button ``simulate``.  Setting a ``value`` updates the views,
+        from a script as from the browser.
+    state : dict
+        The current numbers: everything :func:`evaluate` returns (``eta_bound``,
+        ``poles``, ``verdict``, ``step``, ``crack``, ...), plus ``error`` (None, or
+        the message of a setting the loop refuses), ``message`` (the HTML shown) and
+        ``robot`` (the last :class:`RobotRun`, or None).
+    widget : ipywidgets.Widget
+        The whole app (displaying the explorer displays it).
+
+    Examples
+    --------
+    >>> ex = Explorer.preset("fig8")
+    >>> round(ex.state["eta_bound"], 4), ex.state["verdict"]
+    (0.7879, 'stable')
+    >>> ex.controls["eta"].value = 0.9
+    >>> ex.state["verdict"]
+    'unstable'
+    """
+
+    def __init__(
+        self,
+        settings: LoopSettings,
+        task: RobotTask | None = None,
+        *,
+        zeta_min: float = 0.3,
+        response_time: float = 1.0,
+        crack_depth: float = 0.02,
+        crack_flank: float = 1.0,
+        title: str | None = None,
+    ) -> None:
+        import ipywidgets as w
+
+        if not isinstance(settings, LoopSettings):
+            raise TypeError(f"settings must be a LoopSettings, got {type(settings).__name__}")
+        if task is not None and not isinstance(task, RobotTask):
+            raise TypeError(f"task must be a RobotTask or None, got {type(task).__name__}")
+        self._opts = dict(
+            zeta_min=zeta_min,
+            response_time=response_time,
+            crack_depth=crack_depth,
+            crack_flank=crack_flank,
+        )
+        evaluate(settings, **self._opts)  # refuse a bad start at once (ValueError)
+        self.task = task
+        self._base = settings
+        self._hold = False
+        self._views = LoopViews()
+        self._robot_view = RobotView()
+        self._thread: threading.Thread | None = None
+        self._cancel = False
+        self.progress_log: list[tuple[float, float]] = []
+        s = settings
+        style = {"description_width": "7.5em"}
+        layout = w.Layout(width="25em")
+
+        def logs(value, decades, desc, fmt=".4g"):
+            c = math.log10(value)
+            return w.FloatLogSlider(
+                value=value,
+                base=10,
+                min=c - decades,
+                max=c + decades,
+                step=0.005,
+                description=desc,
+                readout_format=fmt,
+                continuous_update=False,
+                style=style,
+                layout=layout,
+            )
+
+        ctl = {
+            "m": logs(s.m, 1.0, "m (kg)"),
+            "b": logs(s.b, 1.5, "b (N s/m)"),
+            "ke_min": logs(s.ke_min, 1.5, "k_e min"),
+            "ke_max": logs(s.ke_max, 1.5, "k_e max"),
+            "ke": logs(s.ke, 1.5, "k_e nominal"),
+            "rate_hz": logs(s.rate_hz, 1.0, "rate (Hz)"),
+            "n_lam": w.IntSlider(
+                value=s.n_lam,
+                min=1,
+                max=max(20, 4 * s.n_lam),
+                description="λ / T",
+                continuous_update=False,
+                style=style,
+                layout=layout,
+            ),
+            "update": w.ToggleButtons(
+                options=list(UPDATES), value=s.update, description="update", style=style
+            ),
+            "filter": w.Checkbox(value=s.cutoff_hz is not None, description="sensor filter"),
+            "cutoff_hz": logs(s.cutoff_hz or min(31.25, 0.25 * s.rate_hz), 1.0, "cut-off (Hz)"),
+            "delay": w.IntSlider(
+                value=s.delay,
+                min=0,
+                max=max(8, 2 * s.delay),
+                description="delay (ticks)",
+                continuous_update=False,
+                style=style,
+                layout=layout,
+            ),
+            "eta": w.FloatLogSlider(
+                value=max(s.eta, 1e-4),
+                base=10,
+                min=-4,
+                max=0.5,
+                step=0.005,
+                description="η",
+                readout_format=".4g",
+                continuous_update=False,
+                style=style,
+                layout=layout,
+            ),
+            "fd": w.BoundedFloatText(
+                value=s.fd,
+                min=0.01,
+                max=1e5,
+                description="f_d (N)",
+                style=style,
+                layout=w.Layout(width="16em"),
+            ),
+            "inner": w.ToggleButtons(
+                options=list(INNERS),
+                value=s.inner,
+                description="inner loop",
+                style=style,
+                disabled=s.robot_mass is None,
+            ),
+            "simulate": w.Button(
+                description="simulate on the robot",
+                icon="play",
+                disabled=task is None,
+                layout=w.Layout(width="16em"),
+            ),
+        }
+        self.controls = ctl
+        for name, c in ctl.items():
+            if name != "simulate":
+                c.observe(self._on_change, names="value")
+        ctl["simulate"].on_click(lambda _: self.run_robot())
+        self._image = w.Image(format="png", layout=w.Layout(width="768px"))
+        self._message = w.HTML()
+        self._message.add_class("fti-verdict")
+        self._bar = w.FloatProgress(value=0.0, min=0.0, max=1.0, description="robot run")
+        self._robot_status = w.HTML()
+        self._robot_status.add_class("fti-robot-status")
+        self._robot_image = w.Image(format="png", layout=w.Layout(width="768px"))
+        self.state: dict = {"robot": None, "error": None}
+        head = [w.HTML(f"<h3>{html.escape(title)}</h3>")] if title else []
+        left = w.VBox(
+            [
+                w.HTML("<b>impedance</b>"),
+                ctl["m"],
+                ctl["b"],
+                w.HTML("<b>environment</b>"),
+                ctl["ke_min"],
+                ctl["ke_max"],
+                ctl["ke"],
+                w.HTML("<b>implementation</b>"),
+                ctl["rate_hz"],
+                ctl["n_lam"],
+                ctl["update"],
+                ctl["filter"],
+                ctl["cutoff_hz"],
+                ctl["delay"],
+                ctl["inner"],
+                w.HTML("<b>adaptation</b>"),
+                ctl["eta"],
+                ctl["fd"],
+            ]
+        )
+        right = w.VBox([self._message, self._image])
+        robot = w.VBox(
+            [w.HBox([ctl["simulate"], self._bar]), self._robot_status, self._robot_image]
+        )
+        self.widget = w.VBox([*head, w.HBox([left, right]), robot])
+        self.update()
+
+    # ------------------------------------------------------------------ presets
+    @classmethod
+    def preset(cls, name: str, **kwargs) -> Explorer:
+        """The explorer on one of the paper's designs, with its robot task.
+
+        ``"fig8"``: Sec. VII-C, Fig. 8 (the crack, (51), η = 0.3, 1 kHz, λ = 5 ms) on
+        the three-link arm.  ``"exp_flat"``: Sec. VIII's flat-surface experiment
+        (the z axis, 200 Hz, the JR3-like sensor) on the six-axis PUMA 560.
+        """
+        from ._presets import preset
+
+        settings, task, opts = preset(name)
+        opts.update(kwargs)
+        return cls(settings, task, **opts)
+
+    # ------------------------------------------------------------------ reading
+    def settings(self) -> LoopSettings:
+        """The :class:`LoopSettings` the controls show now (raises if they are refused)."""
+        c = self.controls
+        return self._base.replace(
+            m=c["m"].value,
+            b=c["b"].value,
+            ke_min=c["ke_min"].value,
+            ke_max=c["ke_max"].value,
+            ke=c["ke"].value,
+            rate_hz=c["rate_hz"].value,
+            n_lam=c["n_lam"].value,
+            update=c["update"].value,
+            cutoff_hz=c["cutoff_hz"].value if c["filter"].value else None,
+            delay=c["delay"].value,
+            eta=c["eta"].value,
+            fd=c["fd"].value,
+            inner=c["inner"].value,
+        )
+
+    @contextmanager
+    def hold(self):
+        """Change several controls with one update at the end.
+
+        Examples
+        --------
+        >>> ex = Explorer.preset("fig8")
+        >>> with ex.hold():
+        ...     ex.controls["ke_min"].value = 1e4
+        ...     ex.controls["ke_max"].value = 2e5
+        >>> round(ex.state["eta_bound"], 4)        # down from 0.7879 over 4e4..8e4
+        0.7509
+        """
+        self._hold = True
+        try:
+            yield self
+        finally:
+            self._hold = False
+            self.update()
+
+    # ------------------------------------------------------------------ updating
+    def _on_change(self, change) -> None:
+        if not self._hold:
+            self.update()
+
+    def update(self) -> None:
+        """Recompute every number and redraw every 1-D view from the controls."""
+        try:
+            s = self.settings()
+            st = evaluate(s, **self._opts)
+        except (ValueError, TypeError) as exc:
+            self.state["error"] = str(exc)
+            self._message.value = (
+                f'<div style="color:#cf222e"><b>setting refused:</b> {html.escape(str(exc))}</div>'
+            )
+            self.state["message"] = self._message.value
+            return
+        robot = self.state.get("robot")
+        self.state = dict(st, error=None, robot=robot)
+        self._image.value = self._views.update(st)
+        self._message.value = self._verdict_html(st)
+        self.state["message"] = self._message.value
+
+    @staticmethod
+    def _verdict_html(st: dict) -> str:
+        s = st["settings"]
+        col = _VERDICT_COLOUR[st["verdict"]]
+        dm = st["delay_margin"]
+        if dm < 0:
+            delay = "none (unstable)"
+        elif dm >= DELAY_SEARCH:
+            delay = f"≥ {DELAY_SEARCH} ticks"
+        else:
+            delay = f"{dm} ticks ({dm * s.T * 1e3:.3g} ms)"
+        rows = [
+            (
+                "η* over the range",
+                f'<span class="fti-eta-star">{st["eta_bound"]:.4f}</span>'
+                f" (worst k_e {st['ke_worst']:.4g} N/m)",
+            ),
+            ("Taylor bound (32)", f"{st['taylor_bound']:.4f}"),
+            ("η margin η*/η", _fmt(st["eta_margin"], "×", 3)),
+            (
+                "k_e limit at η",
+                f"{_fmt(st['ke_limit'], ' N/m')} ({_fmt(st['ke_margin'], '× k_e max', 3)})",
+            ),
+            ("delay margin", delay),
+            ("least damping ζ", f"{st['damping']:.3f}"),
+            ("force step", _step_text(st["step"])),
+            ("crack", _crack_text(st["crack"])),
+        ]
+        table = "".join(f"<tr><td>{k}</td><td>{v}</td></tr>" for k, v in rows)
+        return (
+            f'<div><span class="fti-verdict-word" style="color:{col};font-weight:bold">'
+            f"{st['verdict']}</span>: {html.escape(st['reason'])}"
+            f"<table>{table}</table></div>"
+        )
+
+    # ------------------------------------------------------------------ robot
+    def run_robot(self, wait: bool = False):
+        """Run the robot task with the current settings in a background thread.
+
+        The progress bar moves at least every :data:`PROGRESS_INTERVAL` s of wall
+        time; when the run ends its force is drawn next to the 1-D prediction and
+        ``state["robot"]`` holds the :class:`RobotRun`.  With ``wait=True`` the call
+        returns the run when it is done (scripts and tests).
+        """
+        if self.task is None:
+            self._robot_status.value = "no robot task: pass task= to the Explorer"
+            return None
+        if self._thread is not None and self._thread.is_alive():
+            self._robot_status.value = "a robot run is in progress"
+            return None
+        try:
+            s = self.settings()
+        except (ValueError, TypeError) as exc:
+            self._robot_status.value = f"setting refused: {html.escape(str(exc))}"
+            return None
+        self.controls["simulate"].disabled = True
+        self._bar.value = 0.0
+        self.progress_log = []
+        self._robot_status.value = f"running {html.escape(self.task.name)} ..."
+        self._thread = threading.Thread(target=self._robot_worker, args=(s,), daemon=True)
+        self._thread.start()
+        if wait:
+            self._thread.join()
+            return self.state["robot"]
+        return self._thread
+
+    def _robot_worker(self, s: LoopSettings) -> None:
+        last = [-math.inf]
+        t0 = time.monotonic()
+
+        def progress(t: float, duration: float) -> None:
+            now = time.monotonic()
+            if now - last[0] >= PROGRESS_INTERVAL or t >= duration:
+                last[0] = now
+                frac = min(1.0, t / duration)
+                self._bar.value = frac
+                self.progress_log.append((now - t0, frac))
+            if self._cancel:
+                raise _Cancelled
+
+        try:
+            run = self.task.run(s, progress)
+        except _Cancelled:
+            self._robot_status.value = "robot run cancelled"
+            return
+        except (ValueError, TypeError) as exc:
+            self._robot_status.value = f"robot run refused: {html.escape(str(exc))}"
+            return
+        finally:
+            self.controls["simulate"].disabled = False
+        self.state["robot"] = run
+        self._robot_image.value = self._robot_view.update(run)
+        dev = np.abs(run.force - run.fd)
+        notes = "".join(f"<li>{html.escape(n)}</li>" for n in run.notes)
+        status = (
+            f"diverged at {run.t_diverged:.3g} s: {html.escape(run.reason or '')}"
+            if run.diverged
+            else f"done in {time.monotonic() - t0:.1f} s; max |f_e - f_d| over the last second "
+            f"{float(np.max(dev[run.t >= run.t[-1] - 1.0])):.3g} N"
+        )
+        self._robot_status.value = f"{status}<ul>{notes}</ul>" if notes else status
+
+    def cancel(self) -> None:
+        """Stop a robot run in progress (at its next control period)."""
+        if self._thread is not None and self._thread.is_alive():
+            self._cancel = True
+            self._thread.join()
+            self._cancel = False
+
+    # ------------------------------------------------------------------ display
+    def png(self, robot: bool = False) -> bytes:
+        """The PNG the page shows now: the 1-D views, or (``robot=True``) the last
+        robot run (empty bytes before the first)."""
+        return bytes(self._robot_image.value if robot else self._image.value)
+
+    def _repr_mimebundle_(self, **kwargs):
+        return self.widget._repr_mimebundle_(**kwargs)
+
+    def __repr__(self) -> str:
+        return f"Explorer({self.settings()!r})"

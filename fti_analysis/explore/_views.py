@@ -1,0 +1,206 @@
+"""The explorer's figures: one persistent matplotlib figure, redrawn by blitting.
+
+A slider move changes the data of a few artists (the poles, the η* curve, the
+chosen η, the responses) and, now and then, an axis range.  The axes, their ticks,
+labels and legends are drawn only when a range changes (an Agg draw of the whole
+figure measures and renders every tick label: about 100 ms here); otherwise the
+saved background of each axes is restored and only the moving artists are drawn
+on it (a few ms).  Ranges are sticky: one changes when the data leave it or fill
+less than 40 % of it.  The result is encoded to PNG for an ``ipywidgets.Image``.
+Nothing depends on a notebook backend (``ipympl`` included), so the same code
+runs in a browser, in a script and in the tests.
+"""
+
+from __future__ import annotations
+
+import io
+
+import numpy as np
+from matplotlib.backends.backend_agg import FigureCanvasAgg
+from matplotlib.figure import Figure
+
+__all__ = ["LoopViews", "RobotView"]
+
+#: A sticky range is renewed when the data fill less than this fraction of it.
+FILL_MIN = 0.4
+
+
+def _labels(ax, x: str, y: str, y_at: float = -0.1) -> None:
+    """Axis labels as plain texts at fixed places (matplotlib's own labels are moved
+    clear of the tick labels at every draw, which measures all of them)."""
+    ax.text(1.0, -0.13, x, transform=ax.transAxes, ha="right", va="top", fontsize=9)
+    ax.text(y_at, 0.5, y, transform=ax.transAxes, ha="right", va="center", rotation=90, fontsize=9)
+
+
+def _png_of(canvas) -> bytes:
+    from PIL import Image
+
+    # zlib level 1: a fifth of the default level's encoding time for 1.3x the bytes
+    img = Image.fromarray(np.asarray(canvas.buffer_rgba()))
+    buf = io.BytesIO()
+    img.save(buf, format="png", compress_level=1)
+    return buf.getvalue()
+
+
+def _png(fig: Figure) -> bytes:
+    fig.canvas.draw()
+    return _png_of(fig.canvas)
+
+
+def _sticky(current: tuple[float, float] | None, lo: float, hi: float) -> tuple[float, float]:
+    """The range to show data in [lo, hi]: ``current`` while it holds them and they
+    fill at least :data:`FILL_MIN` of it, else [lo, hi] padded by 8 %."""
+    if not hi > lo:
+        lo, hi = lo - 0.5, hi + 0.5
+    if current is not None:
+        c0, c1 = current
+        if c0 <= lo and hi <= c1 and (hi - lo) >= FILL_MIN * (c1 - c0):
+            return current
+    pad = 0.08 * (hi - lo)
+    return (lo - pad, hi + pad)
+
+
+class LoopViews:
+    """z-plane poles, η*(k_e), the step response and the crack response, in one figure."""
+
+    def __init__(self, width: float = 9.6, height: float = 6.2, dpi: int = 80) -> None:
+        # fixed margins: a layout engine would re-measure every label on each redraw
+        fig = Figure(figsize=(width, height), dpi=dpi)
+        fig.subplots_adjust(
+            left=0.075, right=0.985, top=0.95, bottom=0.085, hspace=0.38, wspace=0.22
+        )
+        FigureCanvasAgg(fig)
+        self.fig = fig
+        ax = fig.subplots(2, 2)
+        self.ax_z, self.ax_eta, self.ax_step, self.ax_crack = ax.ravel()
+        th = np.linspace(0.0, 2.0 * np.pi, 361)
+        self.ax_z.plot(np.cos(th), np.sin(th), color="0.5", lw=0.8)
+        self.ax_z.axhline(0.0, color="0.85", lw=0.6)
+        self.ax_z.axvline(0.0, color="0.85", lw=0.6)
+        (self.poles_range,) = self.ax_z.plot([], [], ".", color="tab:blue", ms=3, alpha=0.35)
+        (self.poles,) = self.ax_z.plot([], [], "x", color="tab:red", ms=8, mew=2)
+        self.ax_z.set_aspect("equal", adjustable="box")
+        self.ax_z.set_title("poles at the chosen η and the nominal k_e", fontsize=9)
+        _labels(self.ax_z, "Re z", "Im z", y_at=-0.17)
+        self.band = self.ax_eta.axvspan(1.0, 2.0, color="tab:blue", alpha=0.08)
+        (self.curve,) = self.ax_eta.semilogx([], [], color="tab:blue", label="exact η*(k_e)")
+        self.taylor = self.ax_eta.axhline(1.0, color="tab:orange", ls="--", label="Taylor (32)")
+        self.eta_line = self.ax_eta.axhline(0.0, color="tab:red", lw=1.2, label="chosen η")
+        (self.worst,) = self.ax_eta.plot([], [], "o", color="tab:blue", ms=6)
+        self.ax_eta.set_title("η* over k_e (shaded: the range)", fontsize=9)
+        _labels(self.ax_eta, "k_e (N/m)", "η")
+        self.ax_eta.legend(loc="lower right", fontsize=8)
+        (self.step,) = self.ax_step.plot([], [], color="tab:blue")
+        self.ax_step.axhline(1.0, color="0.6", lw=0.8)
+        for level in (0.98, 1.02):
+            self.ax_step.axhline(level, color="0.85", lw=0.6, ls=":")
+        self.ax_step.set_title("force step response, exact discrete", fontsize=9)
+        _labels(self.ax_step, "t (s)", "f_e / step")
+        (self.crack,) = self.ax_crack.plot([], [], color="tab:blue")
+        self.ax_crack.axhline(0.0, color="0.6", lw=0.8)
+        self.ax_crack.set_title("crossing the crack: the force error", fontsize=9)
+        _labels(self.ax_crack, "t (s) from the crack's start", "f_e - f_d (N)")
+        self._moving = {
+            self.ax_z: (self.poles_range, self.poles),
+            self.ax_eta: (self.band, self.curve, self.taylor, self.eta_line, self.worst),
+            self.ax_step: (self.step,),
+            self.ax_crack: (self.crack,),
+        }
+        for artists in self._moving.values():
+            for a in artists:
+                a.set_animated(True)
+        self._limits: dict = {}
+        self._background = None
+        #: How the last :meth:`update` rendered: "full" or "blit".
+        self.last_render = ""
+
+    def _set_limits(self, ax, xlim, ylim) -> bool:
+        new = (tuple(map(float, xlim)), tuple(map(float, ylim)))
+        if self._limits.get(ax) == new:
+            return False
+        self._limits[ax] = new
+        ax.set_xlim(*new[0])
+        ax.set_ylim(*new[1])
+        return True
+
+    def update(self, st: dict) -> bytes:
+        """Set every moving artist from :func:`~fti_analysis.explore.evaluate`'s dict.
+
+        Returns the PNG bytes of the figure.
+        """
+        s = st["settings"]
+        z, zr = st["poles"], np.ravel(st["poles_range"])
+        self.poles.set_data(z.real, z.imag)
+        self.poles_range.set_data(zr.real, zr.imag)
+        old = self._limits.get(self.ax_z)
+        r_old = None if old is None else old[0][1]
+        r = max(1.05, 1.05 * float(np.max(np.abs(z))))
+        if r_old is not None and r <= r_old and r >= FILL_MIN * r_old:
+            r = r_old
+        changed = self._set_limits(self.ax_z, (-r, r), (-r, r))
+
+        grid, curve = st["ke_grid"], st["eta_curve"]
+        finite = np.isfinite(curve)
+        self.curve.set_data(grid[finite], curve[finite])
+        self.taylor.set_ydata([st["taylor_bound"]] * 2)
+        self.eta_line.set_ydata([s.eta] * 2)
+        self.worst.set_data([st["ke_worst"]], [st["eta_bound"]])
+        self.band.set_x(s.ke_min)
+        self.band.set_width(s.ke_max - s.ke_min)
+        top = max([st["taylor_bound"], s.eta, *(curve[finite] if finite.any() else [])])
+        old = self._limits.get(self.ax_eta)
+        ylim = _sticky(None if old is None else old[1], 0.0, 1.1 * max(top, 1e-9))
+        ylim = (0.0, ylim[1])
+        changed |= self._set_limits(self.ax_eta, (grid[0], grid[-1]), ylim)
+
+        for ax, line, t, y, extra in (
+            (self.ax_step, self.step, st["step"].t, st["step"].force, (0.0, 1.0)),
+            (self.ax_crack, self.crack, st["crack"].t, st["crack"].force_error, (0.0,)),
+        ):
+            line.set_data(t, y)
+            ok = np.isfinite(y)
+            vals = np.concatenate([np.asarray(y)[ok], extra])
+            old = self._limits.get(ax)
+            ylim = _sticky(None if old is None else old[1], float(vals.min()), float(vals.max()))
+            changed |= self._set_limits(ax, (0.0, float(t[-1]) if len(t) > 1 else 1.0), ylim)
+        return self._render(changed)
+
+    def _render(self, full: bool) -> bytes:
+        canvas = self.fig.canvas
+        if full or self._background is None:
+            canvas.draw()  # everything but the moving artists
+            self._background = {ax: canvas.copy_from_bbox(ax.bbox) for ax in self._moving}
+            self.last_render = "full"
+        else:
+            for ax in self._moving:
+                canvas.restore_region(self._background[ax])
+            self.last_render = "blit"
+        for ax, artists in self._moving.items():
+            for a in artists:
+                ax.draw_artist(a)
+        return _png_of(canvas)
+
+
+class RobotView:
+    """The robot run's force next to the 1-D loop's prediction."""
+
+    def __init__(self, width: float = 9.6, height: float = 3.0, dpi: int = 80) -> None:
+        fig = Figure(figsize=(width, height), dpi=dpi, layout="constrained")
+        FigureCanvasAgg(fig)
+        self.fig = fig
+        self.ax = fig.subplots()
+
+    def update(self, run) -> bytes:
+        """Draw a :class:`~fti_analysis.explore.RobotRun`; PNG bytes."""
+        ax = self.ax
+        ax.clear()
+        ax.plot(run.t, run.force, color="tab:blue", lw=1.0, label="robot: f_e")
+        ax.plot(run.t, run.fd, color="0.4", ls="--", lw=0.8, label="f_d")
+        if run.t_pred is not None and len(run.t_pred):
+            ax.plot(run.t_pred, run.f_pred, color="tab:red", lw=1.0, label=run.label_pred)
+        ax.set_xlabel("t (s)")
+        ax.set_ylabel("force (N)")
+        status = f"diverged at {run.t_diverged:.3g} s: {run.reason}" if run.diverged else "done"
+        ax.set_title(f"{run.name}: {status}", fontsize=9)
+        ax.legend(loc="best", fontsize=8)
+        return _png(self.fig)

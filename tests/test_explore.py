@@ -1,0 +1,262 @@
+"""The explorer: driven through its widgets, its numbers against ForceLoop and the robot.
+
+References: :class:`fti_analysis.design.ForceLoop` built from the values the
+widgets show (the explorer must show exactly its numbers), a dense scan of the
+spectral radius for the verdict, the paper's Taylor bound (32) for Fig. 8
+(0.6875, printed in Sec. VII-C), and the robot simulations run directly
+(``scenarios.run``, ``simulate6``) for the robot button.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from fti_analysis import experiments as ex
+from fti_analysis import scenarios
+from fti_analysis.design import ForceLoop, Sensor
+from fti_analysis.explore import (
+    DELAY_SEARCH,
+    ArmTask,
+    Explorer,
+    LoopSettings,
+    ScenarioTask,
+    evaluate,
+)
+from fti_analysis.simulate6 import simulate6
+
+CONTROL_NAMES = {
+    "m", "b", "ke_min", "ke_max", "ke", "rate_hz", "n_lam", "update", "filter",
+    "cutoff_hz", "delay", "eta", "fd", "inner", "simulate",
+}  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def fig8():
+    return Explorer.preset("fig8")
+
+
+def _loop_from_widgets(exp: Explorer) -> ForceLoop:
+    c = {k: w.value for k, w in exp.controls.items() if k != "simulate"}
+    base = exp._base
+    tdc = c["inner"] == "tdc"
+    return ForceLoop(
+        c["m"], c["b"], c["n_lam"] / c["rate_hz"], T=1.0 / c["rate_hz"], update=c["update"],
+        sensor=Sensor(c["cutoff_hz"] if c["filter"] else None, c["delay"]), inner=c["inner"],
+        robot_mass=base.robot_mass if tdc else None, model_mass=base.model_mass if tdc else None,
+    )  # fmt: skip
+
+
+def _check_state_is_forceloops(exp: Explorer) -> None:
+    c = {k: w.value for k, w in exp.controls.items() if k != "simulate"}
+    loop = _loop_from_widgets(exp)
+    st = exp.state
+    assert st["error"] is None
+    eta, ke = c["eta"], c["ke"]
+    eta_star, ke_worst = loop.eta_bound_over(c["ke_min"], c["ke_max"])
+    assert st["eta_bound"] == eta_star and st["ke_worst"] == ke_worst
+    assert st["eta_bound_nominal"] == loop.eta_bound(ke)
+    assert st["taylor_bound"] == loop.taylor_bound()
+    np.testing.assert_array_equal(st["poles"], loop.poles(eta, ke))
+    np.testing.assert_array_equal(st["eta_curve"], loop.eta_bound(st["ke_grid"]))
+    assert st["ke_limit"] == loop.ke_limit(eta)
+    assert st["eta_margin"] == eta_star / eta
+    if st["verdict"] != "unstable":
+        assert st["delay_margin"] == loop.delay_margin(eta, ke_worst, max_extra=DELAY_SEARCH)
+    step = loop.step_response(eta, ke, duration=exp._opts["response_time"])
+    np.testing.assert_array_equal(st["step"].force, step.force)
+    crack = loop.crack_response(eta, ke, fd=c["fd"], depth=exp._opts["crack_depth"],
+                                flank_time=exp._opts["crack_flank"])  # fmt: skip
+    np.testing.assert_array_equal(st["crack"].force_error, crack.force_error)
+    # the page shows the same eta*
+    assert f'<span class="fti-eta-star">{eta_star:.4f}</span>' in st["message"]
+
+
+def test_controls_are_the_documented_widgets_and_the_start_is_the_papers_fig8(fig8):
+    assert set(fig8.controls) == CONTROL_NAMES
+    c = fig8.controls
+    sc = scenarios.scenario("fig8")
+    assert (c["m"].value, c["b"].value, c["eta"].value) == pytest.approx((1.0, 440.0, 0.3))
+    assert (c["rate_hz"].value, c["n_lam"].value) == (pytest.approx(1 / sc.T), 5)
+    # (32) for Sec. VII-C as printed: 0.6875 = (440 * 0.005)/(440 * 0.005 + 1)
+    assert fig8.state["taylor_bound"] == pytest.approx(0.6875, abs=1e-12)
+    # the exact bound of the 1 kHz loop with lam = 5 ms lies above the Taylor one
+    assert fig8.state["eta_bound"] == pytest.approx(0.78795, abs=5e-5)
+    assert fig8.state["verdict"] == "stable"
+    _check_state_is_forceloops(fig8)
+
+
+@pytest.mark.parametrize(
+    "changes",
+    [
+        {"b": 800.0},
+        {"m": 2.0, "ke": 1.2e5},
+        {"rate_hz": 500.0, "n_lam": 3},
+        {"update": "immediate", "eta": 0.5},
+        {"filter": True, "cutoff_hz": 80.0, "delay": 2},
+        {"ke_min": 1e4, "ke_max": 2.5e5},
+    ],
+)
+def test_moving_controls_gives_forceloops_numbers(changes):
+    exp = Explorer.preset("fig8")
+    for name, value in changes.items():
+        exp.controls[name].value = value
+    _check_state_is_forceloops(exp)
+
+
+def test_exp_flat_preset_is_the_sec_viii_z_axis_with_the_sensor_and_tdc():
+    exp = Explorer.preset("exp_flat")
+    c = exp.controls
+    assert (c["m"].value, c["b"].value, c["rate_hz"].value) == pytest.approx((50, 1571, 200))
+    assert c["filter"].value and c["cutoff_hz"].value == pytest.approx(31.25)
+    assert c["delay"].value == 1 and c["inner"].value == "tdc"
+    assert (exp._base.robot_mass, exp._base.model_mass) == pytest.approx(
+        ex.force_axis_inertia("exp_flat")
+    )
+    _check_state_is_forceloops(exp)
+    # the experiment's eta = 0.001 is far inside: a margin of about a hundred
+    assert 50 < exp.state["eta_margin"] < 500 and exp.state["verdict"] == "stable"
+
+
+def test_verdict_agrees_with_a_dense_spectral_radius_scan(fig8):
+    exp = Explorer.preset("fig8")
+    eta_star = exp.state["eta_bound"]
+    kes = np.geomspace(4e4, 8e4, 401)
+    loop = _loop_from_widgets(exp)
+    for factor in (0.98, 1.02):
+        exp.controls["eta"].value = factor * eta_star
+        rho = np.max(np.asarray(loop.spectral_radius(exp.controls["eta"].value, kes)))
+        assert (exp.state["verdict"] == "unstable") == (rho >= 1.0)
+    assert exp.state["verdict"] == "unstable" and exp.state["delay_margin"] == -1
+    # an oscillatory setting: stable, but the least damped pole below zeta_min
+    exp.controls["eta"].value = 0.7
+    st = exp.state
+    assert st["verdict"] == "oscillatory"
+    zeta = np.min(np.asarray(loop.damping(exp.controls["eta"].value, st["ke_range_grid"])))
+    assert st["damping"] == zeta < 0.3 and "zeta = " in st["reason"]
+
+
+def test_a_value_beyond_a_slider_is_clamped_by_the_widget_not_passed_on(fig8):
+    exp = Explorer.preset("fig8")
+    exp.controls["b"].value = -5.0
+    b = exp.controls["b"].value
+    assert b == pytest.approx(10 ** exp.controls["b"].min) and b > 0
+    exp.controls["n_lam"].value = 10_000
+    assert exp.controls["n_lam"].value == exp.controls["n_lam"].max
+    assert exp.state["error"] is None
+    _check_state_is_forceloops(exp)
+
+
+def test_a_refused_combination_is_a_message_and_the_views_keep_the_last_good_numbers():
+    exp = Explorer.preset("fig8")
+    before = exp.state["eta_bound"]
+    image = exp._image.value
+    exp.controls["ke_min"].value = 2e5  # above ke_max = 8e4
+    assert "ke_min must not exceed ke_max" in exp.state["error"]
+    assert "setting refused" in exp.state["message"] and "Traceback" not in exp.state["message"]
+    assert exp.state["eta_bound"] == before and exp._image.value == image
+    exp.controls["ke_max"].value = 3e5  # consistent again
+    assert exp.state["error"] is None
+    _check_state_is_forceloops(exp)
+
+
+def test_hold_batches_changes_into_one_update():
+    exp = Explorer.preset("fig8")
+    calls = []
+    original = exp.update
+    exp.update = lambda: (calls.append(1), original())
+    with exp.hold():
+        exp.controls["ke_min"].value = 1e4
+        exp.controls["ke_max"].value = 2e5
+    assert len(calls) == 1
+    _check_state_is_forceloops(exp)
+
+
+def test_evaluate_and_settings_refuse_bad_input():
+    with pytest.raises(ValueError, match="ke_min must not exceed"):
+        LoopSettings(1.0, 440.0, 8e4, 4e4, 5e4, 1000.0)
+    with pytest.raises(ValueError, match="rate_hz"):
+        LoopSettings(1.0, 440.0, 4e4, 8e4, 5e4, -1.0)
+    with pytest.raises(ValueError, match="robot_mass"):
+        LoopSettings(1.0, 440.0, 4e4, 8e4, 5e4, 1000.0, inner="tdc")
+    with pytest.raises(ValueError, match="update"):
+        LoopSettings(1.0, 440.0, 4e4, 8e4, 5e4, 1000.0, update="late")
+    with pytest.raises(TypeError, match="settings"):
+        Explorer({"m": 1.0})
+    with pytest.raises(ValueError, match="name must be one of"):
+        Explorer.preset("fig99")
+    s = LoopSettings(1.0, 440.0, 4e4, 8e4, 5e4, 1000.0, n_lam=5, eta=0.3)
+    # a cut-off far above the rate is refused by ForceLoop, by name
+    with pytest.raises(ValueError, match="cutoff_hz"):
+        evaluate(s.replace(cutoff_hz=1e12))
+
+
+def test_robot_button_runs_fig8_in_a_thread_equal_to_the_scenario_and_to_the_1d_crack():
+    exp = Explorer.preset("fig8")
+    exp.controls["eta"].value = 0.3
+    thread = exp.run_robot()
+    assert thread.is_alive() or exp.state["robot"] is not None  # it returned at once
+    thread.join()
+    run = exp.state["robot"]
+    ref = scenarios.run("fig8", eta=exp.controls["eta"].value)
+    np.testing.assert_array_equal(run.force, ref.fe)
+    assert exp.progress_log[-1][1] == 1.0
+    fr = [p for _, p in exp.progress_log]
+    assert fr == sorted(fr)
+    assert exp._robot_image.value and "done" in exp._robot_status.value
+    # the three-link arm over the crack (t >= 3.5 s, k_e = 8e4) follows the exact
+    # 1-D crack response: 0.12 N rms here against a 17.7 N peak deviation
+    i0 = int(np.searchsorted(run.t, run.t_pred[0] - 1e-9))
+    np.testing.assert_allclose(run.t[i0 : i0 + len(run.t_pred)], run.t_pred, atol=1e-12)
+    d = run.force[i0 : i0 + len(run.t_pred)] - run.f_pred
+    assert math.sqrt(np.mean(d**2)) < 0.25
+    assert np.max(np.abs(run.f_pred - run.fd[0])) > 15.0
+
+
+def test_robot_run_notes_what_the_sec_vii_arm_cannot_honour():
+    s = Explorer.preset("fig8").settings().replace(update="immediate", cutoff_hz=50.0)
+    run = ScenarioTask("fig8").run(s.replace(fd=20.0))
+    assert any("immediate" in n for n in run.notes) and any("sensor" in n for n in run.notes)
+
+
+def test_arm_task_on_the_general_stack_equals_simulate6_and_reports_progress():
+    task = ArmTask.from_experiment("exp_flat", duration=1.5)
+    s = Explorer.preset("exp_flat").settings()
+    seen = []
+    run = task.run(s, progress=lambda t, d: seen.append(t))
+    exp = ex.experiment("exp_flat")
+    plant, c6, q0 = ex.build(exp)
+    old = simulate6(plant, c6, exp.surface, exp.sensor, q0, 1.5, n_sub=exp.n_sub)
+    np.testing.assert_array_equal(run.result.f, old.F)
+    assert len(seen) == len(run.t) == 301 and not run.diverged
+    # contact happens in the window, and the prediction starts at the first contact
+    assert run.t_pred.size and run.t_pred[0] == run.t[np.argmax(run.result.contact)]
+    # a different nominal stiffness is noted
+    other = task.run(s.replace(ke=5e4))
+    assert any("1e+05" in n and "5e+04" in n for n in other.notes)
+
+
+def test_cancel_stops_a_robot_run_and_the_button_comes_back():
+    exp = Explorer(Explorer.preset("exp_flat").settings(), ArmTask.from_experiment("exp_flat"))
+    exp.run_robot()
+    exp.cancel()
+    assert "cancelled" in exp._robot_status.value and exp.state["robot"] is None
+    assert exp.controls["simulate"].disabled is False
+
+
+def test_no_task_means_a_message_not_an_error():
+    exp = Explorer(Explorer.preset("fig8").settings())
+    assert exp.run_robot() is None and "no robot task" in exp._robot_status.value
+    assert exp.controls["simulate"].disabled
+
+
+def test_the_explorer_displays_as_a_widget_and_blits_after_the_first_draw(fig8):
+    bundle = fig8._repr_mimebundle_()
+    assert "application/vnd.jupyter.widget-view+json" in bundle
+    exp = Explorer.preset("fig8")
+    assert exp._views.last_render == "full"
+    exp.controls["b"].value = 450.0  # a small move: the ranges hold, only the lines move
+    assert exp._views.last_render == "blit"
+    assert exp._image.value[:8] == b"\x89PNG\r\n\x1a\n"
