@@ -160,10 +160,10 @@ class Explorer:
         ctl = {
             "m": logs(s.m, 1.0, "m (kg)"),
             "b": logs(s.b, 1.5, "b (N s/m)"),
-            "ke_min": logs(s.ke_min, 1.5, "k_e min"),
-            "ke_max": logs(s.ke_max, 1.5, "k_e max"),
-            "ke": logs(s.ke, 1.5, "k_e nominal"),
-            "rate_hz": logs(s.rate_hz, 1.0, "rate (Hz)"),
+            "ke_min": logs(s.ke_min, 1.5, "k_e min", ".3s"),
+            "ke_max": logs(s.ke_max, 1.5, "k_e max", ".3s"),
+            "ke": logs(s.ke, 1.5, "k_e nominal", ".3s"),
+            "rate_hz": logs(s.rate_hz, 1.0, "rate (Hz)", ".3s"),
             "n_lam": w.IntSlider(
                 value=s.n_lam,
                 min=1,
@@ -226,13 +226,13 @@ class Explorer:
             if name != "simulate":
                 c.observe(self._on_change, names="value")
         ctl["simulate"].on_click(lambda _: self.run_robot())
-        self._image = w.Image(format="png", layout=w.Layout(width="768px"))
+        self._image = w.Image(format="png", layout=w.Layout(width="100%", max_width="768px"))
         self._message = w.HTML()
         self._message.add_class("fti-verdict")
         self._bar = w.FloatProgress(value=0.0, min=0.0, max=1.0, description="robot run")
         self._robot_status = w.HTML()
         self._robot_status.add_class("fti-robot-status")
-        self._robot_image = w.Image(format="png", layout=w.Layout(width="768px"))
+        self._robot_image = w.Image(format="png", layout=w.Layout(width="100%", max_width="768px"))
         self.state: dict = {"robot": None, "error": None}
         head = [w.HTML(f"<h3>{html.escape(title)}</h3>")] if title else []
         left = w.VBox(
@@ -257,7 +257,8 @@ class Explorer:
                 ctl["fd"],
             ]
         )
-        right = w.VBox([self._message, self._image])
+        left.layout = w.Layout(flex="0 0 auto", min_width="26em")
+        right = w.VBox([self._message, self._image], layout=w.Layout(flex="1 1 auto"))
         robot = w.VBox(
             [w.HBox([ctl["simulate"], self._bar]), self._robot_status, self._robot_image]
         )

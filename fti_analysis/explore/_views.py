@@ -63,7 +63,10 @@ def _sticky(current: tuple[float, float] | None, lo: float, hi: float) -> tuple[
 class LoopViews:
     """z-plane poles, η*(k_e), the step response and the crack response, in one figure."""
 
-    def __init__(self, width: float = 9.6, height: float = 6.2, dpi: int = 80) -> None:
+    def __init__(
+        self, width: float = 9.6, height: float = 6.2, dpi: int = 80, blit: bool = True
+    ) -> None:
+        self.blit = bool(blit)
         # fixed margins: a layout engine would re-measure every label on each redraw
         fig = Figure(figsize=(width, height), dpi=dpi)
         fig.subplots_adjust(
@@ -167,7 +170,7 @@ class LoopViews:
 
     def _render(self, full: bool) -> bytes:
         canvas = self.fig.canvas
-        if full or self._background is None:
+        if full or self._background is None or not self.blit:
             canvas.draw()  # everything but the moving artists
             self._background = {ax: canvas.copy_from_bbox(ax.bbox) for ax in self._moving}
             self.last_render = "full"
