@@ -446,3 +446,52 @@ def test_readme_your_robot_table_is_computed():
             f"{loop.eta_bound(1e5):.4f} | {ideal.eta_bound(1e5):.4f} | {ideal.taylor_bound():.4f} |"
         )
         assert row in text, row
+
+
+def _explore_section() -> str:
+    start = README.index("### Explore live")
+    return " ".join(README[start : README.index("### The PUMA 560 arm")].split())
+
+
+def test_readme_explorer_numbers_are_computed():
+    import math
+
+    import numpy as np
+
+    from fti_analysis.explore import Explorer, ScenarioTask
+
+    text = _explore_section()
+    ex = Explorer.preset("fig8")
+    st = ex.state
+    assert f"the exact η* is {st['eta_bound']:.4f} where (32) says {st['taylor_bound']:.4f}" in text
+    ex.controls["b"].value = 880.0
+    assert f"# ({ex.state['eta_bound']:.4f}, '{ex.state['verdict']}')" in text
+    run = ScenarioTask("fig8").run(Explorer.preset("fig8").settings())
+    i0 = int(np.searchsorted(run.t, run.t_pred[0] - 1e-9))
+    d = run.force[i0 : i0 + len(run.t_pred)] - run.f_pred
+    rms = math.sqrt(float(np.mean(d**2)))
+    peak = float(np.max(np.abs(run.f_pred - run.fd[0])))
+    assert f"to {rms:.1f} N rms (against a {peak:.1f} N peak deviation" in text
+
+
+def test_readme_explorer_benchmark_numbers_are_the_committed_benchmark_output():
+    import numpy as np
+
+    out = (ROOT / "benchmarks" / "results" / "bench_explore.txt").read_text(encoding="utf-8")
+    rows = [ln.split() for ln in out.splitlines() if ln.startswith(("fig8 ", "exp_flat "))]
+    medians = [float(r[2]) for r in rows]
+    worst = max(rows, key=lambda r: float(r[2]))
+    text = _explore_section()
+    rest = sorted(medians)[:-1]
+    assert f"A slider move takes {min(rest):.0f}–{max(rest):.0f} ms (median per control)" in text
+    assert f"and {float(worst[2]):.1f} ms for the rate on `exp_flat`" in text
+    assert worst[0] == "exp_flat" and worst[1] == "rate_hz"
+    full = np.median([float(r[-2].removesuffix("x")) for r in rows])
+    fresh = np.median([float(r[-1].removesuffix("x")) for r in rows])
+    assert f"a full redraw is a median {full:.0f}× slower, a fresh figure {fresh:.0f}×" in text
+    robot = re.search(r"(\d+\.\d) s wall, \d+ progress updates, largest gap (\d\.\d\d) s", out)
+    assert (
+        f"takes about {float(robot[1]):.0f} s with a progress update at least every "
+        f"{robot[2]} s" in text
+    )
+    assert "target <= 150 ms): met" in out and "(target <= 1 s): met" in out
