@@ -246,10 +246,17 @@ def test_cancel_stops_a_robot_run_and_the_button_comes_back():
     assert exp.controls["simulate"].disabled is False
 
 
-def test_no_task_means_a_message_not_an_error():
-    exp = Explorer(Explorer.preset("fig8").settings())
+def test_no_task_means_a_message_not_an_error_and_the_default_robot_is_the_puma560():
+    exp = Explorer(Explorer.preset("fig8").settings(), task=None)
     assert exp.run_robot() is None and "no robot task" in exp._robot_status.value
     assert exp.controls["simulate"].disabled
+    default = Explorer(Explorer.preset("exp_flat").settings())
+    assert default.task == "puma560" and not default.controls["simulate"].disabled
+    default.run_robot()
+    default.cancel()  # builds the Sec. VIII arm task, then stops the run at once
+    assert isinstance(default.task, ArmTask) and "exp_flat" in default.task.name
+    with pytest.raises(TypeError, match="task"):
+        Explorer(Explorer.preset("fig8").settings(), task="ur5")
 
 
 def test_the_explorer_displays_as_a_widget_and_blits_after_the_first_draw(fig8):

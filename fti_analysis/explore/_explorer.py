@@ -69,8 +69,11 @@ class Explorer:
     ----------
     settings : LoopSettings
         The starting point (see :meth:`preset` for the paper's).
-    task : RobotTask, optional
+    task : RobotTask, "puma560" or None
         What "simulate on the robot" runs (:class:`ArmTask` or :class:`ScenarioTask`).
+        Default ``"puma560"``: the six-axis PUMA 560 of Sec. VIII pressing on the flat
+        surface (:meth:`ArmTask.from_experiment`, built at the first run); None: no
+        robot (the button is disabled).
     zeta_min : float
         Damping below which a stable setting is "oscillatory" (default 0.3, as
         :meth:`fti_analysis.design.ForceLoop.design`).
@@ -109,7 +112,7 @@ class Explorer:
     def __init__(
         self,
         settings: LoopSettings,
-        task: RobotTask | None = None,
+        task: RobotTask | str | None = "puma560",
         *,
         zeta_min: float = 0.3,
         response_time: float = 1.0,
@@ -121,8 +124,10 @@ class Explorer:
 
         if not isinstance(settings, LoopSettings):
             raise TypeError(f"settings must be a LoopSettings, got {type(settings).__name__}")
-        if task is not None and not isinstance(task, RobotTask):
-            raise TypeError(f"task must be a RobotTask or None, got {type(task).__name__}")
+        if task is not None and task != "puma560" and not isinstance(task, RobotTask):
+            raise TypeError(
+                f"task must be a RobotTask, 'puma560' or None, got {type(task).__name__}: {task!r}"
+            )
         self._opts = dict(
             zeta_min=zeta_min,
             response_time=response_time,
@@ -390,6 +395,10 @@ class Explorer:
         if self.task is None:
             self._robot_status.value = "no robot task: pass task= to the Explorer"
             return None
+        if self.task == "puma560":
+            from ._tasks import ArmTask
+
+            self.task = ArmTask.from_experiment("exp_flat")
         if self._thread is not None and self._thread.is_alive():
             self._robot_status.value = "a robot run is in progress"
             return None
