@@ -19,8 +19,13 @@ import time
 
 import numpy as np
 
-from fti_analysis.experiments import EXPERIMENTS, build, experiment, run_experiment
-from fti_analysis.simulate6 import experiment_metrics, simulate6
+from fti_analysis.experiments import (
+    EXPERIMENTS,
+    experiment,
+    experiment_metrics,
+    run_experiment,
+    simulate_experiment,
+)
 
 
 def main() -> None:
@@ -39,9 +44,8 @@ def main() -> None:
     print("  " + " ".join(f"{h:>{w}}" for h, w in zip(head, (5, 7, 12, 11, 14), strict=True)))
     for n in (2, 4, 8, 16):
         exp = experiment("exp_flat", n_sub=n)
-        plant, ctrl, q0 = build(exp)
         t0 = time.perf_counter()
-        res = simulate6(plant, ctrl, exp.surface, exp.sensor, q0, 5.5, n_sub=n)
+        res = simulate_experiment(exp, 5.5)
         wall = time.perf_counter() - t0
         m = experiment_metrics(res, exp.t_move, 5.5)
         hold = (res.t > 3.5) & (res.t < 4.0)

@@ -1,10 +1,10 @@
 """Benchmark of the plain-float 6 x 6 algebra of the six-axis loop against numpy.
 
-The six-axis hot loop (``simulate6``, ``controller6``) solves its 6 x 6 systems with
-``fti_analysis._smalllinalg`` instead of ``numpy.linalg``/``@`` so that no BLAS kernel
-decides its last bits.  This prints, side by side on the PUMA 560's inertia and
-Jacobian at the experiments' start pose, the time per call of each and the ratio, and
-checks that both give the same numbers to rounding.
+The six-axis hot loop (``sim.simulate``, ``controller.ForceTrackingController``) solves
+its 6 x 6 systems with ``fti_analysis._smalllinalg`` instead of ``numpy.linalg``/``@``
+so that no BLAS kernel decides its last bits.  This prints, side by side on the PUMA
+560's inertia and Jacobian at the experiments' start pose, the time per call of each
+and the ratio, and checks that both give the same numbers to rounding.
 
 Run: ``python benchmarks/bench_smalllinalg.py``.
 """

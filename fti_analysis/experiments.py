@@ -11,7 +11,8 @@ paper does not give is an assumption stated here (:data:`ASSUMPTIONS`).
 
 What comes from the paper: the impedance M, B, K, f_d, eta, the 200 Hz rate, the
 25 cm / 15 s traverse along x, the approach in -z to a point beyond the surface, the
-controller (41)/(17)/(42) (:mod:`fti_analysis.controller6`), the PUMA 560
+controller (41)/(17)/(42) (:class:`fti_analysis.controller.ForceTrackingController`
+along -z, simulated by :func:`fti_analysis.sim.simulate`), the PUMA 560
 (:mod:`fti_analysis.arm6`, the published parameters).  What is assumed: the tool,
 the joint friction of the real arm (the toolbox's measured motor friction), the
 surfaces' stiffness and shape (:mod:`fti_analysis.surfaces`), the sensor
@@ -21,8 +22,9 @@ surfaces' stiffness and shape (:mod:`fti_analysis.surfaces`), the sensor
 from __future__ import annotations
 
 import dataclasses
+import math
 from collections.abc import Callable
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from pathlib import Path
 from typing import TYPE_CHECKING
 
@@ -42,10 +44,11 @@ from .surfaces import CurvedSheet, FlatSurface
 
 if TYPE_CHECKING:
     from .arm6 import Arm6
-    from .controller6 import SixAxisController
-    from .simulate6 import ExperimentResult
+    from .controller import ForceTrackingController
 
 __all__ = [
+    "ExperimentResult",
+    "experiment_metrics",
     "Experiment",
     "EXPERIMENTS",
     "ASSUMPTIONS",
@@ -55,6 +58,8 @@ __all__ = [
     "force_axis_inertia",
     "build",
     "run_experiment",
+    "simulate_experiment",
+    "experiment_result",
     "SWEEP",
     "variant",
     "sensitivity",
@@ -102,6 +107,64 @@ ASSUMPTIONS: dict[str, str] = {
     "contact": "contact declared above 1 N measured (10 x the noise; in the sweep 10 x the "
     "noise when that is larger)",
 }
+
+
+@dataclass
+class ExperimentResult:
+    """One six-axis run, sampled at the controller period.
+
+    Attributes
+    ----------
+    t : numpy.ndarray, shape (N,)
+        Sample times (s).
+    q, qd, tau : numpy.ndarray, shape (N, 6)
+        Joint angles (rad), velocities (rad/s), torque held over the next period (N m).
+    X, Xr : numpy.ndarray, shape (N, 3)
+        Probe-tip position and its reference (m), base frame (``Xr[:, 2]`` is the
+        estimated surface height z_e').
+    eo : numpy.ndarray, shape (N, 3)
+        Orientation error of the controller (rad, small-angle), base frame.
+    F, F_meas : numpy.ndarray, shape (N, 3)
+        True force the tip exerts on the surface and the sensor's reading (N).
+    f, f_true : numpy.ndarray, shape (N,)
+        Measured and true pressing force ``-F_z`` (N): the paper's force axis with
+        its sign flipped (the paper plots f_z = -f).
+    fd : numpy.ndarray, shape (N,)
+        Desired pressing force (N).
+    omega : numpy.ndarray, shape (N,)
+        Adaptive term Omega of (17) along u = -z (m/s).
+    contact : numpy.ndarray of bool, shape (N,)
+        The controller's contact flag.
+    z_surface : numpy.ndarray, shape (N,)
+        Surface height under the tip (m).
+    params : dict
+        The parameters of the run.
+    diverged, t_diverged, reason
+        Whether, when and why the run stopped early.
+    metrics : dict
+        Filled by the caller (see :func:`experiment_metrics`).
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    tau: np.ndarray
+    X: np.ndarray
+    Xr: np.ndarray
+    eo: np.ndarray
+    F: np.ndarray
+    F_meas: np.ndarray
+    f: np.ndarray
+    f_true: np.ndarray
+    fd: np.ndarray
+    omega: np.ndarray
+    contact: np.ndarray
+    z_surface: np.ndarray
+    params: dict
+    diverged: bool = False
+    t_diverged: float | None = None
+    reason: str | None = None
+    metrics: dict = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -308,7 +371,7 @@ def force_axis_inertia(exp: Experiment | str) -> tuple[float, float]:
     return apparent_inertia(plant, start_pose(exp, plant), (0.0, 0.0, -1.0), nominal_arm6())
 
 
-def build(exp: Experiment) -> tuple[Arm6, SixAxisController, np.ndarray]:
+def build(exp: Experiment) -> tuple[Arm6, ForceTrackingController, np.ndarray]:
     """The plant, controller and start pose of a scenario.
 
     Parameters
@@ -318,12 +381,14 @@ def build(exp: Experiment) -> tuple[Arm6, SixAxisController, np.ndarray]:
     Returns
     -------
     tuple
-        ``(plant, controller, q0)``: the real arm (tool, friction), the
-        :class:`~fti_analysis.controller6.SixAxisController` on the nominal model, and
-        the start joint angles.
+        ``(plant, controller, q0)``: the real arm (tool, friction), the general
+        :class:`~fti_analysis.controller.ForceTrackingController` on the nominal model
+        (the impedance of Sec. VIII, force along -z, literal (17), time-delay control,
+        a :class:`~fti_analysis.controller.TraverseReference`), and the start joint
+        angles.
     """
     from .arm6 import nominal_arm6, true_arm6
-    from .controller6 import SixAxisController, TraverseReference
+    from .controller import ForceTrackingController, TraverseReference
     from .puma560 import joint_friction6
 
     coulomb, viscous = joint_friction6()
@@ -343,10 +408,11 @@ def build(exp: Experiment) -> tuple[Arm6, SixAxisController, np.ndarray]:
         duration=TRAVEL_EXPERIMENT["duration"],
         t_move=exp.t_move,
     )
-    ctrl = SixAxisController(
+    ctrl = ForceTrackingController(
         nominal_arm6(),
         IMPEDANCE_EXPERIMENT,
         ref,
+        (0.0, 0.0, -1.0),
         fd=-FD_EXPERIMENT[2],
         T=T_EXPERIMENT,
         lam=T_EXPERIMENT,
@@ -354,6 +420,11 @@ def build(exp: Experiment) -> tuple[Arm6, SixAxisController, np.ndarray]:
         contact_threshold=exp.contact_threshold,
     )
     return plant, ctrl, q0
+
+
+def _reference_and_orientation_error(t: float, ctrl) -> tuple[float, ...]:
+    """What a Sec. VIII run records beside the general signals: X_r and e_o."""
+    return (*ctrl.reference.floats(t)[0], *ctrl.eo)
 
 
 def run_experiment(
@@ -374,18 +445,36 @@ def run_experiment(
 
     Returns
     -------
-    fti_analysis.simulate6.ExperimentResult
-        With ``metrics`` from :func:`~fti_analysis.simulate6.experiment_metrics` and
-        ``params`` naming the scenario and its fields.
+    ExperimentResult
+        With ``metrics`` from :func:`experiment_metrics` and ``params`` naming the
+        scenario and its fields.
     """
-    from .simulate6 import experiment_metrics, simulate6
-
     if isinstance(exp, str):
         exp = experiment(exp, **changes)
     elif changes:
         raise ValueError("changes are accepted only with a scenario name")
+    res = simulate_experiment(exp, q0_perturbation=q0_perturbation)
+    res.metrics = experiment_metrics(res, exp.t_move, exp.t_end)
+    return res
+
+
+def simulate_experiment(
+    exp: Experiment, duration: float | None = None, *, q0_perturbation: ArrayLike | None = None
+) -> ExperimentResult:
+    """Simulate a scenario (no metrics): the general controller and simulator of
+    :func:`build`, recording X_r and e_o; ``duration`` shortens the run (s, > 0).
+
+    Examples
+    --------
+    >>> res = simulate_experiment(experiment("exp_flat"), 0.5)
+    >>> float(res.t[-1]), bool(res.contact.any())     # still in the air at 0.5 s
+    (0.5, False)
+    """
+    from .sim import simulate
+
     if not isinstance(exp, Experiment):
-        raise TypeError(f"exp must be an Experiment or a name, got {exp!r}")
+        raise TypeError(f"exp must be an Experiment, got {exp!r}")
+    duration = exp.duration if duration is None else float(as_positive("duration", duration))
     plant, ctrl, q0 = build(exp)
     if q0_perturbation is not None:
         q0 = q0 + as_perturbation("q0_perturbation", q0_perturbation, 6)
@@ -399,11 +488,53 @@ def run_experiment(
         "b": IMPEDANCE_EXPERIMENT.b[2],
         "lam": T_EXPERIMENT,
     }
-    res = simulate6(
-        plant, ctrl, exp.surface, exp.sensor, q0, exp.duration, n_sub=exp.n_sub, params=params
+    sim = simulate(
+        plant,
+        ctrl,
+        exp.surface,
+        q0,
+        duration,
+        sensor=exp.sensor,
+        n_sub=exp.n_sub,
+        params=params,
+        record=_reference_and_orientation_error,
     )
-    res.metrics = experiment_metrics(res, exp.t_move, exp.t_end)
-    return res
+    return experiment_result(sim, exp.surface)
+
+
+def experiment_result(sim, surface) -> ExperimentResult:
+    """The Sec. VIII signals of a general :class:`~fti_analysis.sim.SimulationResult`.
+
+    ``sim`` must have recorded X_r and e_o (``record=`` of
+    :func:`fti_analysis.sim.simulate`, as :func:`run_experiment` does); the pressing
+    forces are -F_z, the surface height is taken under the tip.
+    """
+    extra = sim.extra
+    if extra is None or extra.shape[1] != 6:
+        raise ValueError("sim must have recorded (X_r, e_o): 6 columns of extra")
+    X = np.array(sim.x)
+    z_surface = np.array([surface.height(x, y) for x, y in X[:, :2].tolist()], dtype=float)
+    return ExperimentResult(
+        t=np.array(sim.t),
+        q=np.array(sim.q),
+        qd=np.array(sim.qd),
+        tau=np.array(sim.tau),
+        X=X,
+        Xr=np.array(extra[:, :3]),
+        eo=np.array(extra[:, 3:]),
+        F=np.array(sim.f),
+        F_meas=np.array(sim.f_meas),
+        f=-sim.f_meas[:, 2],
+        f_true=-sim.f[:, 2],
+        fd=np.array(sim.fd),
+        omega=np.array(sim.omega),
+        contact=np.array(sim.contact),
+        z_surface=z_surface,
+        params=dict(sim.params),
+        diverged=sim.diverged,
+        t_diverged=sim.t_diverged,
+        reason=sim.reason,
+    )
 
 
 #: The assumptions the sensitivity sweep varies, each to a lower and a higher value:
@@ -757,3 +888,99 @@ def seeds_markdown(rows: list[dict]) -> str:
             f"median {band['median']:.1f} % ({band['min']:.1f}-{band['max']:.1f} %) |"
         )
     return "\n".join(lines)
+
+
+def experiment_metrics(
+    res: ExperimentResult,
+    t_move: float,
+    t_end: float,
+    band: float = 0.05,
+    peak_window: float = 1.0,
+    hold_in_band: float = 0.5,
+) -> dict[str, float]:
+    """The numbers Sec. VIII reports, measured on a run's sensor reading ``f``.
+
+    Parameters
+    ----------
+    res : ExperimentResult
+    t_move, t_end : float
+        Start and end of the traverse (s).
+    band : float
+        Settling band, a fraction of f_d (default 5 %).
+    peak_window : float
+        Window after first contact in which the impact peak is taken (s), > 0.
+    hold_in_band : float
+        How long (s), >= 0, the force must have stayed inside the band before the
+        traverse starts for the run to count as settled.
+
+    Returns
+    -------
+    dict
+        ``t_contact`` (s); ``overshoot_pct`` = 100 (peak f - f_d) / f_d within
+        ``peak_window`` of contact (the paper: "approximately 60%"); ``settling_time``
+        (s from contact to the first sample after which |f - f_d| stays within
+        ``band`` f_d until the traverse starts; the paper: "approximately 2 s"),
+        ``settled`` (1.0 when that sample is at least ``hold_in_band`` before
+        ``t_move``); ``band_motion_pct`` = 100 max |f - f_d| / f_d during the traverse
+        (the paper: "within +-20%"); ``rms_motion`` (N); ``contact_losses`` after first
+        contact; NaN where undefined.
+
+    Raises
+    ------
+    ValueError
+        For ``band`` outside (0, 1), a non-positive ``peak_window``, a negative
+        ``hold_in_band``, ``t_end < t_move`` or a desired force that is not positive
+        at first contact.
+    """
+    band = float(as_positive("band", band))
+    if band >= 1.0:
+        raise ValueError(f"band must be a fraction of f_d in (0, 1), got {band!r}")
+    peak_window = float(as_positive("peak_window", peak_window))
+    hold_in_band = float(as_nonnegative("hold_in_band", hold_in_band))
+    t_move = float(as_finite("t_move", t_move))
+    t_end = float(as_finite("t_end", t_end))
+    if t_end < t_move:
+        raise ValueError(f"t_end must not be before t_move, got t_move={t_move!r}, t_end={t_end!r}")
+    out: dict[str, float] = {}
+    t, f, fd = res.t, res.f, res.fd
+    idx = np.nonzero(res.contact)[0]
+    nan = math.nan
+    if idx.size == 0:
+        return dict(
+            t_contact=nan,
+            overshoot_pct=nan,
+            settling_time=nan,
+            settled=nan,
+            band_motion_pct=nan,
+            rms_motion=nan,
+            contact_losses=nan,
+        )
+    tc = float(t[idx[0]])
+    fd0 = float(fd[idx[0]])
+    if not fd0 > 0.0:
+        raise ValueError(f"the desired force at first contact must be positive, got {fd0!r}")
+    out["t_contact"] = tc
+    w = (t >= tc) & (t <= tc + peak_window)
+    out["overshoot_pct"] = float(100.0 * (np.max(f[w]) - fd0) / fd0)
+    hold = (t >= tc) & (t < t_move)
+    outside = np.nonzero(hold & (np.abs(f - fd) > band * fd0))[0]
+    if outside.size and outside[-1] + 1 >= t.size:  # never back inside: the run stopped out
+        back = math.inf  # of the band (a diverged run ends there)
+    else:
+        back = float(t[outside[-1] + 1]) if outside.size else tc  # first sample back inside
+    out["settling_time"] = back - tc if math.isfinite(back) else nan
+    # a run that stopped before the traverse has not shown that it stays in the band
+    ended_early = bool(res.diverged) and float(t[-1]) < t_move
+    out["settled"] = float(back <= t_move - hold_in_band and not ended_early)
+    m = (t >= t_move) & (t <= t_end)
+    if m.any():
+        e = f[m] - fd[m]
+        out["band_motion_pct"] = float(100.0 * np.max(np.abs(e)) / fd0)
+        out["rms_motion"] = float(np.sqrt(np.mean(e**2)))
+    else:
+        out["band_motion_pct"] = out["rms_motion"] = nan
+    c = res.contact[idx[0] :].astype(int)
+    out["contact_losses"] = float(np.sum(np.diff(c) < 0))
+    if res.diverged:
+        out["t_diverged"] = float(res.t_diverged)
+    return out

@@ -28,7 +28,7 @@
 # numbers with the reported ones: the six-axis PUMA 560 from the same published
 # parameters as the three-link model (`fti_analysis.arm6`), the 6 × 6 impedance of
 # Section VIII with (41)/(17) along z and the time-delay inner loop (42)
-# (`fti_analysis.controller6`), surface and sensor models (`fti_analysis.surfaces`,
+# (the general `fti_analysis.controller` and `fti_analysis.sim`), surface and sensor models (`fti_analysis.surfaces`,
 # `fti_analysis.sensor`), and the scenarios (`fti_analysis.experiments`).
 # Where the simulation cannot match, the last sections say why and show which
 # assumption moves the result most.

@@ -95,6 +95,21 @@ def lab(tmp_path_factory):
     log.close()
 
 
+def _accept_dialogs(page) -> None:
+    """Accept a dialog JupyterLab may put up (now and then: "Select Kernel", with the
+    notebook's own python3 preselected)."""
+    page.wait_for_timeout(500)
+    dialog = page.locator(".jp-Dialog .jp-mod-accept")
+    if dialog.count():
+        dialog.first.click()
+
+
+def _run_all(page) -> None:
+    _accept_dialogs(page)
+    page.click("li.lm-MenuBar-item:has-text('Run')")
+    page.click("li.lm-Menu-item[data-command='runmenu:run-all']")
+
+
 def test_the_explorer_runs_in_jupyterlab_and_the_b_slider_moves_eta_star(lab, tmp_path):
     from playwright.sync_api import sync_playwright
 
@@ -111,8 +126,8 @@ def test_the_explorer_runs_in_jupyterlab_and_the_b_slider_moves_eta_star(lab, tm
         page.wait_for_selector(
             ".jp-Notebook-ExecutionIndicator[data-status='idle']", timeout=PAGE_LOAD * 1000
         )
-        page.click("li.lm-MenuBar-item:has-text('Run')")
-        page.click("li.lm-Menu-item[data-command='runmenu:run-all']")
+        _run_all(page)
+        started, retried = time.monotonic(), False
         # the last cell draws the Sec. VIII robot run: wait for both explorers' results
         status = page.locator(".fti-robot-status")
         errors = page.locator(
@@ -121,6 +136,10 @@ def test_the_explorer_runs_in_jupyterlab_and_the_b_slider_moves_eta_star(lab, tm
         )
         deadline = time.monotonic() + RUN_ALL
         while not (status.count() == 2 and "done" in (status.nth(1).text_content() or "")):
+            _accept_dialogs(page)
+            if not retried and time.monotonic() - started > 45 and not status.count():
+                _run_all(page)  # a dialog took the first click: nothing has run
+                retried = True
             if errors.count():
                 pytest.fail(
                     f"a notebook cell failed in the browser:\n{errors.first.text_content()}"

@@ -15,18 +15,18 @@ from fti_analysis.experiments import (
     EXPERIMENTS,
     R_DOWN,
     SWEEP,
-    build,
     experiment,
+    experiment_metrics,
     read_sensitivity,
     run_experiment,
     sensitivity,
     sensitivity_markdown,
+    simulate_experiment,
     start_pose,
     variant,
     write_sensitivity,
 )
 from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
-from fti_analysis.simulate6 import experiment_metrics, simulate6
 from fti_analysis.spread import read_spread, reproducible, within
 
 B_Z = IMPEDANCE_EXPERIMENT.b[2]
@@ -120,9 +120,7 @@ def test_substeps_do_not_move_the_impact_metrics():
     # events may shift by one substep, so pointwise forces are not compared)
     out = {}
     for n in (8, 16):
-        exp = experiment("exp_flat", n_sub=n)
-        plant, ctrl, q0 = build(exp)
-        res = simulate6(plant, ctrl, exp.surface, exp.sensor, q0, 3.0, n_sub=n)
+        res = simulate_experiment(experiment("exp_flat", n_sub=n), 3.0)
         out[n] = (experiment_metrics(res, 3.0, 3.0), res)
     assert abs(out[8][0]["overshoot_pct"] - out[16][0]["overshoot_pct"]) < 2.0
     w = out[8][1].t > 2.5
@@ -133,8 +131,7 @@ def test_same_scenario_same_numbers():
     exp = EXPERIMENTS["exp_curved"]
     runs = []
     for _ in range(2):
-        plant, ctrl, q0 = build(exp)
-        runs.append(simulate6(plant, ctrl, exp.surface, exp.sensor, q0, 1.5))
+        runs.append(simulate_experiment(exp, 1.5))
     a, b = runs
     assert np.array_equal(a.f, b.f) and np.array_equal(a.q, b.q)
     assert np.std(a.f[: int(0.5 / 0.005)]) > 0.05  # the noise is there, and seeded

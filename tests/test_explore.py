@@ -4,7 +4,7 @@ References: :class:`fti_analysis.design.ForceLoop` built from the values the
 widgets show (the explorer must show exactly its numbers), a dense scan of the
 spectral radius for the verdict, the paper's Taylor bound (32) for Fig. 8
 (0.6875, printed in Sec. VII-C), and the robot simulations run directly
-(``scenarios.run``, ``simulate6``) for the robot button.
+(``scenarios.run``, ``sim.simulate``) for the robot button.
 """
 
 from __future__ import annotations
@@ -25,7 +25,7 @@ from fti_analysis.explore import (
     ScenarioTask,
     evaluate,
 )
-from fti_analysis.simulate6 import simulate6
+from fti_analysis.sim import simulate
 
 CONTROL_NAMES = {
     "m", "b", "ke_min", "ke_max", "ke", "rate_hz", "n_lam", "update", "filter",
@@ -221,15 +221,15 @@ def test_robot_run_notes_what_the_sec_vii_arm_cannot_honour():
     assert any("immediate" in n for n in run.notes) and any("sensor" in n for n in run.notes)
 
 
-def test_arm_task_on_the_general_stack_equals_simulate6_and_reports_progress():
+def test_arm_task_equals_the_experiments_own_pieces_run_directly_and_reports_progress():
     task = ArmTask.from_experiment("exp_flat", duration=1.5)
     s = Explorer.preset("exp_flat").settings()
     seen = []
     run = task.run(s, progress=lambda t, d: seen.append(t))
     exp = ex.experiment("exp_flat")
-    plant, c6, q0 = ex.build(exp)
-    old = simulate6(plant, c6, exp.surface, exp.sensor, q0, 1.5, n_sub=exp.n_sub)
-    np.testing.assert_array_equal(run.result.f, old.F)
+    plant, ctrl, q0 = ex.build(exp)  # its surface, not the task's Wall
+    old = simulate(plant, ctrl, exp.surface, q0, 1.5, sensor=exp.sensor, n_sub=exp.n_sub)
+    np.testing.assert_array_equal(run.result.f, old.f)
     assert len(seen) == len(run.t) == 301 and not run.diverged
     # contact happens in the window, and the prediction starts at the first contact
     assert run.t_pred.size and run.t_pred[0] == run.t[np.argmax(run.result.contact)]

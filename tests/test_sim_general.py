@@ -1,10 +1,11 @@
 """The general simulator (fti_analysis.sim) and environment (fti_analysis.env).
 
-* With the general controller (force direction (0, 0, -1)) and the Sec. VIII PUMA 560,
-  surface and JR3-like sensor of ``experiments.build("exp_flat")``, :func:`simulate`
-  repeats ``simulate6`` bit for bit: same torques, forces, readings, Omega, with the
-  joints' Coulomb stick/slip and without it, and ``run_experiment("exp_flat")`` over
-  the full 20 s with the same Sec. VIII metrics.
+* The Sec. VIII runs (``experiments.run_experiment``) are the general controller and
+  simulator on the PUMA 560 (``experiments.build``); a run built here from the same
+  pieces repeats them bit for bit, over the full 20 s with the same Sec. VIII metrics
+  (82.76 % overshoot on the flat surface, a number pinned since the six-axis stack of
+  its own, which the general stack replaced bit for bit on both 20-s runs); and the
+  SerialArm twins of the PUMA 560 give the same run as the Arm6 plant and model.
 * A diverging run (a huge eta) stops, says when and why, and its metrics on the part
   that ran are finite.
 * Bad input is a ValueError/TypeError naming the parameter.
@@ -23,56 +24,39 @@ import pytest
 from fti_analysis import experiments as ex
 from fti_analysis.controller import ForceTrackingController
 from fti_analysis.env import Environment, SurfaceEnvironment, Wall, fast_force
+from fti_analysis.experiments import experiment_metrics
 from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
 from fti_analysis.sensor import ForceSensor
 from fti_analysis.sim import SimulationResult, coulomb_torque, force_metrics, simulate
 from fti_analysis.simulate import SimulationDiverged
-from fti_analysis.simulate6 import experiment_metrics, simulate6
 from fti_analysis.surfaces import FlatSurface
 
 
 def _general(exp, **changes):
-    """The plant, the general controller mirroring build(exp)'s SixAxisController, q0."""
-    plant, c6, q0 = ex.build(exp)
-    kw = dict(
-        direction=(0.0, 0.0, -1.0),
-        fd=c6.fd_value,
-        T=c6.T,
-        lam=c6.lam,
-        eta=c6.eta,
-        contact_threshold=c6.contact_threshold,
-    )
-    kw.update(changes)
-    ctrl = ForceTrackingController(c6.model, IMPEDANCE_EXPERIMENT, c6.reference, **kw)
-    return plant, c6, ctrl, q0
+    """The plant, the experiment's general controller (with ``changes``), q0."""
+    plant, ctrl, q0 = ex.build(exp)
+    if changes:
+        kw = dict(
+            direction=ctrl.direction,
+            fd=ctrl.fd_value,
+            T=ctrl.T,
+            lam=ctrl.lam,
+            eta=ctrl.eta,
+            contact_threshold=ctrl.contact_threshold,
+        )
+        kw.update(changes)
+        ctrl = ForceTrackingController(ctrl.model, IMPEDANCE_EXPERIMENT, ctrl.reference, **kw)
+    return plant, ctrl, q0
 
 
 def _wall(exp):
     return Wall((0.0, 0.0, 1.0), (0.0, 0.0, exp.surface.z0), exp.surface.ke)
 
 
-@pytest.mark.parametrize("friction", [1.0, 0.0])
-def test_general_stack_repeats_simulate6_on_exp_flat_bit_for_bit_over_3_s(friction):
-    exp = ex.experiment("exp_flat", friction=friction)
-    plant, c6, ctrl, q0 = _general(exp)
-    old = simulate6(plant, c6, exp.surface, exp.sensor, q0, 3.0, n_sub=exp.n_sub)
-    new = simulate(plant, ctrl, _wall(exp), q0, 3.0, sensor=exp.sensor, n_sub=exp.n_sub)
-    assert not old.diverged and not new.diverged
-    assert new.t.shape == old.t.shape == (601,)
-    for a, b in ((new.f, old.F), (new.f_meas, old.F_meas), (new.tau, old.tau), (new.q, old.q)):
-        np.testing.assert_array_equal(a, b)
-    np.testing.assert_array_equal(new.x, old.X)
-    np.testing.assert_array_equal(new.omega, old.omega)
-    np.testing.assert_array_equal(new.contact, old.contact)
-    np.testing.assert_array_equal(new.f_press_meas, old.f)
-    # the run touched the surface and pressed: the comparison covers the contact
-    assert 0.7 < new.metrics()["t_contact"] < 0.9 and new.f_press.max() > 25.0
-
-
 def test_general_stack_repeats_run_experiment_exp_flat_and_its_metrics():
     exp = ex.experiment("exp_flat")
     ref = ex.run_experiment("exp_flat")
-    plant, _, ctrl, q0 = _general(exp)
+    plant, ctrl, q0 = _general(exp)
     # the bare FlatSurface is accepted too (wrapped in SurfaceEnvironment)
     res = simulate(plant, ctrl, exp.surface, q0, exp.duration, sensor=exp.sensor)
     np.testing.assert_array_equal(res.f, ref.F)
@@ -92,26 +76,27 @@ def test_serialarm_twins_of_the_puma_give_the_same_run_bit_for_bit():
     from fti_analysis.robot import JointFriction, SerialArm, Tool
 
     exp = ex.experiment("exp_flat")
-    plant6, c6, q0 = ex.build(exp)
+    plant6, ctrl6, q0 = ex.build(exp)
     coulomb, viscous = puma560.joint_friction6()
     plant = SerialArm(
         puma560.LINKS6,
         tool=Tool(exp.tool_mass, (0.0, 0.0, TOOL_COM_Z), (0.0, 0.0, TOOL_LENGTH)),
         friction=[JointFriction(c, v) for c, v in zip(coulomb, viscous, strict=True)],
     )
-    model = SerialArm(puma560.LINKS6, tool=Tool(tcp=c6.model.tcp))
+    model = SerialArm(puma560.LINKS6, tool=Tool(tcp=ctrl6.model.tcp))
     ctrl = ForceTrackingController(
-        model, IMPEDANCE_EXPERIMENT, c6.reference, (0, 0, -1), fd=20.0, T=0.005, eta=exp.eta
+        model, IMPEDANCE_EXPERIMENT, ctrl6.reference, (0, 0, -1), fd=20.0, T=0.005, eta=exp.eta
     )
-    old = simulate6(plant6, c6, exp.surface, exp.sensor, q0, 3.0)
+    old = simulate(plant6, ctrl6, exp.surface, q0, 3.0, sensor=exp.sensor)
     new = simulate(plant, ctrl, _wall(exp), q0, 3.0, sensor=exp.sensor)
-    np.testing.assert_array_equal(new.f, old.F)
+    np.testing.assert_array_equal(new.f, old.f)
     np.testing.assert_array_equal(new.tau, old.tau)
+    assert new.f_press.max() > 25.0  # it pressed
 
 
 def test_huge_eta_diverges_with_time_reason_and_finite_metrics_on_the_part_that_ran():
     exp = ex.experiment("exp_flat")
-    plant, _, ctrl, q0 = _general(exp, eta=1e3)
+    plant, ctrl, q0 = _general(exp, eta=1e3)
     res = simulate(plant, ctrl, _wall(exp), q0, 3.0, sensor=ForceSensor())
     assert res.diverged and "exceeds" in res.reason
     assert 0.79 < res.t_diverged < 0.9  # just after contact at about 0.8 s
@@ -122,13 +107,13 @@ def test_huge_eta_diverges_with_time_reason_and_finite_metrics_on_the_part_that_
         assert math.isfinite(m[key]), key
     assert math.isnan(m["settling_time"])  # it never settled
     with pytest.raises(SimulationDiverged, match="exceeds"):
-        plant, _, ctrl, q0 = _general(exp, eta=1e3)
+        plant, ctrl, q0 = _general(exp, eta=1e3)
         simulate(plant, ctrl, _wall(exp), q0, 3.0, raise_on_divergence=True)
 
 
 def test_huge_stiffness_diverges_and_reports_the_errors_of_the_part_that_ran():
     exp = ex.experiment("exp_flat")
-    plant, _, ctrl, q0 = _general(exp)
+    plant, ctrl, q0 = _general(exp)
     res = simulate(plant, ctrl, Wall((0, 0, 1), (0, 0, 0.4), 1e10), q0, 2.0)
     assert res.diverged and res.reason.startswith("joint speed")
     assert 0.8 < res.t_diverged < 1.0
@@ -171,7 +156,7 @@ def test_asymmetric_coulomb_sticks_within_its_own_level_per_direction():
 
 def test_bad_input_names_the_parameter():
     exp = ex.experiment("exp_flat")
-    plant, _, ctrl, q0 = _general(exp)
+    plant, ctrl, q0 = _general(exp)
     wall = _wall(exp)
     with pytest.raises(ValueError, match="duration"):
         simulate(plant, ctrl, wall, q0, -1.0)
@@ -199,7 +184,7 @@ def test_bad_input_names_the_parameter():
 
 def test_result_is_frozen_and_exports_named_columns_and_a_figure():
     exp = ex.experiment("exp_flat", friction=0.0)
-    plant, _, ctrl, q0 = _general(exp)
+    plant, ctrl, q0 = _general(exp)
     res = simulate(plant, ctrl, _wall(exp), q0, 1.0, n_sub=2)
     assert isinstance(res, SimulationResult) and "completed" in repr(res)
     with pytest.raises(ValueError):
@@ -224,7 +209,7 @@ def test_result_is_frozen_and_exports_named_columns_and_a_figure():
 
 def test_progress_is_called_every_period_and_may_stop_the_run():
     exp = ex.experiment("exp_flat")
-    plant, _, ctrl, q0 = _general(exp)
+    plant, ctrl, q0 = _general(exp)
     seen = []
     res = simulate(
         plant,
@@ -250,3 +235,28 @@ def test_progress_is_called_every_period_and_may_stop_the_run():
         simulate(plant, ctrl, _wall(exp), q0, 0.5, n_sub=1, progress=stop)
     with pytest.raises(TypeError, match="progress"):
         simulate(plant, ctrl, _wall(exp), q0, 0.5, progress=3)
+
+
+def test_record_keeps_what_the_caller_asks_and_the_experiment_result_needs_it():
+    exp = ex.experiment("exp_flat")
+    plant, ctrl, q0 = _general(exp)
+    res = simulate(plant, ctrl, _wall(exp), q0, 0.2, n_sub=1, record=lambda t, c: (t, c.omega))
+    assert res.extra.shape == (41, 2) and not res.extra.flags.writeable
+    np.testing.assert_array_equal(res.extra[:, 0], res.t)
+    plain = simulate(plant, ctrl, _wall(exp), q0, 0.2, n_sub=1)
+    assert plain.extra is None
+    with pytest.raises(ValueError, match="recorded"):
+        ex.experiment_result(plain, exp.surface)
+    with pytest.raises(TypeError, match="record"):
+        simulate(plant, ctrl, _wall(exp), q0, 0.2, record=1.0)
+    # the experiments record (X_r, e_o): X_r is the reference, e_o the controller's
+    full = ex.simulate_experiment(exp, 0.2)
+    ref = [ctrl.reference.floats(t)[0] for t in full.t]
+    np.testing.assert_array_equal(full.Xr, np.array(ref))
+    from fti_analysis.controller import orientation_error
+
+    kin = ctrl.model.unchecked_functions()[1]
+    for k in (0, 20, 40):
+        R = kin(full.q[k].tolist(), full.qd[k].tolist())[1]
+        assert tuple(full.eo[k]) == orientation_error(ctrl.reference.R0, R)
+    assert np.max(np.abs(full.eo[-1])) > 1e-5 and np.all(full.z_surface == exp.surface.z0)

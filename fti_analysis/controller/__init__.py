@@ -10,11 +10,12 @@ The public names live here; the implementation is in private modules
   :func:`computed_torque` (4), :func:`orientation_error`, :func:`check_direction`;
 * :class:`ForceTrackingController`, which calls them once per period;
 * :class:`ApproachReference` (and :func:`minimum_jerk`): hold a pose, move along the
-  force direction to a point beyond the environment.
+  force direction to a point beyond the environment; :class:`TraverseReference`: down
+  onto a surface, then along x (Sec. VIII).
 
-This generalises :class:`fti_analysis.controller6.SixAxisController` (Sec. VIII,
-PUMA 560, force along -z, literal (17), TDC): with that model, impedance, reference
-and ``direction=(0, 0, -1)`` it computes the same torques, bit for bit.
+With the PUMA 560, the Sec. VIII impedance, a :class:`TraverseReference` and
+``direction=(0, 0, -1)`` it is the controller of the Sec. VIII experiments
+(:func:`fti_analysis.experiments.build`).
 
 Examples
 --------
@@ -35,11 +36,12 @@ from ._laws import (
     resolve_acceleration,
     tdc_torque,
 )
-from ._reference import ApproachReference, minimum_jerk
+from ._reference import ApproachReference, TraverseReference, minimum_jerk
 
 __all__ = [
     "ForceTrackingController",
     "ApproachReference",
+    "TraverseReference",
     "UPDATES",
     "INNER_LOOPS",
     "impedance_command",

@@ -1,6 +1,6 @@
 """ForceTrackingController: impedance (41), adaptive law (17), TDC (42) or CT (4) on n joints.
 
-The controller of :class:`fti_analysis.controller6.SixAxisController` written for any
+The controller of the Sec. VIII experiments, written for any
 serial arm of ``n >= 6`` revolute joints and any force direction: the model is any
 object whose ``unchecked_functions()`` returns ``(terms, kin)`` with the contract of
 :meth:`fti_analysis.robot.SerialArm.unchecked_functions` (``terms(q, qd) -> (D, h)``,
@@ -49,8 +49,7 @@ class ForceTrackingController:
     2. at every adaptation instant (every ``lam / T`` periods) in contact, Omega by
        (17) (:func:`~fti_analysis.controller.adaptive_update`): ``"literal"``,
        ``Omega(t) = Omega(t - lam) + eta (f_d - f_e)(t - lam) / b`` with the error
-       stored one adaptation period earlier (stored in free space too, as
-       :class:`~fti_analysis.controller6.SixAxisController` does), or
+       stored one adaptation period earlier (stored in free space too), or
        ``"immediate"``, the error of the current sample;
     3. the task acceleration V of (13)/(41) with K -> 0 along ``n`` in contact
        (:func:`~fti_analysis.controller.impedance_command`);

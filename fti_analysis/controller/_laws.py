@@ -14,7 +14,7 @@ Each law of the paper is one function here, called by
 Arithmetic is plain Python floats in a fixed order (:mod:`fti_analysis._smalllinalg`):
 the same torque on every machine, whatever BLAS kernel numpy loads.  With a force
 direction along a base axis (``(0, 0, -1)`` in Sec. VIII) the operations reduce,
-bit for bit, to those of :class:`fti_analysis.controller6.SixAxisController`.
+bit for bit, to those of the six-axis controller the Sec. VIII runs had before it.
 """
 
 from __future__ import annotations
@@ -91,7 +91,6 @@ def orientation_error(R_d: Sequence[float], R: Sequence[float]) -> tuple[float, 
     ``n, s, a`` are the columns of the measured ``R`` and ``n_d, s_d, a_d`` those of the
     desired ``R_d``, both row-major 9-sequences; for a small rotation by ``phi`` about a
     unit axis ``k`` taking ``R`` to ``R_d``, ``e_o = sin(phi) k`` (base frame).  The
-    arithmetic of :func:`fti_analysis.controller6.orientation_error`.
 
     Parameters
     ----------

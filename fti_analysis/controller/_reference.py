@@ -2,8 +2,9 @@
 
 A reference is any object with ``floats(t) -> ((x, y, z), (x', y', z'), (x'', y'', z''))``
 (plain float tuples, base frame) and ``R0``, the reference orientation as 9 floats
-row-major.  :class:`ApproachReference` is the general one; the Sec. VIII traverse
-:class:`fti_analysis.controller6.TraverseReference` has the same interface.
+row-major.  :class:`ApproachReference` approaches along the force direction and holds;
+:class:`TraverseReference` approaches along z and then traverses along x (the task of
+Sec. VIII).
 """
 
 from __future__ import annotations
@@ -17,7 +18,7 @@ from numpy.typing import ArrayLike
 from .._validation import as_finite, as_nonnegative, as_positive
 from ._laws import check_direction
 
-__all__ = ["minimum_jerk", "ApproachReference"]
+__all__ = ["minimum_jerk", "ApproachReference", "TraverseReference"]
 
 
 def minimum_jerk(s: float) -> tuple[float, float, float]:
@@ -133,3 +134,99 @@ class ApproachReference:
             tuple(L * wd / Ta * n[i] for i in range(3)),
             tuple(L * wdd / (Ta * Ta) * n[i] for i in range(3)),
         )
+
+
+@dataclass(frozen=True)
+class TraverseReference:
+    """The task of Sec. VIII: down onto the surface, then 25 cm along x in 15 s.
+
+    The z reference moves from ``z_start`` to ``z_est`` in ``t_approach`` seconds, and
+    the x reference from ``x0`` to ``x0 + distance`` between ``t_move`` and
+    ``t_move + duration``, both by a minimum-jerk blend (zero speed and acceleration at
+    the ends; the paper gives only the distance and the time of the traverse, and
+    nothing of the approach); y and the orientation ``R0`` are held.  ``z_est`` is the
+    controller's estimate of the surface height, put below the true surface ("the
+    end effector is commanded to move to a point beyond the surface"); in contact the
+    force line of (41) uses its derivatives as those of x_e'.
+
+    Attributes
+    ----------
+    x0, y0 : float
+        Start of the traverse (m).
+    z_start, z_est : float
+        Start height of the tip and estimated surface height z_e' (m).
+    R0 : tuple of 9 float
+        Reference orientation, row-major.
+    t_approach : float
+        Duration of the approach (s), > 0.
+    distance, duration, t_move : float
+        Length (m), duration (s) and start time (s) of the traverse.
+
+    Examples
+    --------
+    >>> ref = TraverseReference(0.5, -0.15, 0.42, 0.40, tuple(np.eye(3).ravel()), t_move=3.0)
+    >>> [round(v, 4) for v in ref.floats(10.5)[0]]
+    [0.625, -0.15, 0.4]
+    """
+
+    x0: float
+    y0: float
+    z_start: float
+    z_est: float
+    R0: tuple
+    t_approach: float = 1.5
+    distance: float = 0.25
+    duration: float = 15.0
+    t_move: float = 3.0
+
+    def __post_init__(self) -> None:
+        object.__setattr__(self, "t_approach", float(as_positive("t_approach", self.t_approach)))
+        for name in ("x0", "y0", "z_start", "z_est", "distance"):
+            object.__setattr__(self, name, float(as_finite(name, getattr(self, name))))
+        object.__setattr__(self, "duration", float(as_positive("duration", self.duration)))
+        object.__setattr__(self, "t_move", float(as_nonnegative("t_move", self.t_move)))
+        R0 = as_finite("R0", self.R0).reshape(-1)
+        if (
+            R0.shape != (9,)
+            or not np.allclose(R0.reshape(3, 3) @ R0.reshape(3, 3).T, np.eye(3))
+            or np.linalg.det(R0.reshape(3, 3)) <= 0.0
+        ):
+            raise ValueError(
+                f"R0 must be a rotation matrix (9 entries, row-major), got {self.R0!r}"
+            )
+        object.__setattr__(self, "R0", tuple(float(v) for v in R0))
+
+    def floats(self, t: float) -> tuple[tuple, tuple, tuple]:
+        """Reference position, velocity and acceleration at ``t`` as float tuples.
+
+        Parameters
+        ----------
+        t : float
+            Time (s), finite.
+
+        Returns
+        -------
+        tuple
+            ``((x, y, z), (x', y', z'), (x'', y'', z''))`` (m, m/s, m/s^2).
+
+        Raises
+        ------
+        ValueError
+            For a time that is not finite.
+        """
+        if not math.isfinite(t):
+            raise ValueError(f"t must be finite, got {t!r}")
+        s, sd, sdd = minimum_jerk((t - self.t_move) / self.duration)
+        L, D = self.distance, self.duration
+        w, wd, wdd = minimum_jerk(t / self.t_approach)
+        H, Ta = self.z_est - self.z_start, self.t_approach
+        return (
+            (self.x0 + L * s, self.y0, self.z_start + H * w),
+            (L * sd / D, 0.0, H * wd / Ta),
+            (L * sdd / (D * D), 0.0, H * wdd / (Ta * Ta)),
+        )
+
+    @property
+    def t_end(self) -> float:
+        """End of the traverse (s)."""
+        return self.t_move + self.duration

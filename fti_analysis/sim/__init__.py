@@ -13,9 +13,9 @@ The public names live here; the implementation is in private modules
 * :class:`Plant`, :func:`coulomb_torque`, :func:`plant_friction`: the plant's
   right-hand side and its friction.
 
-It generalises :func:`fti_analysis.simulate6.simulate6` (same operations in the same
-order for six joints): with :class:`fti_analysis.controller.ForceTrackingController`
-it repeats ``run_experiment("exp_flat")`` bit for bit (``tests/test_sim_general.py``).
+It replaced the six-axis simulator of Sec. VIII (same operations in the same order,
+bit for bit on both 20-s experiments): :func:`fti_analysis.experiments.run_experiment`
+is this simulator with :class:`fti_analysis.controller.ForceTrackingController`.
 
 Examples
 --------

@@ -2,9 +2,7 @@
 
 ``D q'' + h + tau_f = tau - J_v^T F`` with the environment's force ``F`` at the TCP,
 integrated over one control period (torque held) by classical Runge-Kutta with
-``n_sub`` substeps; the n-joint form of ``fti_analysis.simulate6._Plant6`` with the
-same operations in the same order (so a six-joint run repeats simulate6 bit for bit),
-with asymmetric Coulomb friction (:class:`fti_analysis.robot.JointFriction`) and a
+``n_sub`` substeps, with Coulomb friction (:class:`fti_analysis.robot.JointFriction`) and a
 time argument for the environment.
 """
 

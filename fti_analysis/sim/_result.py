@@ -50,6 +50,9 @@ class SimulationResult:
         Why.
     params : dict
         Whatever the caller stored.
+    extra : numpy.ndarray or None, shape (N, k)
+        What ``record=`` of :func:`~fti_analysis.sim.simulate` returned at each
+        sample; None without it.
 
     Notes
     -----
@@ -72,9 +75,11 @@ class SimulationResult:
     t_diverged: float | None = None
     reason: str | None = None
     params: dict = field(default_factory=dict)
+    extra: np.ndarray | None = None
 
     def __post_init__(self) -> None:
-        for name in ("t", "q", "qd", "tau", "x", "f", "f_meas", "fd", "omega", "contact"):
+        names = ["t", "q", "qd", "tau", "x", "f", "f_meas", "fd", "omega", "contact"]
+        for name in names + ([] if self.extra is None else ["extra"]):
             arr = np.array(getattr(self, name))
             arr.flags.writeable = False
             object.__setattr__(self, name, arr)

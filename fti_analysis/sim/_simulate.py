@@ -1,6 +1,6 @@
 """simulate(): the sampled-data force loop for any serial arm, environment and sensor.
 
-The loop of :func:`fti_analysis.simulate6.simulate6` (Fig. 1, Sec. VIII) for n joints:
+The loop of Fig. 1 for n joints:
 the controller runs every ``T = controller.T`` seconds, its torque is held (zero-order
 hold), and the true plant ``D q'' + h + tau_f = tau - J_v^T F`` (Eq. (1); ``F`` the
 force the TCP exerts on the environment) is integrated by classical fourth-order
@@ -29,7 +29,7 @@ from ._result import SimulationResult
 
 __all__ = ["simulate", "QD_MAX", "F_MAX"]
 
-#: Divergence bounds (defaults): joint speed (rad/s) and contact force (N), as simulate6.
+#: Divergence bounds (defaults): joint speed (rad/s) and contact force (N).
 QD_MAX = 20.0
 F_MAX = 5_000.0
 
@@ -66,6 +66,7 @@ def simulate(
     f_max: float = F_MAX,
     raise_on_divergence: bool = False,
     progress=None,
+    record=None,
 ) -> SimulationResult:
     """Run the force loop from rest at ``q0`` for ``duration`` seconds.
 
@@ -91,7 +92,7 @@ def simulate(
         Started afresh (its seed fixes the noise); default ideal: the exact force at
         the sample, no delay.
     n_sub : int
-        Runge-Kutta substeps per control period, >= 1 (default 8, as simulate6: with
+        Runge-Kutta substeps per control period, >= 1 (default 8, as the Sec. VIII runs: with
         Coulomb friction the break-away needs them).
     tau0 : array_like, shape (n,), optional
         Torque before t = 0 (the time-delay memory); default ``plant.gravity(q0)``, or
@@ -106,6 +107,10 @@ def simulate(
     progress : callable, optional
         Called as ``progress(t, duration)`` after every control period (for a
         progress bar; it may raise to stop the run).
+    record : callable, optional
+        Called as ``record(t, controller)`` after the controller's step at every
+        sample; it returns a tuple of floats (the same length each time), kept as
+        the result's ``extra`` (e.g. the reference, or an orientation error).
 
     Returns
     -------
@@ -143,6 +148,7 @@ def simulate(
     qd_max = float(as_positive("qd_max", qd_max))
     f_max = float(as_positive("f_max", f_max))
     as_callback("progress", progress)
+    as_callback("record", record)
     if not callable(getattr(plant, "unchecked_functions", None)):
         raise TypeError(f"plant must have unchecked_functions(), got {plant!r}")
     for attr in ("step", "reset"):
@@ -180,6 +186,7 @@ def simulate(
     state = None if sensor is None else sensor.start(tuple(F0.tolist()), T)
     controller.reset(tau0, qd)
     rec: list[tuple] = []
+    extra: list[tuple] = []
     reason = None
     t_div = None
     for k in range(steps):
@@ -219,6 +226,8 @@ def simulate(
                 float(controller.contact),
             )
         )
+        if record is not None:
+            extra.append(tuple(record(t, controller)))
         if progress is not None:
             progress(t, duration)
         if k < steps - 1:
@@ -251,4 +260,5 @@ def simulate(
         t_diverged=t_div,
         reason=reason,
         params=dict(params or {}),
+        extra=None if record is None else np.array(extra, dtype=float).reshape(len(extra), -1),
     )

@@ -1,4 +1,4 @@
-"""The six-axis simulator: its Coulomb solver, its metrics, and runs of the real loop."""
+"""The general simulator's n-joint Coulomb solver, and the Sec. VIII metrics."""
 
 from __future__ import annotations
 
@@ -7,8 +7,14 @@ import math
 import numpy as np
 import pytest
 
+from fti_analysis.experiments import ExperimentResult, experiment_metrics
+from fti_analysis.sim import coulomb_torque
 from fti_analysis.simulate import _coulomb as coulomb3
-from fti_analysis.simulate6 import ExperimentResult, _coulomb, experiment_metrics
+
+
+def _coulomb(A, r, qd, c, hs):
+    """Symmetric friction: the same level for both directions."""
+    return coulomb_torque(A, r, qd, c, c, hs)
 
 
 def test_n_joint_coulomb_agrees_with_the_three_joint_solver():

@@ -1,4 +1,8 @@
-"""The six-axis controller of Sec. VIII: its laws checked on hand-computed numbers."""
+"""The general controller in the Sec. VIII configuration: its laws on hand-computed numbers.
+
+The PUMA 560's impedance of Sec. VIII, a :class:`TraverseReference`, the force along
+-z, literal (17), time-delay control: the controller the experiments run.
+"""
 
 from __future__ import annotations
 
@@ -7,7 +11,8 @@ import math
 import numpy as np
 import pytest
 
-from fti_analysis.controller6 import SixAxisController, TraverseReference, orientation_error
+from fti_analysis.controller import ForceTrackingController, TraverseReference
+from fti_analysis.controller import orientation_error as _orientation_error
 from fti_analysis.controllers import impedance_acceleration
 from fti_analysis.parameters import IMPEDANCE_EXPERIMENT, Impedance6
 
@@ -16,6 +21,8 @@ EYE9 = tuple(np.eye(3).ravel())
 
 class UnitModel:
     """A fake arm whose D^, J are the identity and J' q' = 0, TCP at p."""
+
+    n = 6
 
     def __init__(self, p=(0.5, -0.15, 0.40), R=EYE9):
         self.p, self.R = tuple(p), tuple(R)
@@ -38,6 +45,15 @@ def _ref(**kw):
     return TraverseReference(**args)
 
 
+def SixAxisController(model, impedance, reference, fd=20.0, **kw):  # noqa: N802
+    """The Sec. VIII configuration: force along -z (the rest as given)."""
+    return ForceTrackingController(model, impedance, reference, (0.0, 0.0, -1.0), fd=fd, **kw)
+
+
+def orientation_error(R_d, R):
+    return np.array(_orientation_error(np.ravel(R_d).tolist(), np.ravel(R).tolist()))
+
+
 def _ctrl(eta=0.0, p=(0.5, -0.15, 0.40), **kw):
     return SixAxisController(UnitModel(p), IMPEDANCE_EXPERIMENT, _ref(**kw), fd=20.0, eta=eta)
 
@@ -54,13 +70,6 @@ def test_orientation_error_is_sin_phi_times_axis_for_rotations_about_each_axis()
         R *= np.sign(np.linalg.det(R))
         # R_d = Rk R: a rotation by phi about k (base frame) takes R to R_d
         assert np.allclose(orientation_error(Rk @ R, R), math.sin(phi) * k, atol=1e-12)
-
-
-def test_orientation_error_rejects_bad_shapes():
-    with pytest.raises(ValueError, match="R_d"):
-        orientation_error(np.eye(2), np.eye(3))
-    with pytest.raises(ValueError, match="R"):
-        orientation_error(np.eye(3), np.full((3, 3), np.nan))
 
 
 def test_traverse_covers_25_cm_in_15_s_with_rest_at_both_ends():
