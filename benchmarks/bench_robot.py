@@ -9,11 +9,14 @@
   results turned into the tuples that ``terms``/``kin`` return (what a pinocchio-backed
   arm would cost).  The goal is within 3x of pinocchio.
 * 6 dof: the KUKA KR16-2 URDF of rtb-data (``from_urdf``) against pinocchio; the PUMA
-  560 ``SerialArm`` against :class:`fti_analysis.arm6.Arm6` (the previous design, the
-  same arithmetic) and against roboticstoolbox's ``inertia`` + ``rne`` (+ ``jacob0``).
+  560 ``SerialArm`` against roboticstoolbox's ``inertia`` + ``rne`` (+ ``jacob0``).
 
 Run: ``python benchmarks/bench_robot.py`` (best of several repeats,
 ``time.perf_counter``); the output is committed in ``benchmarks/results/bench_robot.txt``.
+That output is the run of the redesign (commit 08778e2), when the PUMA 560 section also
+timed the previous design, ``arm6.Arm6`` (the same arithmetic), side by side: its
+``Arm6`` rows are that record.  ``Arm6`` has been removed since (the PUMA 560 is now
+``puma560.true_arm6()``, a ``SerialArm``), so a rerun prints every row but those.
 """
 
 from __future__ import annotations
@@ -121,8 +124,7 @@ def main() -> None:
     import pinocchio as pin
     import roboticstoolbox as rtb
 
-    from fti_analysis.arm6 import Arm6, true_arm6
-    from fti_analysis.puma560 import Q_NOMINAL6, joint_friction6
+    from fti_analysis.puma560 import Q_NOMINAL6, joint_friction6, true_arm6
     from fti_analysis.robot import (
         JointFriction,
         SerialArm,
@@ -161,7 +163,7 @@ def main() -> None:
     _section("KR16-2 URDF (6 dof, from_urdf):", arm16, q6, qd6, pin,
              pin.buildModelFromUrdf(str(kr16)), "tool0", rows)  # fmt: skip
 
-    # --- 6 dof: the PUMA 560 against Arm6 and the toolbox ------------------------------------
+    # --- 6 dof: the PUMA 560 against the toolbox ---------------------------------------------
     ref = true_arm6()
     coulomb, viscous = joint_friction6()
     puma = SerialArm(
@@ -173,12 +175,9 @@ def main() -> None:
     qd = np.array([0.3, -0.2, 0.5, 0.1, -0.4, 0.2])
     qt, vt = tuple(q.tolist()), tuple(qd.tolist())
     terms, kin = puma.unchecked_functions()
-    terms6, kin6 = ref.unchecked_functions()
     t = {
         "terms": best(lambda: terms(qt, vt), 20000, 7),
-        "terms6": best(lambda: terms6(qt, vt), 20000, 7),
         "both": best(lambda: (terms(qt, vt), kin(qt, vt)), 10000, 7),
-        "both6": best(lambda: (terms6(qt, vt), kin6(qt, vt)), 10000, 7),
         "inertia": best(lambda: puma.inertia(q), 5000, 7),
         "h": best(lambda: puma.h(q, qd), 5000, 7),
         "fd": best(lambda: puma.forward_dynamics(q, qd, np.zeros(6), np.ones(6)), 5000, 7),
@@ -197,13 +196,9 @@ def main() -> None:
         SerialArm(ref.links, tool=Tool(1.0, (0.0, 0.0, 0.1), (0.0, 0.0, 0.2)))
 
     t["cold"] = best(cold, 5, 3)
-    print("\nPUMA 560 (6 dof, standard DH, SerialArm vs Arm6 and roboticstoolbox):")
+    print("\nPUMA 560 (6 dof, standard DH, SerialArm vs roboticstoolbox):")
     print(f"  SerialArm unchecked terms (D, h)                     {_us(t['terms'])}")
-    print(f"  Arm6 unchecked terms (D, h)                          {_us(t['terms6'])}")
-    print(f"  ratio SerialArm / Arm6 terms                         {t['terms'] / t['terms6']:9.2f}")
     print(f"  SerialArm terms + kin                                {_us(t['both'])}")
-    print(f"  Arm6 terms + kin                                     {_us(t['both6'])}")
-    print(f"  ratio SerialArm / Arm6 terms + kin                   {t['both'] / t['both6']:9.2f}")
     print(f"  SerialArm checked inertia                            {_us(t['inertia'])}")
     print(f"  SerialArm checked h                                  {_us(t['h'])}")
     print(f"  SerialArm forward_dynamics (with wrench)             {_us(t['fd'])}")
@@ -212,7 +207,6 @@ def main() -> None:
     print(f"  roboticstoolbox inertia + rne + jacob0               {_us(t['rtb_j'])}")
     print(f"  ratio toolbox inertia+rne+jacob0 / SerialArm t+kin   {t['rtb_j'] / t['both']:9.1f}")
     print(f"  generation + compilation of a new arm                {t['cold'] * 1e3:9.1f} ms")
-    assert Arm6  # the previous design, imported for the comparison above
 
     print("\nsummary, terms + kin (us) against pinocchio rnea+crba+computeJointJacobians (min)")
     print("and its full equivalent with frame J and J'q' (full), same run:")

@@ -13,7 +13,8 @@ What comes from the paper: the impedance M, B, K, f_d, eta, the 200 Hz rate, the
 25 cm / 15 s traverse along x, the approach in -z to a point beyond the surface, the
 controller (41)/(17)/(42) (:class:`fti_analysis.controller.ForceTrackingController`
 along -z, simulated by :func:`fti_analysis.sim.simulate`), the PUMA 560
-(:mod:`fti_analysis.arm6`, the published parameters).  What is assumed: the tool,
+(:func:`fti_analysis.puma560.true_arm6`, a :class:`~fti_analysis.robot.SerialArm` of the
+published parameters).  What is assumed: the tool,
 the joint friction of the real arm (the toolbox's measured motor friction), the
 surfaces' stiffness and shape (:mod:`fti_analysis.surfaces`), the sensor
 (:mod:`fti_analysis.sensor`), the start point, the approach and the estimate error.
@@ -43,8 +44,8 @@ from .sensor import ForceSensor
 from .surfaces import CurvedSheet, FlatSurface
 
 if TYPE_CHECKING:
-    from .arm6 import Arm6
     from .controller import ForceTrackingController
+    from .robot import SerialArm
 
 __all__ = [
     "ExperimentResult",
@@ -309,22 +310,21 @@ def experiment(name: str, **changes) -> Experiment:
     return dataclasses.replace(exp, **changes)
 
 
-def start_pose(exp: Experiment, arm: Arm6 | None = None) -> np.ndarray:
+def start_pose(exp: Experiment, arm: SerialArm | None = None) -> np.ndarray:
     """Joint angles with the probe tip ``exp.gap`` above the surface at ``(x0, y0)``.
 
     Parameters
     ----------
     exp : Experiment
-    arm : fti_analysis.arm6.Arm6, optional
+    arm : fti_analysis.robot.SerialArm, optional
         The arm whose TCP is placed (default the real arm of :func:`build`).
 
     Returns
     -------
     numpy.ndarray, shape (6,)
-        From ``Arm6.ikine`` seeded with ``puma560.Q_NOMINAL6`` (tool pointing down).
+        From ``SerialArm.ikine`` seeded with ``puma560.Q_NOMINAL6`` (tool pointing down).
     """
-    from .arm6 import true_arm6
-    from .puma560 import Q_NOMINAL6
+    from .puma560 import Q_NOMINAL6, true_arm6
 
     arm = true_arm6() if arm is None else arm
     z = float(exp.surface.height(exp.x0, exp.y0)) + exp.gap
@@ -364,14 +364,14 @@ def force_axis_inertia(exp: Experiment | str) -> tuple[float, float]:
     (15.78, 14.78)
     """
     from .analysis import apparent_inertia
-    from .arm6 import nominal_arm6, true_arm6
+    from .puma560 import nominal_arm6, true_arm6
 
     exp = experiment(exp) if isinstance(exp, str) else exp
     plant = true_arm6(tool_mass=exp.tool_mass)
     return apparent_inertia(plant, start_pose(exp, plant), (0.0, 0.0, -1.0), nominal_arm6())
 
 
-def build(exp: Experiment) -> tuple[Arm6, ForceTrackingController, np.ndarray]:
+def build(exp: Experiment) -> tuple[SerialArm, ForceTrackingController, np.ndarray]:
     """The plant, controller and start pose of a scenario.
 
     Parameters
@@ -387,9 +387,8 @@ def build(exp: Experiment) -> tuple[Arm6, ForceTrackingController, np.ndarray]:
         a :class:`~fti_analysis.controller.TraverseReference`), and the start joint
         angles.
     """
-    from .arm6 import nominal_arm6, true_arm6
     from .controller import ForceTrackingController, TraverseReference
-    from .puma560 import joint_friction6
+    from .puma560 import joint_friction6, nominal_arm6, true_arm6
 
     coulomb, viscous = joint_friction6()
     plant = true_arm6(

@@ -506,9 +506,9 @@ def _setup_data(name: str, fig: str, title: str) -> FigureData:
     Curves: the links (base to wrist centre) and the tool (wrist centre to tip) in the
     start pose and at the end of the traverse, and the surface profile.
     """
-    from .arm6 import true_arm6
     from .experiments import R_DOWN, experiment, start_pose
     from .parameters import TRAVEL_EXPERIMENT
+    from .puma560 import true_arm6
 
     exp = experiment(name)
     arm = true_arm6()
@@ -537,9 +537,9 @@ def _setup_data(name: str, fig: str, title: str) -> FigureData:
 
 
 def _draw_setup(data: FigureData, name: str) -> Figure:
-    from .arm6 import true_arm6
     from .experiments import experiment, start_pose
     from .parameters import FD_EXPERIMENT, TRAVEL_EXPERIMENT
+    from .puma560 import true_arm6
 
     exp = experiment(name)
     arm = true_arm6()

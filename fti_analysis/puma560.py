@@ -387,3 +387,77 @@ def joint_friction6(
 #: (0.5963, -0.1501, 0.6575) m (:data:`X_READY`).  Angles in rad.
 Q_NOMINAL6 = np.array([0.0, math.pi / 4, -math.pi, 0.0, -math.pi / 4, 0.0])
 Q_NOMINAL6.flags.writeable = False
+
+
+# --- the six-axis arm of Sec. VIII as SerialArm objects: the model and the plant -------
+__all__ += ["TOOL_LENGTH", "TOOL_MASS", "TOOL_COM_Z", "nominal_arm6", "true_arm6"]
+
+#: Wrist centre to probe tip along z6 (m).  Assumed: the paper gives no tool geometry;
+#: a JR3 wrist force/torque sensor (about 40 mm thick) plus a probe of about 160 mm.
+TOOL_LENGTH = 0.20
+
+#: Mass of the tool (JR3 sensor with its mounting plates and the probe), kg.  Assumed.
+TOOL_MASS = 1.0
+
+#: Centre of mass of the tool on z6 (m), assumed half way along the tool.
+TOOL_COM_Z = 0.10
+
+
+def nominal_arm6():
+    """The controller's model of Sec. VIII: the PUMA 560, no tool mass, no friction.
+
+    A :class:`fti_analysis.robot.SerialArm` of :data:`LINKS6` (G²J_m on the diagonal,
+    gravity 9.81 m/s² along -z).  The TCP is the probe tip, ``(0, 0, TOOL_LENGTH)`` in
+    frame 6, as for the plant: the controller knows the tool geometry but not its
+    mass or the joint friction.
+
+    Examples
+    --------
+    >>> arm = nominal_arm6()
+    >>> arm.tool.mass, arm.tool.tcp, bool(arm.friction(np.ones(6)).any())
+    (0.0, (0.0, 0.0, 0.2), False)
+    >>> T = arm.fkine(Q_NOMINAL6)
+    >>> T[:3, 3].round(3), float(T[2, 2].round(12))   # probe tip 0.2 m below the wrist
+    (array([ 0.596, -0.15 ,  0.457]), -1.0)
+    """
+    from .robot import SerialArm, Tool
+
+    return SerialArm(LINKS6, tool=Tool(tcp=(0.0, 0.0, TOOL_LENGTH)), name="nominal PUMA 560")
+
+
+def true_arm6(tool_mass: float = TOOL_MASS, coulomb=None, viscous=None):
+    """The simulated plant of Sec. VIII: the tool as a point mass on link 6, joint friction.
+
+    Parameters
+    ----------
+    tool_mass : float, optional
+        Mass of the JR3 sensor and probe (kg), at ``(0, 0, TOOL_COM_Z)`` in frame 6;
+        default :data:`TOOL_MASS`.
+    coulomb, viscous : array_like, shape (6,), optional
+        Joint-side friction; default :func:`joint_friction6` (the toolbox's motor
+        friction reflected through the gears, Coulomb averaged).
+
+    Returns
+    -------
+    fti_analysis.robot.SerialArm
+
+    Examples
+    --------
+    >>> arm = true_arm6()
+    >>> arm.tool.mass, [round(f.viscous, 2) for f in arm.joint_friction]
+    (1.0, [5.8, 9.5, 3.98, 0.41, 0.43, 0.22])
+    """
+    from .robot import JointFriction, SerialArm, Tool
+
+    c_default, v_default = joint_friction6()
+    c = c_default if coulomb is None else np.asarray(coulomb, dtype=float)
+    v = v_default if viscous is None else np.asarray(viscous, dtype=float)
+    for name, value in (("coulomb", c), ("viscous", v)):
+        if value.shape != (6,):
+            raise ValueError(f"{name} must hold 6 values, got shape {value.shape}")
+    return SerialArm(
+        LINKS6,
+        tool=Tool(tool_mass, (0.0, 0.0, TOOL_COM_Z), (0.0, 0.0, TOOL_LENGTH)),
+        friction=[JointFriction(float(a), float(b)) for a, b in zip(c, v, strict=True)],
+        name="true PUMA 560 with tool and friction",
+    )

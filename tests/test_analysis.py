@@ -38,8 +38,8 @@ def test_apparent_inertia_is_what_forward_dynamics_feels(panda, direction):
 
 
 def test_pose_force_loop_carries_the_apparent_inertia_and_the_experiment_delegates():
-    from fti_analysis.arm6 import nominal_arm6, true_arm6
     from fti_analysis.experiments import experiment, force_axis_inertia, start_pose
+    from fti_analysis.puma560 import nominal_arm6, true_arm6
 
     exp = experiment("exp_flat")
     plant = true_arm6(tool_mass=exp.tool_mass)

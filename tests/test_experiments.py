@@ -9,7 +9,6 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from fti_analysis.arm6 import true_arm6
 from fti_analysis.claims import seed_key
 from fti_analysis.experiments import (
     EXPERIMENTS,
@@ -27,6 +26,7 @@ from fti_analysis.experiments import (
     write_sensitivity,
 )
 from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
+from fti_analysis.puma560 import true_arm6
 from fti_analysis.spread import read_spread, reproducible, within
 
 B_Z = IMPEDANCE_EXPERIMENT.b[2]

@@ -388,7 +388,7 @@ def test_readme_robot_benchmark_numbers_are_the_committed_benchmark_output():
 
     puma = "PUMA 560 (6 dof"
     assert (
-        f"`terms` {value('SerialArm unchecked terms', puma)} µs against `Arm6`'s "
+        f"`terms` took {value('SerialArm unchecked terms', puma)} µs against `Arm6`'s "
         f"{value('Arm6 unchecked terms', puma)} µs "
         f"(ratio {value('ratio SerialArm / Arm6 terms', puma)})"
     ) in flat

@@ -1,8 +1,9 @@
-"""fti_analysis.robot: SerialArm against Arm6 (the previous design), and its own properties.
+"""fti_analysis.robot: SerialArm's own properties.
 
 The references outside this package (roboticstoolbox, pinocchio) are in
-``tests/test_robot_interop.py``; here: bit-identity with :class:`fti_analysis.arm6.Arm6`
-for the PUMA 560, the physics every arm must satisfy (D symmetric positive definite,
+``tests/test_robot_interop.py`` and, for the six-axis PUMA 560,
+``tests/test_puma560_six_axis.py``; here: the PUMA factories' arms built by hand, the
+physics every arm must satisfy (D symmetric positive definite,
 power balance, gravity as the gradient of the potential, forward o inverse dynamics),
 the agreement of the three link descriptions, inverse kinematics and its errors, and
 the input checks.
@@ -16,7 +17,7 @@ import numpy as np
 import pytest
 
 from fti_analysis import puma560
-from fti_analysis.arm6 import TOOL_COM_Z, TOOL_LENGTH, TOOL_MASS, nominal_arm6, true_arm6
+from fti_analysis.puma560 import TOOL_COM_Z, TOOL_LENGTH, TOOL_MASS, nominal_arm6, true_arm6
 from fti_analysis.robot import DHLink, FrameLink, JointFriction, SerialArm, Tool
 from fti_analysis.robot._codegen import axis_frame
 
@@ -63,37 +64,19 @@ def _random_frame_arm(n: int, seed: int, **kwargs) -> SerialArm:
     return SerialArm(links, **kwargs)
 
 
-# --- the previous design -----------------------------------------------------------------
+# --- the PUMA 560 factories ---------------------------------------------------------------
 @pytest.mark.parametrize("which", ["true", "nominal"])
-def test_puma_serialarm_kernels_are_bit_identical_to_arm6(which):
+def test_puma_factories_are_the_serialarm_of_links_tool_and_friction(which):
     ref = true_arm6() if which == "true" else nominal_arm6()
-    arm = _puma_true() if which == "true" else SerialArm(puma560.LINKS6, tool=Tool(tcp=ref.tcp))
+    arm = _puma_true() if which == "true" else SerialArm(puma560.LINKS6, tool=Tool(tcp=(0, 0, 0.2)))
     t_ref, k_ref = ref.unchecked_functions()
     t_arm, k_arm = arm.unchecked_functions()
-    for q, qd, _ in _states(6, seed=2024, count=50):
+    for q, qd, _ in _states(6, seed=2024, count=20):
         qt, vt = tuple(q.tolist()), tuple(qd.tolist())
         assert t_arm(qt, vt) == t_ref(qt, vt)  # D and h, every bit
         assert k_arm(qt, vt) == k_ref(qt, vt)  # p, R, J, J'q', every bit
-
-
-def test_puma_serialarm_methods_equal_arm6():
-    ref, arm = true_arm6(), _puma_true()
-    for q, qd, qdd in _states(6, seed=7):
-        for name in ("inertia", "gravity", "jacobian", "fkine", "frames"):
-            np.testing.assert_array_equal(getattr(arm, name)(q), getattr(ref, name)(q))
-        for name in ("h", "coriolis", "jdot_qdot"):
-            np.testing.assert_array_equal(getattr(arm, name)(q, qd), getattr(ref, name)(q, qd))
         np.testing.assert_array_equal(arm.friction(qd), ref.friction(qd))
-        np.testing.assert_array_equal(
-            arm.inverse_dynamics(q, qd, qdd), ref.inverse_dynamics(q, qd, qdd)
-        )
-        w = np.array([1.0, -2.0, 30.0, 0.1, 0.2, -0.3])
-        np.testing.assert_array_equal(
-            arm.forward_dynamics(q, qd, qdd, w), ref.forward_dynamics(q, qd, qdd, w)
-        )
-        assert arm.energy(q, qd) == pytest.approx(ref.energy(q, qd), rel=1e-13)
-    np.testing.assert_array_equal(arm.qlim, ref.qlim)
-    np.testing.assert_array_equal(arm.armature, ref.motor_inertia)
+    np.testing.assert_array_equal(ref.armature, puma560.motor_inertia(puma560.LINKS6))
 
 
 # --- physics every arm satisfies -----------------------------------------------------------

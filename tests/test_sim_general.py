@@ -4,8 +4,7 @@
   simulator on the PUMA 560 (``experiments.build``); a run built here from the same
   pieces repeats them bit for bit, over the full 20 s with the same Sec. VIII metrics
   (82.76 % overshoot on the flat surface, a number pinned since the six-axis stack of
-  its own, which the general stack replaced bit for bit on both 20-s runs); and the
-  SerialArm twins of the PUMA 560 give the same run as the Arm6 plant and model.
+  its own, which the general stack replaced bit for bit on both 20-s runs).
 * A diverging run (a huge eta) stops, says when and why, and its metrics on the part
   that ran are finite.
 * Bad input is a ValueError/TypeError naming the parameter.
@@ -67,31 +66,6 @@ def test_general_stack_repeats_run_experiment_exp_flat_and_its_metrics():
     assert experiment_metrics(view, exp.t_move, exp.t_end) == ref.metrics
     # plain-float arithmetic throughout: the same numbers on every machine
     assert round(ref.metrics["overshoot_pct"], 2) == 82.76
-
-
-def test_serialarm_twins_of_the_puma_give_the_same_run_bit_for_bit():
-    # the whole new stack: SerialArm plant and model, ForceTrackingController, Wall
-    from fti_analysis import puma560
-    from fti_analysis.arm6 import TOOL_COM_Z, TOOL_LENGTH
-    from fti_analysis.robot import JointFriction, SerialArm, Tool
-
-    exp = ex.experiment("exp_flat")
-    plant6, ctrl6, q0 = ex.build(exp)
-    coulomb, viscous = puma560.joint_friction6()
-    plant = SerialArm(
-        puma560.LINKS6,
-        tool=Tool(exp.tool_mass, (0.0, 0.0, TOOL_COM_Z), (0.0, 0.0, TOOL_LENGTH)),
-        friction=[JointFriction(c, v) for c, v in zip(coulomb, viscous, strict=True)],
-    )
-    model = SerialArm(puma560.LINKS6, tool=Tool(tcp=ctrl6.model.tcp))
-    ctrl = ForceTrackingController(
-        model, IMPEDANCE_EXPERIMENT, ctrl6.reference, (0, 0, -1), fd=20.0, T=0.005, eta=exp.eta
-    )
-    old = simulate(plant6, ctrl6, exp.surface, q0, 3.0, sensor=exp.sensor)
-    new = simulate(plant, ctrl, _wall(exp), q0, 3.0, sensor=exp.sensor)
-    np.testing.assert_array_equal(new.f, old.f)
-    np.testing.assert_array_equal(new.tau, old.tau)
-    assert new.f_press.max() > 25.0  # it pressed
 
 
 def test_huge_eta_diverges_with_time_reason_and_finite_metrics_on_the_part_that_ran():

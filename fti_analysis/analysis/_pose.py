@@ -123,7 +123,7 @@ def apparent_inertia(plant, q: ArrayLike, direction: ArrayLike, model=None) -> t
 
     Examples
     --------
-    >>> from fti_analysis.arm6 import nominal_arm6, true_arm6
+    >>> from fti_analysis.puma560 import nominal_arm6, true_arm6
     >>> from fti_analysis.puma560 import Q_NOMINAL6
     >>> mr, mhat = apparent_inertia(true_arm6(), Q_NOMINAL6, (0, 0, -1), nominal_arm6())
     >>> round(mr, 2), round(mhat, 2)
@@ -166,7 +166,7 @@ def pose_force_loop(
 
     Examples
     --------
-    >>> from fti_analysis.arm6 import nominal_arm6, true_arm6
+    >>> from fti_analysis.puma560 import nominal_arm6, true_arm6
     >>> from fti_analysis.puma560 import Q_NOMINAL6
     >>> loop = pose_force_loop(true_arm6(), Q_NOMINAL6, (0, 0, -1), 50.0, 1571.0, 0.005,
     ...                        model=nominal_arm6())

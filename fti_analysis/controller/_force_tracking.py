@@ -5,7 +5,7 @@ serial arm of ``n >= 6`` revolute joints and any force direction: the model is a
 object whose ``unchecked_functions()`` returns ``(terms, kin)`` with the contract of
 :meth:`fti_analysis.robot.SerialArm.unchecked_functions` (``terms(q, qd) -> (D, h)``,
 ``kin(q, qd) -> (p, R, J, jdqd)``), e.g. a :class:`~fti_analysis.robot.SerialArm` or
-:class:`fti_analysis.arm6.Arm6`.  Each law is a function of
+:func:`fti_analysis.puma560.nominal_arm6`.  Each law is a function of
 :mod:`fti_analysis.controller._laws`.
 """
 

@@ -88,7 +88,7 @@ class ArmTask(RobotTask):
     ----------
     plant
         The true arm (:class:`~fti_analysis.robot.SerialArm` or
-        :class:`~fti_analysis.arm6.Arm6`).
+        :func:`~fti_analysis.puma560.true_arm6`).
     model
         The controller's model of it.
     impedance : fti_analysis.parameters.Impedance6

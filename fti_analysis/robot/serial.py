@@ -7,11 +7,10 @@
     D(q) q'' + C(q, q') q' + g(q) + tau_f(q') = tau - J(q)^T w            (Eq. (1))
 
 with the pose, the geometric Jacobian ``J`` and ``J'(q, q') q'`` of the tool centre point
-(TCP), where ``w`` is the wrench the robot exerts on the environment at the TCP (as in
-:meth:`fti_analysis.arm6.Arm6.forward_dynamics`).  The terms come from kernels generated
-once per arm as straight-line Python on floats (:mod:`fti_analysis.robot._codegen`); the
-checked numpy methods sit on top of them and :meth:`SerialArm.unchecked_functions`
-hands the kernels out for hot loops.
+(TCP), where ``w`` is the wrench the robot exerts on the environment at the TCP.  The
+terms come from kernels generated once per arm as straight-line Python on floats
+(:mod:`fti_analysis.robot._codegen`); the checked numpy methods sit on top of them and
+:meth:`SerialArm.unchecked_functions` hands the kernels out for hot loops.
 """
 
 from __future__ import annotations
@@ -108,8 +107,7 @@ class SerialArm:
         A label.
     backend : {"codegen", "pinocchio"}, optional
         Who evaluates the kernels: ``"codegen"`` (default), straight-line Python
-        generated for this arm (no dependency; for the PUMA 560 the arithmetic of
-        :class:`fti_analysis.arm6.Arm6`), or ``"pinocchio"``, a pinocchio model built
+        generated for this arm (no dependency), or ``"pinocchio"``, a pinocchio model built
         from the same constants (the ``urdf`` extra; faster from about six joints on,
         see ``benchmarks/results/bench_robot.txt``).  Both have the same contracts.
 
@@ -278,7 +276,7 @@ class SerialArm:
     def unchecked_functions(self) -> tuple[Callable[..., tuple], Callable[..., tuple]]:
         """``(terms, kin)`` on sequences of n floats, without input checks, for hot loops.
 
-        The same contract as :meth:`fti_analysis.arm6.Arm6.unchecked_functions`.
+        The contract the controller and the simulator rely on.
 
         Returns
         -------

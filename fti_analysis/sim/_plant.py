@@ -19,7 +19,7 @@ def plant_friction(plant: object, n: int) -> tuple[tuple, tuple, tuple]:
     """``(coulomb_pos, coulomb_neg, viscous)`` of a plant, n floats each.
 
     Read from ``plant.joint_friction`` (a :class:`~fti_analysis.robot.SerialArm`), else
-    from ``plant.coulomb`` and ``plant.viscous`` (:class:`fti_analysis.arm6.Arm6`,
+    from ``plant.coulomb`` and ``plant.viscous`` (
     symmetric), else zero.
 
     Parameters

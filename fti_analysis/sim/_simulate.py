@@ -77,7 +77,7 @@ def simulate(
         :meth:`fti_analysis.robot.SerialArm.unchecked_functions`), ``n`` or ``qlim``,
         optionally ``qlim`` (joint limits), friction (``joint_friction`` or
         ``coulomb``/``viscous``) and ``gravity(q)``; a
-        :class:`~fti_analysis.robot.SerialArm` or :class:`fti_analysis.arm6.Arm6`.
+        :class:`~fti_analysis.robot.SerialArm`.
     controller
         ``T``, ``n``, ``reset(tau0, qd0)``, ``step(t, q, qd, F) -> tau`` and the
         attributes ``fd``, ``omega``, ``contact`` (optionally ``direction``), e.g.

@@ -1,4 +1,4 @@
-"""Benchmark of the six-axis PUMA 560 model (issue 7): hot-loop call times.
+"""Benchmark of the six-axis PUMA 560 model (``puma560.true_arm6()``): hot-loop call times.
 
 Targets (2-core machine): the unchecked ``terms(q, qd)`` (D and h) <= 100 us a call,
 ``kin(q, qd)`` (TCP pose, J, J'q') <= 60 us a call; the simulator calls both about
@@ -7,7 +7,7 @@ generation + compilation of a new arm, and roboticstoolbox-python's
 ``inertia`` + ``rne`` + ``jacob0`` (+ ``jacob0_dot``) for the same state, the reference
 implementation (its ``rne`` runs in C).
 
-Run: ``python benchmarks/bench_arm6.py`` (best of several repeats, ``time.perf_counter``).
+Run: ``python benchmarks/bench_puma6.py`` (best of several repeats, ``time.perf_counter``).
 """
 
 from __future__ import annotations
@@ -17,8 +17,7 @@ from _timing import best
 
 
 def main() -> None:
-    from fti_analysis.arm6 import Arm6, true_arm6
-    from fti_analysis.puma560 import Q_NOMINAL6
+    from fti_analysis.puma560 import Q_NOMINAL6, true_arm6
     from fti_analysis.robot._codegen import compile_chain
 
     q = np.array(Q_NOMINAL6) + np.array([0.1, -0.2, 0.3, 0.2, -0.1, 0.4])
@@ -52,7 +51,7 @@ def main() -> None:
 
     def cold() -> None:
         compile_chain.cache_clear()
-        Arm6(tool_mass=1.0, tcp=(0.0, 0.0, 0.2))
+        true_arm6()
 
     print(f"generation + compilation of a new arm {best(cold, 5, 3) * 1e3:8.1f} ms")
 

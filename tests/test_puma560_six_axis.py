@@ -1,4 +1,5 @@
-"""The six-axis Arm6 against roboticstoolbox-python, the three-link model, and physics.
+"""The six-axis PUMA 560 (``puma560.nominal_arm6``/``true_arm6``, SerialArm objects)
+against roboticstoolbox-python, the three-link model, and physics.
 
 The reference is Corke's Robotics Toolbox for Python (an independent implementation):
 its full ``Puma560()`` with friction removed (armature inertia G^2 Jm kept as in our
@@ -26,7 +27,22 @@ from spatialmath import SE3
 
 from fti_analysis import puma560
 from fti_analysis.arm import Arm
-from fti_analysis.arm6 import TOOL_COM_Z, TOOL_LENGTH, TOOL_MASS, Arm6, nominal_arm6, true_arm6
+from fti_analysis.puma560 import TOOL_COM_Z, TOOL_LENGTH, TOOL_MASS, nominal_arm6, true_arm6
+from fti_analysis.robot import SerialArm, Tool
+
+
+def Arm6(links=puma560.LINKS6, tool_mass=0.0, tool_com=(0.0, 0.0, 0.0), tcp=(0.0, 0.0, 0.0)):  # noqa: N802
+    """A PUMA 560 SerialArm with a point-mass tool (the arguments of the former Arm6)."""
+    return SerialArm(links, tool=Tool(tool_mass, tuple(tool_com), tuple(tcp)))
+
+
+def _coulomb(arm):
+    return np.array([f.coulomb for f in arm.joint_friction])
+
+
+def _viscous(arm):
+    return np.array([f.viscous for f in arm.joint_friction])
+
 
 N_SAMPLES = 100
 REL_TOL = 1e-9
@@ -94,8 +110,8 @@ def test_joint_friction_is_the_toolbox_friction_with_coulomb_averaged():
             odd = -(link.friction(v) - link.friction(-v)) / 2.0
             assert odd == pytest.approx(coulomb[j] + viscous[j] * v, rel=1e-12)
         assert -link.friction(1.0, coulomb=False) == pytest.approx(viscous[j], rel=1e-12)
-    assert np.array_equal(true_arm6().coulomb, coulomb)
-    assert np.array_equal(true_arm6().viscous, viscous)
+    assert np.array_equal(_coulomb(true_arm6()), coulomb)
+    assert np.array_equal(_viscous(true_arm6()), viscous)
 
 
 def test_nominal_pose_points_the_tool_straight_down():
@@ -105,7 +121,7 @@ def test_nominal_pose_points_the_tool_straight_down():
     assert np.array_equal(q, puma.qn * [1, 1, 1, 1, -1, 1])
     T = arm.fkine(q)
     assert np.allclose(T[:3, 2], [0.0, 0.0, -1.0], atol=1e-15)
-    assert rel_err(arm.wrist_centre(q), puma560.X_READY) < REL_TOL
+    assert rel_err(arm.frames(q)[6], puma560.X_READY) < REL_TOL
     assert np.allclose(T[:3, 3], puma560.X_READY - [0.0, 0.0, TOOL_LENGTH], atol=1e-15)
     arm.check_limits(q)
     assert not q.flags.writeable
@@ -141,7 +157,7 @@ def test_kinematics_match_toolbox(rtb6, samples):
         for qi, vi in zip(q[:30], qd[:30], strict=True)
     )
     six = rtb.models.DH.Puma560()
-    err_w = max(rel_err(arm.wrist_centre(qi), six.fkine(qi, end=six.links[3]).t) for qi in q)
+    err_w = max(rel_err(arm.frames(qi)[6], six.fkine(qi, end=six.links[3]).t) for qi in q)
     assert max(err_t, err_j, err_jd, err_w) < REL_TOL, (err_t, err_j, err_jd, err_w)
 
 
@@ -194,8 +210,8 @@ def test_point_mass_tool_matches_toolbox_payload(samples, com):
 
 def test_true_plant_is_the_tool_and_friction_on_the_nominal_model(samples):
     true, nominal = true_arm6(), nominal_arm6()
-    assert true.tool_mass == TOOL_MASS and true.tool_com.tolist() == [0.0, 0.0, TOOL_COM_Z]
-    assert np.array_equal(true.tcp, nominal.tcp)
+    assert true.tool.mass == TOOL_MASS and list(true.tool.com) == [0.0, 0.0, TOOL_COM_Z]
+    assert true.tool.tcp == nominal.tool.tcp
     q, qd = samples[:2]
     eps = 1e-6
     for qi in q[:20]:
@@ -210,7 +226,7 @@ def test_true_plant_is_the_tool_and_friction_on_the_nominal_model(samples):
         assert np.allclose(delta, TOOL_MASS * jc.T @ jc, rtol=1e-7, atol=1e-9)
     for vi in qd[:20]:
         f = true.friction(vi)
-        assert np.array_equal(f, true.coulomb * np.sign(vi) + true.viscous * vi)
+        assert np.array_equal(f, _coulomb(true) * np.sign(vi) + _viscous(true) * vi)
         assert np.all(f * vi > 0)  # friction dissipates at every moving joint
     assert np.array_equal(nominal.friction(qd[0]), ZERO6)
     assert np.array_equal(true.friction(ZERO6), ZERO6)
@@ -227,7 +243,7 @@ def test_wrist_locked_six_axis_model_is_the_three_link_model(samples):
     )
     six = Arm6(links=puma560.LINKS + massless, tool_mass=4.0)
     three = Arm(tool_mass=4.0)
-    assert np.array_equal(six.motor_inertia[:3], puma560.motor_inertia())
+    assert np.array_equal(six.armature[:3], puma560.motor_inertia())
     q, qd = samples[:2]
     for qi, vi in zip(q, qd, strict=True):
         vi = np.r_[vi[:3], 0.0, 0.0, 0.0]
@@ -236,7 +252,7 @@ def test_wrist_locked_six_axis_model_is_the_three_link_model(samples):
             rel_err(six.h(qi, vi)[:3], three.h(qi[:3], vi[:3])),
             rel_err(six.gravity(qi)[:3], three.gravity(qi[:3])),
             rel_err(six.coriolis(qi, vi)[:3], three.coriolis(qi[:3], vi[:3])),
-            rel_err(six.wrist_centre(qi), three.fkine(qi[:3])),
+            rel_err(six.frames(qi)[6], three.fkine(qi[:3])),  # frame 6's origin
             rel_err(six.fkine(qi)[:3, 3], three.fkine(qi[:3])),  # tcp at the wrist centre
             rel_err(six.jacobian(qi)[:3, :3], three.jacobian(qi[:3])),
             rel_err(six.jdot_qdot(qi, vi)[:3], three.jdot_qdot(qi[:3], vi[:3])),
@@ -377,7 +393,7 @@ def test_ikine_reports_unreachable_and_out_of_limit_poses():
     arm = nominal_arm6()
     T = arm.fkine(puma560.Q_NOMINAL6)
     T[:3, 3] = (2.0, 0.0, 0.7)
-    with pytest.raises(ValueError, match="did not reach the pose"):
+    with pytest.raises(ValueError, match="out of reach: 2.119 m from joint 1"):
         arm.ikine(T, puma560.Q_NOMINAL6)
     q_out = np.array([0.0, 0.8, -2.5, 0.3, 1.9, 0.2])  # wrist pitch 108.9 deg > 100 deg
     with pytest.raises(ValueError, match="joint 5 .*outside its limits"):
@@ -412,7 +428,6 @@ BAD = [
         ("q", lambda a, v: a.jacobian(v)),
         ("q", lambda a, v: a.inertia(v)),
         ("q", lambda a, v: a.gravity(v)),
-        ("q", lambda a, v: a.wrist_centre(v)),
         ("q", lambda a, v: a.check_limits(v)),
         ("qd", lambda a, v: a.coriolis(ZERO6, v)),
         ("qd", lambda a, v: a.h(ZERO6, v)),
@@ -431,19 +446,14 @@ def test_bad_vectors_raise_value_error_naming_the_argument(bad, reason, name, ca
 @pytest.mark.parametrize(
     ("kwargs", "match"),
     [
-        ({"tool_mass": -1.0}, "tool_mass"),
-        ({"tool_com": (0.0, 0.0)}, "tool_com"),
-        ({"tcp": (0.0, math.nan, 0.0)}, "tcp"),
+        ({"tool_mass": -1.0}, "mass"),
         ({"coulomb": -np.ones(6)}, "coulomb"),
         ({"viscous": np.ones(5)}, "viscous"),
-        ({"motor_inertia": np.ones(7)}, "motor_inertia"),
-        ({"g0": math.inf}, "g0"),
-        ({"links": puma560.LINKS}, "links"),
     ],
 )
-def test_bad_construction_raises_value_error_naming_the_parameter(kwargs, match):
+def test_bad_plant_raises_value_error_naming_the_parameter(kwargs, match):
     with pytest.raises(ValueError, match=match):
-        Arm6(**kwargs)
+        true_arm6(**kwargs)
 
 
 def test_bad_pose_shape_raises():
