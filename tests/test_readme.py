@@ -495,3 +495,17 @@ def test_readme_explorer_benchmark_numbers_are_the_committed_benchmark_output():
         f"{robot[2]} s" in text
     )
     assert "target <= 150 ms): met" in out and "(target <= 1 s): met" in out
+
+
+def test_readme_main_job_time_is_the_committed_benchmark_output():
+    out = (ROOT / "benchmarks" / "results" / "bench_figures.txt").read_text(encoding="utf-8")
+    new = float(re.search(r"new \w+:\s+([0-9.]+) s", out)[1])
+    ratio = re.search(r"ratio new / old: ([0-9.]+)", out)[1]
+    flat = " ".join(README.split())
+    assert f"(about {new:.0f} s on this project's 2-core machine," in flat
+    assert f"new / old {ratio}, within the run-to-run spread" in flat
+    assert "same files written (17): True" in out
+    # "within the run-to-run spread": the new best lies inside the old runs' range
+    runs = {k: [float(v) for v in re.search(rf"{k} \w+:.*runs: ([0-9., ]+)\)", out)[1].split(",")]
+            for k in ("old", "new")}  # fmt: skip
+    assert min(runs["old"]) <= min(runs["new"]) <= max(runs["old"])
