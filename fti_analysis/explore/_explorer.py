@@ -238,6 +238,7 @@ class Explorer:
         self._robot_status = w.HTML()
         self._robot_status.add_class("fti-robot-status")
         self._robot_image = w.Image(format="png", layout=w.Layout(width="100%", max_width="768px"))
+        self._robot_run = None  # the last RobotRun (written by the worker thread)
         self.state: dict = {"robot": None, "error": None}
         head = [w.HTML(f"<h3>{html.escape(title)}</h3>")] if title else []
         left = w.VBox(
@@ -342,8 +343,7 @@ class Explorer:
             )
             self.state["message"] = self._message.value
             return
-        robot = self.state.get("robot")
-        self.state = dict(st, error=None, robot=robot)
+        self.state = dict(st, error=None, robot=self._robot_run)
         self._image.value = self._views.update(st)
         self._message.value = self._verdict_html(st)
         self.state["message"] = self._message.value
@@ -415,7 +415,7 @@ class Explorer:
         self._thread.start()
         if wait:
             self._thread.join()
-            return self.state["robot"]
+            return self._robot_run
         return self._thread
 
     def _robot_worker(self, s: LoopSettings) -> None:
@@ -442,6 +442,7 @@ class Explorer:
             return
         finally:
             self.controls["simulate"].disabled = False
+        self._robot_run = run
         self.state["robot"] = run
         self._robot_image.value = self._robot_view.update(run)
         dev = np.abs(run.force - run.fd)
