@@ -73,6 +73,7 @@ def evaluate(
     grid = np.geomspace(lo, hi, CURVE_POINTS)
     curve = np.asarray(loop.eta_bound(grid), float)
     in_range = np.geomspace(s.ke_min, s.ke_max, 9) if s.ke_max > s.ke_min else np.array([s.ke])
+    eta_nominal = float(loop.eta_bound(s.ke))
     poles = loop.poles(s.eta, s.ke)
     poles_range = loop.poles(s.eta, in_range)
     rho = float(np.max(np.abs(poles)))
@@ -89,7 +90,7 @@ def evaluate(
         verdict = "unstable"
         reason = (
             f"unstable at the nominal k_e = {s.ke:.4g} N/m: spectral radius {rho:.4f} >= 1 "
-            f"(eta* there is {float(loop.eta_bound(s.ke)):.4g})"
+            f"(eta* there is {eta_nominal:.4g})"
         )
     elif zeta < zeta_min:
         verdict = "oscillatory"
@@ -124,7 +125,7 @@ def evaluate(
         "loop": loop,
         "eta_bound": float(eta_star),
         "ke_worst": float(ke_worst),
-        "eta_bound_nominal": float(loop.eta_bound(s.ke)),
+        "eta_bound_nominal": eta_nominal,
         "taylor_bound": float(loop.taylor_bound()),
         "ke_grid": grid,
         "eta_curve": curve,

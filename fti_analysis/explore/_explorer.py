@@ -162,6 +162,17 @@ class Explorer:
                 layout=layout,
             )
 
+        def ints(value, lo, hi, desc):
+            return w.IntSlider(
+                value=value,
+                min=lo,
+                max=hi,
+                description=desc,
+                continuous_update=False,
+                style=style,
+                layout=layout,
+            )
+
         ctl = {
             "m": logs(s.m, 1.0, "m (kg)"),
             "b": logs(s.b, 1.5, "b (N s/m)"),
@@ -169,29 +180,13 @@ class Explorer:
             "ke_max": logs(s.ke_max, 1.5, "k_e max", ".3s"),
             "ke": logs(s.ke, 1.5, "k_e nominal", ".3s"),
             "rate_hz": logs(s.rate_hz, 1.0, "rate (Hz)", ".3s"),
-            "n_lam": w.IntSlider(
-                value=s.n_lam,
-                min=1,
-                max=max(20, 4 * s.n_lam),
-                description="λ / T",
-                continuous_update=False,
-                style=style,
-                layout=layout,
-            ),
+            "n_lam": ints(s.n_lam, 1, max(20, 4 * s.n_lam), "λ / T"),
             "update": w.ToggleButtons(
                 options=list(UPDATES), value=s.update, description="update", style=style
             ),
             "filter": w.Checkbox(value=s.cutoff_hz is not None, description="sensor filter"),
             "cutoff_hz": logs(s.cutoff_hz or min(31.25, 0.25 * s.rate_hz), 1.0, "cut-off (Hz)"),
-            "delay": w.IntSlider(
-                value=s.delay,
-                min=0,
-                max=max(8, 2 * s.delay),
-                description="delay (ticks)",
-                continuous_update=False,
-                style=style,
-                layout=layout,
-            ),
+            "delay": ints(s.delay, 0, max(8, 2 * s.delay), "delay (ticks)"),
             "eta": w.FloatLogSlider(
                 value=max(s.eta, 1e-4),
                 base=10,
