@@ -8,7 +8,9 @@ reported metrics.  These routines fix the order of every operation, so that a ru
 gives the same floats whatever BLAS kernel is loaded (written by hand: numpy and
 scipy offer no BLAS-free small solver; measured in ``benchmarks/bench_spread.py``).
 
-Matrices are row-major flat sequences of ``n * n`` floats.
+Matrices are row-major flat sequences of ``n * n`` floats.  Systems of up to 3 x 3 also
+have closed forms (:func:`inv3`, :func:`solve3`, :func:`solve_closed`: the adjugate and
+Cramer's rule), which the three-joint arm of Sec. VII uses throughout.
 """
 
 from __future__ import annotations
@@ -16,7 +18,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-__all__ = ["cholesky", "cho_solve", "cho_inverse", "solve", "matvec"]
+__all__ = ["cholesky", "cho_solve", "cho_inverse", "solve", "matvec", "inv3", "solve3", "solve_closed"]
 
 
 def cholesky(D: Sequence[float], n: int) -> list[float]:
@@ -114,3 +116,61 @@ def matvec(A: Sequence[float], x: Sequence[float], n: int) -> list[float]:
             s += A[r + k] * x[k]
         out.append(s)
     return out
+
+
+def inv3(A: Sequence[float]) -> tuple[float, ...]:
+    """Inverse of a 3 x 3 matrix given as 9 row-major floats (adjugate / determinant).
+
+    Raises
+    ------
+    ZeroDivisionError
+        If the determinant is zero.
+    """
+    a, b, c, d, e, f, g, h, i = A
+    c1 = e * i - f * h
+    c2 = f * g - d * i
+    c3 = d * h - e * g
+    s = 1.0 / (a * c1 + b * c2 + c * c3)
+    return (
+        c1 * s,
+        (c * h - b * i) * s,
+        (b * f - c * e) * s,
+        c2 * s,
+        (a * i - c * g) * s,
+        (c * d - a * f) * s,
+        c3 * s,
+        (b * g - a * h) * s,
+        (a * e - b * d) * s,
+    )
+
+
+def solve3(A: Sequence[float], v: Sequence[float]) -> tuple[float, float, float]:
+    """Solve ``A x = v`` for 9 row-major floats A and 3 floats v (by :func:`inv3`)."""
+    m = inv3(A)
+    v1, v2, v3 = v
+    return (
+        m[0] * v1 + m[1] * v2 + m[2] * v3,
+        m[3] * v1 + m[4] * v2 + m[5] * v3,
+        m[6] * v1 + m[7] * v2 + m[8] * v3,
+    )
+
+
+def solve_closed(M: Sequence[float], b: Sequence[float], n: int) -> list[float]:
+    """Solve ``M x = b`` for n <= 3 in closed form (division, Cramer's rule, :func:`solve3`).
+
+    Raises
+    ------
+    ValueError
+        For n > 3.
+    ZeroDivisionError
+        If ``M`` is singular.
+    """
+    if n == 1:
+        return [b[0] / M[0]]
+    if n == 2:
+        a, c, d, e = M
+        det = a * e - c * d
+        return [(e * b[0] - c * b[1]) / det, (a * b[1] - d * b[0]) / det]
+    if n == 3:
+        return list(solve3(M, b))
+    raise ValueError(f"solve_closed is for n <= 3, got n = {n}")

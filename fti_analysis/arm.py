@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import puma560
-from ._fastarm import solve3
+from ._smalllinalg import solve3
 from ._generated import puma560_arm3 as _cached
 from ._validation import as_finite, as_nonnegative, check_joint_limits
 from .puma560 import D4, GRAVITY, LINKS, DHLink
@@ -458,36 +458,59 @@ class Arm:
         return out[:9].reshape(3, 3), out[9:12], out[12:21].reshape(3, 3), out[21:]
 
     def unchecked_functions(self) -> tuple[Callable[..., tuple], Callable[..., tuple]]:
-        """``(terms, fkine)`` on tuples of floats, without input checks, for hot loops.
+        """``(terms, kin)`` on sequences of floats, without input checks, for hot loops.
 
-        :meth:`terms` validates its input and builds numpy arrays, which costs more
-        than the dynamics themselves when a simulation calls it every RK4 stage.  The
-        functions returned here call the generated code directly.
+        The contract of :meth:`fti_analysis.robot.SerialArm.unchecked_functions`, so that
+        the general controller (:class:`fti_analysis.controller.ForceTrackingController`,
+        position task) and simulator (:func:`fti_analysis.sim.simulate`) run this arm
+        as they run any other.  :meth:`terms` validates its input and builds numpy
+        arrays, which costs more than the dynamics themselves when a simulation calls
+        it every RK4 stage; these call the generated code directly.
 
         Returns
         -------
         terms : callable
-            ``terms(q, qd)`` -> 24 floats: D (row major, 9), h (3), J (row major, 9),
-            J' q' (3), for ``q``, ``qd`` tuples of 3 floats.
-        fkine : callable
-            ``fkine(q)`` -> the wrist-centre position as 3 floats.
+            ``terms(q, qd) -> (D, h)``: D row major (9 floats) and h = C q' + g (3).
+        kin : callable
+            ``kin(q, qd) -> (p, R, J, jdqd)``: the wrist-centre position (3), ``None``
+            for the orientation (the arm's task is the position only), the
+            position Jacobian (3 x 3, row major) and J' q' (3).
+
+        Notes
+        -----
+        The generated kernel computes D, h, J and J' q' together; ``kin`` called with
+        the same ``(q, qd)`` (equal values) as the ``terms`` call before it reuses that
+        evaluation, so a controller step or an RK4 stage costs one kernel call.
 
         Examples
         --------
         >>> arm = nominal_arm()
-        >>> terms, fkine = arm.unchecked_functions()
-        >>> len(terms((0.0, 0.5, -2.0), (0.0, 0.0, 0.0))), len(fkine((0.0, 0.5, -2.0)))
-        (24, 3)
+        >>> terms, kin = arm.unchecked_functions()
+        >>> D, h = terms((0.0, 0.5, -2.0), (0.0, 0.0, 0.0))
+        >>> p, R, J, jdqd = kin((0.0, 0.5, -2.0), (0.0, 0.0, 0.0))
+        >>> len(D), len(h), len(p), R, len(J), [abs(v) for v in jdqd]
+        (9, 3, 3, None, 9, [0.0, 0.0, 0.0])
         """
         terms_raw, fkine_raw, p = self._f["terms"], self._f["fkine"], self._p
+        last: list = [None, None, None]
 
-        def terms(q: tuple, qd: tuple) -> tuple:
-            return terms_raw(q, qd, p)
+        def _eval(q, qd) -> tuple:
+            key_q, key_qd = tuple(q), tuple(qd)
+            if key_q == last[0] and key_qd == last[1]:
+                return last[2]
+            r = terms_raw(key_q, key_qd, p)
+            last[0], last[1], last[2] = key_q, key_qd, r
+            return r
 
-        def fkine(q: tuple) -> tuple:
-            return fkine_raw(q, p)
+        def terms(q, qd) -> tuple:
+            r = _eval(q, qd)
+            return r[:9], r[9:12]
 
-        return terms, fkine
+        def kin(q, qd) -> tuple:
+            r = _eval(q, qd)
+            return fkine_raw(q, p), None, r[12:21], r[21:24]
+
+        return terms, kin
 
     def forward_dynamics(
         self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, tau_ext: ArrayLike | None = None

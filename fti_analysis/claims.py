@@ -31,7 +31,7 @@ from pathlib import Path
 import numpy as np
 
 from .parameters import IMPEDANCE_EXPERIMENT
-from .simulate import SimulationResult
+from .scenarios import ScenarioResult
 
 __all__ = [
     "Claim",
@@ -118,12 +118,12 @@ class Claim:
     values: dict
 
 
-def rms_window(res: SimulationResult, t0: float, t1: float = math.inf) -> float:
+def rms_window(res: ScenarioResult, t0: float, t1: float = math.inf) -> float:
     """RMS of ``fd - fe`` over ``t0 <= t < t1``.
 
     Parameters
     ----------
-    res : SimulationResult
+    res : ScenarioResult
         A simulated run.
     t0, t1 : float
         The window (s); ``t1`` defaults to the end of the run.
@@ -136,9 +136,9 @@ def rms_window(res: SimulationResult, t0: float, t1: float = math.inf) -> float:
     Examples
     --------
     >>> import numpy as np
-    >>> from fti_analysis.simulate import SimulationResult
+    >>> from fti_analysis.scenarios import ScenarioResult
     >>> t = np.arange(4.0); z = np.zeros((4, 3))
-    >>> r = SimulationResult(t, z, z, z, z, np.array([0., 1, 3, 3]), np.full(4, 2.0),
+    >>> r = ScenarioResult(t, z, z, z, z, np.array([0., 1, 3, 3]), np.full(4, 2.0),
     ...                      t, t > 0, z, t, t, {})
     >>> rms_window(r, 1.0)
     1.0
@@ -148,12 +148,12 @@ def rms_window(res: SimulationResult, t0: float, t1: float = math.inf) -> float:
     return float(np.sqrt(np.mean(e**2))) if e.size else math.nan
 
 
-def osc_window(res: SimulationResult, t0: float, t1: float) -> float:
+def osc_window(res: ScenarioResult, t0: float, t1: float) -> float:
     """Half the peak-to-peak of ``fd - fe`` over ``t0 <= t < t1`` (N).
 
     Parameters
     ----------
-    res : SimulationResult
+    res : ScenarioResult
         A simulated run.
     t0, t1 : float
         The window (s).
@@ -167,9 +167,9 @@ def osc_window(res: SimulationResult, t0: float, t1: float) -> float:
     Examples
     --------
     >>> import numpy as np
-    >>> from fti_analysis.simulate import SimulationResult
+    >>> from fti_analysis.scenarios import ScenarioResult
     >>> t = np.arange(4.0); z = np.zeros((4, 3))
-    >>> r = SimulationResult(t, z, z, z, z, np.array([0., 1, 3, 3]), np.full(4, 2.0),
+    >>> r = ScenarioResult(t, z, z, z, z, np.array([0., 1, 3, 3]), np.full(4, 2.0),
     ...                      t, t > 0, z, t, t, {})
     >>> osc_window(r, 1.0, 4.0)   # e = 1, -1, -1
     1.0
@@ -179,12 +179,12 @@ def osc_window(res: SimulationResult, t0: float, t1: float) -> float:
     return float(0.5 * (e.max() - e.min())) if e.size else math.nan
 
 
-def rings(res: SimulationResult, band: float = 1.0, span: float = 0.5) -> int:
+def rings(res: ScenarioResult, band: float = 1.0, span: float = 0.5) -> int:
     """Reversals of ``fd - fe`` between ``+band`` and ``-band`` within ``span`` s of contact.
 
     Parameters
     ----------
-    res : SimulationResult
+    res : ScenarioResult
         A simulated run.
     band : float
         Half-width (N) of the dead band: the error must leave ``[-band, band]`` on the
@@ -200,10 +200,10 @@ def rings(res: SimulationResult, band: float = 1.0, span: float = 0.5) -> int:
     Examples
     --------
     >>> import numpy as np
-    >>> from fti_analysis.simulate import SimulationResult
+    >>> from fti_analysis.scenarios import ScenarioResult
     >>> t = np.arange(5) * 0.1; z = np.zeros((5, 3))
     >>> fe = np.array([0.0, 22.0, 18.0, 22.0, 20.0])   # e = 20, -2, 2, -2, 0
-    >>> r = SimulationResult(t, z, z, z, z, fe, np.full(5, 20.0), t, fe > 0, z, t, t, {})
+    >>> r = ScenarioResult(t, z, z, z, z, fe, np.full(5, 20.0), t, fe > 0, z, t, t, {})
     >>> rings(r)
     2
     """
@@ -223,19 +223,19 @@ def rings(res: SimulationResult, band: float = 1.0, span: float = 0.5) -> int:
     return n
 
 
-def _tc(res: SimulationResult) -> float:
+def _tc(res: ScenarioResult) -> float:
     return float(res.metrics["t_contact"])
 
 
-def wall_gap(res: SimulationResult, settle: float = 0.5) -> tuple[float, bool]:
+def wall_gap(res: ScenarioResult, settle: float = 0.5) -> tuple[float, bool]:
     """Largest ``|x - x_e(z)|`` (m) from ``settle`` s after first contact, and contact held.
 
     Examples
     --------
     >>> import numpy as np
-    >>> from fti_analysis.simulate import SimulationResult
+    >>> from fti_analysis.scenarios import ScenarioResult
     >>> t = np.arange(4.0); X = np.zeros((4, 3)); X[:, 0] = [0.0, 1.0, 1.002, 0.999]
-    >>> r = SimulationResult(t, X, X, X, X, t, t, t, t > 0, X, np.ones(4), t, {},
+    >>> r = ScenarioResult(t, X, X, X, X, t, t, t, t > 0, X, np.ones(4), t, {},
     ...                      metrics={"t_contact": 1.0})
     >>> gap, held = wall_gap(r)
     >>> round(gap, 6), held
@@ -245,7 +245,7 @@ def wall_gap(res: SimulationResult, settle: float = 0.5) -> tuple[float, bool]:
     return float(np.max(np.abs(res.X[w, 0] - res.xe[w]))), bool(np.all(res.contact[w]))
 
 
-def _position_claim(figure: str, claim: str, res: SimulationResult, variation: float) -> Claim:
+def _position_claim(figure: str, claim: str, res: ScenarioResult, variation: float) -> Claim:
     gap, held = wall_gap(res)
     return _claim(
         figure,
@@ -272,7 +272,7 @@ def evaluate_claims(
     Parameters
     ----------
     results : dict, optional
-        Scenario name -> SimulationResult already computed (updated in place).
+        Scenario name -> ScenarioResult already computed (updated in place).
     experiments : bool
         Also check the claims of the simulated experiments (Figs. 15, 17,
         :func:`experiment_claims`; two 20-s six-axis runs); False for Sec. VII only.

@@ -47,6 +47,7 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass, field, replace
+from functools import lru_cache
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -55,8 +56,11 @@ from numpy.typing import ArrayLike
 if TYPE_CHECKING:
     from .arm import Arm
 
+from ._smalllinalg import matvec
 from ._validation import as_count, as_finite, as_nonnegative, as_positive, samples_per_period
 from .analysis import TdcEigenvalues
+from .controller import adaptive_update, impedance_command, resolve_acceleration, tdc_torque
+from .sim import Plant
 
 __all__ = [
     "STATE_NAMES",
@@ -122,8 +126,10 @@ class ScaledInertiaModel:
     """A controller model whose inertia is ``scale`` times another arm's: D^ = s D(q).
 
     Everything else (h, J, J' q', forward kinematics) is the wrapped arm's.  It has
-    the public ``terms``/``fkine`` methods the controller needs, so it can be handed
-    to :class:`fti_analysis.controllers.ForceTrackingController` as its model.
+    ``unchecked_functions()`` (the contract of
+    :meth:`fti_analysis.robot.SerialArm.unchecked_functions`), so it can be handed to
+    :class:`fti_analysis.controller.ForceTrackingController` as its model, and the
+    public ``terms``/``fkine`` of the three-link arm.
 
     Parameters
     ----------
@@ -155,6 +161,22 @@ class ScaledInertiaModel:
     def fkine(self, q: ArrayLike) -> np.ndarray:
         """Wrist-centre position of the wrapped arm."""
         return self.arm.fkine(q)
+
+    @property
+    def qlim(self) -> np.ndarray:
+        """The wrapped arm's joint limits."""
+        return self.arm.qlim
+
+    def unchecked_functions(self):
+        """``(terms, kin)`` of the wrapped arm with D scaled (plain floats)."""
+        terms_arm, kin = self.arm.unchecked_functions()
+        s = self.scale
+
+        def terms(q, qd):
+            D, h = terms_arm(q, qd)
+            return tuple(s * v for v in D), h
+
+        return terms, kin
 
 
 @dataclass(frozen=True)
@@ -406,7 +428,8 @@ def loop_step(
     computes V by (41) (K = 0 along x) and the torque by (42), with q''(t - T) the
     backward difference (q' - q'_prev)/T; the plant, Eq. (1) with viscous friction
     only and the contact force, is integrated over T with that torque held (RK4,
-    ``op.n_sub`` substeps).  The laws are those of :mod:`fti_analysis.controllers`.
+    ``op.n_sub`` substeps: the simulator's :class:`fti_analysis.sim.Plant`).  The laws
+    are those of :mod:`fti_analysis.controller`, on plain floats.
 
     Parameters
     ----------
@@ -433,51 +456,41 @@ def loop_step(
     >>> bool(np.allclose(x1, op.x0, atol=1e-9))   # the operating point is a fixed point
     True
     """
-    from .controllers import adaptive_update, impedance_acceleration, tdc_torque
-
     x = np.asarray(x, dtype=float)
     eta = op.eta if eta is None else eta
     q, qd, tau_prev, qd_prev = x[0:3], x[3:6], x[6:9], x[9:12]
     omega, err_prev = float(x[12]), float(x[13])
     fd = op.fd + dfd
-    model = op.controller_model()
-    Dh, _, J, jdq = model.terms(q, qd)
-    X = np.asarray(model.fkine(q), float)
-    Xd = J @ qd
+    terms, kin = op.controller_model().unchecked_functions()
+    ql, qdl = q.tolist(), qd.tolist()
+    D, _ = terms(ql, qdl)
+    X, _, J, jdq = kin(ql, qdl)
+    Xd = matvec(J, qdl, 3)
     fe = op.ke * (float(op.plant.fkine(q)[0]) - op.x_wall)  # the wall is never left
     if adapt:
-        omega = adaptive_update(omega, err_prev, 0.0, eta, op.b[0])
+        omega = adaptive_update(omega, err_prev, eta, op.b[0])
         err_prev = fd - fe
-    Xr = np.array([op.x_wall, op.y, op.z])  # Xr[0] (x_e') does not enter (41) in contact
-    zero = np.zeros(3)
-    V = impedance_acceleration(X, Xd, Xr, zero, zero, fd, fe, omega, op.m, op.b, op.k, True)
-    tau = tdc_torque(Dh, J, jdq, V, tau_prev, (qd - qd_prev) / op.T)
-    qn, qdn = _integrate(op, q, qd, tau)
+    Xr = (op.x_wall, op.y, op.z)  # Xr[0] (x_e') does not enter (41) in contact
+    zero = (0.0, 0.0, 0.0)
+    V = impedance_command(
+        X, Xd, zero, (Xr, zero, zero), op.m, op.b, op.k, (1.0, 0.0, 0.0), fd, fe, omega, True
+    )
+    u = resolve_acceleration(J, [V[i] - jdq[i] for i in range(3)], qdl, 3)
+    tau = tdc_torque(D, u, qdl, qd_prev.tolist(), tau_prev.tolist(), op.T)
+    qn, qdn = _integrate(op, ql, qdl, tau)
     return np.concatenate([qn, qdn, tau, qd, [omega, err_prev]])
 
 
-def _accel(op: ClosedLoopPoint, q: np.ndarray, qd: np.ndarray, tau: np.ndarray) -> np.ndarray:
-    """q'' of the plant, Eq. (1), viscous friction and the wall's contact force."""
-    D, h, J, _ = op.plant.terms(q, qd)
-    fe = op.ke * (float(op.plant.fkine(q)[0]) - op.x_wall)
-    rhs = tau - h - op.plant.viscous * qd - J[0] * fe
-    return np.linalg.solve(D, rhs)
-
-
 def _integrate(op: ClosedLoopPoint, q, qd, tau):
-    hs = op.T / op.n_sub
-    for _ in range(op.n_sub):
-        a1 = _accel(op, q, qd, tau)
-        v1 = qd
-        v2 = qd + 0.5 * hs * a1
-        a2 = _accel(op, q + 0.5 * hs * v1, v2, tau)
-        v3 = qd + 0.5 * hs * a2
-        a3 = _accel(op, q + 0.5 * hs * v2, v3, tau)
-        v4 = qd + hs * a3
-        a4 = _accel(op, q + hs * v3, v4, tau)
-        q = q + hs / 6.0 * (v1 + 2 * v2 + 2 * v3 + v4)
-        qd = qd + hs / 6.0 * (a1 + 2 * a2 + 2 * a3 + a4)
-    return q, qd
+    """One period of the plant (the simulator's RK4): viscous friction, the wall's spring."""
+    plant = _no_coulomb(op.plant)
+    ke, x_wall = op.ke, op.x_wall
+
+    def wall(t, p, v):  # the linear spring of the operating point: the wall is never left
+        return (ke * (p[0] - x_wall), 0.0, 0.0)
+
+    wall.velocity = False
+    return Plant(plant, wall, 3).period(0.0, q, qd, tau, op.T, op.n_sub, None)
 
 
 def _jacobian(op: ClosedLoopPoint, adapt: bool, eta: float) -> tuple[np.ndarray, np.ndarray]:
@@ -919,7 +932,9 @@ def loop_map(op: ClosedLoopPoint, x: ArrayLike, eta: float | None = None) -> np.
     return x
 
 
+@lru_cache(maxsize=8)
 def _no_coulomb(plant):
+    """The arm without its Coulomb term (cached: the linearization asks for it per step)."""
     from .arm import Arm
 
     if plant.coulomb == 0.0:
@@ -1026,8 +1041,8 @@ def validate(
 ) -> LoopValidation:
     """Run the nonlinear simulator from a small perturbation of the operating point.
 
-    The simulator of :mod:`fti_analysis.simulate` (its controller
-    :class:`fti_analysis.controllers.ForceTrackingController`, the flat wall at
+    The general simulator :func:`fti_analysis.sim.simulate` (with
+    :class:`fti_analysis.controller.ForceTrackingController`, the flat wall at
     constant k_e, no travel) starts at rest with the wrist centre ``dx`` deeper in
     the wall than the equilibrium and the time-delay controller's torque memory at
     the holding torque -- a perturbation of the fixed point in the q states only.
@@ -1072,9 +1087,10 @@ def validate(
     >>> v.predicted_stable, v.simulated_stable, abs(v.rel_diff) < 0.05
     (True, True, True)
     """
-    from .controllers import ConstantForce, ForceTrackingController, ImpedanceGains, TravelReference
+    from .controller import ForceTrackingController, TravelReference
     from .environment import Environment, StepStiffness, Wall
-    from .simulate import simulate
+    from .parameters import ImpedanceGains
+    from .sim import simulate
 
     eta = float(as_nonnegative("eta", eta))
     dx = float(as_positive("dx", dx))
@@ -1084,17 +1100,19 @@ def validate(
         op.controller_model(),
         ImpedanceGains(b=op.b, k=(0.0, *op.k[1:]), k_contact=op.k, m=op.m),
         TravelReference(xe_est=op.x_wall, y=op.y, z0=op.z),
-        ConstantForce(op.fd),
+        direction=(1.0, 0.0, 0.0),
+        fd=op.fd,
         T=op.T,
         lam=op.lam,
         eta=eta,
+        contact_threshold=0.0,
     )
     env = Environment(Wall(x0=op.x_wall), StepStiffness(values=(op.ke,), switch_times=()))
     J = np.asarray(op.plant.jacobian(op.q), float)
     dq = np.linalg.solve(J, np.array([dx, 0.0, 0.0]))
     res = simulate(plant, ctrl, env, op.q + dq, duration, n_sub=n_sub, tau0=op.tau)
     n = op.n_lam
-    e = (res.fd - res.fe)[::n]
+    e = (res.fd - res.f[:, 0])[::n]
     t = res.t[::n]
     # linear prediction from the same initial state
     M = lin.monodromy(eta)

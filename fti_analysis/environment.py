@@ -23,6 +23,7 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
+from numpy.typing import ArrayLike
 
 from ._validation import as_finite, as_nonnegative, as_positive
 
@@ -253,19 +254,68 @@ def _contact_force(x: float, xe: float, ke: float) -> float:
 
 @dataclass(frozen=True)
 class Environment:
-    """A wall with its stiffness schedule: the force felt at tool position X and time t.
+    """A wall with its stiffness schedule, as an :class:`fti_analysis.env.Environment`.
+
+    The force the tool exerts on the wall at time ``t`` and tool position
+    ``p = (x, y, z)`` is ``(fe, 0, 0)``, ``fe = ke(t) max(0, x - xe(z))`` along x (the
+    velocity ``v`` does not enter: the paper's walls are pure springs), so that the
+    general simulator (:func:`fti_analysis.sim.simulate`) runs the Sec. VII walls as it
+    runs any other environment.
 
     Examples
     --------
     >>> env = Environment(Wall(x0=0.5), KE_FIG2)
-    >>> round(env.force(2.5, (0.5005, 0.0, 0.3)), 9)
-    40.0
+    >>> env.force(2.5, (0.5005, 0.0, 0.3), (0.0, 0.0, 0.0)).round(9).tolist()
+    [40.0, 0.0, 0.0]
     """
 
     wall: Wall
     stiffness: StepStiffness | SineStiffness
 
-    def force(self, t: float, X) -> float:
-        """Contact force ``fe`` (N) along x at time ``t`` for tool position ``X = (x, y, z)``."""
-        # the wall and the schedule are validated at construction: the unchecked kernel
-        return _contact_force(X[0], self.wall.xe(X[2]), self.stiffness(t))
+    def force(self, t: float, p: ArrayLike, v: ArrayLike | None = None) -> np.ndarray:
+        """Force (N) at time ``t`` (s) for tool position ``p`` (m): ``(fe, 0, 0)``.
+
+        Parameters
+        ----------
+        t : float
+            Time (s), finite.
+        p : array_like, shape (3,)
+            Tool position (m).
+        v : array_like, shape (3,), optional
+            Tool velocity (m/s); not used.
+
+        Returns
+        -------
+        numpy.ndarray, shape (3,)
+
+        Raises
+        ------
+        ValueError
+            For a non-finite ``t`` or a ``p`` that is not a finite 3-vector.
+        """
+        t = float(as_finite("t", t))
+        p = as_finite("p", p)
+        if p.shape != (3,):
+            raise ValueError(f"p must have 3 entries (x, y, z), got {p.tolist()!r}")
+        return np.array(self.fast()(t, p.tolist(), None))
+
+    def fast(self):
+        """The force as an unchecked closure ``(t, p, v) -> (fe, 0.0, 0.0)`` (plain floats).
+
+        The wall and the schedule were validated at construction; ``v`` may be None
+        (the closure's ``velocity`` attribute is False).
+
+        Examples
+        --------
+        >>> f = Environment(Wall(x0=0.5), KE_FIG2).fast()
+        >>> fe, fy, fz = f(2.5, (0.5005, 0.0, 0.3), None)
+        >>> round(fe, 9), fy, fz, f.velocity
+        (40.0, 0.0, 0.0, False)
+        """
+        xe, ke = self.wall.xe, self.stiffness
+
+        def force(t, p, v):
+            return (_contact_force(p[0], xe(p[2]), ke(t)), 0.0, 0.0)
+
+        force.velocity = False  # the simulator need not compute the TCP velocity
+        return force

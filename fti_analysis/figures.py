@@ -7,7 +7,7 @@ Figs. 14 and 16, photographs of the set-ups in the paper, are drawn from the mod
 (the arm in its start pose over each surface).
 
 Each function takes the simulation results it needs (a mapping scenario name ->
-:class:`~fti_analysis.simulate.SimulationResult`, see :func:`results_for`) and
+:class:`~fti_analysis.scenarios.ScenarioResult`, see :func:`results_for`) and
 returns a matplotlib Figure with the paper's quantities, axes, units, time span and
 legend entries.  Fig. 1, the control structure, is drawn from code.
 :func:`save_figures` runs what is needed and writes ``figN.png`` files.
@@ -24,7 +24,7 @@ import numpy as np
 from matplotlib.figure import Figure
 from matplotlib.patches import FancyArrowPatch, FancyBboxPatch, Rectangle
 
-from .simulate import SimulationResult
+from .scenarios import ScenarioResult
 
 __all__ = [
     "Series",
@@ -44,7 +44,7 @@ __all__ = [
 #: Resolution of the saved PNG files (dots per inch).
 DPI = 100
 
-Results = Mapping[str, SimulationResult]
+Results = Mapping[str, ScenarioResult]
 
 
 @dataclass(frozen=True)
@@ -208,7 +208,7 @@ def results_for(
     Returns
     -------
     dict
-        Scenario name -> SimulationResult (ExperimentResult for the Sec. VIII
+        Scenario name -> ScenarioResult (ExperimentResult for the Sec. VIII
         experiments, names ``"exp_..."``).
 
     Raises
@@ -239,7 +239,7 @@ _STYLES = ("-", "--", "-.", ":")
 
 
 def _force_data(
-    name: str, title: str, runs: list[tuple[SimulationResult, str]], ylim=(0.0, 50.0)
+    name: str, title: str, runs: list[tuple[ScenarioResult, str]], ylim=(0.0, 50.0)
 ) -> FigureData:
     """Contact force f_e of each run and the desired force of the first."""
     series = [Series(label, res.t, res.fe, _STYLES[i % 4]) for i, (res, label) in enumerate(runs)]
@@ -250,7 +250,7 @@ def _force_data(
     )
 
 
-def _position_data(name: str, title: str, res: SimulationResult) -> FigureData:
+def _position_data(name: str, title: str, res: ScenarioResult) -> FigureData:
     """Robot position x, the true wall x_e and the controller's estimate x_e'."""
     series = (
         Series("robot position x", res.t, res.X[:, 0], "-"),
@@ -740,7 +740,7 @@ def make_figure(name: str, results: dict | None = None) -> Figure:
     name : str
         Figure name, one of :func:`figure_names`.
     results : dict, optional
-        Scenario name -> SimulationResult already computed (shared and updated in
+        Scenario name -> ScenarioResult already computed (shared and updated in
         place with the runs this figure needs).
 
     Returns

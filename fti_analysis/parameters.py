@@ -10,7 +10,10 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from ._validation import as_nonnegative, as_positive
+
 __all__ = [
+    "ImpedanceGains",
     "DesignPoint",
     "DESIGN_POINTS",
     "EXPERIMENT_POINTS",
@@ -158,6 +161,40 @@ EXPERIMENT_POINTS: dict[str, DesignPoint] = {
         "k_e assumed (KE_EXPERIMENT)",
     ),
 }
+
+
+@dataclass(frozen=True)
+class ImpedanceGains:
+    """Diagonal translational impedance (x, y, z): M, B, K in free space and K in contact.
+
+    The impedance of the Sec. VII simulations; with it
+    :class:`fti_analysis.controller.ForceTrackingController` runs the position task.
+
+    Examples
+    --------
+    >>> g = ImpedanceGains(b=(440, 40, 440), k=(300, 100, 300), k_contact=(0, 100, 100))
+    >>> g.m
+    (1.0, 1.0, 1.0)
+    """
+
+    b: tuple[float, float, float]
+    k: tuple[float, float, float]
+    k_contact: tuple[float, float, float]
+    m: tuple[float, float, float] = (1.0, 1.0, 1.0)
+
+    def __post_init__(self) -> None:
+        for name in ("b", "k", "k_contact", "m"):
+            arr = np.asarray(getattr(self, name), dtype=float)
+            if arr.shape != (3,):
+                raise ValueError(
+                    f"{name} must have 3 entries (x, y, z), got {getattr(self, name)!r}"
+                )
+            if name == "m":
+                as_positive("m", arr)
+            else:
+                as_nonnegative(name, arr)
+        if self.b[0] <= 0:
+            raise ValueError(f"b[0] (force-axis damping) must be positive, got {self.b[0]!r}")
 
 
 @dataclass(frozen=True)

@@ -32,8 +32,15 @@ profile and duration, plus the choices the paper leaves open.  The common choice
   ``tests/test_scenarios.py``).  :func:`run` accepts ``T=0.005`` to reproduce
   the whole controller at 200 Hz.
 * **Adaptation.**  Omega of (16)/(17) starts at 0 and is updated and used in contact
-  only (``adapt_in_free_space=False``): (16) is the contact-space law.
-* **Integration.**  RK4, one substep per 1-ms period (see :mod:`fti_analysis.simulate`).
+  only: (16) is the contact-space law.
+* **Integration.**  RK4, one substep per 1-ms period (see :mod:`fti_analysis.sim`).
+
+A run is the general machinery with the catalogue's pieces: the three-link arm
+(:func:`fti_analysis.arm.true_arm`), :class:`fti_analysis.controller.ForceTrackingController`
+on the position task with the force along x, the wall as an environment
+(:class:`fti_analysis.environment.Environment`) and :func:`fti_analysis.sim.simulate`;
+:func:`scenario_result` turns the general result into the Sec. VII
+:class:`ScenarioResult` (the force along x, the wall's position, the estimate x_e').
 """
 
 from __future__ import annotations
@@ -44,13 +51,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from ._validation import as_perturbation
-from .controllers import (
-    BurrForceStep,
-    ConstantForce,
-    ForceTrackingController,
-    ImpedanceGains,
-    TravelReference,
-)
+from .controller import BurrForceStep, ConstantForce, ForceTrackingController, TravelReference
 from .environment import (
     KE_BURR,
     KE_CRACK,
@@ -60,10 +61,13 @@ from .environment import (
     StepStiffness,
     Wall,
 )
-from .simulate import SimulationResult, force_metrics, simulate
+from .parameters import ImpedanceGains
+from .sim import SimulationResult, simulate, window_metrics
 
 __all__ = [
     "Scenario",
+    "ScenarioResult",
+    "scenario_result",
     "SCENARIOS",
     "scenario",
     "run",
@@ -130,8 +134,6 @@ class Scenario:
         Simulated time (s).
     T, lam : float
         Controller and adaptation periods (s).
-    adapt_in_free_space : bool
-        See :class:`fti_analysis.controllers.ForceTrackingController`.
     notes : str
         The scenario's own choices and their reasons.
     """
@@ -153,7 +155,6 @@ class Scenario:
     duration: float = 6.0
     T: float = T_CONTROL
     lam: float = LAM
-    adapt_in_free_space: bool = False
     notes: str = field(default="", compare=False)
 
     def wall(self, x0: float, z_start: float) -> Wall:
@@ -170,6 +171,107 @@ class Scenario:
         return Wall(
             x0=x0, shape=self.shape, depth=self.depth, z0=z_feat - 2 * length, length=length
         )
+
+
+@dataclass
+class ScenarioResult:
+    """One simulation run, sampled at the controller period.
+
+    Attributes
+    ----------
+    t : numpy.ndarray, shape (N,)
+        Sample times (s).
+    q, qd : numpy.ndarray, shape (N, 3)
+        Joint angles (rad) and velocities (rad/s).
+    X, Xd : numpy.ndarray, shape (N, 3)
+        Tool position (m) and velocity (m/s) in the base frame.
+    fe, fd : numpy.ndarray, shape (N,)
+        Measured and desired contact force along x (N).
+    omega : numpy.ndarray, shape (N,)
+        Adaptive term Omega of Eqs. (16)/(17) (m/s).
+    contact : numpy.ndarray of bool, shape (N,)
+        Contact flag (fe > 0) at each sample.
+    tau : numpy.ndarray, shape (N, 3)
+        Joint torque applied over the period starting at each sample (N m).
+    xe, xe_est : numpy.ndarray, shape (N,)
+        Surface position at the tool's z and the controller's estimate x_e' (m).
+    params : dict
+        The parameters of the run (scenario name, periods, gains, ...).
+    diverged : bool
+        True when the run stopped early; ``t_diverged`` and ``reason`` say when/why.
+    metrics : dict
+        Filled by :func:`run` (see :func:`fti_analysis.sim.window_metrics`).
+    """
+
+    t: np.ndarray
+    q: np.ndarray
+    qd: np.ndarray
+    X: np.ndarray
+    Xd: np.ndarray
+    fe: np.ndarray
+    fd: np.ndarray
+    omega: np.ndarray
+    contact: np.ndarray
+    tau: np.ndarray
+    xe: np.ndarray
+    xe_est: np.ndarray
+    params: dict
+    diverged: bool = False
+    t_diverged: float | None = None
+    reason: str | None = None
+    metrics: dict = field(default_factory=dict)
+
+
+def scenario_result(sim: SimulationResult, wall: Wall, xe_est: float) -> ScenarioResult:
+    """The Sec. VII view of a general run: the force along x, the wall, x_e'.
+
+    Parameters
+    ----------
+    sim : fti_analysis.sim.SimulationResult
+        A run of a three-joint arm pressing along x that recorded the controller's
+        tool velocity (``record=`` returning ``controller.Xd``, as :func:`run` does).
+    wall : fti_analysis.environment.Wall
+        The wall of the run (its ``xe(z)`` is evaluated at the tool's z).
+    xe_est : float
+        The controller's estimate x_e' (m).
+
+    Returns
+    -------
+    ScenarioResult
+
+    Raises
+    ------
+    ValueError
+        If ``sim`` did not record 3 columns (the tool velocity) or presses along
+        another direction than x.
+    """
+    if sim.extra is None or sim.extra.shape[1] != 3:
+        raise ValueError("sim must have recorded the tool velocity Xd: 3 columns of extra")
+    if tuple(sim.direction) != (1.0, 0.0, 0.0):
+        raise ValueError(f"sim must press along x, got direction {sim.direction!r}")
+    X = np.array(sim.x)
+    return ScenarioResult(
+        t=np.array(sim.t),
+        q=np.array(sim.q),
+        qd=np.array(sim.qd),
+        X=X,
+        Xd=np.array(sim.extra),
+        fe=np.array(sim.f[:, 0]),
+        fd=np.array(sim.fd),
+        omega=np.array(sim.omega),
+        contact=np.array(sim.contact),
+        tau=np.array(sim.tau),
+        xe=np.array([wall.xe(z) for z in X[:, 2].tolist()]).reshape(-1),
+        xe_est=np.full(len(sim.t), float(xe_est)),
+        params=dict(sim.params),
+        diverged=sim.diverged,
+        t_diverged=sim.t_diverged,
+        reason=sim.reason,
+    )
+
+
+def _tool_velocity(t: float, controller: ForceTrackingController) -> tuple:
+    return controller.Xd
 
 
 def _z_ref(t: float, z_start: float) -> float:
@@ -392,7 +494,7 @@ def run(
     q0_perturbation: ArrayLike | None = None,
     progress=None,
     **overrides,
-) -> SimulationResult:
+) -> ScenarioResult:
     """Simulate one scenario and attach its metrics.
 
     Parameters
@@ -400,7 +502,7 @@ def run(
     name_or_scenario : str or Scenario
         A key of :data:`SCENARIOS` or a scenario object.
     raise_on_divergence : bool
-        Raise :class:`fti_analysis.simulate.SimulationDiverged` if the run diverges.
+        Raise :class:`fti_analysis.sim.SimulationDiverged` if the run diverges.
     n_sub : int
         Runge-Kutta substeps per control period.
     model : {"nominal", "exact"}
@@ -413,15 +515,15 @@ def run(
         perturbation of the initial state only, for measuring how far last-bit
         differences grow (``benchmarks/bench_spread.py``).
     progress : callable, optional
-        Passed to :func:`fti_analysis.simulate.simulate`: ``progress(t, duration)``
+        Passed to :func:`fti_analysis.sim.simulate`: ``progress(t, duration)``
         after every control period.
     **overrides
         Fields of :class:`Scenario` to replace, e.g. ``T=0.005`` or ``eta=0.1``.
 
     Returns
     -------
-    SimulationResult
-        With ``metrics`` from :func:`fti_analysis.simulate.force_metrics` and the
+    ScenarioResult
+        With ``metrics`` from :func:`fti_analysis.sim.window_metrics` and the
         windows ``flat`` (steady contact before the feature), ``flank1``/``flank2``
         (crack/burr flanks) and ``late`` (the last 2 s).
 
@@ -462,12 +564,13 @@ def run(
         ctrl_model,
         sc.gains,
         ref,
-        fd,
+        direction=(1.0, 0.0, 0.0),
+        fd=fd,
         T=sc.T,
         lam=sc.lam,
         eta=sc.eta,
         inner=sc.inner,
-        adapt_in_free_space=sc.adapt_in_free_space,
+        contact_threshold=0.0,
     )
     params = {
         "scenario": sc.name,
@@ -485,7 +588,7 @@ def run(
         "model": model,
         "x_wall": x_wall,
     }
-    res = simulate(
+    sim = simulate(
         plant,
         ctrl,
         env,
@@ -495,7 +598,9 @@ def run(
         params=params,
         raise_on_divergence=raise_on_divergence,
         progress=progress,
+        record=_tool_velocity,
     )
+    res = scenario_result(sim, wall, ref.xe_est)
     if sc.fd_step is not None:
         res.params["t_burr_detected"] = fd.t_detected
     tf, ft = sc.t_feature, sc.feature_time
@@ -504,7 +609,7 @@ def run(
         windows.update(
             flat=(T_TRAVEL + 0.5, tf), flank1=(tf, tf + ft), flank2=(tf + ft, tf + 2 * ft)
         )
-    res.metrics = force_metrics(res, windows=windows)
+    res.metrics = window_metrics(res, windows=windows)
     return res
 
 

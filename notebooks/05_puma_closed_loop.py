@@ -323,8 +323,8 @@ assert 0.3 < s_lo < 0.5 and 1.25 < s_hi < 1.35
 #
 # ## Validation against the nonlinear simulator
 #
-# `closed_loop.validate` runs the simulator of `fti_analysis.simulate` (its own
-# controller and RK4 plant, flat wall, no travel) from rest with the wrist centre 1 µm
+# `closed_loop.validate` runs the general simulator `fti_analysis.sim.simulate` (with the
+# general controller and the simulator's RK4 plant, flat wall, no travel) from rest with the wrist centre 1 µm
 # deeper than the equilibrium and the torque memory at the holding torque, fits the force
 # error at the adaptation samples (an order-2 linear predictor after 0.2 s, or 0.3 s at
 # 200 Hz) and compares the fitted rate per λ with the linear prediction, just inside

@@ -13,7 +13,6 @@ import pytest
 
 from fti_analysis.controller import ForceTrackingController, TraverseReference
 from fti_analysis.controller import orientation_error as _orientation_error
-from fti_analysis.controllers import impedance_acceleration
 from fti_analysis.parameters import IMPEDANCE_EXPERIMENT, Impedance6
 
 EYE9 = tuple(np.eye(3).ravel())
@@ -115,20 +114,8 @@ def test_contact_law_is_the_1d_force_line_of_eq41_in_u_equals_minus_z(t):
     tau = ctrl.step(t, (0.0,) * 6, qd, (0.0, 0.0, -12.0))  # pressing with 12 N
     assert ctrl.contact and ctrl.f == 12.0
     # the one-dimensional law in u = -z with x_e' fixed: u' = +0.01, fe = 12, K -> 0
-    vu = impedance_acceleration(
-        [0.0, 0, 0],
-        [0.01, 0, 0],
-        [0.0, 0, 0],
-        [0.0, 0, 0],
-        [0.0, 0, 0],
-        20.0,
-        12.0,
-        0.002,
-        [50, 1, 1],
-        [1571, 1, 1],
-        [0, 0, 0],
-        True,
-    )[0]
+    # V_u = (fd - fe + b (-u' + Omega)) / m, written out
+    vu = (20.0 - 12.0 + 1571.0 * (-0.01 + 0.002)) / 50.0
     # TDC with D^ = I, tau(t - T) = 0 and q''(t - T) = (qd - 0)/T
     assert tau[2] == pytest.approx(-vu - qd[2] / 0.005, rel=1e-12)
 

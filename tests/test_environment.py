@@ -84,9 +84,18 @@ def test_sine_wall_varies_2cm_peak_to_peak():
 def test_environment_force_uses_the_profile_at_the_tool_z_and_the_schedule_at_t():
     env = Environment(Wall(x0=0.6, shape="crack", depth=0.02, z0=0.0, length=0.05), KE_CRACK)
     # at z = 0.05 the surface is at 0.62: 1 mm penetration at 0.621
-    assert env.force(1.0, (0.621, 0.0, 0.05)) == pytest.approx(40.0)
-    assert env.force(3.5, (0.621, 0.0, 0.05)) == pytest.approx(80.0)
-    assert env.force(1.0, (0.615, 0.0, 0.05)) == 0.0
+    v = (0.0, 0.0, -0.05)
+    assert env.force(1.0, (0.621, 0.0, 0.05), v) == pytest.approx([40.0, 0.0, 0.0])
+    assert env.force(3.5, (0.621, 0.0, 0.05), v) == pytest.approx([80.0, 0.0, 0.0])
+    assert env.force(1.0, (0.615, 0.0, 0.05), v).tolist() == [0.0, 0.0, 0.0]
+    # the simulator's closure gives the same floats, and says it ignores the velocity
+    fast = env.fast()
+    assert fast(3.5, (0.621, 0.0, 0.05), None) == tuple(env.force(3.5, (0.621, 0.0, 0.05)))
+    assert fast.velocity is False
+    with pytest.raises(ValueError, match="^t must be finite"):
+        env.force(float("nan"), (0.621, 0.0, 0.05))
+    with pytest.raises(ValueError, match="^p must have 3 entries"):
+        env.force(1.0, (0.621, 0.0))
 
 
 def test_bad_walls_and_schedules_raise_value_error_naming_the_parameter():

@@ -8,8 +8,8 @@ import numpy as np
 import pytest
 
 from fti_analysis.experiments import ExperimentResult, experiment_metrics
+from fti_analysis._smalllinalg import solve_closed
 from fti_analysis.sim import coulomb_torque
-from fti_analysis.simulate import _coulomb as coulomb3
 
 
 def _coulomb(A, r, qd, c, hs):
@@ -17,7 +17,9 @@ def _coulomb(A, r, qd, c, hs):
     return coulomb_torque(A, r, qd, c, c, hs)
 
 
-def test_n_joint_coulomb_agrees_with_the_three_joint_solver():
+def test_coulomb_with_the_closed_form_subsolver_agrees_with_elimination():
+    # the three-joint arm's stick/slip uses Cramer's rule / the adjugate on the sticking
+    # subsystem, every other arm Gaussian elimination: the same friction to rounding
     rng = np.random.default_rng(11)
     n_stick = 0
     for _ in range(300):
@@ -28,7 +30,8 @@ def test_n_joint_coulomb_agrees_with_the_three_joint_solver():
         qd = rng.choice([0.0, 1e-4, -1e-4, 0.3], size=3) * rng.choice([1, -1], size=3)
         c, hs = 2.0, 1e-3
         ours = _coulomb(A.ravel().tolist(), r.tolist(), qd.tolist(), (c, c, c), hs)
-        ref = coulomb3(A.ravel().tolist(), r.tolist(), qd.tolist(), c, hs)
+        ref = coulomb_torque(A.ravel().tolist(), r.tolist(), qd.tolist(), (c,) * 3, (c,) * 3, hs,
+                             solve_closed)  # fmt: skip
         assert np.allclose(ours, ref, rtol=1e-12, atol=1e-12)
         n_stick += int(np.any(np.abs(ours) < c - 1e-9))
     assert n_stick > 30  # the sticking branch was exercised

@@ -1,4 +1,4 @@
-"""The force-tracking controller on any serial arm of n >= 6 revolute joints.
+"""The force-tracking controller on any serial arm: the pose task (n >= 6) or the position task (n >= 3).
 
 The public names live here; the implementation is in private modules
 (:mod:`~fti_analysis.controller._laws`, :mod:`~fti_analysis.controller._reference`,
@@ -11,11 +11,16 @@ The public names live here; the implementation is in private modules
 * :class:`ForceTrackingController`, which calls them once per period;
 * :class:`ApproachReference` (and :func:`minimum_jerk`): hold a pose, move along the
   force direction to a point beyond the environment; :class:`TraverseReference`: down
-  onto a surface, then along x (Sec. VIII).
+  onto a surface, then along x (Sec. VIII); :class:`TravelReference`: hold x_e' along
+  x, travel along z (Sec. VII);
+* desired-force profiles: :class:`ConstantForce`, :class:`BurrForceStep` (Fig. 13).
 
-With the PUMA 560, the Sec. VIII impedance, a :class:`TraverseReference` and
+With the six-axis PUMA 560, the Sec. VIII impedance, a :class:`TraverseReference` and
 ``direction=(0, 0, -1)`` it is the controller of the Sec. VIII experiments
-(:func:`fti_analysis.experiments.build`).
+(:func:`fti_analysis.experiments.build`); with the three-link arm, an
+:class:`~fti_analysis.parameters.ImpedanceGains`, a :class:`TravelReference` and
+``direction=(1, 0, 0)`` that of the Sec. VII simulations
+(:func:`fti_analysis.scenarios.run`).
 
 Examples
 --------
@@ -26,7 +31,7 @@ Examples
 1.27307e-05
 """
 
-from ._force_tracking import INNER_LOOPS, UPDATES, ForceTrackingController
+from ._force_tracking import INNER_LOOPS, TASKS, UPDATES, ForceTrackingController
 from ._laws import (
     adaptive_update,
     check_direction,
@@ -36,14 +41,19 @@ from ._laws import (
     resolve_acceleration,
     tdc_torque,
 )
-from ._reference import ApproachReference, TraverseReference, minimum_jerk
+from ._profiles import BurrForceStep, ConstantForce
+from ._reference import ApproachReference, TravelReference, TraverseReference, minimum_jerk
 
 __all__ = [
     "ForceTrackingController",
     "ApproachReference",
     "TraverseReference",
+    "TravelReference",
+    "ConstantForce",
+    "BurrForceStep",
     "UPDATES",
     "INNER_LOOPS",
+    "TASKS",
     "impedance_command",
     "adaptive_update",
     "resolve_acceleration",

@@ -1,12 +1,14 @@
 """ForceTrackingController: impedance (41), adaptive law (17), TDC (42) or CT (4) on n joints.
 
-The controller of the Sec. VIII experiments, written for any
-serial arm of ``n >= 6`` revolute joints and any force direction: the model is any
-object whose ``unchecked_functions()`` returns ``(terms, kin)`` with the contract of
+The controller of both the Sec. VII simulations and the Sec. VIII experiments, written
+for any serial arm and any force direction: the model is any object whose
+``unchecked_functions()`` returns ``(terms, kin)`` with the contract of
 :meth:`fti_analysis.robot.SerialArm.unchecked_functions` (``terms(q, qd) -> (D, h)``,
-``kin(q, qd) -> (p, R, J, jdqd)``), e.g. a :class:`~fti_analysis.robot.SerialArm` or
-:func:`fti_analysis.puma560.nominal_arm6`.  Each law is a function of
-:mod:`fti_analysis.controller._laws`.
+``kin(q, qd) -> (p, R, J, jdqd)``), e.g. a :class:`~fti_analysis.robot.SerialArm`,
+:func:`fti_analysis.puma560.nominal_arm6` or the three-link
+:func:`fti_analysis.arm.nominal_arm`.  The task is the full pose (6-D impedance, n >= 6
+joints) or the position only (3-D translational impedance, n >= 3: the Sec. VII arm).
+Each law is a function of :mod:`fti_analysis.controller._laws`.
 """
 
 from __future__ import annotations
@@ -19,7 +21,7 @@ from numpy.typing import ArrayLike
 
 from .._smalllinalg import matvec
 from .._validation import as_nonnegative, as_positive, samples_per_period
-from ..parameters import Impedance6
+from ..parameters import Impedance6, ImpedanceGains
 from ._laws import (
     adaptive_update,
     check_direction,
@@ -30,12 +32,14 @@ from ._laws import (
     tdc_torque,
 )
 
-__all__ = ["ForceTrackingController", "UPDATES", "INNER_LOOPS"]
+__all__ = ["ForceTrackingController", "UPDATES", "INNER_LOOPS", "TASKS"]
 
 #: Update timings of the adaptive law (17).
 UPDATES = ("literal", "immediate")
 #: Inner loops: time-delay control (42), computed torque (4).
 INNER_LOOPS = ("tdc", "ct")
+#: Task spaces: the full pose (6-D impedance) or the TCP position only (3-D).
+TASKS = ("pose", "position")
 
 
 class ForceTrackingController:
@@ -45,17 +49,20 @@ class ForceTrackingController:
     exerts on the environment, base frame):
 
     1. the pressing force ``f = n . F`` along the unit force direction ``n``, and
-       contact when ``f > contact_threshold``;
+       contact when ``f > contact_threshold``; the desired force ``f_d`` (a constant
+       or a profile of time, position along ``n`` and contact);
     2. at every adaptation instant (every ``lam / T`` periods) in contact, Omega by
        (17) (:func:`~fti_analysis.controller.adaptive_update`): ``"literal"``,
        ``Omega(t) = Omega(t - lam) + eta (f_d - f_e)(t - lam) / b`` with the error
        stored one adaptation period earlier (stored in free space too), or
        ``"immediate"``, the error of the current sample;
     3. the task acceleration V of (13)/(41) with K -> 0 along ``n`` in contact
-       (:func:`~fti_analysis.controller.impedance_command`);
+       (:func:`~fti_analysis.controller.impedance_command`): 6 rows for the pose task,
+       the 3 translational rows for the position task;
     4. the joint acceleration ``u`` from ``J u = V - J' q'``
-       (:func:`~fti_analysis.controller.resolve_acceleration`; for n > 6 a
-       pseudo-inverse with joint damping ``null_damping`` in the null space);
+       (:func:`~fti_analysis.controller.resolve_acceleration`; with more joints than
+       task rows a pseudo-inverse with joint damping ``null_damping`` in the null
+       space);
     5. the torque by time-delay control (42) or computed torque (4) on the model.
 
     Parameters
@@ -63,17 +70,24 @@ class ForceTrackingController:
     model
         The controller's arm model (``unchecked_functions()``, attribute ``n`` or a
         ``qlim`` of n rows).
-    impedance : fti_analysis.parameters.Impedance6
-        Diagonal M, B, K in the base frame (x, y, z, rx, ry, rz).  Along ``n`` the force
-        line uses ``m_f = n^T M n`` and ``b_f = n^T B n`` (translation block).
+    impedance : fti_analysis.parameters.Impedance6 or ImpedanceGains
+        Diagonal M, B, K in the base frame.  An :class:`Impedance6` (x, y, z, rx, ry,
+        rz) makes the pose task (n >= 6); an :class:`ImpedanceGains` (x, y, z, with
+        its own K in contact, ``k_contact``) the position task (n >= 3).  Along ``n``
+        the force line uses ``m_f = n^T M n`` and ``b_f = n^T B n`` (translation
+        block).
     reference
-        ``floats(t) -> (Xr, Xr', Xr'')`` and ``R0`` (9 floats), e.g.
-        :class:`~fti_analysis.controller.ApproachReference`.
+        ``floats(t) -> (Xr, Xr', Xr'')``, and ``R0`` (9 floats) for the pose task, e.g.
+        :class:`~fti_analysis.controller.ApproachReference` or (position)
+        :class:`~fti_analysis.controller.TravelReference`.
     direction : array_like, shape (3,)
         Unit force direction ``n`` in the base frame (x in Sec. VII, ``(0, 0, -1)`` in
         Sec. VIII).
-    fd : float
-        Desired pressing force along ``n`` (N), >= 0.
+    fd : float or force profile
+        Desired pressing force along ``n`` (N), >= 0; or a profile with ``reset()``
+        and ``fd(t, x, contact) -> float``, ``x = n . p`` the TCP position along ``n``
+        (:class:`~fti_analysis.controller.ConstantForce`,
+        :class:`~fti_analysis.controller.BurrForceStep`).
     T : float
         Control period (s), > 0.
     lam : float, optional
@@ -85,8 +99,9 @@ class ForceTrackingController:
     inner : {"tdc", "ct"}
         Inner loop.
     contact_threshold : float
-        Pressing force (N), > 0, above which the measured force means contact (1 N,
-        ten times the default sensor noise, as in Sec. VIII's scenarios).
+        Pressing force (N), >= 0, above which the measured force means contact (1 N,
+        ten times the default sensor noise, as in Sec. VIII's scenarios; 0 with an
+        ideal sensor, as in Sec. VII's).
     damping : float
         Damping of the least-squares inverse for n > 6, >= 0 (default 0: the
         pseudo-inverse).
@@ -97,8 +112,9 @@ class ForceTrackingController:
     Raises
     ------
     ValueError, TypeError
-        For a parameter out of its range (the message names it), fewer than 6
-        joints, or an unknown ``update``/``inner``.
+        For a parameter out of its range (the message names it), fewer joints than
+        task rows (6 for the pose, 3 for the position), or an unknown
+        ``update``/``inner``.
 
     Examples
     --------
@@ -132,11 +148,20 @@ class ForceTrackingController:
         damping: float = 0.0,
         null_damping: float = 10.0,
     ) -> None:
-        if not isinstance(impedance, Impedance6):
-            raise TypeError(f"impedance must be an Impedance6, got {impedance!r}")
-        if not (callable(getattr(reference, "floats", None)) and hasattr(reference, "R0")):
+        if isinstance(impedance, Impedance6):
+            self.task = "pose"
+        elif isinstance(impedance, ImpedanceGains):
+            self.task = "position"
+        else:
+            raise TypeError(f"impedance must be an Impedance6 or ImpedanceGains, got {impedance!r}")
+        rows = 6 if self.task == "pose" else 3
+        if not callable(getattr(reference, "floats", None)) or (
+            self.task == "pose" and not hasattr(reference, "R0")
+        ):
             raise TypeError(
-                f"reference must have floats(t) and R0 (e.g. ApproachReference), got {reference!r}"
+                "reference must have floats(t)"
+                + (" and R0 (e.g. ApproachReference)" if self.task == "pose" else "")
+                + f", got {reference!r}"
             )
         if not callable(getattr(model, "unchecked_functions", None)):
             raise TypeError(f"model must have unchecked_functions(), got {model!r}")
@@ -149,8 +174,15 @@ class ForceTrackingController:
         self.lam = self.T if lam is None else float(as_positive("lam", lam))
         self.n_lam = samples_per_period(self.T, self.lam)
         self.eta = float(as_nonnegative("eta", eta))
-        self.fd_value = float(as_nonnegative("fd", fd))
-        self.contact_threshold = float(as_positive("contact_threshold", contact_threshold))
+        if callable(fd):
+            if not callable(getattr(fd, "reset", None)):
+                raise TypeError(f"fd must be a float or a profile with reset(), got {fd!r}")
+            self.fd_profile = fd
+            self.fd_value = None
+        else:
+            self.fd_profile = None
+            self.fd_value = float(as_nonnegative("fd", fd))
+        self.contact_threshold = float(as_nonnegative("contact_threshold", contact_threshold))
         self.damping = float(as_nonnegative("damping", damping))
         self.null_damping = float(as_nonnegative("null_damping", null_damping))
         self.update = update
@@ -162,15 +194,19 @@ class ForceTrackingController:
         if n is None:
             n = len(model.qlim)
         self.n = int(n)
-        if self.n < 6:
+        if self.n < rows:
             raise ValueError(
-                f"model must have at least 6 joints for 6-axis task-space control, got {self.n}"
+                f"model must have at least {rows} joints for {self.task} task-space control, "
+                f"got {self.n}"
             )
+        self.rows = rows
         self._terms, self._kin = model.unchecked_functions()
-        self._Rd = tuple(float(v) for v in np.ravel(reference.R0))
+        self._Rd = tuple(float(v) for v in np.ravel(reference.R0)) if rows == 6 else None
         self._m = tuple(float(v) for v in impedance.m)
         self._b = tuple(float(v) for v in impedance.b)
         self._k = tuple(float(v) for v in impedance.k)
+        #: K in contact (the position task's ``k_contact``; the pose task keeps K)
+        self._kc = tuple(float(v) for v in getattr(impedance, "k_contact", impedance.k))
         n0, n1, n2 = self.direction
         #: target damping along n, the b of (17)
         self.b_force = n0 * n0 * self._b[0] + n1 * n1 * self._b[1] + n2 * n2 * self._b[2]
@@ -178,8 +214,10 @@ class ForceTrackingController:
 
     def __repr__(self) -> str:
         return (
-            f"ForceTrackingController(n={self.n}, direction={list(self.direction)}, "
-            f"fd={self.fd_value:g}, T={self.T:g}, lam={self.lam:g}, eta={self.eta:g}, "
+            f"ForceTrackingController(n={self.n}, task={self.task!r}, "
+            f"direction={list(self.direction)}, "
+            f"fd={self.fd_profile if self.fd_value is None else format(self.fd_value, 'g')}, "
+            f"T={self.T:g}, lam={self.lam:g}, eta={self.eta:g}, "
             f"update={self.update!r}, inner={self.inner!r})"
         )
 
@@ -208,10 +246,12 @@ class ForceTrackingController:
         self._err_prev = 0.0
         self._tau_prev = tau0
         self._qd_prev = qd0
+        if self.fd_profile is not None:
+            self.fd_profile.reset()
         self.fd = 0.0
         self.f = 0.0
         self.contact = False
-        self.X = (0.0, 0.0, 0.0)
+        self.X = self.Xd = (0.0, 0.0, 0.0)
         self.eo = (0.0, 0.0, 0.0)
 
     def step(
@@ -239,15 +279,18 @@ class ForceTrackingController:
         FloatingPointError
             For a torque that is not finite.
         """
-        n = self.n
+        n, rows = self.n, self.rows
         D, h = self._terms(q, qd)
         p, R, J, jdqd = self._kin(q, qd)
         qd_a = [float(v) for v in qd]
-        vel = matvec(J, qd_a, 6)
+        vel = matvec(J, qd_a, rows)
         n0, n1, n2 = self.direction
         f = n0 * float(F[0]) + n1 * float(F[1]) + n2 * float(F[2])
         contact = f > self.contact_threshold
-        fd = self.fd_value
+        if self.fd_profile is None:
+            fd = self.fd_value
+        else:
+            fd = float(self.fd_profile(t, n0 * p[0] + n1 * p[1] + n2 * p[2], contact))
         if self.k % self.n_lam == 0:
             if self.update == "literal":
                 # Eq. (17): Omega(t) = Omega(t - lam) + eta (fd - fe)(t - lam) / b
@@ -256,7 +299,7 @@ class ForceTrackingController:
                 self._err_prev = fd - f
             elif self.eta > 0.0 and contact:  # "immediate": the error of this sample
                 self.omega = adaptive_update(self.omega, fd - f, self.eta, self.b_force)
-        eo = orientation_error(self._Rd, R)
+        eo = orientation_error(self._Rd, R) if rows == 6 else self.eo
         V = impedance_command(
             p,
             vel,
@@ -264,14 +307,14 @@ class ForceTrackingController:
             self.reference.floats(t),
             self._m,
             self._b,
-            self._k,
+            self._kc if contact else self._k,
             self.direction,
             fd,
             f,
             self.omega,
             contact,
         )
-        a = [V[i] - jdqd[i] for i in range(6)]
+        a = [V[i] - jdqd[i] for i in range(rows)]
         try:
             u = resolve_acceleration(J, a, qd_a, n, self.damping, self.null_damping)
         except ZeroDivisionError as exc:
@@ -285,6 +328,7 @@ class ForceTrackingController:
         self.k += 1
         self.fd, self.f, self.contact = fd, f, contact
         self.X = tuple(p)
+        self.Xd = tuple(vel[:3])
         self.eo = tuple(eo)
         if not math.isfinite(math.fsum(tau)):
             raise FloatingPointError(f"controller torque is not finite at t = {t:.4f} s")

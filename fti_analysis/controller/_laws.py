@@ -24,7 +24,7 @@ from collections.abc import Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._smalllinalg import cho_solve, cholesky, matvec, solve
+from .._smalllinalg import cho_solve, cholesky, matvec, solve, solve3
 from .._validation import as_finite
 
 __all__ = [
@@ -144,20 +144,22 @@ def impedance_command(
       ``u' = n . X'`` into the environment and ``m_f = n^T M n``, ``b_f = n^T B n``,
       ``V_n = (fd - f + b_f (-u' + Omega)) / m_f``, and
       ``V = (I - n n^T) V_pos + n V_n``.
-    * Rotation: ``alpha = (K_o e_o - B_o w) / M_o`` (hold the reference orientation).
+    * Rotation: ``alpha = (K_o e_o - B_o w) / M_o`` (hold the reference orientation);
+      with 3-entry ``m, b, k`` (the position task) there is no rotation and V has 3
+      entries.
 
     Parameters
     ----------
     p : sequence of 3 float
         TCP position (m).
-    vel : sequence of 6 float
-        TCP twist ``J q'`` (m/s, rad/s).
+    vel : sequence of 6 (or 3) float
+        TCP twist ``J q'`` (m/s, rad/s); its translation for the position task.
     eo : sequence of 3 float
-        Orientation error (:func:`orientation_error`).
+        Orientation error (:func:`orientation_error`); unused for the position task.
     ref : tuple
         ``(Xr, Xr', Xr'')``, three 3-sequences (m, m/s, m/s^2).
-    m, b, k : sequence of 6 float
-        Diagonals of M, B, K (x, y, z, rx, ry, rz).
+    m, b, k : sequence of 6 (or 3) float
+        Diagonals of M, B, K (x, y, z, rx, ry, rz), or (x, y, z) for the position task.
     direction : sequence of 3 float
         Unit force direction ``n`` (base frame): the robot presses along ``+n``.
     fd, f : float
@@ -169,7 +171,7 @@ def impedance_command(
 
     Returns
     -------
-    list of 6 float
+    list of 6 (or 3) float
 
     Examples
     --------
@@ -181,7 +183,7 @@ def impedance_command(
     -0.2
     """
     Xr, Xrd, Xrdd = ref
-    V = [0.0] * 6
+    V = [0.0] * len(m)
     for i in range(3):
         V[i] = Xrdd[i] + (b[i] * (Xrd[i] - vel[i]) + k[i] * (Xr[i] - p[i])) / m[i]
     n0, n1, n2 = direction
@@ -198,8 +200,9 @@ def impedance_command(
         V[0] += fd * n0 / m[0]
         V[1] += fd * n1 / m[1]
         V[2] += fd * n2 / m[2]
-    for i in range(3):
-        V[3 + i] = (k[3 + i] * eo[i] - b[3 + i] * vel[3 + i]) / m[3 + i]
+    if len(m) == 6:
+        for i in range(3):
+            V[3 + i] = (k[3 + i] * eo[i] - b[3 + i] * vel[3 + i]) / m[3 + i]
     return V
 
 
@@ -241,10 +244,11 @@ def resolve_acceleration(
     damping: float = 0.0,
     null_damping: float = 0.0,
 ) -> list[float]:
-    """Joint acceleration ``u`` with ``J u = a`` (6 task rows, n joints).
+    """Joint acceleration ``u`` with ``J u = a`` (``r = len(a)`` task rows, n joints).
 
-    * ``n == 6``: ``u = J^{-1} a`` by Gaussian elimination with partial pivoting;
-    * ``n > 6``: ``u = J^# (a - J z) + z = J^# a + (I - J^# J) z`` with the damped
+    * ``n == r``: ``u = J^{-1} a``, by Gaussian elimination with partial pivoting
+      (r = 6) or the adjugate (r = 3, :func:`~fti_analysis._smalllinalg.solve3`);
+    * ``n > r``: ``u = J^# (a - J z) + z = J^# a + (I - J^# J) z`` with the damped
       least-squares inverse ``J^# = J^T (J J^T + damping^2 I)^{-1}`` (the
       pseudo-inverse for ``damping = 0``) and the null-space choice ``z = -null_damping
       q'``: joint damping of the self-motion (``null_damping = 0``: zero null-space
@@ -252,18 +256,18 @@ def resolve_acceleration(
 
     Parameters
     ----------
-    J : sequence of 6 n float
-        Geometric Jacobian, row-major.
-    a : sequence of 6 float
-        Task acceleration ``V - J' q'``.
+    J : sequence of r n float (or more rows)
+        Geometric Jacobian, row-major; its first r rows are used.
+    a : sequence of r float
+        Task acceleration ``V - J' q'`` (r = 6 for the pose, 3 for the position).
     qd : sequence of n float
         Joint velocities (rad/s).
     n : int
-        Number of joints, >= 6.
+        Number of joints, >= r.
     damping : float
-        Damping of the least-squares inverse (n > 6), >= 0.
+        Damping of the least-squares inverse (n > r), >= 0.
     null_damping : float
-        Joint damping of the null space (1/s), >= 0 (n > 6).
+        Joint damping of the null space (1/s), >= 0 (n > r).
 
     Returns
     -------
@@ -272,7 +276,7 @@ def resolve_acceleration(
     Raises
     ------
     ZeroDivisionError
-        A singular Jacobian (n = 6) or a singular ``J J^T`` (n > 6, ``damping = 0``).
+        A singular Jacobian (n = r) or a singular ``J J^T`` (n > r, ``damping = 0``).
 
     Examples
     --------
@@ -281,28 +285,31 @@ def resolve_acceleration(
     >>> [round(v, 6) for v in matvec(J, u, 6)]
     [1.0, 1.0, 1.0, 1.0, 1.0, 1.0]
     """
-    if n == 6:
-        return solve(J, a, 6)
+    r = len(a)
+    if n == r:
+        if r == 3:
+            return list(solve3(J[:9], a))
+        return solve(J, a, r)
     z = [-null_damping * v for v in qd]
-    Jz = matvec(J, z, 6)
-    r = [a[i] - Jz[i] for i in range(6)]
-    A = [0.0] * 36
+    Jz = matvec(J, z, r)
+    res = [a[i] - Jz[i] for i in range(r)]
+    A = [0.0] * (r * r)
     d2 = damping * damping
-    for i in range(6):
+    for i in range(r):
         ri = i * n
-        for j in range(i, 6):
+        for j in range(i, r):
             rj = j * n
             s = 0.0
             for c in range(n):
                 s += J[ri + c] * J[rj + c]
-            A[i * 6 + j] = A[j * 6 + i] = s
-        A[i * 6 + i] += d2
+            A[i * r + j] = A[j * r + i] = s
+        A[i * r + i] += d2
     try:
-        y = cho_solve(cholesky(A, 6), r, 6)
+        y = cho_solve(cholesky(A, r), res, r)
     except ValueError as exc:
         raise ZeroDivisionError(f"singular J J^T ({exc})") from exc
     u = list(z)
-    for i in range(6):
+    for i in range(r):
         ri, yi = i * n, y[i]
         for c in range(n):
             u[c] += J[ri + c] * yi

@@ -2,9 +2,10 @@
 
 A reference is any object with ``floats(t) -> ((x, y, z), (x', y', z'), (x'', y'', z''))``
 (plain float tuples, base frame) and ``R0``, the reference orientation as 9 floats
-row-major.  :class:`ApproachReference` approaches along the force direction and holds;
-:class:`TraverseReference` approaches along z and then traverses along x (the task of
-Sec. VIII).
+row-major (the pose task only).  :class:`ApproachReference` approaches along the force
+direction and holds; :class:`TraverseReference` approaches along z and then traverses
+along x (the task of Sec. VIII); :class:`TravelReference` holds x_e' along x and
+travels along z (the position task of Sec. VII).
 """
 
 from __future__ import annotations
@@ -18,7 +19,7 @@ from numpy.typing import ArrayLike
 from .._validation import as_finite, as_nonnegative, as_positive
 from ._laws import check_direction
 
-__all__ = ["minimum_jerk", "ApproachReference", "TraverseReference"]
+__all__ = ["minimum_jerk", "ApproachReference", "TraverseReference", "TravelReference"]
 
 
 def minimum_jerk(s: float) -> tuple[float, float, float]:
@@ -230,3 +231,50 @@ class TraverseReference:
     def t_end(self) -> float:
         """End of the traverse (s)."""
         return self.t_move + self.duration
+
+
+@dataclass(frozen=True)
+class TravelReference:
+    """Reference trajectory: x_e' along x, fixed y, travel along z after ``t_start``.
+
+    z ramps at constant speed ``v`` after a parabolic blend of ``t_blend`` seconds
+    (so that the reference acceleration stays bounded).
+
+    Examples
+    --------
+    >>> ref = TravelReference(xe_est=0.53, y=0.1, z0=0.0, v=0.05, t_start=1.0, t_blend=0.2)
+    >>> [round(float(c), 4) for c in ref(2.0)[0]]
+    [0.53, 0.1, 0.045]
+    """
+
+    xe_est: float
+    y: float
+    z0: float
+    v: float = 0.0
+    t_start: float = 0.0
+    t_blend: float = 0.2
+
+    def __post_init__(self) -> None:
+        for name in ("xe_est", "y", "z0", "v", "t_start"):
+            object.__setattr__(self, name, float(as_finite(name, getattr(self, name))))
+        object.__setattr__(self, "t_blend", float(as_positive("t_blend", self.t_blend)))
+
+    def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+        Xr, Xrd, Xrdd = self.floats(t)
+        return np.array(Xr), np.array(Xrd), np.array(Xrdd)
+
+    def floats(self, t: float) -> tuple[tuple, tuple, tuple]:
+        """Like calling the reference, as tuples of floats (for the controller's hot loop)."""
+        s = t - self.t_start
+        if s <= 0.0:
+            z, zd, zdd = self.z0, 0.0, 0.0
+        elif s < self.t_blend:
+            z = self.z0 + 0.5 * self.v * s * s / self.t_blend
+            zd, zdd = self.v * s / self.t_blend, self.v / self.t_blend
+        else:
+            z, zd, zdd = self.z0 + self.v * (s - 0.5 * self.t_blend), self.v, 0.0
+        return (self.xe_est, self.y, z), (0.0, 0.0, zd), (0.0, 0.0, zdd)
+
+    def z_at(self, t: float) -> float:
+        """Reference travel coordinate z(t) (m)."""
+        return float(self(t)[0][2])

@@ -9,13 +9,17 @@ The public names live here; the implementation is in private modules
   environment (:mod:`fti_analysis.env`) and a sensor
   (:class:`fti_analysis.sensor.ForceSensor`, or ideal);
 * :class:`SimulationResult`: named signals, the divergence report, ``to_dict()``,
-  ``to_pandas()``, ``plot()``; :func:`force_metrics`;
+  ``to_pandas()``, ``plot()``; :class:`SimulationDiverged`; the metrics
+  :func:`force_metrics` (settling in a fraction of f_d, the final window) and
+  :func:`window_metrics` (errors in newtons over named windows, Sec. VII's);
 * :class:`Plant`, :func:`coulomb_torque`, :func:`plant_friction`: the plant's
   right-hand side and its friction.
 
-It replaced the six-axis simulator of Sec. VIII (same operations in the same order,
-bit for bit on both 20-s experiments): :func:`fti_analysis.experiments.run_experiment`
-is this simulator with :class:`fti_analysis.controller.ForceTrackingController`.
+It replaced both simulators the package had, with the same operations in the same
+order: the six-axis one of Sec. VIII (bit for bit on both 20-s experiments) and the
+three-link one of Sec. VII (bit for bit on every scenario):
+:func:`fti_analysis.experiments.run_experiment` and :func:`fti_analysis.scenarios.run`
+are this simulator with :class:`fti_analysis.controller.ForceTrackingController`.
 
 Examples
 --------
@@ -25,13 +29,15 @@ Examples
 """
 
 from ._plant import Plant, coulomb_torque, plant_friction
-from ._result import SimulationResult, force_metrics
+from ._result import SimulationDiverged, SimulationResult, force_metrics, window_metrics
 from ._simulate import F_MAX, QD_MAX, simulate
 
 __all__ = [
     "simulate",
     "SimulationResult",
+    "SimulationDiverged",
     "force_metrics",
+    "window_metrics",
     "Plant",
     "coulomb_torque",
     "plant_friction",

@@ -4,13 +4,20 @@
 integrated over one control period (torque held) by classical Runge-Kutta with
 ``n_sub`` substeps, with Coulomb friction (:class:`fti_analysis.robot.JointFriction`) and a
 time argument for the environment.
+
+The linear algebra is plain floats in a fixed order (:mod:`fti_analysis._smalllinalg`):
+Cholesky for ``n != 3``; for the three-joint arm of Sec. VII the closed forms (the
+adjugate inverse and Cramer's rule), which its runs have always used, so that they
+reproduce bit for bit.
 """
 
 from __future__ import annotations
 
+from functools import partial
+
 import numpy as np
 
-from .._smalllinalg import cho_inverse, cho_solve, cholesky, matvec, solve
+from .._smalllinalg import cho_inverse, cho_solve, cholesky, inv3, matvec, solve, solve_closed
 
 __all__ = ["plant_friction", "coulomb_torque", "Plant"]
 
@@ -19,8 +26,8 @@ def plant_friction(plant: object, n: int) -> tuple[tuple, tuple, tuple]:
     """``(coulomb_pos, coulomb_neg, viscous)`` of a plant, n floats each.
 
     Read from ``plant.joint_friction`` (a :class:`~fti_analysis.robot.SerialArm`), else
-    from ``plant.coulomb`` and ``plant.viscous`` (
-    symmetric), else zero.
+    from ``plant.coulomb`` and ``plant.viscous`` (symmetric; a scalar applies to every
+    joint), else zero.
 
     Parameters
     ----------
@@ -46,8 +53,9 @@ def plant_friction(plant: object, n: int) -> tuple[tuple, tuple, tuple]:
         cn = tuple(float(f.coulomb_neg) for f in jf)
         v = tuple(float(f.viscous) for f in jf)
     elif hasattr(plant, "coulomb") and hasattr(plant, "viscous"):
-        cp = cn = tuple(float(c) for c in np.ravel(plant.coulomb))
-        v = tuple(float(c) for c in np.ravel(plant.viscous))
+        # one value per joint, or one for all (the Sec. VII arm's tau_f = 5 sgn(q') + 8 q')
+        cp = cn = tuple(float(c) for c in np.broadcast_to(np.ravel(plant.coulomb), (n,)))
+        v = tuple(float(c) for c in np.broadcast_to(np.ravel(plant.viscous), (n,)))
     else:
         cp = cn = v = (0.0,) * n
     if not len(cp) == len(cn) == len(v) == n:
@@ -55,16 +63,18 @@ def plant_friction(plant: object, n: int) -> tuple[tuple, tuple, tuple]:
     return cp, cn, v
 
 
-def coulomb_torque(A: list, r: list, qd: list, cp: tuple, cn: tuple, hs: float) -> list:
+def coulomb_torque(
+    A: list, r: list, qd: list, cp: tuple, cn: tuple, hs: float, solver=solve
+) -> list:
     """Coulomb torque for one substep: slip where moving, stick where a joint stops.
 
     ``A`` is D^{-1} (row-major), ``r`` the torque balance without Coulomb friction, so
     that ``q'' = A (r - f)``.  A moving joint slips with ``+cp`` (``q' > 0``) or ``-cn``
     (``q' < 0``); a joint at rest or reversing within the substep is in the sticking set
     ``S``, whose torques are chosen so that those joints stop at the substep end, and
-    clipped to ``[-cn, cp]`` (those that need more slip).  The generalisation of
-    ``fti_analysis.simulate6._coulomb`` to asymmetric friction (equal operations when
-    ``cp == cn``).
+    clipped to ``[-cn, cp]`` (those that need more slip).  Asymmetric friction is
+    allowed; with ``cp == cn`` the operations are those of the symmetric solvers the
+    Sec. VII and Sec. VIII simulators had before they became this one.
 
     Parameters
     ----------
@@ -78,6 +88,10 @@ def coulomb_torque(A: list, r: list, qd: list, cp: tuple, cn: tuple, hs: float) 
         Coulomb levels for positive and negative motion (>= 0).
     hs : float
         Substep (s).
+    solver : callable
+        ``solver(M, b, k)`` for the sticking subsystem (row-major k x k):
+        :func:`~fti_analysis._smalllinalg.solve` (default) or, for n <= 3,
+        :func:`~fti_analysis._smalllinalg.solve_closed`.
 
     Returns
     -------
@@ -104,7 +118,7 @@ def coulomb_torque(A: list, r: list, qd: list, cp: tuple, cn: tuple, hs: float) 
         N = [j for j in range(n) if j not in S]
         rhs = [Ar[i] + qd[i] / hs - sum(A[i * n + j] * f[j] for j in N) for i in S]
         ns = len(S)
-        fS = solve([A[i * n + j] for i in S for j in S], rhs, ns)
+        fS = solver([A[i * n + j] for i in S for j in S], rhs, ns)
         over = [k for k in range(ns) if fS[k] > cp[S[k]] or fS[k] < -cn[S[k]]]
         if not over:
             for k, i in enumerate(S):
@@ -135,18 +149,40 @@ class Plant:
         self.n = n
         self.cp, self.cn, self.v = plant_friction(plant, n)
         self.has_coulomb = any(c != 0.0 for c in self.cp + self.cn)
+        # an environment whose force ignores the TCP velocity says so (``velocity =
+        # False`` on its fast closure): the velocity is then not computed
+        self.needs_velocity = bool(getattr(force, "velocity", True))
+        if n == 3:  # closed-form 3 x 3 algebra (see the module's notes)
+            self._factor = inv3
+            self._inverse = _same
+            self._accel = _matvec3
+            self._sub = solve_closed
+        else:
+            self._factor = partial(cholesky, n=n)
+            self._inverse = partial(cho_inverse, n=n)
+            self._accel = partial(cho_solve, n=n)
+            self._sub = solve
 
     def _tip(self, q, qd):
-        """TCP position, velocity and the Jacobian (floats)."""
+        """TCP position, velocity (None if the environment ignores it), the Jacobian."""
         p, _, J, _ = self.kin(q, qd)
+        if not self.needs_velocity:
+            return p, None, J
         n = self.n
-        v = tuple(sum(J[n * i + j] * qd[j] for j in range(n)) for i in range(3))
+        v = []
+        for i in range(3):
+            r = n * i
+            s = 0.0
+            for j in range(n):
+                s += J[r + j] * qd[j]
+            v.append(s)
         return p, v, J
 
-    def force(self, t: float, q, qd) -> tuple[np.ndarray, np.ndarray]:
+    def force(self, t: float, q, qd) -> tuple[tuple, tuple]:
         """(F, p): the force the TCP exerts on the environment, and the TCP position."""
-        p, v, _ = self._tip(list(q), list(qd))
-        return np.array(self.contact(t, p, v)), np.array(p)
+        p, v, _ = self._tip(q, qd)
+        F = self.contact(t, p, v)
+        return (float(F[0]), float(F[1]), float(F[2])), tuple(p)
 
     def balance(self, t: float, q: list, qd: list, tau: list):
         """(D, r, F): D q'' = r - f_coulomb, r = tau - h - v q' - J_v^T F (floats)."""
@@ -160,37 +196,54 @@ class Plant:
         return D, r, F
 
     def period(self, t, q, qd, tau, T, n_sub, sensor):
-        """One control period from ``t`` with the torque held: RK4, ``n_sub`` substeps."""
+        """One control period from ``t`` with the torque held: RK4, ``n_sub`` substeps.
+
+        ``q``, ``qd``, ``tau``: sequences of n floats; returns ``(q, qd)`` as lists.
+        """
         n = self.n
         hs = T / n_sub
         h2, h6 = 0.5 * hs, hs / 6.0
         q, qd, tau = [float(v) for v in q], [float(v) for v in qd], [float(v) for v in tau]
         R = range(n)
+        factor, accel, balance = self._factor, self._accel, self.balance
         for s in range(n_sub):
             ts = t + s * hs
-            D, r, F1 = self.balance(ts, q, qd, tau)
-            L = cholesky(D, n)
+            D, r, F1 = balance(ts, q, qd, tau)
+            L = factor(D)
             if self.has_coulomb:
-                f = coulomb_torque(cho_inverse(L, n), r, qd, self.cp, self.cn, hs)
+                f = coulomb_torque(self._inverse(L), r, qd, self.cp, self.cn, hs, self._sub)
             else:
                 f = [0.0] * n
-            a1 = cho_solve(L, [r[j] - f[j] for j in R], n)
+            a1 = accel(L, [r[j] - f[j] for j in R])
             v1 = qd
             q2 = [q[j] + h2 * v1[j] for j in R]
             v2 = [qd[j] + h2 * a1[j] for j in R]
-            D, r, F2 = self.balance(ts + h2, q2, v2, tau)
-            a2 = cho_solve(cholesky(D, n), [r[j] - f[j] for j in R], n)
+            D, r, F2 = balance(ts + h2, q2, v2, tau)
+            a2 = accel(factor(D), [r[j] - f[j] for j in R])
             q3 = [q[j] + h2 * v2[j] for j in R]
             v3 = [qd[j] + h2 * a2[j] for j in R]
-            D, r, F3 = self.balance(ts + h2, q3, v3, tau)
-            a3 = cho_solve(cholesky(D, n), [r[j] - f[j] for j in R], n)
+            D, r, F3 = balance(ts + h2, q3, v3, tau)
+            a3 = accel(factor(D), [r[j] - f[j] for j in R])
             q4 = [q[j] + hs * v3[j] for j in R]
             v4 = [qd[j] + hs * a3[j] for j in R]
-            D, r, F4 = self.balance(ts + hs, q4, v4, tau)
-            a4 = cho_solve(cholesky(D, n), [r[j] - f[j] for j in R], n)
+            D, r, F4 = balance(ts + hs, q4, v4, tau)
+            a4 = accel(factor(D), [r[j] - f[j] for j in R])
             q = [q[j] + h6 * (v1[j] + 2.0 * v2[j] + 2.0 * v3[j] + v4[j]) for j in R]
             qd = [qd[j] + h6 * (a1[j] + 2.0 * a2[j] + 2.0 * a3[j] + a4[j]) for j in R]
-            Fm = tuple((F1[i] + 2.0 * F2[i] + 2.0 * F3[i] + F4[i]) / 6.0 for i in range(3))
             if sensor is not None:
+                Fm = tuple((F1[i] + 2.0 * F2[i] + 2.0 * F3[i] + F4[i]) / 6.0 for i in range(3))
                 sensor.advance(Fm, hs)
-        return np.array(q), np.array(qd)
+        return q, qd
+
+
+def _same(A):
+    return A
+
+
+def _matvec3(A, w):
+    w0, w1, w2 = w
+    return [
+        A[0] * w0 + A[1] * w1 + A[2] * w2,
+        A[3] * w0 + A[4] * w1 + A[5] * w2,
+        A[6] * w0 + A[7] * w1 + A[8] * w2,
+    ]

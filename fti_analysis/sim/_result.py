@@ -15,7 +15,16 @@ import numpy as np
 
 from .._validation import as_positive
 
-__all__ = ["SimulationResult", "force_metrics"]
+__all__ = ["SimulationResult", "SimulationDiverged", "force_metrics", "window_metrics"]
+
+
+class SimulationDiverged(RuntimeError):
+    """Raised by :func:`simulate` with ``raise_on_divergence=True`` when a run diverges."""
+
+    def __init__(self, t: float, reason: str) -> None:
+        super().__init__(f"simulation diverged at t = {t:.4f} s: {reason}")
+        self.t = t
+        self.reason = reason
 
 
 @dataclass(frozen=True)
@@ -281,4 +290,81 @@ def force_metrics(
         out["settling_time"] = float(t[outside[-1] + 1]) - tc
     c = result.contact[i0:].astype(int)
     out["contact_losses"] = float(np.sum(np.diff(c) < 0))
+    return out
+
+
+def window_metrics(
+    res: Any,
+    settle: float = 0.5,
+    band: float = 2.0,
+    windows: dict[str, tuple[float, float]] | None = None,
+) -> dict[str, float]:
+    """Force-tracking metrics of a run along one force axis, with named time windows.
+
+    The metrics of the Sec. VII simulations (:func:`fti_analysis.scenarios.run`):
+    where :func:`force_metrics` reports the settling in a fraction of f_d and the
+    final window, these report the error ``fd - fe`` in newtons over windows the
+    caller names (the flat part, the flanks of a crack or burr, the last 2 s).
+
+    Parameters
+    ----------
+    res
+        A result with the arrays ``t``, ``fd``, ``fe`` (the pressing force), ``contact``
+        and ``diverged``/``t_diverged``, e.g. :class:`fti_analysis.scenarios.ScenarioResult`.
+    settle : float
+        Time after first contact after which the error counts as steady (s).
+    band : float
+        Error band (N) for the settling time.
+    windows : dict, optional
+        Named time windows ``(t0, t1)``; for each, ``max_dev_<name>`` (largest
+        ``|fd - fe|``), ``mean_err_<name>`` (mean of ``fd - fe``), ``osc_<name>``
+        (half the peak-to-peak of the error) and ``rms_<name>`` are reported.
+
+    Returns
+    -------
+    dict
+        ``t_contact`` (first contact, s), ``overshoot`` (peak ``fe - fd`` in the
+        first 0.5 s of contact, N), ``settling_time`` (time after contact until the
+        error stays within ``band``, s), ``rms_error`` (RMS of ``fd - fe`` from
+        ``t_contact + settle`` on, N), ``max_error`` (largest ``|fd - fe|`` there),
+        ``contact_losses`` (how often contact was lost after first contact), plus the
+        window metrics.  NaN where undefined (no contact).
+    """
+    out: dict[str, float] = {}
+    t, err = res.t, res.fd - res.fe
+    idx = np.nonzero(res.contact)[0]
+    if idx.size == 0:
+        out.update(
+            t_contact=math.nan,
+            overshoot=math.nan,
+            settling_time=math.nan,
+            rms_error=math.nan,
+            max_error=math.nan,
+            contact_losses=math.nan,
+        )
+    else:
+        tc = float(t[idx[0]])
+        out["t_contact"] = tc
+        w = (t >= tc) & (t < tc + 0.5)
+        out["overshoot"] = float(np.max(res.fe[w] - res.fd[w]))
+        outside = np.nonzero((t >= tc) & (np.abs(err) > band))[0]
+        out["settling_time"] = float(t[outside[-1]] - tc) if outside.size else 0.0
+        s = t >= tc + settle
+        out["rms_error"] = float(np.sqrt(np.mean(err[s] ** 2))) if s.any() else math.nan
+        out["max_error"] = float(np.max(np.abs(err[s]))) if s.any() else math.nan
+        c = res.contact[idx[0] :].astype(int)
+        out["contact_losses"] = float(np.sum(np.diff(c) < 0))
+    for name, (t0, t1) in (windows or {}).items():
+        w = (t >= t0) & (t < t1)
+        if not w.any():
+            for key in ("max_dev", "mean_err", "osc", "rms"):
+                out[f"{key}_{name}"] = math.nan
+            continue
+        e = err[w]
+        out[f"max_dev_{name}"] = float(np.max(np.abs(e)))
+        out[f"mean_err_{name}"] = float(np.mean(e))
+        out[f"osc_{name}"] = float(0.5 * (np.max(e) - np.min(e)))
+        out[f"rms_{name}"] = float(np.sqrt(np.mean(e**2)))
+    if res.diverged:
+        out["t_diverged"] = float(res.t_diverged)
     return out

@@ -18,14 +18,15 @@ sample and the result says when and why.
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 from numpy.typing import ArrayLike
 
 from .._validation import as_callback, as_count, as_finite, as_positive
 from ..env import fast_force
-from ..simulate import SimulationDiverged
 from ._plant import Plant
-from ._result import SimulationResult
+from ._result import SimulationDiverged, SimulationResult
 
 __all__ = ["simulate", "QD_MAX", "F_MAX"]
 
@@ -102,7 +103,7 @@ def simulate(
     qd_max, f_max : float
         Divergence bounds on ``max |q'|`` (rad/s) and ``|F|`` (N), > 0.
     raise_on_divergence : bool
-        Raise :class:`~fti_analysis.simulate.SimulationDiverged` instead of returning
+        Raise :class:`~fti_analysis.sim.SimulationDiverged` instead of returning
         the part that ran.
     progress : callable, optional
         Called as ``progress(t, duration)`` after every control period (for a
@@ -182,31 +183,34 @@ def simulate(
     direction = tuple(float(v) for v in getattr(controller, "direction", (0.0, 0.0, -1.0)))
     steps = int(round(duration / T)) + 1
     rhs = Plant(plant, force, n)
+    q, qd = q.tolist(), [0.0] * n
+    lo, hi = qlim[:, 0].tolist(), qlim[:, 1].tolist()
     F0, _ = rhs.force(0.0, q, qd)
-    state = None if sensor is None else sensor.start(tuple(F0.tolist()), T)
+    state = None if sensor is None else sensor.start(F0, T)
     controller.reset(tau0, qd)
     rec: list[tuple] = []
     extra: list[tuple] = []
     reason = None
     t_div = None
+    isfinite = math.isfinite
     for k in range(steps):
         t = k * T
         F, p = rhs.force(t, q, qd)
-        Fm = tuple(F.tolist()) if state is None else state.read()
-        if not (np.all(np.isfinite(q)) and np.all(np.isfinite(qd))):
+        Fm = F if state is None else state.read()
+        if not (all(map(isfinite, q)) and all(map(isfinite, qd))):
             reason = "state is not finite (NaN or infinity)"
-        elif np.max(np.abs(qd)) > qd_max:
-            reason = f"joint speed {np.max(np.abs(qd)):.3g} rad/s exceeds {qd_max:g} rad/s"
-        elif np.linalg.norm(F) > f_max:
-            reason = f"contact force {np.linalg.norm(F):.4g} N exceeds {f_max:g} N"
+        elif max(map(abs, qd)) > qd_max:
+            reason = f"joint speed {max(map(abs, qd)):.3g} rad/s exceeds {qd_max:g} rad/s"
+        elif math.hypot(*F) > f_max:
+            reason = f"contact force {math.hypot(*F):.4g} N exceeds {f_max:g} N"
         else:
-            bad = np.nonzero((q < qlim[:, 0]) | (q > qlim[:, 1]))[0]
-            if bad.size:
-                j = int(bad[0])
-                reason = f"joint {j + 1} left its limits ({q[j]:.4f} rad)"
+            for j in range(n):
+                if not lo[j] <= q[j] <= hi[j]:
+                    reason = f"joint {j + 1} left its limits ({q[j]:.4f} rad)"
+                    break
         if reason is None:
             try:
-                tau = np.array(controller.step(t, q.tolist(), qd.tolist(), Fm))
+                tau = controller.step(t, q, qd, Fm)
             except (np.linalg.LinAlgError, FloatingPointError, ValueError, OverflowError) as exc:
                 reason = f"controller failed: {exc}"
         if reason is not None:
