@@ -4,9 +4,33 @@ Analysis, design and simulation of the controller of S. Jung, T. C. Hsia and
 R. G. Bonitz, "Force Tracking Impedance Control of Robot Manipulators Under
 Unknown Environment", IEEE Trans. Control Systems Technology 12(3), 2004.
 
-Submodules are imported lazily (PEP 562) so that ``import fti_analysis`` stays
-fast; ``fti_analysis.stability`` and the public names listed in ``__all__``
-load their module on first use.
+The public names live in the subpackages and modules, each with its own explicit
+``__all__`` (scikit-learn style): the general machinery
+
+* :mod:`fti_analysis.robot` (any serial arm: DH tables, roboticstoolbox models, URDFs),
+* :mod:`fti_analysis.controller` (the force-tracking controller on n joints),
+* :mod:`fti_analysis.env` (environments), :mod:`fti_analysis.sensor` (force sensors),
+* :mod:`fti_analysis.sim` (one simulator, one result type, the metrics),
+* :mod:`fti_analysis.analysis`, :mod:`fti_analysis.design` (the loop as implemented),
+* :mod:`fti_analysis.explore` (the JupyterLab explorer);
+
+the paper's mathematics (:mod:`~fti_analysis.derivation`, :mod:`~fti_analysis.routh`,
+:mod:`~fti_analysis.errata`, :mod:`~fti_analysis.stability`,
+:mod:`~fti_analysis.closed_loop`); and the paper's catalogue (:mod:`~fti_analysis.puma560`,
+:mod:`~fti_analysis.arm`, :mod:`~fti_analysis.parameters`,
+:mod:`~fti_analysis.environment`, :mod:`~fti_analysis.surfaces`,
+:mod:`~fti_analysis.scenarios`, :mod:`~fti_analysis.experiments`,
+:mod:`~fti_analysis.figures`, :mod:`~fti_analysis.claims`).
+
+Only a few headline names are re-exported here (:data:`HEADLINES`).  Modules and
+headline names are imported on first use (PEP 562), so ``import fti_analysis`` loads
+neither sympy nor python-control.
+
+Examples
+--------
+>>> import fti_analysis
+>>> fti_analysis.SerialArm is fti_analysis.robot.SerialArm
+True
 """
 
 from __future__ import annotations
@@ -16,118 +40,57 @@ from typing import Any
 
 __version__ = "0.1.0"
 
-# Public name -> private or public submodule that defines it.  Each module adds
-# its own lines here (one line per public name) when it lands.
-_PUBLIC: dict[str, str] = {
-    "taylor_eta_bound": "stability",
-    "MODELS": "stability",
-    "BETA_RANGE": "stability",
-    "KAPPA_RANGE": "stability",
-    "QP_BETA_RANGE": "stability",
-    "QP_KAPPA_RANGE": "stability",
-    "ZETA_OSCILLATORY": "stability",
-    "closed_loop_poles": "stability",
-    "spectral_radius": "stability",
-    "exact_eta_bound": "stability",
-    "stability_chart": "stability",
-    "StabilityChart": "stability",
-    "stability_verdict": "stability",
-    "loop_transfer": "stability",
-    "stable_periods": "stability",
-    "StablePeriods": "stability",
-    "quasipolynomial_roots": "stability",
-    "QuasiPolynomialRoots": "stability",
-    "chain_root_estimate": "stability",
-    "DesignPoint": "parameters",
-    "DESIGN_POINTS": "parameters",
-    "EXPERIMENT_POINTS": "parameters",
-    "routh_array": "routh",
-    "routh_conditions": "routh",
-    "routh_count": "routh",
-    "Erratum": "errata",
-    "derivation_steps": "derivation",
-    "DerivedEquation": "derivation",
-    "quasi_polynomial": "derivation",
-    "taylor_polynomial": "derivation",
-    "Arm": "arm",
-    "nominal_arm": "arm",
-    "true_arm": "arm",
-    "nominal_arm6": "puma560",
-    "true_arm6": "puma560",
-    "Wall": "environment",
-    "Environment": "environment",
-    "contact_force": "environment",
-    "ForceTrackingController": "controller",
-    "ImpedanceGains": "parameters",
-    "SimulationResult": "sim",
-    "SimulationDiverged": "sim",
-    "Scenario": "scenarios",
-    "SCENARIOS": "scenarios",
-    "run_scenario": "scenarios",
-    "save_figures": "figures",
-    "evaluate_claims": "claims",
-    "ClosedLoopPoint": "closed_loop",
-    "LoopLinearization": "closed_loop",
-    "closed_loop_eta_bound": "closed_loop",
-    "closed_loop_sweep": "closed_loop",
-    "tdc_eigenvalues": "closed_loop",
-    "loop_verdict": "closed_loop",
-    "FlatSurface": "surfaces",
-    "CurvedSheet": "surfaces",
-    "ForceSensor": "sensor",
-    "SensorState": "sensor",
-    "Impedance6": "parameters",
-    "IMPEDANCE_EXPERIMENT": "parameters",
-    "TraverseReference": "controller",
-    "orientation_error": "controller",
-    "ExperimentResult": "experiments",
-    "experiment_metrics": "experiments",
-    "simulate_experiment": "experiments",
-    "Experiment": "experiments",
-    "EXPERIMENTS": "experiments",
-    "run_experiment": "experiments",
-    "sensitivity": "experiments",
-    "ForceLoop": "design",
-    "Sensor": "design",
-    "SerialArm": "robot",
-    "Explorer": "explore",
-}
-
-# Submodules reachable as attributes, e.g. ``fti_analysis.stability``.
-_SUBMODULES: tuple[str, ...] = (
-    "routh",
-    "derivation",
-    "errata",
-    "arm",
-    "puma560",
-    "cli",
-    "parameters",
-    "stability",
-    "environment",
-    "scenarios",
-    "figures",
-    "claims",
-    "closed_loop",
-    "surfaces",
-    "sensor",
+#: The modules and subpackages reachable as attributes, e.g. ``fti_analysis.sim``.
+MODULES: tuple[str, ...] = (
+    "robot",
     "controller",
     "env",
+    "sensor",
     "sim",
-    "experiments",
-    "design",
-    "robot",
     "analysis",
+    "design",
     "explore",
+    "derivation",
+    "routh",
+    "errata",
+    "stability",
+    "closed_loop",
+    "spread",
+    "puma560",
+    "arm",
+    "parameters",
+    "environment",
+    "surfaces",
+    "scenarios",
+    "experiments",
+    "figures",
+    "claims",
+    "cli",
 )
 
-__all__ = sorted(_PUBLIC) + list(_SUBMODULES)
+#: Headline names: the entry points of the README, each the module's own public name.
+HEADLINES: dict[str, str] = {
+    "SerialArm": "robot",
+    "from_roboticstoolbox": "robot",
+    "from_urdf": "robot",
+    "ForceTrackingController": "controller",
+    "simulate": "sim",
+    "SimulationResult": "sim",
+    "SimulationDiverged": "sim",
+    "ForceLoop": "design",
+    "Sensor": "design",
+    "Explorer": "explore",
+    "taylor_eta_bound": "stability",
+    "exact_eta_bound": "stability",
+}
+
+__all__ = sorted(HEADLINES) + list(MODULES)
 
 
 def __getattr__(name: str) -> Any:
-    if name in _PUBLIC:
-        module = importlib.import_module(f".{_PUBLIC[name]}", __name__)
-        return getattr(module, name)
-    if name in _SUBMODULES:
+    if name in HEADLINES:
+        return getattr(importlib.import_module(f".{HEADLINES[name]}", __name__), name)
+    if name in MODULES:
         return importlib.import_module(f".{name}", __name__)
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 

@@ -72,7 +72,6 @@ __all__ = [
     "scenario",
     "run",
     "stiffness_schedule",
-    "run_scenario",
     "GAP",
     "V_TRAVEL",
     "T_TRAVEL",
@@ -611,7 +610,3 @@ def run(
         )
     res.metrics = window_metrics(res, windows=windows)
     return res
-
-
-#: Alias of :func:`run` for the package namespace (``fti_analysis.run_scenario``).
-run_scenario = run
