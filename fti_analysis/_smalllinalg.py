@@ -18,7 +18,16 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 
-__all__ = ["cholesky", "cho_solve", "cho_inverse", "solve", "matvec", "inv3", "solve3", "solve_closed"]
+__all__ = [
+    "cholesky",
+    "cho_solve",
+    "cho_inverse",
+    "solve",
+    "matvec",
+    "inv3",
+    "solve3",
+    "solve_closed",
+]
 
 
 def cholesky(D: Sequence[float], n: int) -> list[float]:

@@ -22,8 +22,8 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import puma560
-from ._smalllinalg import solve3
 from ._generated import puma560_arm3 as _cached
+from ._smalllinalg import solve3
 from ._validation import as_finite, as_nonnegative, check_joint_limits
 from .puma560 import D4, GRAVITY, LINKS, DHLink
 

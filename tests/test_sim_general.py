@@ -26,8 +26,13 @@ from fti_analysis.env import Environment, SurfaceEnvironment, Wall, fast_force
 from fti_analysis.experiments import experiment_metrics
 from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
 from fti_analysis.sensor import ForceSensor
-from fti_analysis.sim import SimulationResult, coulomb_torque, force_metrics, simulate
-from fti_analysis.sim import SimulationDiverged
+from fti_analysis.sim import (
+    SimulationDiverged,
+    SimulationResult,
+    coulomb_torque,
+    force_metrics,
+    simulate,
+)
 from fti_analysis.surfaces import FlatSurface
 
 

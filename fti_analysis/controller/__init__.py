@@ -1,4 +1,4 @@
-"""The force-tracking controller on any serial arm: the pose task (n >= 6) or the position task (n >= 3).
+"""The force-tracking controller on any serial arm: the pose (n >= 6) or position (n >= 3) task.
 
 The public names live here; the implementation is in private modules
 (:mod:`~fti_analysis.controller._laws`, :mod:`~fti_analysis.controller._reference`,
