@@ -82,7 +82,7 @@ def main() -> None:
     print(f"cold derivation + code generation (incl. sympy import) {cold:6.2f} s (target <= 20 s)")
     imp = subprocess_seconds(
         "import time; t = time.perf_counter(); import fti_analysis; "
-        "fti_analysis.nominal_arm(); print(time.perf_counter() - t)",
+        "fti_analysis.arm.nominal_arm(); print(time.perf_counter() - t)",
         repeat=5,
     )
     print(f"warm import of fti_analysis + nominal_arm()         {imp:6.3f} s (target <= 1 s)")

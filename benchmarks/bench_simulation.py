@@ -6,15 +6,22 @@ Prints (best of N, ``time.perf_counter``):
 * every figure, Figs. 1-13 (18 scenario runs and the plots) -- target <= 60 s;
 * the anchor: roboticstoolbox-python ``fdyn`` on the same three PUMA 560 links
   (Coulomb and viscous friction on, a simple PD hold about the start pose), timed on
-  a short span and given per simulated second, and the ratio to this engine.
+  a short span and given per simulated second, and the ratio to this engine;
+* the previous design side by side: the same scenario with the package of ``OLD`` (a
+  git worktree, in a subprocess; default ``OLD``), best of 5 each.
 
-Run: ``python benchmarks/bench_simulation.py``.
+Run: ``python benchmarks/bench_simulation.py [OLD_COMMIT]``; the output is committed in
+``benchmarks/results/bench_simulation.txt``.
 """
 
 from __future__ import annotations
 
+import os
+import subprocess
+import sys
 import tempfile
 import time
+from pathlib import Path
 
 import matplotlib
 
@@ -49,7 +56,44 @@ def toolbox_seconds_per_simulated_second(span: float = 0.02) -> float:
     return (time.perf_counter() - t0) / span
 
 
+#: The commit before the Sec. VII scenarios moved onto the general controller and simulator.
+OLD = "ccd3638"
+
+_ONE = (
+    "import time; from fti_analysis.scenarios import run; run('fig8'); ts = []\n"
+    "for _ in range(5):\n"
+    "    t = time.perf_counter(); run('fig8'); ts.append(time.perf_counter() - t)\n"
+    "print(min(ts))"
+)
+
+
+def scenario_seconds(tree: Path) -> float:
+    """Best of 5 of ``run("fig8")`` with ``tree``'s package, in a fresh subprocess."""
+    env = dict(os.environ, PYTHONPATH=str(tree))
+    out = subprocess.run([sys.executable, "-c", _ONE], cwd=tree, env=env, check=True,
+                         capture_output=True, text=True)  # fmt: skip
+    return float(out.stdout.split()[-1])
+
+
+def old_against_new(old: str) -> None:
+    root = Path(__file__).resolve().parents[1]
+    with tempfile.TemporaryDirectory() as tmp:
+        wt = Path(tmp) / "old"
+        subprocess.run(["git", "worktree", "add", "-q", "--detach", str(wt), old], cwd=root,
+                       check=True)  # fmt: skip
+        try:
+            t_old, t_new = scenario_seconds(wt), scenario_seconds(root)
+        finally:
+            subprocess.run(["git", "worktree", "remove", "--force", str(wt)], cwd=root,
+                           check=True)  # fmt: skip
+    print(
+        f"fig8, old {old} (own three-link controller and simulator) {t_old:.3f} s, "
+        f"new (general controller + sim) {t_new:.3f} s: ratio new/old {t_new / t_old:.2f}"
+    )
+
+
 def main() -> None:
+    old_against_new(sys.argv[1] if len(sys.argv) > 1 else OLD)
     one = best(lambda: run("fig8"), 1, 3)
     print(
         f"one 6-s scenario (fig8, friction + contact + adaptation): {one:.2f} s "

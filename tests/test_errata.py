@@ -133,7 +133,7 @@ def test_package_level_errata_is_callable_module_and_function():
 
     assert fti_analysis.errata() == errata()
     assert fti_analysis.errata.errata() == errata()
-    assert fti_analysis.Erratum is Erratum
+    assert fti_analysis.errata.Erratum is Erratum
 
 
 def test_printed_22_fails_the_induction_step_that_the_derived_form_passes():

@@ -503,9 +503,15 @@ def test_readme_main_job_time_is_the_committed_benchmark_output():
     ratio = re.search(r"ratio new / old: ([0-9.]+)", out)[1]
     flat = " ".join(README.split())
     assert f"(about {new:.0f} s on this project's 2-core machine," in flat
-    assert f"new / old {ratio}, within the run-to-run spread" in flat
     assert "same files written (17): True" in out
-    # "within the run-to-run spread": the new best lies inside the old runs' range
     runs = {k: [float(v) for v in re.search(rf"{k} \w+:.*runs: ([0-9., ]+)\)", out)[1].split(",")]
             for k in ("old", "new")}  # fmt: skip
-    assert min(runs["old"]) <= min(runs["new"]) <= max(runs["old"])
+    # the README's verdict is the one the runs give (the benchmark's own rule): "slower" if
+    # the new best is above the old best by more than the 3 % allowed for timing noise,
+    # else "within the run-to-run spread" (the new best inside the old runs' range)
+    if min(runs["new"]) > 1.03 * min(runs["old"]):
+        assert "MISSED" in out
+        assert f"new / old {ratio}, slower than the old runs' best" in flat
+    else:
+        assert min(runs["old"]) <= min(runs["new"]) <= max(runs["old"])
+        assert f"new / old {ratio}, within the run-to-run spread" in flat
