@@ -56,11 +56,8 @@ from numpy.typing import ArrayLike
 if TYPE_CHECKING:
     from .arm import Arm
 
-from ._smalllinalg import matvec
 from ._validation import as_count, as_finite, as_nonnegative, as_positive, samples_per_period
-from .analysis import TdcEigenvalues
-from .controller import adaptive_update, impedance_command, resolve_acceleration, tdc_torque
-from .sim import Plant
+from .analysis import LoopMap, TdcEigenvalues, eta_bound_scan
 
 __all__ = [
     "STATE_NAMES",
@@ -428,8 +425,10 @@ def loop_step(
     computes V by (41) (K = 0 along x) and the torque by (42), with q''(t - T) the
     backward difference (q' - q'_prev)/T; the plant, Eq. (1) with viscous friction
     only and the contact force, is integrated over T with that torque held (RK4,
-    ``op.n_sub`` substeps: the simulator's :class:`fti_analysis.sim.Plant`).  The laws
-    are those of :mod:`fti_analysis.controller`, on plain floats.
+    ``op.n_sub`` substeps).  It is the general loop map of
+    :class:`fti_analysis.analysis.LoopMap`: the controller object
+    (:class:`fti_analysis.controller.ForceTrackingController`, position task) and the
+    simulator's :class:`fti_analysis.sim.Plant` on the point's spring wall.
 
     Parameters
     ----------
@@ -456,41 +455,54 @@ def loop_step(
     >>> bool(np.allclose(x1, op.x0, atol=1e-9))   # the operating point is a fixed point
     True
     """
-    x = np.asarray(x, dtype=float)
-    eta = op.eta if eta is None else eta
-    q, qd, tau_prev, qd_prev = x[0:3], x[3:6], x[6:9], x[9:12]
-    omega, err_prev = float(x[12]), float(x[13])
-    fd = op.fd + dfd
-    terms, kin = op.controller_model().unchecked_functions()
-    ql, qdl = q.tolist(), qd.tolist()
-    D, _ = terms(ql, qdl)
-    X, _, J, jdq = kin(ql, qdl)
-    Xd = matvec(J, qdl, 3)
-    fe = op.ke * (float(op.plant.fkine(q)[0]) - op.x_wall)  # the wall is never left
-    if adapt:
-        omega = adaptive_update(omega, err_prev, eta, op.b[0])
-        err_prev = fd - fe
-    Xr = (op.x_wall, op.y, op.z)  # Xr[0] (x_e') does not enter (41) in contact
-    zero = (0.0, 0.0, 0.0)
-    V = impedance_command(
-        X, Xd, zero, (Xr, zero, zero), op.m, op.b, op.k, (1.0, 0.0, 0.0), fd, fe, omega, True
+    return _loop_map_of(op)(x, adapt, eta, dfd)
+
+
+class _SpringWall:
+    """The wall of an operating point as a linear spring: it is never left (nor pulls)."""
+
+    def __init__(self, ke: float, x_wall: float) -> None:
+        self.ke, self.x_wall = float(ke), float(x_wall)
+
+    def fast(self):
+        ke, x_wall = self.ke, self.x_wall
+
+        def force(t, p, v):
+            return (ke * (p[0] - x_wall), 0.0, 0.0)
+
+        force.velocity = False
+        return force
+
+
+#: The general loop map of each operating point (keyed by id, the point kept with it).
+_MAPS: dict[int, tuple] = {}
+
+
+def _loop_map_of(op: ClosedLoopPoint) -> LoopMap:
+    """:class:`fti_analysis.analysis.LoopMap` of the point: the general controller
+    (position task, force along x) on the point's plant and spring wall."""
+    entry = _MAPS.get(id(op))
+    if entry is not None and entry[0] is op:
+        return entry[1]
+    from .controller import ForceTrackingController, TravelReference
+    from .parameters import ImpedanceGains
+
+    ctrl = ForceTrackingController(
+        op.controller_model(),
+        ImpedanceGains(b=op.b, k=(0.0, *op.k[1:]), k_contact=op.k, m=op.m),
+        TravelReference(xe_est=op.x_wall, y=op.y, z0=op.z),
+        direction=(1.0, 0.0, 0.0),
+        fd=op.fd,
+        T=op.T,
+        lam=op.lam,
+        eta=op.eta,
+        contact_threshold=0.0,
     )
-    u = resolve_acceleration(J, [V[i] - jdq[i] for i in range(3)], qdl, 3)
-    tau = tdc_torque(D, u, qdl, qd_prev.tolist(), tau_prev.tolist(), op.T)
-    qn, qdn = _integrate(op, ql, qdl, tau)
-    return np.concatenate([qn, qdn, tau, qd, [omega, err_prev]])
-
-
-def _integrate(op: ClosedLoopPoint, q, qd, tau):
-    """One period of the plant (the simulator's RK4): viscous friction, the wall's spring."""
-    plant = _no_coulomb(op.plant)
-    ke, x_wall = op.ke, op.x_wall
-
-    def wall(t, p, v):  # the linear spring of the operating point: the wall is never left
-        return (ke * (p[0] - x_wall), 0.0, 0.0)
-
-    wall.velocity = False
-    return Plant(plant, wall, 3).period(0.0, q, qd, tau, op.T, op.n_sub, None)
+    lmap = LoopMap(op.plant, ctrl, _SpringWall(op.ke, op.x_wall), t_ref=0.0, n_sub=op.n_sub)
+    if len(_MAPS) >= 64:
+        _MAPS.clear()
+    _MAPS[id(op)] = (op, lmap)
+    return lmap
 
 
 def _jacobian(op: ClosedLoopPoint, adapt: bool, eta: float) -> tuple[np.ndarray, np.ndarray]:
@@ -704,35 +716,7 @@ def closed_loop_eta_bound(
     >>> 0.7 < closed_loop_eta_bound(lin) < 0.8   # Fig. 8 used 0.3; Taylor (32): 0.6875
     True
     """
-    eta_max = float(as_positive("eta_max", eta_max))
-    num = as_count("num", num, 2)
-    rtol = float(as_positive("rtol", rtol))
-    if rtol >= 1.0:
-        raise ValueError(f"rtol must be below 1 (a relative resolution), got {rtol!r}")
-    grid = np.linspace(0.0, eta_max, num + 1)[1:]
-    # a geometric ladder below the first uniform point: stability for small eta
-    # (rho -> 1 from below as eta -> 0), and a first crossing below eta_max/num
-    eta0 = 1e-6 * min(1.0, eta_max)
-    ladder = eta0 * 2.0 ** np.arange(max(1, math.ceil(math.log2(grid[0] / eta0))))
-    grid = np.concatenate([ladder[ladder < grid[0]], grid])
-    lo = 0.0
-    for eta in grid:
-        if lin.spectral_radius(eta) >= 1.0:
-            hi = float(eta)
-            break
-        lo = float(eta)
-    else:
-        return math.inf
-    if lo == 0.0:
-        return 0.0
-    # stop at rtol, or at a few ulps: below that the midpoint equals lo or hi
-    while hi - lo > max(rtol * hi, 4.0 * float(np.spacing(hi))):
-        mid = 0.5 * (lo + hi)
-        if lin.spectral_radius(mid) < 1.0:
-            lo = mid
-        else:
-            hi = mid
-    return 0.5 * (lo + hi)
+    return eta_bound_scan(lin.spectral_radius, eta_max, num, rtol)
 
 
 def loop_verdict(

@@ -279,18 +279,11 @@ class ForceTrackingController:
         FloatingPointError
             For a torque that is not finite.
         """
-        n, rows = self.n, self.rows
-        D, h = self._terms(q, qd)
-        p, R, J, jdqd = self._kin(q, qd)
-        qd_a = [float(v) for v in qd]
-        vel = matvec(J, qd_a, rows)
         n0, n1, n2 = self.direction
         f = n0 * float(F[0]) + n1 * float(F[1]) + n2 * float(F[2])
         contact = f > self.contact_threshold
-        if self.fd_profile is None:
-            fd = self.fd_value
-        else:
-            fd = float(self.fd_profile(t, n0 * p[0] + n1 * p[1] + n2 * p[2], contact))
+        qd_a = [float(v) for v in qd]
+        fd, p, D, h, J, jdqd, vel, eo = self._desired(t, q, qd_a, f, contact)
         if self.k % self.n_lam == 0:
             if self.update == "literal":
                 # Eq. (17): Omega(t) = Omega(t - lam) + eta (fd - fe)(t - lam) / b
@@ -299,26 +292,7 @@ class ForceTrackingController:
                 self._err_prev = fd - f
             elif self.eta > 0.0 and contact:  # "immediate": the error of this sample
                 self.omega = adaptive_update(self.omega, fd - f, self.eta, self.b_force)
-        eo = orientation_error(self._Rd, R) if rows == 6 else self.eo
-        V = impedance_command(
-            p,
-            vel,
-            eo,
-            self.reference.floats(t),
-            self._m,
-            self._b,
-            self._kc if contact else self._k,
-            self.direction,
-            fd,
-            f,
-            self.omega,
-            contact,
-        )
-        a = [V[i] - jdqd[i] for i in range(rows)]
-        try:
-            u = resolve_acceleration(J, a, qd_a, n, self.damping, self.null_damping)
-        except ZeroDivisionError as exc:
-            raise np.linalg.LinAlgError(f"singular Jacobian at t = {t:.4f} s") from exc
+        u = self._command(t, p, vel, eo, J, jdqd, qd_a, fd, f, self.omega, contact)
         if self.inner == "tdc":
             tau = tdc_torque(D, u, qd_a, self._qd_prev, self._tau_prev, self.T)
         else:
@@ -333,3 +307,94 @@ class ForceTrackingController:
         if not math.isfinite(math.fsum(tau)):
             raise FloatingPointError(f"controller torque is not finite at t = {t:.4f} s")
         return tuple(tau)
+
+    def _desired(self, t, q, qd_a, f, contact):
+        """f_d, and the model's kinematics and dynamics at (q, q')."""
+        rows = self.rows
+        D, h = self._terms(q, qd_a)
+        p, R, J, jdqd = self._kin(q, qd_a)
+        vel = matvec(J, qd_a, rows)
+        if self.fd_profile is None:
+            fd = self.fd_value
+        else:
+            n0, n1, n2 = self.direction
+            fd = float(self.fd_profile(t, n0 * p[0] + n1 * p[1] + n2 * p[2], contact))
+        eo = orientation_error(self._Rd, R) if rows == 6 else self.eo
+        return fd, p, D, h, J, jdqd, vel, eo
+
+    def _command(self, t, p, vel, eo, J, jdqd, qd_a, fd, f, omega, contact):
+        """The joint acceleration u of (41) resolved through J: ``J u = V - J' q'``."""
+        rows = self.rows
+        V = impedance_command(
+            p,
+            vel,
+            eo,
+            self.reference.floats(t),
+            self._m,
+            self._b,
+            self._kc if contact else self._k,
+            self.direction,
+            fd,
+            f,
+            omega,
+            contact,
+        )
+        a = [V[i] - jdqd[i] for i in range(rows)]
+        try:
+            return resolve_acceleration(J, a, qd_a, self.n, self.damping, self.null_damping)
+        except ZeroDivisionError as exc:
+            raise np.linalg.LinAlgError(f"singular Jacobian at t = {t:.4f} s") from exc
+
+    def acceleration(
+        self, t: float, q: Sequence[float], qd: Sequence[float], F: Sequence[float]
+    ) -> tuple[float, ...]:
+        """The joint acceleration u (rad/s^2) the controller would command, without a step.
+
+        The impedance (41) with the current Omega, resolved through the model's
+        Jacobian (``J u = V - J' q'``); the controller's state is not changed (no
+        adaptation, no torque memory).  The rest points of the loop are where u = 0
+        (:func:`fti_analysis.analysis.robot_loop`).
+
+        Parameters
+        ----------
+        t : float
+            Time (s) of the reference.
+        q, qd : sequence of n float
+            Joint angles (rad) and velocities (rad/s).
+        F : sequence of 3 float
+            Measured force (N), base frame.
+
+        Returns
+        -------
+        tuple of n float
+        """
+        n0, n1, n2 = self.direction
+        f = n0 * float(F[0]) + n1 * float(F[1]) + n2 * float(F[2])
+        contact = f > self.contact_threshold
+        qd_a = [float(v) for v in qd]
+        fd, p, _, _, J, jdqd, vel, eo = self._desired(t, q, qd_a, f, contact)
+        return tuple(self._command(t, p, vel, eo, J, jdqd, qd_a, fd, f, self.omega, contact))
+
+    def state(self) -> tuple:
+        """The controller's memory: ``(tau_prev, qd_prev, omega, err_prev, k)``.
+
+        ``tau_prev`` and ``qd_prev`` (n floats each) are the time-delay memory of (42),
+        ``omega`` and ``err_prev`` the adaptive law's (17) state, ``k`` the sample
+        count (adaptation at ``k % n_lam == 0``).
+        """
+        return (tuple(self._tau_prev), tuple(self._qd_prev), self.omega, self._err_prev, self.k)
+
+    def set_state(
+        self,
+        tau_prev: Sequence[float],
+        qd_prev: Sequence[float],
+        omega: float,
+        err_prev: float,
+        k: int,
+    ) -> None:
+        """Set the memory that :meth:`state` returns (for a loop map; no checks)."""
+        self._tau_prev = [float(v) for v in tau_prev]
+        self._qd_prev = [float(v) for v in qd_prev]
+        self.omega = float(omega)
+        self._err_prev = float(err_prev)
+        self.k = int(k)

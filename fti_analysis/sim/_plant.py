@@ -141,14 +141,18 @@ class Plant:
         ``(t, p, v) -> (Fx, Fy, Fz)`` (:func:`fti_analysis.env.fast_force`).
     n : int
         Number of joints.
+    coulomb : bool
+        Keep the plant's Coulomb friction (default); False leaves it out (the
+        linearization of :func:`fti_analysis.analysis.robot_loop`), the viscous part
+        stays.
     """
 
-    def __init__(self, plant: object, force, n: int) -> None:
+    def __init__(self, plant: object, force, n: int, coulomb: bool = True) -> None:
         self.terms, self.kin = plant.unchecked_functions()
         self.contact = force
         self.n = n
         self.cp, self.cn, self.v = plant_friction(plant, n)
-        self.has_coulomb = any(c != 0.0 for c in self.cp + self.cn)
+        self.has_coulomb = bool(coulomb) and any(c != 0.0 for c in self.cp + self.cn)
         # an environment whose force ignores the TCP velocity says so (``velocity =
         # False`` on its fast closure): the velocity is then not computed
         self.needs_velocity = bool(getattr(force, "velocity", True))
