@@ -23,12 +23,14 @@
 #   (`from_roboticstoolbox`) or a URDF (`from_urdf`, through pinocchio);
 # * `fti_analysis.controller.ForceTrackingController`: the impedance (41) with the
 #   adaptive law (17) along a unit force direction and time-delay control (42), for
-#   n ≥ 6 joints (a damped pseudo-inverse with null-space joint damping for n > 6);
+#   n ≥ 6 joints on the pose task (a damped pseudo-inverse with null-space joint
+#   damping for n > 6);
 # * `fti_analysis.env.Wall` and `fti_analysis.sim.simulate`: the plant, the wall and
 #   the JR3-like sensor of the Sec. VIII simulations;
 # * `fti_analysis.analysis`: the (48) eigenvalues of time-delay control at the pose,
-#   and the force loop at the pose (`pose_force_loop`): a `ForceLoop` whose inner
-#   loop is (42) on the robot's inertia along the force direction.
+#   the force loop at the pose (`pose_force_loop`): a `ForceLoop` whose inner
+#   loop is (42) on the robot's inertia along the force direction, and the whole
+#   sampled loop linearized at its rest point (`robot_loop`).
 #
 # Two arms: the 7-joint Franka Panda of roboticstoolbox (modified DH) and the KUKA
 # KR16-2 from its URDF in rtb-data.  Each carries a 0.5 kg tool that its controller's
@@ -172,3 +174,37 @@ _ = axes[0].set_ylabel("pressing force (N)")
 # ($m_r$ of a few kg against the 50 kg target inertia) pressed through (42) feel the
 # contact force's change one tick late in the torque memory, which changes the loop.
 # The design of such a loop is then `loops[name].design(ke_min, ke_max)` (notebook 08).
+
+# %% [markdown]
+# ## 5. The whole loop, linearized
+#
+# `robot_loop` linearizes the whole sampled loop at its contact rest point: every
+# joint, the plant's dynamics with the tool the model lacks (viscous friction; Coulomb
+# is left out at rest), the controller object itself (impedance, adaptation, (42)),
+# the wall, and an ideal sensor.  Its η* is that of the monodromy over one adaptation
+# period.  A redundant arm such as the Panda has a neutral self-motion at rest and is
+# refused, with the one-axis loop named instead.
+
+# %%
+from fti_analysis.analysis import robot_loop  # noqa: E402
+
+
+def whole_loop(name):
+    """The robot loop of `name` pressing f_d = 20 N on a wall touching its pose."""
+    plant, model, q0 = plants[name], models[name], poses[name]
+    T0 = plant.fkine(q0)
+    wall = Wall(-down, T0[:3, 3] + 0.0002 * down, ke=1e5)
+    ref = ApproachReference(T0[:3, 3], T0[:3, :3], tuple(down), 0.015, 1.5)
+    ctrl = ForceTrackingController(model, IMPEDANCE_EXPERIMENT, ref, tuple(down), fd=20.0, T=0.005, eta=0.1)
+    return robot_loop(plant, ctrl, wall, q0)
+
+
+whole = whole_loop("KR16-2")
+one_axis = pose_force_loop(plants["KR16-2"], whole.q, down, 50.0, 1571.0, 0.005, model=models["KR16-2"])
+print(f"KR16-2: {whole.x0.size} states; eta* of the whole loop {whole.eta_bound():.4f}, "
+      f"of the one-axis loop {one_axis.eta_bound(1e5):.4f} (ideal sensor, 1e5 N/m)")
+assert abs(whole.eta_bound() / one_axis.eta_bound(1e5) - 1) < 0.02
+try:
+    whole_loop("Panda")
+except ValueError as exc:
+    print(f"Panda: {exc}")

@@ -515,3 +515,37 @@ def test_readme_main_job_time_is_the_committed_benchmark_output():
     else:
         assert min(runs["old"]) <= min(runs["new"]) <= max(runs["old"])
         assert f"new / old {ratio}, within the run-to-run spread" in flat
+
+
+def test_readme_robot_loop_numbers_are_computed():
+    """The KR16-2 sentence: robot_loop against pose_force_loop (notebook 07, section 5)."""
+    from pathlib import Path
+
+    import numpy as np
+    import rtbdata
+
+    from fti_analysis.analysis import pose_force_loop, robot_loop
+    from fti_analysis.controller import ApproachReference, ForceTrackingController
+    from fti_analysis.env import Wall
+    from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
+    from fti_analysis.robot import Tool, from_urdf
+
+    urdf = Path(rtbdata.__path__[0]) / "xacro/kuka_description/kuka_kr16/urdf/kr16_2.urdf"
+    model = from_urdf(urdf, "tool0")
+    t = model.tool
+    plant = model.replace(tool=Tool(mass=0.5, com=tuple(0.5 * np.array(t.tcp)), tcp=t.tcp,
+                                    rotation=t.rotation))  # fmt: skip
+    q0 = np.array([0.0, -1.3, 1.6, 0.0, 1.27, 0.0])
+    down = (0.0, 0.0, -1.0)
+    T0 = plant.fkine(q0)
+    wall = Wall((0, 0, 1), T0[:3, 3] - (0, 0, 0.0002), ke=1e5)
+    ref = ApproachReference(T0[:3, 3], T0[:3, :3], down, 0.015, 1.5)
+    ctrl = ForceTrackingController(model, IMPEDANCE_EXPERIMENT, ref, down, fd=20.0, T=0.005,
+                                   eta=0.1)  # fmt: skip
+    whole = robot_loop(plant, ctrl, wall, q0)
+    one = pose_force_loop(plant, whole.q, down, 50.0, 1571.0, 0.005, model=model)
+    flat = " ".join(README.split())
+    assert (
+        f"the whole loop's η* is {whole.eta_bound():.4f} against {one.eta_bound(1e5):.4f} "
+        "for the one-axis loop" in flat
+    )
