@@ -30,8 +30,8 @@ def subprocess_seconds(code: str, repeat: int) -> float:
 
 
 def main() -> None:
-    from fti_analysis.arm import nominal_arm, true_arm
-    from fti_analysis.puma560 import Q_READY
+    from fti_analysis.paper.arm import nominal_arm, true_arm
+    from fti_analysis.paper.puma560 import Q_READY
 
     q = np.array(Q_READY) + np.array([0.1, -0.2, 0.3])
     qd = np.array([0.3, -0.2, 0.5])
@@ -82,7 +82,7 @@ def main() -> None:
     print(f"cold derivation + code generation (incl. sympy import) {cold:6.2f} s (target <= 20 s)")
     imp = subprocess_seconds(
         "import time; t = time.perf_counter(); import fti_analysis; "
-        "fti_analysis.arm.nominal_arm(); print(time.perf_counter() - t)",
+        "fti_analysis.paper.arm.nominal_arm(); print(time.perf_counter() - t)",
         repeat=5,
     )
     print(f"warm import of fti_analysis + nominal_arm()         {imp:6.3f} s (target <= 1 s)")

@@ -19,7 +19,7 @@ import time
 
 import numpy as np
 
-from fti_analysis.experiments import (
+from fti_analysis.paper.experiments import (
     EXPERIMENTS,
     experiment,
     experiment_metrics,

@@ -17,7 +17,7 @@ from _timing import best
 
 
 def main() -> None:
-    from fti_analysis.puma560 import Q_NOMINAL6, true_arm6
+    from fti_analysis.paper.puma560 import Q_NOMINAL6, true_arm6
     from fti_analysis.robot._codegen import compile_chain
 
     q = np.array(Q_NOMINAL6) + np.array([0.1, -0.2, 0.3, 0.2, -0.1, 0.4])

@@ -124,7 +124,7 @@ def main() -> None:
     import pinocchio as pin
     import roboticstoolbox as rtb
 
-    from fti_analysis.puma560 import Q_NOMINAL6, joint_friction6, true_arm6
+    from fti_analysis.paper.puma560 import Q_NOMINAL6, joint_friction6, true_arm6
     from fti_analysis.robot import (
         JointFriction,
         SerialArm,

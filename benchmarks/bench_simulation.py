@@ -30,9 +30,9 @@ matplotlib.use("Agg")
 import numpy as np  # noqa: E402
 from _timing import best  # noqa: E402
 
-from fti_analysis.figures import save_figures  # noqa: E402
-from fti_analysis.puma560 import Q_READY  # noqa: E402
-from fti_analysis.scenarios import run  # noqa: E402
+from fti_analysis.paper.figures import save_figures  # noqa: E402
+from fti_analysis.paper.puma560 import Q_READY  # noqa: E402
+from fti_analysis.paper.scenarios import run  # noqa: E402
 
 
 def toolbox_seconds_per_simulated_second(span: float = 0.02) -> float:
@@ -60,7 +60,7 @@ def toolbox_seconds_per_simulated_second(span: float = 0.02) -> float:
 OLD = "ccd3638"
 
 _ONE = (
-    "import time; from fti_analysis.scenarios import run; run('fig8'); ts = []\n"
+    "import time; from fti_analysis.paper.scenarios import run; run('fig8'); ts = []\n"
     "for _ in range(5):\n"
     "    t = time.perf_counter(); run('fig8'); ts.append(time.perf_counter() - t)\n"
     "print(min(ts))"

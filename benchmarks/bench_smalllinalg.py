@@ -15,8 +15,8 @@ import numpy as np
 from _timing import best
 
 from fti_analysis._smalllinalg import cho_inverse, cho_solve, cholesky, matvec, solve
-from fti_analysis.experiments import EXPERIMENTS, start_pose
-from fti_analysis.puma560 import true_arm6
+from fti_analysis.paper.experiments import EXPERIMENTS, start_pose
+from fti_analysis.paper.puma560 import true_arm6
 
 
 def main() -> None:

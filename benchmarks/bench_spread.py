@@ -64,14 +64,14 @@ def _perturbation(spec, n: int):
 
 def sensitive_numbers(perturb, sweep: str) -> dict[str, float]:
     """All sensitive numbers of one variant, keyed as in :mod:`fti_analysis.spread`."""
-    from fti_analysis.claims import CLAIM_RUNS, evaluate_claims, seed_key
-    from fti_analysis.experiments import (
+    from fti_analysis.paper.claims import CLAIM_RUNS, evaluate_claims, seed_key
+    from fti_analysis.paper.experiments import (
         SWEEP,
         read_sensitivity,
         run_experiment,
         variant,
     )
-    from fti_analysis.scenarios import run
+    from fti_analysis.paper.scenarios import run
     from fti_analysis.spread import flatten
 
     out: dict[str, float] = {}

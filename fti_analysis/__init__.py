@@ -16,11 +16,9 @@ The public names live in the subpackages and modules, each with its own explicit
 
 the paper's mathematics (:mod:`~fti_analysis.derivation`, :mod:`~fti_analysis.routh`,
 :mod:`~fti_analysis.errata`, :mod:`~fti_analysis.stability`,
-:mod:`~fti_analysis.closed_loop`); and the paper's catalogue (:mod:`~fti_analysis.puma560`,
-:mod:`~fti_analysis.arm`, :mod:`~fti_analysis.parameters`,
-:mod:`~fti_analysis.environment`, :mod:`~fti_analysis.surfaces`,
-:mod:`~fti_analysis.scenarios`, :mod:`~fti_analysis.experiments`,
-:mod:`~fti_analysis.figures`, :mod:`~fti_analysis.claims`).
+:mod:`~fti_analysis.closed_loop`); and the paper's catalogue, :mod:`fti_analysis.paper`
+(the PUMA 560, the Sec. VII scenarios, the Sec. VIII experiments, the figures and
+claims).
 
 Only a few headline names are re-exported here (:data:`HEADLINES`).  Modules and
 headline names are imported on first use (PEP 562), so ``import fti_analysis`` loads
@@ -56,15 +54,7 @@ MODULES: tuple[str, ...] = (
     "stability",
     "closed_loop",
     "spread",
-    "puma560",
-    "arm",
-    "parameters",
-    "environment",
-    "surfaces",
-    "scenarios",
-    "experiments",
-    "figures",
-    "claims",
+    "paper",
     "cli",
 )
 

@@ -36,7 +36,7 @@ from typing import Any
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
-from .puma560 import D4, LINKS, DHLink, parameter_digest
+from .paper.puma560 import D4, LINKS, DHLink, parameter_digest
 
 __all__ = [
     "derive",

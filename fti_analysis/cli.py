@@ -9,7 +9,7 @@ from collections.abc import Sequence
 
 import numpy as np
 
-from .parameters import (
+from .paper.parameters import (
     B_EXPERIMENT_Z,
     DESIGN_POINTS,
     KE_EXPERIMENT,
@@ -160,7 +160,7 @@ def _cmd_figures(args: argparse.Namespace) -> int:
     import matplotlib
 
     matplotlib.use("Agg")
-    from .figures import figure_names, save_figures
+    from .paper.figures import figure_names, save_figures
 
     names = args.names or figure_names()
     results: dict = {}
@@ -172,8 +172,8 @@ def _cmd_figures(args: argparse.Namespace) -> int:
         progress=lambda name, path: print(f"  {name}: {path}", flush=True),
     )
     if args.readme:
-        from .claims import write_readme_table
-        from .figures import gallery_markdown
+        from .paper.claims import write_readme_table
+        from .paper.figures import gallery_markdown
 
         write_readme_table(args.readme, gallery_markdown(args.out), marker="gallery")
         print(f"gallery written to {args.readme}")
@@ -183,8 +183,8 @@ def _cmd_figures(args: argparse.Namespace) -> int:
 def _cmd_claims(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from .claims import claims_markdown, evaluate_claims, write_claims, write_readme_table
-    from .experiments import read_sensitivity
+    from .paper.claims import claims_markdown, evaluate_claims, write_claims, write_readme_table
+    from .paper.experiments import read_sensitivity
 
     seeds = None
     path = Path(args.seeds) if args.seeds else Path("figures") / "seeds.csv"
@@ -211,7 +211,7 @@ def _cmd_claims(args: argparse.Namespace) -> int:
 def _cmd_sensitivity(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from .experiments import (
+    from .paper.experiments import (
         read_sensitivity,
         sensitivity,
         sensitivity_markdown,
@@ -243,7 +243,7 @@ def _cmd_errata(args: argparse.Namespace) -> int:
     table = errata_markdown()
     print(table)
     if args.readme:
-        from .claims import write_readme_table
+        from .paper.claims import write_readme_table
 
         write_readme_table(args.readme, table, marker="errata")
         print(f"errata table written to {args.readme}")
@@ -253,7 +253,7 @@ def _cmd_errata(args: argparse.Namespace) -> int:
 def _cmd_seeds(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from .experiments import (
+    from .paper.experiments import (
         SEEDS,
         read_sensitivity,
         seed_distribution,
@@ -280,7 +280,7 @@ def _cmd_seeds(args: argparse.Namespace) -> int:
     table = seeds_markdown(read_sensitivity(out))  # as written, with the CSV's rounding
     print(table)
     if args.readme:
-        from .claims import write_readme_table
+        from .paper.claims import write_readme_table
 
         write_readme_table(args.readme, table, marker="seeds")
         print(f"seed table written to {args.readme}")

@@ -28,7 +28,10 @@ with it as well (see :func:`validate`).
 
 **Linearization.**  One controller period is a smooth map x_{k+1} = Φ_j(x_k), j the
 phase k mod n (the adaptive update happens at phase 0 only); between samples the
-plant is integrated by classical Runge-Kutta with ``n_sub`` substeps.  The Jacobians
+plant is integrated by classical Runge-Kutta with ``n_sub`` substeps.  The map is the
+general one of :mod:`fti_analysis.analysis` (:class:`~fti_analysis.analysis.LoopMap`:
+the controller object and the simulator's plant), on the catalogue's operating
+points; :func:`fti_analysis.analysis.robot_loop` is the same analysis for any arm.  The Jacobians
 of Φ_0 and Φ_j (j > 0) are computed by central differences with a step of 1e-2
 of each state's scale (1e-6 rad for q); their truncation and rounding error, measured
 as the spread of the monodromy over steps from 1e-3 to 3e-2, is 5e-7 of its norm,
@@ -54,10 +57,12 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 if TYPE_CHECKING:
-    from .arm import Arm
+    from .paper.arm import Arm
 
 from ._validation import as_count, as_finite, as_nonnegative, as_positive, samples_per_period
-from .analysis import LoopMap, TdcEigenvalues, eta_bound_scan
+from .analysis import LoopMap, TdcEigenvalues, eta_bound_scan, loop_state_names
+from .analysis._loop import FD_STEP, _scales
+from .analysis._loop import _jacobian as loop_jacobian
 
 __all__ = [
     "STATE_NAMES",
@@ -79,30 +84,16 @@ __all__ = [
     "ScaledInertiaModel",
 ]
 
-#: Names of the 14 states of the sampled loop, in order.
-STATE_NAMES: tuple[str, ...] = (
-    "q1",
-    "q2",
-    "q3",
-    "qd1",
-    "qd2",
-    "qd3",
-    "tau_prev1",
-    "tau_prev2",
-    "tau_prev3",
-    "qd_prev1",
-    "qd_prev2",
-    "qd_prev3",
-    "omega",
-    "err_prev",
-)
+#: Names of the 14 states of the sampled loop, in order (the general loop's for n = 3).
+STATE_NAMES: tuple[str, ...] = loop_state_names(3)
 
 #: Scale of each state for finite differences and perturbations: rad, rad/s, N m,
-#: rad/s, m/s, N.  The joint scale 1e-4 rad moves the wrist centre by ~60 µm, well
-#: inside the 0.25-0.6 mm penetration of the operating points (contact is kept).
-_SCALE = np.array([1e-4] * 3 + [1e-3] * 3 + [1e-1] * 3 + [1e-3] * 3 + [1e-5, 1.0])
+#: rad/s, m/s, N (:data:`fti_analysis.analysis._loop.STATE_SCALES`).  The joint scale
+#: 1e-4 rad moves the wrist centre by ~60 µm, well inside the 0.25-0.6 mm penetration
+#: of the operating points (contact is kept).
+_SCALE = _scales(3)
 #: Relative step of the central differences (times ``_SCALE``).
-_FD_STEP = 1e-2
+_FD_STEP = FD_STEP
 
 _PARAMETERS = ("eta", "b", "ke", "T", "dhat_scale", "fd")
 #: Longest Runge-Kutta substep of the default ``n_sub`` (s).
@@ -130,14 +121,14 @@ class ScaledInertiaModel:
 
     Parameters
     ----------
-    arm : fti_analysis.arm.Arm
+    arm : fti_analysis.paper.arm.Arm
         The model to scale (normally ``nominal_arm()``).
     scale : float
         The factor s > 0.
 
     Examples
     --------
-    >>> from fti_analysis.arm import nominal_arm
+    >>> from fti_analysis.paper.arm import nominal_arm
     >>> import numpy as np
     >>> arm = nominal_arm()
     >>> m2 = ScaledInertiaModel(arm, 2.0)
@@ -259,7 +250,7 @@ def operating_point(
 ) -> ClosedLoopPoint:
     """The contact rest point of a scenario of Sec. VII on its flat wall.
 
-    Pose and wall come from :mod:`fti_analysis.scenarios`: the arm starts at
+    Pose and wall come from :mod:`fti_analysis.paper.scenarios`: the arm starts at
     ``puma560.Q_READY`` and the flat wall is ``scenarios.GAP`` beyond it along x; the
     equilibrium puts the wrist centre ``fd/ke`` into the wall at the start's y and z
     (no travel), found by inverse kinematics of the plant.
@@ -267,7 +258,7 @@ def operating_point(
     Parameters
     ----------
     scenario : str
-        A key of :data:`fti_analysis.scenarios.SCENARIOS` (gains, η, T, λ, f_d).
+        A key of :data:`fti_analysis.paper.scenarios.SCENARIOS` (gains, η, T, λ, f_d).
     ke : float, optional
         Wall stiffness (N/m); default the first value of the scenario's schedule
         ((49)/(51): 40 000; (50)/(52): k0 = 40 000).
@@ -297,10 +288,10 @@ def operating_point(
     >>> op.b[0], op.ke, op.eta, op.T, op.lam, op.n_lam
     (440.0, 40000.0, 0.3, 0.001, 0.005, 5)
     """
-    from . import scenarios as scn
-    from .arm import nominal_arm, true_arm
-    from .environment import KE_BURR, KE_CRACK, KE_FIG2, KE_FIG3
-    from .puma560 import Q_READY
+    from .paper import scenarios as scn
+    from .paper.arm import nominal_arm, true_arm
+    from .paper.environment import KE_BURR, KE_CRACK, KE_FIG2, KE_FIG3
+    from .paper.puma560 import Q_READY
 
     sc = scn.scenario(scenario)
     schedule = {"49": KE_FIG2, "50": KE_FIG3, "51": KE_CRACK, "52": KE_BURR}[sc.stiffness]
@@ -484,8 +475,7 @@ def _loop_map_of(op: ClosedLoopPoint) -> LoopMap:
     entry = _MAPS.get(id(op))
     if entry is not None and entry[0] is op:
         return entry[1]
-    from .controller import ForceTrackingController, TravelReference
-    from .parameters import ImpedanceGains
+    from .controller import ForceTrackingController, ImpedanceGains, TravelReference
 
     ctrl = ForceTrackingController(
         op.controller_model(),
@@ -508,12 +498,7 @@ def _loop_map_of(op: ClosedLoopPoint) -> LoopMap:
 def _jacobian(op: ClosedLoopPoint, adapt: bool, eta: float) -> tuple[np.ndarray, np.ndarray]:
     """Central-difference Jacobians of one period w.r.t. the state and to f_d."""
     x0 = op.x0
-    A = np.empty((14, 14))
-    for i in range(14):
-        h = _FD_STEP * _SCALE[i]
-        e = np.zeros(14)
-        e[i] = h
-        A[:, i] = (loop_step(op, x0 + e, adapt, eta) - loop_step(op, x0 - e, adapt, eta)) / (2 * h)
+    A = loop_jacobian(_loop_map_of(op), x0, _SCALE, adapt, eta)
     h = _FD_STEP
     Bfd = (loop_step(op, x0, adapt, eta, h) - loop_step(op, x0, adapt, eta, -h)) / (2 * h)
     return A, Bfd
@@ -788,13 +773,13 @@ def tdc_eigenvalues(
 
     Examples
     --------
-    >>> from fti_analysis.puma560 import Q_READY
+    >>> from fti_analysis.paper.puma560 import Q_READY
     >>> ev = tdc_eigenvalues(Q_READY)
     >>> ev.stable, bool(np.all((ev.eigenvalues > 0) & (ev.eigenvalues < 1)))
     (True, True)
     """
     from .analysis import tdc_eigenvalues as general
-    from .arm import nominal_arm, true_arm
+    from .paper.arm import nominal_arm, true_arm
 
     plant = true_arm() if plant is None else plant
     model = nominal_arm() if model is None else model
@@ -919,7 +904,7 @@ def loop_map(op: ClosedLoopPoint, x: ArrayLike, eta: float | None = None) -> np.
 @lru_cache(maxsize=8)
 def _no_coulomb(plant):
     """The arm without its Coulomb term (cached: the linearization asks for it per step)."""
-    from .arm import Arm
+    from .paper.arm import Arm
 
     if plant.coulomb == 0.0:
         return plant
@@ -1071,9 +1056,8 @@ def validate(
     >>> v.predicted_stable, v.simulated_stable, abs(v.rel_diff) < 0.05
     (True, True, True)
     """
-    from .controller import ForceTrackingController, TravelReference
-    from .environment import Environment, StepStiffness, Wall
-    from .parameters import ImpedanceGains
+    from .controller import ForceTrackingController, ImpedanceGains, TravelReference
+    from .paper.environment import Environment, StepStiffness, Wall
     from .sim import simulate
 
     eta = float(as_nonnegative("eta", eta))

@@ -16,7 +16,7 @@ The simulator owns a :class:`SensorState` (from :meth:`ForceSensor.start`) and c
 :meth:`SensorState.advance` with the true contact force at every integration substep
 and :meth:`SensorState.read` once per control period.  Both are plain-float code,
 cheap enough for the inner loop.  The force convention is that of
-:mod:`fti_analysis.surfaces`: the force the robot exerts on the environment.  The
+:mod:`fti_analysis.env`: the force the robot exerts on the environment.  The
 sensor reads the contact force only: a real wrist sensor also carries the weight and
 inertia of the tool below it, which is taken here as compensated (gravity and bias
 removed by the controller), so the reading is zero in free space up to noise.

@@ -35,7 +35,7 @@ from IPython.display import Markdown, display
 
 from fti_analysis import derivation as d
 from fti_analysis import errata, routh
-from fti_analysis.parameters import DESIGN_POINTS
+from fti_analysis.paper.parameters import DESIGN_POINTS
 from fti_analysis.stability import taylor_eta_bound
 
 S = d.SYMBOLS

@@ -46,7 +46,7 @@ import control
 import matplotlib.pyplot as plt
 import numpy as np
 
-from fti_analysis.parameters import DESIGN_POINTS, EXPERIMENT_POINTS
+from fti_analysis.paper.parameters import DESIGN_POINTS, EXPERIMENT_POINTS
 from fti_analysis.stability import (
     ZETA_OSCILLATORY,
     chain_root_estimate,

@@ -25,9 +25,9 @@
 #
 # and as model uncertainty "a 10 Kg mechanical tool attached to the third link" and the
 # friction $\tau_f = 5.0\,\mathrm{sgn}(\dot q) + 8.0\,\dot q$.  The paper lists no link
-# parameters; `fti_analysis.puma560` takes them from Corke's Robotics Toolbox
+# parameters; `fti_analysis.paper.puma560` takes them from Corke's Robotics Toolbox
 # (Armstrong, Khatib & Burdick 1986, as reconciled by Corke & Armstrong-Hélouvry 1994),
-# and `fti_analysis.arm` derives the model symbolically and evaluates cached generated
+# and `fti_analysis.paper.arm` derives the model symbolically and evaluates cached generated
 # code.  This notebook shows the parameters, a few derived equations, the cross-check
 # against roboticstoolbox-python, and the arm in the poses of the wall-tracking runs.
 
@@ -35,9 +35,9 @@
 import matplotlib.pyplot as plt
 import numpy as np
 
-from fti_analysis import puma560
 from fti_analysis._arm_codegen import display_equations
-from fti_analysis.arm import nominal_arm, plot_arm, true_arm
+from fti_analysis.paper import puma560
+from fti_analysis.paper.arm import nominal_arm, plot_arm, true_arm
 
 print(puma560.SOURCE)
 

@@ -168,7 +168,7 @@ for r in rows:
 # worst stiffness of each schedule.
 
 # %%
-from fti_analysis.parameters import DESIGN_POINTS  # noqa: E402
+from fti_analysis.paper.parameters import DESIGN_POINTS  # noqa: E402
 
 ORDER = ("stable", "oscillatory", "unstable")
 print(

@@ -26,10 +26,10 @@
 # No data of the experiments exist.  This notebook runs their closest honest
 # counterpart — **a simulation, labelled as such everywhere** — and compares its
 # numbers with the reported ones: the six-axis PUMA 560 from the same published
-# parameters as the three-link model (`fti_analysis.puma560.true_arm6`, a `SerialArm`), the 6 × 6 impedance of
+# parameters as the three-link model (`fti_analysis.paper.puma560.true_arm6`, a `SerialArm`), the 6 × 6 impedance of
 # Section VIII with (41)/(17) along z and the time-delay inner loop (42)
-# (the general `fti_analysis.controller` and `fti_analysis.sim`), surface and sensor models (`fti_analysis.surfaces`,
-# `fti_analysis.sensor`), and the scenarios (`fti_analysis.experiments`).
+# (the general `fti_analysis.controller` and `fti_analysis.sim`), surface and sensor models (`fti_analysis.env`,
+# `fti_analysis.sensor`), and the scenarios (`fti_analysis.paper.experiments`).
 # Where the simulation cannot match, the last sections say why and show which
 # assumption moves the result most.
 
@@ -40,9 +40,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 from IPython.display import Markdown, display
 
-from fti_analysis import figures
-from fti_analysis.claims import read_claims
-from fti_analysis.experiments import (
+from fti_analysis.paper import figures
+from fti_analysis.paper.claims import read_claims
+from fti_analysis.paper.experiments import (
     ASSUMPTIONS,
     EXPERIMENTS,
     PAPER_REPORTS,
@@ -52,8 +52,8 @@ from fti_analysis.experiments import (
     sensitivity_markdown,
     start_pose,
 )
-from fti_analysis.parameters import IMPEDANCE_EXPERIMENT, T_EXPERIMENT
-from fti_analysis.puma560 import nominal_arm6, true_arm6
+from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT, T_EXPERIMENT
+from fti_analysis.paper.puma560 import nominal_arm6, true_arm6
 from fti_analysis.spread import read_spread, within
 from fti_analysis.stability import exact_eta_bound, taylor_eta_bound
 

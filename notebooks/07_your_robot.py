@@ -50,7 +50,7 @@ from fti_analysis.analysis import pose_force_loop, tdc_eigenvalues
 from fti_analysis.controller import ApproachReference, ForceTrackingController
 from fti_analysis.design import ForceLoop, Sensor
 from fti_analysis.env import Wall
-from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
+from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT
 from fti_analysis.robot import Tool, from_roboticstoolbox, from_urdf
 from fti_analysis.sensor import ForceSensor
 from fti_analysis.sim import simulate

@@ -43,8 +43,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 
 from fti_analysis.design import ForceLoop, Sensor, eta_chart
-from fti_analysis.experiments import force_axis_inertia, read_sensitivity
-from fti_analysis.parameters import (
+from fti_analysis.paper.experiments import force_axis_inertia, read_sensitivity
+from fti_analysis.paper.parameters import (
     B_EXPERIMENT_Z,
     EXPERIMENT_POINTS,
     KE_EXPERIMENT,

@@ -20,8 +20,8 @@ def experiment_runs():
     """The two simulated experiments of Sec. VIII and their runs with the other
     sensor-noise seeds the tests re-run (a few seconds each), run once per session and shared
     by the tests of experiments, claims and figures."""
-    from fti_analysis.claims import EXPERIMENT_SEEDS, seed_key
-    from fti_analysis.experiments import EXPERIMENTS, run_experiment, variant
+    from fti_analysis.paper.claims import EXPERIMENT_SEEDS, seed_key
+    from fti_analysis.paper.experiments import EXPERIMENTS, run_experiment, variant
 
     out = {name: run_experiment(name) for name in EXPERIMENTS}
     for name in EXPERIMENTS:
@@ -33,7 +33,7 @@ def experiment_runs():
 @pytest.fixture(scope="session")
 def section7_runs():
     """Every Sec. VII scenario the claims and the figures need, run once per session."""
-    from fti_analysis.claims import CLAIM_RUNS
-    from fti_analysis.scenarios import run
+    from fti_analysis.paper.claims import CLAIM_RUNS
+    from fti_analysis.paper.scenarios import run
 
     return {name: run(name) for name in CLAIM_RUNS}

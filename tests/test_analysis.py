@@ -38,8 +38,8 @@ def test_apparent_inertia_is_what_forward_dynamics_feels(panda, direction):
 
 
 def test_pose_force_loop_carries_the_apparent_inertia_and_the_experiment_delegates():
-    from fti_analysis.experiments import experiment, force_axis_inertia, start_pose
-    from fti_analysis.puma560 import nominal_arm6, true_arm6
+    from fti_analysis.paper.experiments import experiment, force_axis_inertia, start_pose
+    from fti_analysis.paper.puma560 import nominal_arm6, true_arm6
 
     exp = experiment("exp_flat")
     plant = true_arm6(tool_mass=exp.tool_mass)
@@ -97,7 +97,7 @@ def test_pose_force_loop_meets_the_ideal_force_loop_at_fast_sampling(kr16):
 def _pressed(plant, model, q0, eta, duration=6.0):
     from fti_analysis.controller import ApproachReference, ForceTrackingController
     from fti_analysis.env import Wall
-    from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
+    from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT
     from fti_analysis.sensor import ForceSensor
     from fti_analysis.sim import simulate
 

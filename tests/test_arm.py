@@ -21,8 +21,8 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 from spatialmath import SE3
 
-from fti_analysis import puma560
-from fti_analysis.arm import nominal_arm, true_arm
+from fti_analysis.paper import puma560
+from fti_analysis.paper.arm import nominal_arm, true_arm
 
 N_SAMPLES = 100
 REL_TOL = 1e-9

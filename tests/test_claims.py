@@ -1,7 +1,7 @@
 """The paper's claims (Figs. 2-13, and Figs. 15/17 on the simulated experiments), checked
 on the simulated numbers.
 
-The thresholds live in :mod:`fti_analysis.claims` (each states its own); this file
+The thresholds live in :mod:`fti_analysis.paper.claims` (each states its own); this file
 asserts which claims reproduce and re-derives the key numbers independently.
 """
 
@@ -11,7 +11,7 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-from fti_analysis.claims import (
+from fti_analysis.paper.claims import (
     EXPERIMENT_SEEDS,
     claims_markdown,
     evaluate_claims,
@@ -20,7 +20,7 @@ from fti_analysis.claims import (
     write_claims,
     write_readme_table,
 )
-from fti_analysis.experiments import read_sensitivity
+from fti_analysis.paper.experiments import read_sensitivity
 from fti_analysis.spread import flatten, read_spread, within
 
 ROOT = Path(__file__).resolve().parents[1]

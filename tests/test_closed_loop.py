@@ -11,7 +11,7 @@ import pytest
 
 from fti_analysis import closed_loop as cl
 from fti_analysis import stability as st
-from fti_analysis.arm import nominal_arm, true_arm
+from fti_analysis.paper.arm import nominal_arm, true_arm
 
 
 @pytest.fixture(scope="module")
@@ -323,7 +323,7 @@ def test_underdamped_robot_loop_bound_is_below_the_taylor_bound():
 
 def test_robot_loop_verdicts_at_1khz_agree_with_the_sampled_model_for_the_papers_etas():
     """Two independent models classify the paper's eta values the same way (k_e = 40 000)."""
-    from fti_analysis.parameters import DESIGN_POINTS
+    from fti_analysis.paper.parameters import DESIGN_POINTS
 
     for name, dp in (("fig3_eta0.2", "fig3"), ("fig8", "fig8"), ("fig12_eta0.2", "fig11_12")):
         d = DESIGN_POINTS[dp]

@@ -10,7 +10,7 @@ import pytest
 import sympy as sp
 
 from fti_analysis import derivation
-from fti_analysis.parameters import DESIGN_POINTS
+from fti_analysis.paper.parameters import DESIGN_POINTS
 from fti_analysis.stability import quasipolynomial_roots, taylor_eta_bound
 
 

@@ -48,7 +48,7 @@ from fti_analysis.controller import (
     tdc_torque,
 )
 from fti_analysis.env import Wall
-from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
+from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT
 from fti_analysis.robot import SerialArm, Tool, from_roboticstoolbox, from_urdf
 from fti_analysis.sensor import ForceSensor
 from fti_analysis.sim import simulate

@@ -10,11 +10,11 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from fti_analysis.arm import nominal_arm
 from fti_analysis.controller import (
     BurrForceStep,
     ConstantForce,
     ForceTrackingController,
+    ImpedanceGains,
     TravelReference,
     adaptive_update,
     computed_torque,
@@ -22,8 +22,8 @@ from fti_analysis.controller import (
     resolve_acceleration,
     tdc_torque,
 )
-from fti_analysis.parameters import ImpedanceGains
-from fti_analysis.puma560 import Q_READY
+from fti_analysis.paper.arm import nominal_arm
+from fti_analysis.paper.puma560 import Q_READY
 
 M, B, KC, KF = [1.0, 1.0, 1.0], [440.0, 40.0, 440.0], [0.0, 100.0, 100.0], [300.0, 100.0, 300.0]
 X_AXIS = (1.0, 0.0, 0.0)
@@ -216,7 +216,7 @@ def test_bad_gains_and_periods_raise_value_error_naming_the_parameter():
 
 
 def test_the_pose_task_refuses_the_three_link_arm_and_a_reference_without_r0():
-    from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
+    from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT
 
     ref = TravelReference(xe_est=0.6, y=0.0, z0=0.5)
     with pytest.raises(TypeError, match="R0"):

@@ -11,9 +11,9 @@ import math
 import numpy as np
 import pytest
 
-from fti_analysis.controller import ForceTrackingController, TraverseReference
+from fti_analysis.controller import ForceTrackingController, Impedance6, TraverseReference
 from fti_analysis.controller import orientation_error as _orientation_error
-from fti_analysis.parameters import IMPEDANCE_EXPERIMENT, Impedance6
+from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT
 
 EYE9 = tuple(np.eye(3).ravel())
 

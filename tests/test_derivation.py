@@ -8,7 +8,7 @@ import pytest
 import sympy as sp
 
 from fti_analysis import derivation as d
-from fti_analysis.parameters import DESIGN_POINTS
+from fti_analysis.paper.parameters import DESIGN_POINTS
 from fti_analysis.stability import taylor_eta_bound
 
 S = d.SYMBOLS

@@ -554,8 +554,8 @@ def test_tdc_inner_loop_tends_to_the_ideal_one_at_fast_sampling():
 def test_force_axis_inertia_is_the_apparent_mass_of_the_arm_at_the_start_pose():
     """m_r = 1/(J D^-1 J^T)_zz, checked by forward dynamics: a 1 N push along z at the
     tip, at rest, gravity held by the motors, gives the tip the acceleration 1/m_r."""
-    from fti_analysis.experiments import experiment, force_axis_inertia, start_pose
-    from fti_analysis.puma560 import true_arm6
+    from fti_analysis.paper.experiments import experiment, force_axis_inertia, start_pose
+    from fti_analysis.paper.puma560 import true_arm6
 
     exp = experiment("exp_flat")
     mr, mhat = force_axis_inertia(exp)
@@ -575,7 +575,7 @@ def test_section_viii_with_tdc_is_stable_where_the_six_axis_simulation_settles()
     at the arm's apparent mass it is stable at the paper's eta = 0.001."""
     from pathlib import Path
 
-    from fti_analysis.experiments import force_axis_inertia, read_sensitivity
+    from fti_analysis.paper.experiments import force_axis_inertia, read_sensitivity
 
     rows = read_sensitivity(Path(__file__).resolve().parents[1] / "figures" / "sensitivity.csv")
     row = next(

@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from fti_analysis.environment import (
+from fti_analysis.paper.environment import (
     KE_BURR,
     KE_CRACK,
     KE_FIG2,

@@ -9,8 +9,8 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from fti_analysis.claims import seed_key
-from fti_analysis.experiments import (
+from fti_analysis.paper.claims import seed_key
+from fti_analysis.paper.experiments import (
     EXPERIMENTS,
     R_DOWN,
     SWEEP,
@@ -25,8 +25,8 @@ from fti_analysis.experiments import (
     variant,
     write_sensitivity,
 )
-from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
-from fti_analysis.puma560 import true_arm6
+from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT
+from fti_analysis.paper.puma560 import true_arm6
 from fti_analysis.spread import read_spread, reproducible, within
 
 B_Z = IMPEDANCE_EXPERIMENT.b[2]
@@ -168,7 +168,7 @@ def test_noisier_sensor_variant_keeps_the_contact_threshold_at_ten_sigma():
 
 
 def test_figures_15_and_17_plot_the_simulated_sensor_reading(runs):
-    from fti_analysis.figures import fig15, fig17
+    from fti_analysis.paper.figures import fig15, fig17
 
     for fig_fn, name in ((fig15, "exp_flat"), (fig17, "exp_curved")):
         fig = fig_fn(runs)
@@ -181,7 +181,7 @@ def test_figures_15_and_17_plot_the_simulated_sensor_reading(runs):
 
 
 def test_setup_figures_draw_the_tip_above_the_surface():
-    from fti_analysis.figures import fig14, fig16
+    from fti_analysis.paper.figures import fig14, fig16
 
     for fig_fn, name in ((fig14, "exp_flat"), (fig16, "exp_curved")):
         exp = EXPERIMENTS[name]

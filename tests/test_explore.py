@@ -14,8 +14,6 @@ import math
 import numpy as np
 import pytest
 
-from fti_analysis import experiments as ex
-from fti_analysis import scenarios
 from fti_analysis.design import ForceLoop, Sensor
 from fti_analysis.explore import (
     DELAY_SEARCH,
@@ -25,6 +23,8 @@ from fti_analysis.explore import (
     ScenarioTask,
     evaluate,
 )
+from fti_analysis.paper import experiments as ex
+from fti_analysis.paper import scenarios
 from fti_analysis.sim import simulate
 
 CONTROL_NAMES = {

@@ -1,4 +1,4 @@
-"""Figs. 2-17 checked by the numbers they draw (:func:`fti_analysis.figures.figure_data`),
+"""Figs. 2-17 checked by the numbers they draw (:func:`fti_analysis.paper.figures.figure_data`),
 against the runs and the metrics the simulators compute, not by the PNG files."""
 
 from __future__ import annotations
@@ -7,9 +7,9 @@ import matplotlib.pyplot as plt
 import numpy as np
 import pytest
 
-from fti_analysis import figures
-from fti_analysis.experiments import EXPERIMENTS
-from fti_analysis.figures import FIGURE_RUNS, figure_data
+from fti_analysis.paper import figures
+from fti_analysis.paper.experiments import EXPERIMENTS
+from fti_analysis.paper.figures import FIGURE_RUNS, figure_data
 
 #: Figure -> (runs, labels of their curves) of the force plots of Sec. VII.
 FORCE = {

@@ -11,8 +11,8 @@ import numpy as np
 import pytest
 import roboticstoolbox as rtb  # a reference: missing must fail, not skip
 
-from fti_analysis import puma560
 from fti_analysis._generated import puma560_arm3 as cached
+from fti_analysis.paper import puma560
 
 
 def test_links_are_the_toolbox_puma560_links_1_to_3():
@@ -92,7 +92,7 @@ def test_regenerated_code_equals_the_committed_module():
 
 def test_other_link_parameters_are_derived_at_run_time():
     # the toolbox's link 3 carrying 10 kg at the wrist centre, as data: equals true_arm's D
-    from fti_analysis.arm import Arm, true_arm
+    from fti_analysis.paper.arm import Arm, true_arm
 
     l3 = puma560.LINKS[2]
     m = l3.m + 10.0
@@ -114,6 +114,6 @@ def test_other_link_parameters_are_derived_at_run_time():
 
 
 def test_importing_the_arm_does_not_import_sympy():
-    code = "import sys, fti_analysis.arm; print('sympy' in sys.modules)"
+    code = "import sys, fti_analysis.paper.arm; print('sympy' in sys.modules)"
     out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
     assert out.stdout.strip() == "False"

@@ -25,9 +25,9 @@ import pytest
 import roboticstoolbox as rtb  # a reference: missing must fail, not skip
 from spatialmath import SE3
 
-from fti_analysis import puma560
-from fti_analysis.arm import Arm
-from fti_analysis.puma560 import TOOL_COM_Z, TOOL_LENGTH, TOOL_MASS, nominal_arm6, true_arm6
+from fti_analysis.paper import puma560
+from fti_analysis.paper.arm import Arm
+from fti_analysis.paper.puma560 import TOOL_COM_Z, TOOL_LENGTH, TOOL_MASS, nominal_arm6, true_arm6
 from fti_analysis.robot import SerialArm, Tool
 
 

@@ -21,7 +21,7 @@ def test_readme_python_example_runs(index):
 
 def test_readme_quoted_numbers_match_the_library():
     from fti_analysis import closed_loop as cl
-    from fti_analysis.scenarios import run
+    from fti_analysis.paper.scenarios import run
     from fti_analysis.stability import exact_eta_bound, taylor_eta_bound
 
     assert "# 0.75, the bound (32)" in README
@@ -50,7 +50,7 @@ def test_readme_errata_table_is_generated_from_errata():
 
 
 def test_readme_seed_table_is_generated_from_the_committed_seeds():
-    from fti_analysis.experiments import read_sensitivity, seeds_markdown
+    from fti_analysis.paper.experiments import read_sensitivity, seeds_markdown
 
     assert _section("seeds") == seeds_markdown(read_sensitivity(ROOT / "figures" / "seeds.csv"))
 
@@ -60,9 +60,9 @@ def test_readme_experiment_numbers_are_the_committed_results():
     # from the committed sweep, seeds and claims (which the tests check against fresh runs)
     import math
 
-    from fti_analysis.claims import read_claims
-    from fti_analysis.experiments import EXPERIMENTS, read_sensitivity
-    from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
+    from fti_analysis.paper.claims import read_claims
+    from fti_analysis.paper.experiments import EXPERIMENTS, read_sensitivity
+    from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT
 
     rows = read_sensitivity(ROOT / "figures" / "sensitivity.csv")
     seeds = read_sensitivity(ROOT / "figures" / "seeds.csv")
@@ -107,10 +107,10 @@ def test_readme_front_page_numbers_are_computed():
     import numpy as np
 
     from fti_analysis import closed_loop as cl
-    from fti_analysis.claims import read_claims
     from fti_analysis.errata import errata
-    from fti_analysis.experiments import read_sensitivity
-    from fti_analysis.parameters import DESIGN_POINTS
+    from fti_analysis.paper.claims import read_claims
+    from fti_analysis.paper.experiments import read_sensitivity
+    from fti_analysis.paper.parameters import DESIGN_POINTS
     from fti_analysis.stability import exact_eta_bound, taylor_eta_bound
 
     text = " ".join(README.split())
@@ -149,7 +149,7 @@ def _table_after(heading: str) -> list[list[str]]:
 def test_readme_stability_table_is_computed():
     import numpy as np
 
-    from fti_analysis.parameters import DESIGN_POINTS
+    from fti_analysis.paper.parameters import DESIGN_POINTS
     from fti_analysis.stability import exact_eta_bound, stability_verdict, taylor_eta_bound
 
     short = {"stable": "st", "oscillatory": "osc", "unstable": "unst"}
@@ -173,7 +173,7 @@ def test_readme_stability_table_is_computed():
 
 def test_readme_robot_loop_table_is_computed():
     from fti_analysis import closed_loop as cl
-    from fti_analysis.parameters import DESIGN_POINTS
+    from fti_analysis.paper.parameters import DESIGN_POINTS
     from fti_analysis.stability import exact_eta_bound, taylor_eta_bound
 
     rows = _table_after("(notebook `notebooks/05_puma_closed_loop.ipynb`):")
@@ -202,7 +202,7 @@ def test_readme_robot_loop_prose_numbers_are_computed():
     import numpy as np
 
     from fti_analysis import closed_loop as cl
-    from fti_analysis.parameters import DESIGN_POINTS
+    from fti_analysis.paper.parameters import DESIGN_POINTS
     from fti_analysis.stability import exact_eta_bound, taylor_eta_bound
 
     text = " ".join(README.split())
@@ -229,8 +229,8 @@ def test_readme_robot_loop_prose_numbers_are_computed():
 def test_readme_simulation_numbers_are_computed():
     import numpy as np
 
-    from fti_analysis.claims import CLAIM_RUNS, evaluate_claims, read_claims
-    from fti_analysis.scenarios import run, scenario
+    from fti_analysis.paper.claims import CLAIM_RUNS, evaluate_claims, read_claims
+    from fti_analysis.paper.scenarios import run, scenario
 
     text = " ".join(README.split())
     # RK4 substeps: the largest change of the force over the crack scenario, 1 -> 4 substeps
@@ -327,7 +327,7 @@ def test_readme_design_numbers_are_computed():
     imm = loops[("ideal", "immediate")].eta_bound(1e5) > ideal.eta_bound(1e5)
     imm_jr3 = loops[("JR3-like", "immediate")].eta_bound(1e5) < real.eta_bound(1e5)
     assert imm and imm_jr3 and "raises η* with an ideal sensor but lowers it slightly" in flat
-    from fti_analysis.experiments import force_axis_inertia
+    from fti_analysis.paper.experiments import force_axis_inertia
 
     mr, mhat = force_axis_inertia("exp_flat")
     tdc = ForceLoop(50.0, 1571.0, 0.005, sensor=jr3, inner="tdc", robot_mass=mr, model_mass=mhat)
@@ -527,7 +527,7 @@ def test_readme_robot_loop_numbers_are_computed():
     from fti_analysis.analysis import pose_force_loop, robot_loop
     from fti_analysis.controller import ApproachReference, ForceTrackingController
     from fti_analysis.env import Wall
-    from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
+    from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT
     from fti_analysis.robot import Tool, from_urdf
 
     urdf = Path(rtbdata.__path__[0]) / "xacro/kuka_description/kuka_kr16/urdf/kr16_2.urdf"

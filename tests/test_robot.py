@@ -16,8 +16,8 @@ import math
 import numpy as np
 import pytest
 
-from fti_analysis import puma560
-from fti_analysis.puma560 import TOOL_COM_Z, TOOL_LENGTH, TOOL_MASS, nominal_arm6, true_arm6
+from fti_analysis.paper import puma560
+from fti_analysis.paper.puma560 import TOOL_COM_Z, TOOL_LENGTH, TOOL_MASS, nominal_arm6, true_arm6
 from fti_analysis.robot import DHLink, FrameLink, JointFriction, SerialArm, Tool
 from fti_analysis.robot._codegen import axis_frame
 

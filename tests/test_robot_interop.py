@@ -32,7 +32,7 @@ import roboticstoolbox as rtb
 import rtbdata
 from spatialmath import SE3
 
-from fti_analysis import puma560
+from fti_analysis.paper import puma560
 from fti_analysis.robot import (
     DHLink,
     JointFriction,

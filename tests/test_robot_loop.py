@@ -15,7 +15,7 @@ import pytest
 from fti_analysis.analysis import loop_state_names, pose_force_loop, robot_loop
 from fti_analysis.controller import ApproachReference, ForceTrackingController
 from fti_analysis.env import Wall
-from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
+from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT
 
 DOWN = (0.0, 0.0, -1.0)
 KR16_Q = [0.0, -1.3, 1.6, 0.0, 1.27, 0.0]
@@ -23,12 +23,11 @@ KR16_Q = [0.0, -1.3, 1.6, 0.0, 1.27, 0.0]
 
 def _sec7(scenario="fig8"):
     from fti_analysis import closed_loop as cl
-    from fti_analysis.arm import nominal_arm, true_arm
-    from fti_analysis.controller import TravelReference
-    from fti_analysis.environment import Environment, StepStiffness
-    from fti_analysis.environment import Wall as SecWall
-    from fti_analysis.parameters import ImpedanceGains
-    from fti_analysis.puma560 import Q_READY
+    from fti_analysis.controller import ImpedanceGains, TravelReference
+    from fti_analysis.paper.arm import nominal_arm, true_arm
+    from fti_analysis.paper.environment import Environment, StepStiffness
+    from fti_analysis.paper.environment import Wall as SecWall
+    from fti_analysis.paper.puma560 import Q_READY
 
     op = cl.operating_point(scenario)
     gains = ImpedanceGains(b=op.b, k=(0.0, *op.k[1:]), k_contact=op.k, m=op.m)
@@ -62,7 +61,7 @@ def arms():
     import roboticstoolbox as rtb
     import rtbdata
 
-    from fti_analysis.puma560 import LINKS6, Q_NOMINAL6
+    from fti_analysis.paper.puma560 import LINKS6, Q_NOMINAL6
     from fti_analysis.robot import SerialArm, Tool, from_roboticstoolbox, from_urdf
 
     path = Path(rtbdata.__path__[0]) / "xacro/kuka_description/kuka_kr16/urdf/kr16_2.urdf"

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from fti_analysis.cli import main
-from fti_analysis.scenarios import SCENARIOS, run, scenario
+from fti_analysis.paper.scenarios import SCENARIOS, run, scenario
 from fti_analysis.stability import stability_verdict
 
 # The paper's numbers, typed from Sec. VII (not read from the code under test).

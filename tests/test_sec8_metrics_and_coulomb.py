@@ -8,7 +8,7 @@ import numpy as np
 import pytest
 
 from fti_analysis._smalllinalg import solve_closed
-from fti_analysis.experiments import ExperimentResult, experiment_metrics
+from fti_analysis.paper.experiments import ExperimentResult, experiment_metrics
 from fti_analysis.sim import coulomb_torque
 
 

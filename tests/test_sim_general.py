@@ -20,11 +20,11 @@ import types
 import numpy as np
 import pytest
 
-from fti_analysis import experiments as ex
 from fti_analysis.controller import ForceTrackingController
-from fti_analysis.env import Environment, SurfaceEnvironment, Wall, fast_force
-from fti_analysis.experiments import experiment_metrics
-from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
+from fti_analysis.env import Environment, FlatSurface, SurfaceEnvironment, Wall, fast_force
+from fti_analysis.paper import experiments as ex
+from fti_analysis.paper.experiments import experiment_metrics
+from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT
 from fti_analysis.sensor import ForceSensor
 from fti_analysis.sim import (
     SimulationDiverged,
@@ -33,7 +33,6 @@ from fti_analysis.sim import (
     force_metrics,
     simulate,
 )
-from fti_analysis.surfaces import FlatSurface
 
 
 def _general(exp, **changes):

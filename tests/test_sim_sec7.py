@@ -6,10 +6,14 @@ import math
 import numpy as np
 import pytest
 
-from fti_analysis.controller import ConstantForce, ForceTrackingController, TravelReference
-from fti_analysis.environment import Environment, StepStiffness, Wall
-from fti_analysis.parameters import ImpedanceGains
-from fti_analysis.scenarios import run
+from fti_analysis.controller import (
+    ConstantForce,
+    ForceTrackingController,
+    ImpedanceGains,
+    TravelReference,
+)
+from fti_analysis.paper.environment import Environment, StepStiffness, Wall
+from fti_analysis.paper.scenarios import run
 from fti_analysis.sim import SimulationDiverged, simulate, window_metrics
 
 X_AXIS = (1.0, 0.0, 0.0)
@@ -161,7 +165,7 @@ def test_bad_simulation_input_raises_value_error():
 
 
 def test_the_arms_unchecked_functions_agree_with_the_public_api_and_share_one_evaluation():
-    from fti_analysis.arm import true_arm
+    from fti_analysis.paper.arm import true_arm
 
     arm = true_arm()
     terms, kin = arm.unchecked_functions()
@@ -202,8 +206,8 @@ def test_bad_initial_state_raises_value_error_naming_it(kw, name):
 
 
 def test_q0_outside_the_puma_joint_limits_raises_instead_of_a_zero_sample_run():
-    from fti_analysis.arm import true_arm
-    from fti_analysis.puma560 import Q_READY
+    from fti_analysis.paper.arm import true_arm
+    from fti_analysis.paper.puma560 import Q_READY
 
     plant = true_arm()
     q0 = np.array(Q_READY, dtype=float)

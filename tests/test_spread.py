@@ -6,7 +6,7 @@ from pathlib import Path
 
 import pytest
 
-from fti_analysis.claims import read_claims
+from fti_analysis.paper.claims import read_claims
 from fti_analysis.spread import (
     REL_FLOOR,
     SPREAD_FACTOR,

@@ -13,7 +13,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from fti_analysis import _sampled
-from fti_analysis.parameters import DESIGN_POINTS, EXPERIMENT_POINTS
+from fti_analysis.paper.parameters import DESIGN_POINTS, EXPERIMENT_POINTS
 from fti_analysis.stability import (
     chain_root_estimate,
     closed_loop_poles,

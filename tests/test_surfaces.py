@@ -7,7 +7,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from fti_analysis.surfaces import CurvedSheet, FlatSurface
+from fti_analysis.env import CurvedSheet, FlatSurface
 
 # ----------------------------------------------------------------------------- flat
 

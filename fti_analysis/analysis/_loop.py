@@ -232,7 +232,7 @@ def robot_loop(
     ----------
     plant
         The true arm, e.g. a :class:`~fti_analysis.robot.SerialArm` or
-        :func:`fti_analysis.arm.true_arm`.
+        :func:`fti_analysis.paper.arm.true_arm`.
     controller : fti_analysis.controller.ForceTrackingController
         With a constant f_d; as many joints as task rows (6 for the pose task, 3 for
         the position task).  Its state is restored afterwards.
@@ -261,11 +261,11 @@ def robot_loop(
 
     Examples
     --------
-    >>> from fti_analysis.arm import nominal_arm, true_arm
-    >>> from fti_analysis.controller import ForceTrackingController, TravelReference
-    >>> from fti_analysis.environment import Environment, StepStiffness, Wall
-    >>> from fti_analysis.parameters import ImpedanceGains
-    >>> from fti_analysis.puma560 import Q_READY
+    >>> from fti_analysis.paper.arm import nominal_arm, true_arm
+    >>> from fti_analysis.controller import ForceTrackingController, ImpedanceGains
+    >>> from fti_analysis.controller import TravelReference
+    >>> from fti_analysis.paper.environment import Environment, StepStiffness, Wall
+    >>> from fti_analysis.paper.puma560 import Q_READY
     >>> x, y, z = true_arm().fkine(Q_READY)
     >>> gains = ImpedanceGains(b=(440, 40, 440), k=(300, 100, 300), k_contact=(0, 100, 100))
     >>> ref = TravelReference(xe_est=x + 0.05, y=y, z0=z)

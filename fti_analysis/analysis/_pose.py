@@ -69,8 +69,8 @@ def tdc_eigenvalues(plant, model, q: ArrayLike, scale: float = 1.0) -> TdcEigenv
 
     Examples
     --------
-    >>> from fti_analysis.arm import nominal_arm, true_arm
-    >>> from fti_analysis.puma560 import Q_READY
+    >>> from fti_analysis.paper.arm import nominal_arm, true_arm
+    >>> from fti_analysis.paper.puma560 import Q_READY
     >>> ev = tdc_eigenvalues(true_arm(), nominal_arm(), Q_READY)
     >>> ev.stable, bool(np.all((ev.eigenvalues > 0) & (ev.eigenvalues < 1)))
     (True, True)
@@ -123,8 +123,8 @@ def apparent_inertia(plant, q: ArrayLike, direction: ArrayLike, model=None) -> t
 
     Examples
     --------
-    >>> from fti_analysis.puma560 import nominal_arm6, true_arm6
-    >>> from fti_analysis.puma560 import Q_NOMINAL6
+    >>> from fti_analysis.paper.puma560 import nominal_arm6, true_arm6
+    >>> from fti_analysis.paper.puma560 import Q_NOMINAL6
     >>> mr, mhat = apparent_inertia(true_arm6(), Q_NOMINAL6, (0, 0, -1), nominal_arm6())
     >>> round(mr, 2), round(mhat, 2)
     (8.5, 7.5)
@@ -166,8 +166,8 @@ def pose_force_loop(
 
     Examples
     --------
-    >>> from fti_analysis.puma560 import nominal_arm6, true_arm6
-    >>> from fti_analysis.puma560 import Q_NOMINAL6
+    >>> from fti_analysis.paper.puma560 import nominal_arm6, true_arm6
+    >>> from fti_analysis.paper.puma560 import Q_NOMINAL6
     >>> loop = pose_force_loop(true_arm6(), Q_NOMINAL6, (0, 0, -1), 50.0, 1571.0, 0.005,
     ...                        model=nominal_arm6())
     >>> loop.inner, round(loop.robot_mass, 2)

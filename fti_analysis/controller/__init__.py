@@ -8,7 +8,8 @@ The public names live here; the implementation is in private modules
   :func:`adaptive_update` (17), :func:`resolve_acceleration` (``J^{-1}``, or a
   pseudo-inverse with null-space joint damping for n > 6), :func:`tdc_torque` (42),
   :func:`computed_torque` (4), :func:`orientation_error`, :func:`check_direction`;
-* :class:`ForceTrackingController`, which calls them once per period;
+* :class:`ForceTrackingController`, which calls them once per period, with an
+  :class:`Impedance6` (the pose task) or an :class:`ImpedanceGains` (the position task);
 * :class:`ApproachReference` (and :func:`minimum_jerk`): hold a pose, move along the
   force direction to a point beyond the environment; :class:`TraverseReference`: down
   onto a surface, then along x (Sec. VIII); :class:`TravelReference`: hold x_e' along
@@ -17,10 +18,10 @@ The public names live here; the implementation is in private modules
 
 With the six-axis PUMA 560, the Sec. VIII impedance, a :class:`TraverseReference` and
 ``direction=(0, 0, -1)`` it is the controller of the Sec. VIII experiments
-(:func:`fti_analysis.experiments.build`); with the three-link arm, an
-:class:`~fti_analysis.parameters.ImpedanceGains`, a :class:`TravelReference` and
+(:func:`fti_analysis.paper.experiments.build`); with the three-link arm, an
+:class:`ImpedanceGains`, a :class:`TravelReference` and
 ``direction=(1, 0, 0)`` that of the Sec. VII simulations
-(:func:`fti_analysis.scenarios.run`).
+(:func:`fti_analysis.paper.scenarios.run`).
 
 Examples
 --------
@@ -32,6 +33,7 @@ Examples
 """
 
 from ._force_tracking import INNER_LOOPS, TASKS, UPDATES, ForceTrackingController
+from ._impedance import Impedance6, ImpedanceGains
 from ._laws import (
     adaptive_update,
     check_direction,
@@ -46,6 +48,8 @@ from ._reference import ApproachReference, TravelReference, TraverseReference, m
 
 __all__ = [
     "ForceTrackingController",
+    "Impedance6",
+    "ImpedanceGains",
     "ApproachReference",
     "TraverseReference",
     "TravelReference",

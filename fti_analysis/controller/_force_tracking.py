@@ -5,8 +5,8 @@ for any serial arm and any force direction: the model is any object whose
 ``unchecked_functions()`` returns ``(terms, kin)`` with the contract of
 :meth:`fti_analysis.robot.SerialArm.unchecked_functions` (``terms(q, qd) -> (D, h)``,
 ``kin(q, qd) -> (p, R, J, jdqd)``), e.g. a :class:`~fti_analysis.robot.SerialArm`,
-:func:`fti_analysis.puma560.nominal_arm6` or the three-link
-:func:`fti_analysis.arm.nominal_arm`.  The task is the full pose (6-D impedance, n >= 6
+:func:`fti_analysis.paper.puma560.nominal_arm6` or the three-link
+:func:`fti_analysis.paper.arm.nominal_arm`.  The task is the full pose (6-D impedance, n >= 6
 joints) or the position only (3-D translational impedance, n >= 3: the Sec. VII arm).
 Each law is a function of :mod:`fti_analysis.controller._laws`.
 """
@@ -21,7 +21,7 @@ from numpy.typing import ArrayLike
 
 from .._smalllinalg import matvec
 from .._validation import as_nonnegative, as_positive, samples_per_period
-from ..parameters import Impedance6, ImpedanceGains
+from ._impedance import Impedance6, ImpedanceGains
 from ._laws import (
     adaptive_update,
     check_direction,
@@ -70,7 +70,7 @@ class ForceTrackingController:
     model
         The controller's arm model (``unchecked_functions()``, attribute ``n`` or a
         ``qlim`` of n rows).
-    impedance : fti_analysis.parameters.Impedance6 or ImpedanceGains
+    impedance : Impedance6 or ImpedanceGains
         Diagonal M, B, K in the base frame.  An :class:`Impedance6` (x, y, z, rx, ry,
         rz) makes the pose task (n >= 6); an :class:`ImpedanceGains` (x, y, z, with
         its own K in contact, ``k_contact``) the position task (n >= 3).  Along ``n``
@@ -119,8 +119,8 @@ class ForceTrackingController:
     Examples
     --------
     >>> from fti_analysis.controller import ApproachReference
-    >>> from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
-    >>> from fti_analysis.puma560 import LINKS6, Q_NOMINAL6
+    >>> from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT
+    >>> from fti_analysis.paper.puma560 import LINKS6, Q_NOMINAL6
     >>> from fti_analysis.robot import SerialArm, Tool
     >>> arm = SerialArm(LINKS6, tool=Tool(tcp=(0.0, 0.0, 0.2)))
     >>> Tq = arm.fkine(Q_NOMINAL6)

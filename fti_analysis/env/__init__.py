@@ -1,20 +1,20 @@
 """Environments for the general simulator: the protocol, a plane wall, the Sec. VIII surfaces.
 
-The public names live here; the implementation is in the private module
-:mod:`~fti_analysis.env._environment`.
+The public names live here; the implementation is in the private modules
+:mod:`~fti_analysis.env._environment` and :mod:`~fti_analysis.env._surfaces`.
 
 * :class:`Environment`: the protocol, ``force(t, p, v) -> 3-vector``, the force the
   robot exerts on the environment at the TCP (base frame), optionally ``fast()``;
 * :class:`Wall`: a plane of any unit normal through a point, with stiffness and
   optional damping, for any force direction;
-* :class:`SurfaceEnvironment`: :class:`fti_analysis.surfaces.FlatSurface` or
-  :class:`~fti_analysis.surfaces.CurvedSheet` under the protocol;
+* :class:`FlatSurface`, :class:`CurvedSheet`: the surfaces of the Sec. VIII
+  experiments (a plane and a bent sheet, stiffness and damping, their own ``fast()``),
+  and :class:`SurfaceEnvironment`, either under the protocol;
 * :func:`fast_force`: the hot-loop closure the simulator calls.
 
-Why ``env`` and not ``environment`` (the name ``ARCHITECTURE.md`` gives): the module
-:mod:`fti_analysis.environment` (the Sec. VII wall) still exists, and a package of
-the same name would shadow it.  When the Sec. VII stack moves to ``paper/`` this
-package can take the name ``environment`` (``env`` then re-exporting it).
+Why ``env`` and not ``environment`` (the name ``ARCHITECTURE.md`` gives): the paper's
+catalogue has :mod:`fti_analysis.paper.environment` (the Sec. VII walls), and one
+name for two things would mislead.
 
 Examples
 --------
@@ -25,5 +25,15 @@ Examples
 """
 
 from ._environment import Environment, FastEnvForce, SurfaceEnvironment, Wall, fast_force
+from ._surfaces import CurvedSheet, FastForce, FlatSurface
 
-__all__ = ["Environment", "Wall", "SurfaceEnvironment", "fast_force", "FastEnvForce"]
+__all__ = [
+    "Environment",
+    "Wall",
+    "SurfaceEnvironment",
+    "FlatSurface",
+    "CurvedSheet",
+    "FastForce",
+    "fast_force",
+    "FastEnvForce",
+]

@@ -2,7 +2,7 @@
 
 An environment is any object with ``force(t, p, v) -> 3-vector``: the force (N) the
 robot exerts ON the environment at the TCP position ``p`` (m) and velocity ``v`` (m/s),
-base frame, at time ``t`` (s) (the sign convention of :mod:`fti_analysis.surfaces`:
+base frame, at time ``t`` (s) (the sign convention of :mod:`fti_analysis.env`:
 pressing on a floor gives ``F_z < 0``; the force on the robot is ``-F``).  For the
 simulator's inner loop it may also offer ``fast()``, an unchecked plain-float closure
 ``(t, p, v) -> (Fx, Fy, Fz)``; :func:`fast_force` returns it, or wraps ``force``.
@@ -19,7 +19,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._validation import as_finite, as_nonnegative, as_positive
-from ..surfaces import CurvedSheet, FlatSurface
+from ._surfaces import CurvedSheet, FlatSurface
 
 __all__ = ["Environment", "Wall", "SurfaceEnvironment", "fast_force", "FastEnvForce"]
 
@@ -164,8 +164,8 @@ class Wall:
 
 @dataclass(frozen=True)
 class SurfaceEnvironment:
-    """A Sec. VIII surface (:class:`~fti_analysis.surfaces.FlatSurface` or
-    :class:`~fti_analysis.surfaces.CurvedSheet`) as an :class:`Environment`.
+    """A Sec. VIII surface (:class:`~fti_analysis.env.FlatSurface` or
+    :class:`~fti_analysis.env.CurvedSheet`) as an :class:`Environment`.
 
     Parameters
     ----------
@@ -173,7 +173,7 @@ class SurfaceEnvironment:
 
     Examples
     --------
-    >>> from fti_analysis.surfaces import FlatSurface
+    >>> from fti_analysis.env import FlatSurface
     >>> env = SurfaceEnvironment(FlatSurface(z0=0.0, ke=2e4))
     >>> env.force(0.0, (0, 0, -0.001), (0, 0, 0)).tolist()
     [0.0, 0.0, -20.0]

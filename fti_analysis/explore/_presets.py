@@ -29,7 +29,7 @@ def preset(name: str) -> tuple[LoopSettings, object, dict]:
     (1.0, 440.0, 40000.0, 80000.0, 80000.0, 1000.0, 5, 0.3)
     """
     if name == "fig8":
-        from .. import scenarios
+        from ..paper import scenarios
 
         sc = scenarios.scenario("fig8")
         ke = scenarios.stiffness_schedule(sc)
@@ -53,8 +53,8 @@ def preset(name: str) -> tuple[LoopSettings, object, dict]:
         )
         return settings, ScenarioTask("fig8"), opts
     if name == "exp_flat":
-        from .. import experiments as ex
-        from ..parameters import FD_EXPERIMENT, IMPEDANCE_EXPERIMENT, T_EXPERIMENT
+        from ..paper import experiments as ex
+        from ..paper.parameters import FD_EXPERIMENT, IMPEDANCE_EXPERIMENT, T_EXPERIMENT
 
         exp = ex.experiment("exp_flat")
         sheet = ex.experiment("exp_curved")

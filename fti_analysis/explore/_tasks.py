@@ -11,7 +11,7 @@ robot's force and the 1-D loop's prediction of it.
   experiment (:meth:`ArmTask.from_experiment`) or your own
   :class:`~fti_analysis.robot.SerialArm` on a :class:`~fti_analysis.env.Wall`.
 * :class:`ScenarioTask`: a Sec. VII scenario on the paper's three-link arm
-  (:func:`fti_analysis.scenarios.run`), e.g. Fig. 8's crack.
+  (:func:`fti_analysis.paper.scenarios.run`), e.g. Fig. 8's crack.
 """
 
 from __future__ import annotations
@@ -88,10 +88,10 @@ class ArmTask(RobotTask):
     ----------
     plant
         The true arm (:class:`~fti_analysis.robot.SerialArm` or
-        :func:`~fti_analysis.puma560.true_arm6`).
+        :func:`~fti_analysis.paper.puma560.true_arm6`).
     model
         The controller's model of it.
-    impedance : fti_analysis.parameters.Impedance6
+    impedance : fti_analysis.controller.Impedance6
         The target impedance; its entries on the force axis are replaced by the
         explorer's m and b.
     reference
@@ -133,8 +133,7 @@ class ArmTask(RobotTask):
         contact_threshold: float = 1.0,
         name: str = "arm",
     ) -> None:
-        from ..controller import check_direction
-        from ..parameters import Impedance6
+        from ..controller import Impedance6, check_direction
 
         if not isinstance(impedance, Impedance6):
             raise TypeError(f"impedance must be an Impedance6, got {impedance!r}")
@@ -160,8 +159,8 @@ class ArmTask(RobotTask):
 
         ``duration`` shortens the run (default the experiment's 20 s).
         """
-        from .. import experiments as ex
         from ..env import Wall
+        from ..paper import experiments as ex
 
         exp = ex.experiment(name)
         plant, c6, q0 = ex.build(exp)
@@ -273,11 +272,11 @@ class ScenarioTask(RobotTask):
     Parameters
     ----------
     name : str
-        A key of :data:`fti_analysis.scenarios.SCENARIOS` (default ``"fig8"``).
+        A key of :data:`fti_analysis.paper.scenarios.SCENARIOS` (default ``"fig8"``).
     """
 
     def __init__(self, name: str = "fig8") -> None:
-        from .. import scenarios
+        from ..paper import scenarios
 
         self.scenario = scenarios.scenario(name)
         self.name = f"{name} (Sec. VII, {self.scenario.figure})"
@@ -286,7 +285,7 @@ class ScenarioTask(RobotTask):
 
     def run(self, settings: LoopSettings, progress=None) -> RobotRun:
         """Simulate with the settings; ``progress(t, duration)`` every control period."""
-        from .. import scenarios
+        from ..paper import scenarios
 
         s = _check_settings(settings)
         sc = self.scenario

@@ -15,7 +15,7 @@ The public names live here; the implementation is in private modules
 
 Examples
 --------
->>> from fti_analysis.puma560 import LINKS6, Q_NOMINAL6
+>>> from fti_analysis.paper.puma560 import LINKS6, Q_NOMINAL6
 >>> from fti_analysis.robot import SerialArm, Tool
 >>> arm = SerialArm(LINKS6, tool=Tool(tcp=(0.0, 0.0, 0.2)), name="PUMA 560")
 >>> arm.n, arm.fkine(Q_NOMINAL6)[:3, 3].round(3)

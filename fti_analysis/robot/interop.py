@@ -423,7 +423,7 @@ def to_urdf(arm: SerialArm, path: str | os.PathLike, *, name: str | None = None)
     Examples
     --------
     >>> import tempfile, pathlib
-    >>> from fti_analysis.puma560 import LINKS6
+    >>> from fti_analysis.paper.puma560 import LINKS6
     >>> arm = SerialArm(LINKS6, name="puma560")
     >>> with tempfile.TemporaryDirectory() as tmp:
     ...     back = from_urdf(to_urdf(arm, pathlib.Path(tmp) / "puma.urdf"), "tcp",

@@ -46,10 +46,10 @@ def _frozen(values: ArrayLike) -> np.ndarray:
 
 
 def _as_link(i: int, link: object) -> DHLink | FrameLink:
-    """A link of the arm: ours, or a :class:`fti_analysis.puma560.DHLink` (converted)."""
+    """A link of the arm: ours, or a :class:`fti_analysis.paper.puma560.DHLink` (converted)."""
     if isinstance(link, DHLink | FrameLink):
         return link
-    from .. import puma560
+    from ..paper import puma560
 
     if isinstance(link, puma560.DHLink):
         lo, hi = np.radians(np.array(link.qlim_deg, dtype=float)).tolist()
@@ -89,7 +89,7 @@ class SerialArm:
     ----------
     links : sequence of DHLink or FrameLink
         The links from the base out (DH links of either convention and general
-        frame links may be mixed; :class:`fti_analysis.puma560.DHLink` is accepted and
+        frame links may be mixed; :class:`fti_analysis.paper.puma560.DHLink` is accepted and
         read as a standard DH link).  A prismatic joint is refused.
     tool : Tool, optional
         The tool on the flange (mass, centre of mass, TCP); default none: the TCP is
@@ -227,7 +227,7 @@ class SerialArm:
 
         Examples
         --------
-        >>> from fti_analysis.puma560 import LINKS6
+        >>> from fti_analysis.paper.puma560 import LINKS6
         >>> arm = SerialArm(LINKS6, name="PUMA 560")
         >>> arm.replace(tool=Tool(mass=1.0, tcp=(0.0, 0.0, 0.2))).tool.mass
         1.0

@@ -18,7 +18,7 @@ The public names live here; the implementation is in private modules
 It replaced both simulators the package had, with the same operations in the same
 order: the six-axis one of Sec. VIII (bit for bit on both 20-s experiments) and the
 three-link one of Sec. VII (bit for bit on every scenario):
-:func:`fti_analysis.experiments.run_experiment` and :func:`fti_analysis.scenarios.run`
+:func:`fti_analysis.paper.experiments.run_experiment` and :func:`fti_analysis.paper.scenarios.run`
 are this simulator with :class:`fti_analysis.controller.ForceTrackingController`.
 
 Examples

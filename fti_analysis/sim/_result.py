@@ -301,7 +301,7 @@ def window_metrics(
 ) -> dict[str, float]:
     """Force-tracking metrics of a run along one force axis, with named time windows.
 
-    The metrics of the Sec. VII simulations (:func:`fti_analysis.scenarios.run`):
+    The metrics of the Sec. VII simulations (:func:`fti_analysis.paper.scenarios.run`):
     where :func:`force_metrics` reports the settling in a fraction of f_d and the
     final window, these report the error ``fd - fe`` in newtons over windows the
     caller names (the flat part, the flanks of a crack or burr, the last 2 s).
@@ -310,7 +310,7 @@ def window_metrics(
     ----------
     res
         A result with the arrays ``t``, ``fd``, ``fe`` (the pressing force), ``contact``
-        and ``diverged``/``t_diverged``, e.g. :class:`fti_analysis.scenarios.ScenarioResult`.
+        and ``diverged``/``t_diverged``, e.g. :class:`fti_analysis.paper.scenarios.ScenarioResult`.
     settle : float
         Time after first contact after which the error counts as steady (s).
     band : float

@@ -132,8 +132,8 @@ def simulate(
     --------
     >>> from fti_analysis.controller import ApproachReference, ForceTrackingController
     >>> from fti_analysis.env import Wall
-    >>> from fti_analysis.parameters import IMPEDANCE_EXPERIMENT
-    >>> from fti_analysis.puma560 import LINKS6, Q_NOMINAL6
+    >>> from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT
+    >>> from fti_analysis.paper.puma560 import LINKS6, Q_NOMINAL6
     >>> from fti_analysis.robot import SerialArm, Tool
     >>> arm = SerialArm(LINKS6, tool=Tool(tcp=(0.0, 0.0, 0.2)))
     >>> T0 = arm.fkine(Q_NOMINAL6)

@@ -36,9 +36,9 @@ profile and duration, plus the choices the paper leaves open.  The common choice
 * **Integration.**  RK4, one substep per 1-ms period (see :mod:`fti_analysis.sim`).
 
 A run is the general machinery with the catalogue's pieces: the three-link arm
-(:func:`fti_analysis.arm.true_arm`), :class:`fti_analysis.controller.ForceTrackingController`
+(:func:`fti_analysis.paper.arm.true_arm`), :class:`fti_analysis.controller.ForceTrackingController`
 on the position task with the force along x, the wall as an environment
-(:class:`fti_analysis.environment.Environment`) and :func:`fti_analysis.sim.simulate`;
+(:class:`fti_analysis.paper.environment.Environment`) and :func:`fti_analysis.sim.simulate`;
 :func:`scenario_result` turns the general result into the Sec. VII
 :class:`ScenarioResult` (the force along x, the wall's position, the estimate x_e').
 """
@@ -50,8 +50,15 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._validation import as_perturbation
-from .controller import BurrForceStep, ConstantForce, ForceTrackingController, TravelReference
+from .._validation import as_perturbation
+from ..controller import (
+    BurrForceStep,
+    ConstantForce,
+    ForceTrackingController,
+    ImpedanceGains,
+    TravelReference,
+)
+from ..sim import SimulationResult, simulate, window_metrics
 from .environment import (
     KE_BURR,
     KE_CRACK,
@@ -61,8 +68,6 @@ from .environment import (
     StepStiffness,
     Wall,
 )
-from .parameters import ImpedanceGains
-from .sim import SimulationResult, simulate, window_metrics
 
 __all__ = [
     "Scenario",
@@ -229,7 +234,7 @@ def scenario_result(sim: SimulationResult, wall: Wall, xe_est: float) -> Scenari
     sim : fti_analysis.sim.SimulationResult
         A run of a three-joint arm pressing along x that recorded the controller's
         tool velocity (``record=`` returning ``controller.Xd``, as :func:`run` does).
-    wall : fti_analysis.environment.Wall
+    wall : fti_analysis.paper.environment.Wall
         The wall of the run (its ``xe(z)`` is evaluated at the tool's z).
     xe_est : float
         The controller's estimate x_e' (m).

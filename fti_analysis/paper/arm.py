@@ -21,10 +21,10 @@ from typing import Any
 import numpy as np
 from numpy.typing import ArrayLike
 
+from .._generated import puma560_arm3 as _cached
+from .._smalllinalg import solve3
+from .._validation import as_finite, as_nonnegative, check_joint_limits
 from . import puma560
-from ._generated import puma560_arm3 as _cached
-from ._smalllinalg import solve3
-from ._validation import as_finite, as_nonnegative, check_joint_limits
 from .puma560 import D4, GRAVITY, LINKS, DHLink
 
 __all__ = ["Arm", "nominal_arm", "true_arm", "plot_arm"]
@@ -54,7 +54,7 @@ def _functions(links: tuple[DHLink, ...], d4: float) -> dict[str, Callable[..., 
     if puma560.parameter_digest(links, d4) == _cached.PARAMETER_DIGEST:
         namespace: dict[str, Any] = vars(_cached)
     else:
-        from ._arm_codegen import compile_functions
+        from .._arm_codegen import compile_functions
 
         namespace = compile_functions(links, d4)
     return {name: namespace[name] for name in _FUNCTIONS}
@@ -84,7 +84,7 @@ class Arm:
     Parameters
     ----------
     links : tuple of DHLink, optional
-        Link parameters (default :data:`fti_analysis.puma560.LINKS`).  Other values
+        Link parameters (default :data:`fti_analysis.paper.puma560.LINKS`).  Other values
         are derived afresh with sympy on first use (seconds), then cached.
     d4 : float, optional
         Offset of the end point (wrist centre) along z3 (m), default ``D4 = 0.4318``.
@@ -190,7 +190,7 @@ class Arm:
 
         Examples
         --------
-        >>> from fti_analysis.puma560 import Q_READY
+        >>> from fti_analysis.paper.puma560 import Q_READY
         >>> nominal_arm().fkine(Q_READY).round(3)
         array([ 0.596, -0.15 ,  0.657])
         """
@@ -632,7 +632,7 @@ class Arm:
 
         Examples
         --------
-        >>> from fti_analysis.puma560 import Q_READY, X_READY
+        >>> from fti_analysis.paper.puma560 import Q_READY, X_READY
         >>> arm = nominal_arm()
         >>> q = arm.ikine(X_READY + [0.0, 0.0, 0.1], Q_READY)
         >>> bool(np.allclose(arm.fkine(q), X_READY + [0.0, 0.0, 0.1], atol=1e-10))

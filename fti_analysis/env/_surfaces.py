@@ -59,7 +59,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._validation import as_finite, as_nonnegative, as_positive, scalar_or_array
+from .._validation import as_finite, as_nonnegative, as_positive, scalar_or_array
 
 __all__ = ["FlatSurface", "CurvedSheet", "FastForce"]
 

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._validation import as_finite, as_nonnegative, as_positive
+from .._validation import as_finite, as_nonnegative, as_positive
 
 __all__ = [
     "Wall",

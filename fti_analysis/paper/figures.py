@@ -2,12 +2,12 @@
 
 Figs. 1-13 are the simulations of Section VII.  Figs. 14-17 are the experiments of
 Section VIII, of which no data exist: Figs. 15 and 17 here are their simulated
-counterparts (:mod:`fti_analysis.experiments`), labelled as simulations, and
+counterparts (:mod:`fti_analysis.paper.experiments`), labelled as simulations, and
 Figs. 14 and 16, photographs of the set-ups in the paper, are drawn from the model
 (the arm in its start pose over each surface).
 
 Each function takes the simulation results it needs (a mapping scenario name ->
-:class:`~fti_analysis.scenarios.ScenarioResult`, see :func:`results_for`) and
+:class:`~fti_analysis.paper.scenarios.ScenarioResult`, see :func:`results_for`) and
 returns a matplotlib Figure with the paper's quantities, axes, units, time span and
 legend entries.  Fig. 1, the control structure, is drawn from code.
 :func:`save_figures` runs what is needed and writes ``figN.png`` files.

@@ -13,10 +13,10 @@ What comes from the paper: the impedance M, B, K, f_d, eta, the 200 Hz rate, the
 25 cm / 15 s traverse along x, the approach in -z to a point beyond the surface, the
 controller (41)/(17)/(42) (:class:`fti_analysis.controller.ForceTrackingController`
 along -z, simulated by :func:`fti_analysis.sim.simulate`), the PUMA 560
-(:func:`fti_analysis.puma560.true_arm6`, a :class:`~fti_analysis.robot.SerialArm` of the
+(:func:`fti_analysis.paper.puma560.true_arm6`, a :class:`~fti_analysis.robot.SerialArm` of the
 published parameters).  What is assumed: the tool,
 the joint friction of the real arm (the toolbox's measured motor friction), the
-surfaces' stiffness and shape (:mod:`fti_analysis.surfaces`), the sensor
+surfaces' stiffness and shape (:mod:`fti_analysis.env`), the sensor
 (:mod:`fti_analysis.sensor`), the start point, the approach and the estimate error.
 """
 
@@ -32,7 +32,9 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._validation import as_count, as_finite, as_nonnegative, as_perturbation, as_positive
+from .._validation import as_count, as_finite, as_nonnegative, as_perturbation, as_positive
+from ..env import CurvedSheet, FlatSurface
+from ..sensor import ForceSensor
 from .parameters import (
     ETA_EXPERIMENT,
     FD_EXPERIMENT,
@@ -40,12 +42,10 @@ from .parameters import (
     T_EXPERIMENT,
     TRAVEL_EXPERIMENT,
 )
-from .sensor import ForceSensor
-from .surfaces import CurvedSheet, FlatSurface
 
 if TYPE_CHECKING:
-    from .controller import ForceTrackingController
-    from .robot import SerialArm
+    from ..controller import ForceTrackingController
+    from ..robot import SerialArm
 
 __all__ = [
     "ExperimentResult",
@@ -363,7 +363,7 @@ def force_axis_inertia(exp: Experiment | str) -> tuple[float, float]:
     >>> round(mr, 2), round(mhat, 2)
     (15.78, 14.78)
     """
-    from .analysis import apparent_inertia
+    from ..analysis import apparent_inertia
     from .puma560 import nominal_arm6, true_arm6
 
     exp = experiment(exp) if isinstance(exp, str) else exp
@@ -387,7 +387,7 @@ def build(exp: Experiment) -> tuple[SerialArm, ForceTrackingController, np.ndarr
         a :class:`~fti_analysis.controller.TraverseReference`), and the start joint
         angles.
     """
-    from .controller import ForceTrackingController, TraverseReference
+    from ..controller import ForceTrackingController, TraverseReference
     from .puma560 import joint_friction6, nominal_arm6, true_arm6
 
     coulomb, viscous = joint_friction6()
@@ -469,7 +469,7 @@ def simulate_experiment(
     >>> float(res.t[-1]), bool(res.contact.any())     # still in the air at 0.5 s
     (0.5, False)
     """
-    from .sim import simulate
+    from ..sim import simulate
 
     if not isinstance(exp, Experiment):
         raise TypeError(f"exp must be an Experiment, got {exp!r}")

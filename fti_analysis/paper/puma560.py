@@ -224,7 +224,7 @@ def parameter_digest(links: tuple[DHLink, ...] = LINKS, d4: float = D4) -> str:
     """SHA-256 fingerprint of the parameters that the generated code bakes in.
 
     The cached module ``fti_analysis/_generated/puma560_arm3.py`` records the digest
-    of the parameters it was generated from; :class:`fti_analysis.arm.Arm` uses it
+    of the parameters it was generated from; :class:`fti_analysis.paper.arm.Arm` uses it
     only for links with the same digest and derives the code afresh otherwise.
 
     Parameters
@@ -420,7 +420,7 @@ def nominal_arm6():
     >>> T[:3, 3].round(3), float(T[2, 2].round(12))   # probe tip 0.2 m below the wrist
     (array([ 0.596, -0.15 ,  0.457]), -1.0)
     """
-    from .robot import SerialArm, Tool
+    from ..robot import SerialArm, Tool
 
     return SerialArm(LINKS6, tool=Tool(tcp=(0.0, 0.0, TOOL_LENGTH)), name="nominal PUMA 560")
 
@@ -447,7 +447,7 @@ def true_arm6(tool_mass: float = TOOL_MASS, coulomb=None, viscous=None):
     >>> arm.tool.mass, [round(f.viscous, 2) for f in arm.joint_friction]
     (1.0, [5.8, 9.5, 3.98, 0.41, 0.43, 0.22])
     """
-    from .robot import JointFriction, SerialArm, Tool
+    from ..robot import JointFriction, SerialArm, Tool
 
     c_default, v_default = joint_friction6()
     c = c_default if coulomb is None else np.asarray(coulomb, dtype=float)

@@ -1,11 +1,11 @@
 """The paper's claims (Figs. 2-13 of Sec. VII, Figs. 15 and 17 of Sec. VIII) as measured checks.
 
 Figs. 15 and 17 are experiments; their claims are checked on the simulated
-counterparts of :mod:`fti_analysis.experiments` (no measured data exist), and the
+counterparts of :mod:`fti_analysis.paper.experiments` (no measured data exist), and the
 table says so.
 
 Every claim is evaluated on the numbers of the simulated runs of
-:mod:`fti_analysis.scenarios`; each :class:`Claim` states the paper's words, the
+:mod:`fti_analysis.paper.scenarios`; each :class:`Claim` states the paper's words, the
 metric, the threshold decided before looking at the verdict, the measured value
 and the verdict (``"reproduced"`` or ``"not reproduced"``, with the reason when not).
 
@@ -136,7 +136,7 @@ def rms_window(res: ScenarioResult, t0: float, t1: float = math.inf) -> float:
     Examples
     --------
     >>> import numpy as np
-    >>> from fti_analysis.scenarios import ScenarioResult
+    >>> from fti_analysis.paper.scenarios import ScenarioResult
     >>> t = np.arange(4.0); z = np.zeros((4, 3))
     >>> r = ScenarioResult(t, z, z, z, z, np.array([0., 1, 3, 3]), np.full(4, 2.0),
     ...                      t, t > 0, z, t, t, {})
@@ -167,7 +167,7 @@ def osc_window(res: ScenarioResult, t0: float, t1: float) -> float:
     Examples
     --------
     >>> import numpy as np
-    >>> from fti_analysis.scenarios import ScenarioResult
+    >>> from fti_analysis.paper.scenarios import ScenarioResult
     >>> t = np.arange(4.0); z = np.zeros((4, 3))
     >>> r = ScenarioResult(t, z, z, z, z, np.array([0., 1, 3, 3]), np.full(4, 2.0),
     ...                      t, t > 0, z, t, t, {})
@@ -200,7 +200,7 @@ def rings(res: ScenarioResult, band: float = 1.0, span: float = 0.5) -> int:
     Examples
     --------
     >>> import numpy as np
-    >>> from fti_analysis.scenarios import ScenarioResult
+    >>> from fti_analysis.paper.scenarios import ScenarioResult
     >>> t = np.arange(5) * 0.1; z = np.zeros((5, 3))
     >>> fe = np.array([0.0, 22.0, 18.0, 22.0, 20.0])   # e = 20, -2, 2, -2, 0
     >>> r = ScenarioResult(t, z, z, z, z, fe, np.full(5, 20.0), t, fe > 0, z, t, t, {})
@@ -233,7 +233,7 @@ def wall_gap(res: ScenarioResult, settle: float = 0.5) -> tuple[float, bool]:
     Examples
     --------
     >>> import numpy as np
-    >>> from fti_analysis.scenarios import ScenarioResult
+    >>> from fti_analysis.paper.scenarios import ScenarioResult
     >>> t = np.arange(4.0); X = np.zeros((4, 3)); X[:, 0] = [0.0, 1.0, 1.002, 0.999]
     >>> r = ScenarioResult(t, X, X, X, X, t, t, t, t > 0, X, np.ones(4), t, {},
     ...                      metrics={"t_contact": 1.0})
@@ -278,16 +278,16 @@ def evaluate_claims(
         :func:`experiment_claims`; two 20-s six-axis runs); False for Sec. VII only.
     seeds : list of dict, optional
         The seed distribution of the experiments (rows of
-        :func:`fti_analysis.experiments.seed_distribution`, e.g. the committed
+        :func:`fti_analysis.paper.experiments.seed_distribution`, e.g. the committed
         ``figures/seeds.csv``); computed when not given (40 six-axis runs).
 
     Returns
     -------
     list of Claim
     """
+    from ..stability import exact_eta_bound
     from .experiments import run_experiment
     from .scenarios import _KE, run, scenario
-    from .stability import exact_eta_bound
 
     R = {} if results is None else results
     for name in CLAIM_RUNS:
@@ -632,7 +632,7 @@ def experiment_claims(results: dict, seeds: list[dict]) -> list[Claim]:
     force is controlled to within +-20%."  The joints' stick/slip makes these numbers
     depend on the sensor-noise realization (and on last-bit differences:
     ``figures/spread.json``), so each claim is decided on the distribution over the
-    noise seeds of :func:`fti_analysis.experiments.seed_distribution`, with rules
+    noise seeds of :func:`fti_analysis.paper.experiments.seed_distribution`, with rules
     fixed before the runs:
 
     * overshoot: the median over the seeds within 40-80 %;
@@ -648,8 +648,8 @@ def experiment_claims(results: dict, seeds: list[dict]) -> list[Claim]:
         Must hold ``"exp_flat"`` and ``"exp_curved"`` (ExperimentResult with metrics,
         seed 0), whose signals give the reasons (the force and b Omega over the hold).
     seeds : list of dict
-        Rows of :func:`~fti_analysis.experiments.seed_distribution` for both experiments
-        (e.g. :func:`~fti_analysis.experiments.read_sensitivity` of
+        Rows of :func:`~fti_analysis.paper.experiments.seed_distribution` for both experiments
+        (e.g. :func:`~fti_analysis.paper.experiments.read_sensitivity` of
         ``figures/seeds.csv``).
 
     Returns
