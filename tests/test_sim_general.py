@@ -238,3 +238,46 @@ def test_record_keeps_what_the_caller_asks_and_the_experiment_result_needs_it():
         R = kin(full.q[k].tolist(), full.qd[k].tolist())[1]
         assert tuple(full.eo[k]) == orientation_error(ctrl.reference.R0, R)
     assert np.max(np.abs(full.eo[-1])) > 1e-5 and np.all(full.z_surface == exp.surface.z0)
+
+
+@pytest.mark.parametrize("n", [1, 2, 3, 4, 7])
+def test_the_generated_period_is_classical_rk4_of_the_plant(n):
+    """One control period of sim.Plant (generated straight-line code; closed-form algebra
+    for n = 3, Cholesky otherwise) against RK4 written here with numpy on the arm's
+    public forward dynamics: viscous friction, a damped wall (the TCP velocity enters),
+    four substeps.  Agreement to rounding (1e-12 of the state's size)."""
+    from fti_analysis.robot import DHLink, JointFriction, SerialArm
+    from fti_analysis.sim import Plant
+
+    rng = np.random.default_rng(n)
+    links = [
+        DHLink(a=float(rng.uniform(0.1, 0.4)), alpha=float(rng.uniform(-1.5, 1.5)),
+               d=float(rng.uniform(0.0, 0.2)), m=float(rng.uniform(1.0, 4.0)),
+               r=tuple(rng.uniform(-0.05, 0.05, 3)), I=(0.02, 0.03, 0.01, 0.0, 0.0, 0.0))
+        for _ in range(n)
+    ]  # fmt: skip
+    arm = SerialArm(links, friction=[JointFriction(viscous=2.0)] * n)
+    q = rng.uniform(-1.0, 1.0, n)
+    qd = rng.uniform(-0.5, 0.5, n)
+    tau = rng.uniform(-5.0, 5.0, n)
+    p0 = arm.fkine(q)[:3, 3]
+    wall = Wall((0, 0, 1), p0 + (0, 0, 0.002), ke=2e4, damping=50.0)  # in contact
+    T, n_sub = 0.004, 4
+    got_q, got_qd = Plant(arm, fast_force(wall), n).period(0.0, q, qd, tau, T, n_sub, None)
+
+    def accel(q, qd):
+        p = arm.fkine(q)[:3, 3]
+        Jv = arm.jacobian(q)[:3]
+        F = wall.force(0.0, p, Jv @ qd)
+        return arm.forward_dynamics(q, qd, tau - Jv.T @ F)
+
+    hs = T / n_sub
+    for _ in range(n_sub):
+        k1q, k1v = qd, accel(q, qd)
+        k2q, k2v = qd + hs / 2 * k1v, accel(q + hs / 2 * k1q, qd + hs / 2 * k1v)
+        k3q, k3v = qd + hs / 2 * k2v, accel(q + hs / 2 * k2q, qd + hs / 2 * k2v)
+        k4q, k4v = qd + hs * k3v, accel(q + hs * k3q, qd + hs * k3v)
+        q = q + hs / 6 * (k1q + 2 * k2q + 2 * k3q + k4q)
+        qd = qd + hs / 6 * (k1v + 2 * k2v + 2 * k3v + k4v)
+    np.testing.assert_allclose(got_q, q, rtol=0, atol=1e-12 * max(1.0, np.abs(q).max()))
+    np.testing.assert_allclose(got_qd, qd, rtol=0, atol=1e-11 * max(1.0, np.abs(qd).max()))

@@ -479,8 +479,9 @@ class Arm:
         Notes
         -----
         The generated kernel computes D, h, J and J' q' together; ``kin`` called with
-        the same ``(q, qd)`` (equal values) as the ``terms`` call before it reuses that
-        evaluation, so a controller step or an RK4 stage costs one kernel call.
+        the same ``(q, qd)`` values as the last ``terms`` call reuses that evaluation
+        (the values are compared, so a sequence changed in place is evaluated
+        afresh), and a controller step or an RK4 stage costs one kernel call.
 
         Examples
         --------
@@ -492,22 +493,30 @@ class Arm:
         (9, 3, 3, None, 9, [0.0, 0.0, 0.0])
         """
         terms_raw, fkine_raw, p = self._f["terms"], self._f["fkine"], self._p
-        last: list = [None, None, None]
-
-        def _eval(q, qd) -> tuple:
-            key_q, key_qd = tuple(q), tuple(qd)
-            if key_q == last[0] and key_qd == last[1]:
-                return last[2]
-            r = terms_raw(key_q, key_qd, p)
-            last[0], last[1], last[2] = key_q, key_qd, r
-            return r
+        # the state and the evaluation of the last terms() call, compared by value
+        a0 = a1 = a2 = b0 = b1 = b2 = math.nan
+        last: tuple = ()
 
         def terms(q, qd) -> tuple:
-            r = _eval(q, qd)
+            nonlocal a0, a1, a2, b0, b1, b2, last
+            r = terms_raw(q, qd, p)
+            a0, a1, a2 = q
+            b0, b1, b2 = qd
+            last = r
             return r[:9], r[9:12]
 
         def kin(q, qd) -> tuple:
-            r = _eval(q, qd)
+            if (
+                q[0] == a0
+                and q[1] == a1
+                and q[2] == a2
+                and qd[0] == b0
+                and qd[1] == b1
+                and qd[2] == b2
+            ):
+                r = last
+            else:
+                r = terms_raw(q, qd, p)
             return fkine_raw(q, p), None, r[12:21], r[21:24]
 
         return terms, kin

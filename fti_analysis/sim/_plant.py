@@ -13,11 +13,10 @@ reproduce bit for bit.
 
 from __future__ import annotations
 
-from functools import partial
-
 import numpy as np
 
-from .._smalllinalg import cho_inverse, cho_solve, cholesky, inv3, matvec, solve, solve_closed
+from .._smalllinalg import matvec, solve
+from ._period import period_function
 
 __all__ = ["plant_friction", "coulomb_torque", "Plant"]
 
@@ -156,16 +155,20 @@ class Plant:
         # an environment whose force ignores the TCP velocity says so (``velocity =
         # False`` on its fast closure): the velocity is then not computed
         self.needs_velocity = bool(getattr(force, "velocity", True))
-        if n == 3:  # closed-form 3 x 3 algebra (see the module's notes)
-            self._factor = inv3
-            self._inverse = _same
-            self._accel = _matvec3
-            self._sub = solve_closed
-        else:
-            self._factor = partial(cholesky, n=n)
-            self._inverse = partial(cho_inverse, n=n)
-            self._accel = partial(cho_solve, n=n)
-            self._sub = solve
+        # one period as generated straight-line code (closed-form 3 x 3 algebra for
+        # three joints, see the module's notes)
+        self._period = period_function(
+            self.terms,
+            self.kin,
+            force,
+            n,
+            self.v,
+            self.cp,
+            self.cn,
+            closed=n == 3,
+            coulomb=self.has_coulomb,
+            needs_velocity=self.needs_velocity,
+        )
 
     def _tip(self, q, qd):
         """TCP position, velocity (None if the environment ignores it), the Jacobian."""
@@ -213,51 +216,9 @@ class Plant:
         """One control period from ``t`` with the torque held: RK4, ``n_sub`` substeps.
 
         ``q``, ``qd``, ``tau``: sequences of n floats; returns ``(q, qd)`` as lists.
+        The code is generated for the plant's joint count
+        (:mod:`fti_analysis.sim._period`): per substep, the stick/slip friction from
+        the state at its start, then the four stages, each with the environment's
+        force; a sensor is advanced with the stage-weighted mean force.
         """
-        n = self.n
-        hs = T / n_sub
-        h2, h6 = 0.5 * hs, hs / 6.0
-        q, qd, tau = [float(v) for v in q], [float(v) for v in qd], [float(v) for v in tau]
-        R = range(n)
-        factor, accel, balance = self._factor, self._accel, self.balance
-        for s in range(n_sub):
-            ts = t + s * hs
-            D, r, F1 = balance(ts, q, qd, tau)
-            L = factor(D)
-            if self.has_coulomb:
-                f = coulomb_torque(self._inverse(L), r, qd, self.cp, self.cn, hs, self._sub)
-            else:
-                f = [0.0] * n
-            a1 = accel(L, [r[j] - f[j] for j in R])
-            v1 = qd
-            q2 = [q[j] + h2 * v1[j] for j in R]
-            v2 = [qd[j] + h2 * a1[j] for j in R]
-            D, r, F2 = balance(ts + h2, q2, v2, tau)
-            a2 = accel(factor(D), [r[j] - f[j] for j in R])
-            q3 = [q[j] + h2 * v2[j] for j in R]
-            v3 = [qd[j] + h2 * a2[j] for j in R]
-            D, r, F3 = balance(ts + h2, q3, v3, tau)
-            a3 = accel(factor(D), [r[j] - f[j] for j in R])
-            q4 = [q[j] + hs * v3[j] for j in R]
-            v4 = [qd[j] + hs * a3[j] for j in R]
-            D, r, F4 = balance(ts + hs, q4, v4, tau)
-            a4 = accel(factor(D), [r[j] - f[j] for j in R])
-            q = [q[j] + h6 * (v1[j] + 2.0 * v2[j] + 2.0 * v3[j] + v4[j]) for j in R]
-            qd = [qd[j] + h6 * (a1[j] + 2.0 * a2[j] + 2.0 * a3[j] + a4[j]) for j in R]
-            if sensor is not None:
-                Fm = tuple((F1[i] + 2.0 * F2[i] + 2.0 * F3[i] + F4[i]) / 6.0 for i in range(3))
-                sensor.advance(Fm, hs)
-        return q, qd
-
-
-def _same(A):
-    return A
-
-
-def _matvec3(A, w):
-    w0, w1, w2 = w
-    return [
-        A[0] * w0 + A[1] * w1 + A[2] * w2,
-        A[3] * w0 + A[4] * w1 + A[5] * w2,
-        A[6] * w0 + A[7] * w1 + A[8] * w2,
-    ]
+        return self._period(t, q, qd, tau, T, n_sub, sensor)
