@@ -60,7 +60,12 @@ def toolbox_seconds_per_simulated_second(span: float = 0.02) -> float:
 OLD = "ccd3638"
 
 _ONE = (
-    "import time; from fti_analysis.paper.scenarios import run; run('fig8'); ts = []\n"
+    "import time\n"
+    "try:\n"
+    "    from fti_analysis.paper.scenarios import run\n"
+    "except ImportError:  # a commit before the paper/ package\n"
+    "    from fti_analysis.scenarios import run\n"
+    "run('fig8'); ts = []\n"
     "for _ in range(5):\n"
     "    t = time.perf_counter(); run('fig8'); ts.append(time.perf_counter() - t)\n"
     "print(min(ts))"

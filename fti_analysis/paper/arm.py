@@ -478,10 +478,10 @@ class Arm:
 
         Notes
         -----
-        The generated kernel computes D, h, J and J' q' together; ``kin`` called with
-        the same ``(q, qd)`` values as the last ``terms`` call reuses that evaluation
-        (the values are compared, so a sequence changed in place is evaluated
-        afresh), and a controller step or an RK4 stage costs one kernel call.
+        The generated kernel computes D, h, J and J' q' together; ``terms`` and ``kin``
+        called with the same ``(q, qd)`` values as the call before reuse its
+        evaluation (the values are compared, so a sequence changed in place is
+        evaluated afresh), and a controller step or an RK4 stage costs one kernel call.
 
         Examples
         --------
@@ -497,15 +497,8 @@ class Arm:
         a0 = a1 = a2 = b0 = b1 = b2 = math.nan
         last: tuple = ()
 
-        def terms(q, qd) -> tuple:
+        def evaluate(q, qd) -> tuple:
             nonlocal a0, a1, a2, b0, b1, b2, last
-            r = terms_raw(q, qd, p)
-            a0, a1, a2 = q
-            b0, b1, b2 = qd
-            last = r
-            return r[:9], r[9:12]
-
-        def kin(q, qd) -> tuple:
             if (
                 q[0] == a0
                 and q[1] == a1
@@ -514,9 +507,19 @@ class Arm:
                 and qd[1] == b1
                 and qd[2] == b2
             ):
-                r = last
-            else:
-                r = terms_raw(q, qd, p)
+                return last
+            r = terms_raw(q, qd, p)
+            a0, a1, a2 = q
+            b0, b1, b2 = qd
+            last = r
+            return r
+
+        def terms(q, qd) -> tuple:
+            r = evaluate(q, qd)
+            return r[:9], r[9:12]
+
+        def kin(q, qd) -> tuple:
+            r = evaluate(q, qd)
             return fkine_raw(q, p), None, r[12:21], r[21:24]
 
         return terms, kin

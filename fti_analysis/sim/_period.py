@@ -102,6 +102,8 @@ def _source(n: int, closed: bool, coulomb: bool, needs_v: bool) -> str:
     L: list[str] = []
     L.append("def make(terms, kin, contact, vv, cp, cn):")
     L.append(f"{I1}" + "".join(f"vv{j}, " for j in range(n)) + "= vv")
+    L.append(f"{I1}" + "".join(f"cp{j}, " for j in range(n)) + "= cp")
+    L.append(f"{I1}" + "".join(f"cn{j}, " for j in range(n)) + "= cn")
     L.append(f"{I1}def period(t, q, qd, tau, T, n_sub, sensor):")
     ind = I2
     L.append(f"{ind}hs = T / n_sub")
@@ -118,11 +120,29 @@ def _source(n: int, closed: bool, coulomb: bool, needs_v: bool) -> str:
     if coulomb:
         inv = "A" if closed else f"cho_inverse([{', '.join(f'L{i}_{k}' if k <= i else '0.0' for i in range(n) for k in range(n))}], {n})"  # noqa: E501
         sub = "solve_closed" if closed else "solve"
-        L.append(
-            f"{ind}fc = coulomb_torque({inv}, [{', '.join(f'r{j}' for j in range(n))}], "
+        call = (
+            f"coulomb_torque({inv}, [{', '.join(f'r{j}' for j in range(n))}], "
             f"[{', '.join(qd)}], cp, cn, hs, {sub})"
         )
-        L.append(f"{ind}" + ", ".join(_names("c", n)) + ", = fc")
+        if closed:
+            # coulomb_torque's first step written out: the slip torques, and whether a
+            # joint is at rest or reverses within the substep (then the full solver)
+            for j in range(n):
+                L.append(
+                    f"{ind}c{j} = cp{j} if {qd[j]} > 0.0 else (-cn{j} if {qd[j]} < 0.0 else 0.0)"
+                )
+            for i in range(3):
+                acc = " + ".join(f"A[{3 * i + k}] * (r{k} - c{k})" for k in range(3))
+                L.append(f"{ind}e{i} = 0.0 + {acc}")
+            stick = " or ".join(
+                f"((cp{j} != 0.0 or cn{j} != 0.0) and ({qd[j]} == 0.0 or "
+                f"({qd[j]} + hs * e{j}) * {qd[j]} <= 0.0))"
+                for j in range(n)
+            )
+            L.append(f"{ind}if {stick}:")
+            L.append(f"{ind}    " + ", ".join(_names("c", n)) + f", = {call}")
+        else:
+            L.append(f"{ind}" + ", ".join(_names("c", n)) + f", = {call}")
         w = [f"(r{j} - c{j})" for j in range(n)]
     else:
         w = [f"r{j}" for j in range(n)]  # r - 0.0 is r, bit for bit

@@ -115,7 +115,14 @@ def coulomb_torque(
     while S:
         # choose f_S so that q''_S = -q'_S / hs: the joints in S stop at the substep end
         N = [j for j in range(n) if j not in S]
-        rhs = [Ar[i] + qd[i] / hs - sum(A[i * n + j] * f[j] for j in N) for i in S]
+        rhs = []
+        for i in S:
+            # summed left to right from 0.0 (not sum(): Python 3.12 compensates float
+            # sums, and the result must not depend on the Python version)
+            acc = 0.0
+            for j in N:
+                acc += A[i * n + j] * f[j]
+            rhs.append(Ar[i] + qd[i] / hs - acc)
         ns = len(S)
         fS = solver([A[i * n + j] for i in S for j in S], rhs, ns)
         over = [k for k in range(ns) if fS[k] > cp[S[k]] or fS[k] < -cn[S[k]]]
