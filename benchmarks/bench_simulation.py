@@ -1,6 +1,6 @@
 """Benchmark of the simulation engine: one scenario, all figures, and a toolbox anchor.
 
-Prints (best of N, ``time.perf_counter``):
+Prints (best of N, ``time.perf_counter``; the machine's run-to-run spread is some 20 %):
 
 * one 6-s scenario with friction and contact (``fig8``: crack, adaptation) -- target <= 1 s;
 * every figure, Figs. 1-13 (18 scenario runs and the plots) -- target <= 60 s;
@@ -99,7 +99,7 @@ def old_against_new(old: str) -> None:
 
 def main() -> None:
     old_against_new(sys.argv[1] if len(sys.argv) > 1 else OLD)
-    one = best(lambda: run("fig8"), 1, 3)
+    one = best(lambda: run("fig8"), 1, 5)
     print(
         f"one 6-s scenario (fig8, friction + contact + adaptation): {one:.2f} s "
         f"(target <= 1 s); {6.0 / one:.1f} simulated s per wall s"

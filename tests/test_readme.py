@@ -506,15 +506,31 @@ def test_readme_main_job_time_is_the_committed_benchmark_output():
     assert "same files written (17): True" in out
     runs = {k: [float(v) for v in re.search(rf"{k} \w+:.*runs: ([0-9., ]+)\)", out)[1].split(",")]
             for k in ("old", "new")}  # fmt: skip
-    # the README's verdict is the one the runs give (the benchmark's own rule): "slower" if
-    # the new best is above the old best by more than the 3 % allowed for timing noise,
-    # else "within the run-to-run spread" (the new best inside the old runs' range)
+    # the README's verdict is the one the runs give (the benchmark's own rule, 3 % for
+    # timing noise): "slower" / "faster" than the old runs' best, else "within the spread"
     if min(runs["new"]) > 1.03 * min(runs["old"]):
         assert "MISSED" in out
         assert f"new / old {ratio}, slower than the old runs' best" in flat
+    elif min(runs["new"]) < min(runs["old"]) / 1.03:
+        assert "met" in out
+        assert f"new / old {ratio}, faster than the old runs' best" in flat
     else:
         assert min(runs["old"]) <= min(runs["new"]) <= max(runs["old"])
         assert f"new / old {ratio}, within the run-to-run spread" in flat
+
+
+def test_readme_simulation_benchmark_numbers_are_the_committed_benchmark_output():
+    out = (ROOT / "benchmarks" / "results" / "bench_simulation.txt").read_text(encoding="utf-8")
+    flat = " ".join(README.split())
+    one = re.search(r"one 6-s scenario .*?: ([0-9.]+) s", out)[1]
+    every = re.search(r"all figures, Figs. 1-13 .*?: ([0-9.]+) s", out)[1]
+    rtb_rate = re.search(r"PD hold: ([0-9.]+) s per simulated s", out)[1]
+    ratio = re.search(r"-> ([0-9]+) x faster", out)[1]
+    old_new = re.search(r"ratio new/old ([0-9.]+)", out)[1]
+    assert f"adaptation {one} s (target ≤ 1 s); all figures {every} s (≤ 60 s)" in flat
+    assert f"needs ≈ {rtb_rate} s per simulated second" in flat
+    assert f"≈ {ratio}× slower" in flat
+    assert f"new / old {old_new} in that run" in flat
 
 
 def test_readme_robot_loop_numbers_are_computed():
