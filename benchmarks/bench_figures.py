@@ -28,7 +28,9 @@ REPEATS = 3
 
 def run_figures(tree: Path, out: Path) -> float:
     """Wall time (s) of ``fti-analysis figures --out out`` with ``tree``'s package."""
-    env = dict(os.environ, PYTHONPATH=str(tree), MPLBACKEND="Agg")
+    # a fresh, empty run cache each time (the new CLI keeps runs between commands)
+    env = dict(os.environ, PYTHONPATH=str(tree), MPLBACKEND="Agg",
+               XDG_CACHE_HOME=tempfile.mkdtemp())  # fmt: skip
     code = (
         "import sys; from fti_analysis.cli import main; "
         f"sys.exit(main(['figures', '--out', {str(out)!r}]))"

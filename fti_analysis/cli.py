@@ -156,14 +156,42 @@ def _cmd_design(args: argparse.Namespace) -> int:
     return 0
 
 
+def _run_cache(args: argparse.Namespace):
+    """The runs' cache of a command: a RunCache in ``--cache`` (default
+    ``$XDG_CACHE_HOME/fti-analysis`` or ``~/.cache/fti-analysis``), or a dict with
+    ``--no-cache``."""
+    import os
+    from pathlib import Path
+
+    from .paper.runs import RunCache
+
+    if args.no_cache:
+        return {}
+    folder = args.cache
+    if folder is None:
+        base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
+        folder = str(Path(base) / "fti-analysis")
+    return RunCache(folder)
+
+
+def _results(names, args: argparse.Namespace) -> dict:
+    """Run (or read from the cache) the runs ``names``, one line each."""
+    from .paper.runs import results_for
+
+    def say(name: str, cached: bool) -> None:
+        print(f"  run {name}: {'cached' if cached else 'simulating'}", flush=True)
+
+    return results_for(names, cache=_run_cache(args), progress=say)
+
+
 def _cmd_figures(args: argparse.Namespace) -> int:
     import matplotlib
 
     matplotlib.use("Agg")
-    from .paper.figures import figure_names, save_figures
+    from .paper.figures import figure_names, runs_needed, save_figures
 
     names = args.names or figure_names()
-    results: dict = {}
+    results = _results(runs_needed(names), args)
     print(f"writing {len(names)} figure(s) to {args.out}/")
     save_figures(
         names,
@@ -183,8 +211,15 @@ def _cmd_figures(args: argparse.Namespace) -> int:
 def _cmd_claims(args: argparse.Namespace) -> int:
     from pathlib import Path
 
-    from .paper.claims import claims_markdown, evaluate_claims, write_claims, write_readme_table
-    from .paper.experiments import read_sensitivity
+    from .paper.claims import (
+        CLAIM_RUNS,
+        EXPERIMENT_RUNS,
+        claims_markdown,
+        evaluate_claims,
+        write_claims,
+        write_readme_table,
+    )
+    from .paper.experiments import read_sensitivity, seed_distribution
 
     seeds = None
     path = Path(args.seeds) if args.seeds else Path("figures") / "seeds.csv"
@@ -195,7 +230,9 @@ def _cmd_claims(args: argparse.Namespace) -> int:
         print(f"seed distribution of the experiments from {path}")
     else:
         print(f"{path} not found: computing the seed distribution (40 six-axis runs)")
-    rows = evaluate_claims(seeds=seeds)
+        seeds = seed_distribution(EXPERIMENT_RUNS)
+    results = _results([*CLAIM_RUNS, *EXPERIMENT_RUNS], args)
+    rows = evaluate_claims(results, seeds=seeds)
     table = claims_markdown(rows)
     print(table)
     if args.out:
@@ -391,6 +428,14 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="README",
         help="also write the gallery between the gallery markers of this README",
     )
+    p.add_argument(
+        "--cache",
+        default=None,
+        metavar="DIR",
+        help="keep the runs here between commands (default: $XDG_CACHE_HOME/fti-analysis or "
+        "~/.cache/fti-analysis; a run is reused only by the same package code)",
+    )
+    p.add_argument("--no-cache", action="store_true", help="run everything afresh, keep nothing")
     p.set_defaults(func=_cmd_figures)
 
     p = sub.add_parser("claims", help="check the paper's simulation claims; print the table")
@@ -408,6 +453,14 @@ def build_parser() -> argparse.ArgumentParser:
         "figures/seeds.csv, computed when that file is missing)",
     )
     p.add_argument("--json", default=None, help="also write the claims as JSON to this file")
+    p.add_argument(
+        "--cache",
+        default=None,
+        metavar="DIR",
+        help="keep the runs here between commands (default: $XDG_CACHE_HOME/fti-analysis or "
+        "~/.cache/fti-analysis; a run is reused only by the same package code)",
+    )
+    p.add_argument("--no-cache", action="store_true", help="run everything afresh, keep nothing")
     p.set_defaults(func=_cmd_claims)
 
     p = sub.add_parser("errata", help="print the errata of Eqs. (17)-(33) as a markdown table")

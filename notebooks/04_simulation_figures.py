@@ -183,8 +183,9 @@ assert slow.diverged and not fast.diverged and not nominal.diverged
 
 # %%
 from fti_analysis.paper.claims import CLAIM_RUNS, evaluate_claims
+from fti_analysis.paper.runs import results_for
 
-at200 = {n: run(n, T=0.005) for n in CLAIM_RUNS}
+at200 = results_for(CLAIM_RUNS, T=0.005)
 assert not any(r.diverged for r in at200.values())
 claims200 = evaluate_claims(at200, experiments=False)
 for c in claims200:

@@ -34,6 +34,6 @@ def experiment_runs():
 def section7_runs():
     """Every Sec. VII scenario the claims and the figures need, run once per session."""
     from fti_analysis.paper.claims import CLAIM_RUNS
-    from fti_analysis.paper.scenarios import run
+    from fti_analysis.paper.runs import results_for
 
-    return {name: run(name) for name in CLAIM_RUNS}
+    return results_for(CLAIM_RUNS)

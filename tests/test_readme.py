@@ -241,7 +241,9 @@ def test_readme_simulation_numbers_are_computed():
     slow = run("fig3_eta0.2", T=0.005, model="exact")
     assert slow.diverged and f"that run diverges at {slow.t_diverged:.3f} s" in text
     sec7 = [c for c in read_claims(ROOT / "figures" / "claims.json") if "(sim.)" not in c.figure]
-    at200 = evaluate_claims({n: run(n, T=0.005) for n in CLAIM_RUNS}, experiments=False)
+    from fti_analysis.paper.runs import results_for
+
+    at200 = evaluate_claims(results_for(CLAIM_RUNS, T=0.005), experiments=False)
     n1, n200 = sum(c.passed for c in sec7), sum(c.passed for c in at200)
     assert (
         f"{n1} of the {len(sec7)} claims reproduce at 1 kHz, {n200} of {len(at200)} at 200 Hz"

@@ -25,6 +25,7 @@ Metrics used (force error ``e = fd - fe``):
 from __future__ import annotations
 
 import math
+from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 
@@ -85,6 +86,7 @@ CLAIM_RUNS: tuple[str, ...] = (
     "fig12_eta0.2",
     "fig12_eta0.5",
     "fig13",
+    "fig3_eta0.05@ke40000",  # Fig. 4's comparison at constant stiffness (runs.VARIANTS)
 )
 
 
@@ -265,41 +267,53 @@ def _claim(figure, claim, metric, measured, passed, why_not, values) -> Claim:
 
 
 def evaluate_claims(
-    results: dict | None = None, experiments: bool = True, seeds: list[dict] | None = None
+    results: Mapping, experiments: bool = True, seeds: list[dict] | None = None
 ) -> list[Claim]:
-    """Run (or reuse) the scenarios and check every claim.
+    """Check every claim on the results of the runs (claims never start simulations).
 
     Parameters
     ----------
-    results : dict, optional
-        Scenario name -> ScenarioResult already computed (updated in place).
+    results : mapping
+        Run name -> result, holding :data:`CLAIM_RUNS` (and :data:`EXPERIMENT_RUNS`
+        with ``experiments``): :func:`fti_analysis.paper.runs.results_for`.  All at
+        one controller period (``results_for(CLAIM_RUNS, T=0.005)`` for 200 Hz).
     experiments : bool
         Also check the claims of the simulated experiments (Figs. 15, 17,
-        :func:`experiment_claims`; two 20-s six-axis runs); False for Sec. VII only.
+        :func:`experiment_claims`); False for Sec. VII only.
     seeds : list of dict, optional
         The seed distribution of the experiments (rows of
         :func:`fti_analysis.paper.experiments.seed_distribution`, e.g. the committed
-        ``figures/seeds.csv``); computed when not given (40 six-axis runs).
+        ``figures/seeds.csv``); required with ``experiments``.
 
     Returns
     -------
     list of Claim
+
+    Raises
+    ------
+    ValueError
+        For a run missing from ``results``, runs at different controller periods, or
+        ``experiments`` without ``seeds``.
     """
     from ..stability import exact_eta_bound
-    from .experiments import run_experiment
-    from .scenarios import _KE, run, scenario
+    from .scenarios import _KE, scenario
 
-    R = {} if results is None else results
-    for name in CLAIM_RUNS:
-        if name not in R:
-            R[name] = run(name)
-    for name in EXPERIMENT_RUNS if experiments else ():
-        if name not in R:
-            R[name] = run_experiment(name)
+    R = results
+    needed = [*CLAIM_RUNS, *(EXPERIMENT_RUNS if experiments else ())]
+    missing = [name for name in needed if name not in R]
+    if missing:
+        raise ValueError(
+            f"the claims need the runs {missing}, not in results: compute them with "
+            "fti_analysis.paper.runs.results_for"
+        )
+    periods = {R[name].params["T"] for name in CLAIM_RUNS}
+    if len(periods) != 1:
+        raise ValueError(f"the Sec. VII runs must share one controller period, got {periods}")
     if experiments and seeds is None:
-        from .experiments import seed_distribution
-
-        seeds = seed_distribution(EXPERIMENT_RUNS)
+        raise ValueError(
+            "seeds: pass the experiments' seed distribution "
+            "(experiments.seed_distribution, or the committed figures/seeds.csv)"
+        )
     out: list[Claim] = []
 
     # Fig. 2
@@ -385,8 +399,6 @@ def evaluate_claims(
     # Fig. 4: the same eta = 0.05 run against one with a constant stiffness
     f4 = f3["0.05"]
     key = "fig3_eta0.05@ke40000"
-    if key not in R:
-        R[key] = run("fig3_eta0.05", T=f4.params["T"], stiffness="40000")
     w = f4.t >= _tc(f4) + 0.5
     dke = float(np.max(np.abs(f4.fe[w] - R[key].fe[w])))
     out.append(

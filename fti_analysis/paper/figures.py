@@ -6,11 +6,12 @@ counterparts (:mod:`fti_analysis.paper.experiments`), labelled as simulations, a
 Figs. 14 and 16, photographs of the set-ups in the paper, are drawn from the model
 (the arm in its start pose over each surface).
 
-Each function takes the simulation results it needs (a mapping scenario name ->
-:class:`~fti_analysis.paper.scenarios.ScenarioResult`, see :func:`results_for`) and
+Each function takes the simulation results it needs (a mapping run name -> result,
+from :func:`fti_analysis.paper.runs.results_for`; :data:`FIGURE_RUNS` says which) and
 returns a matplotlib Figure with the paper's quantities, axes, units, time span and
-legend entries.  Fig. 1, the control structure, is drawn from code.
-:func:`save_figures` runs what is needed and writes ``figN.png`` files.
+legend entries.  Fig. 1, the control structure, is drawn from code.  Figures never
+start simulations: a missing run is a ValueError naming it.  :func:`save_figures`
+writes ``figN.png`` files.
 """
 
 from __future__ import annotations
@@ -33,7 +34,7 @@ __all__ = [
     "FIGURES",
     "FIGURE_RUNS",
     "figure_names",
-    "results_for",
+    "runs_needed",
     "make_figure",
     "save_figures",
     "gallery_markdown",
@@ -189,45 +190,47 @@ def figure_names() -> list[str]:
     return list(FIGURE_RUNS)
 
 
-def results_for(
-    names: Iterable[str],
-    cache: dict | None = None,
-    progress: Callable[[str], None] | None = None,
-) -> dict:
-    """Run (once) every scenario that the figures ``names`` need.
+def runs_needed(names: Iterable[str] | None = None) -> list[str]:
+    """The runs (:mod:`fti_analysis.paper.runs`) the figures ``names`` draw, each once.
 
     Parameters
     ----------
-    names : iterable of str
-        Figure names, e.g. ``["fig2", "fig7"]``.
-    cache : dict, optional
-        Results already computed (updated in place).
-    progress : callable, optional
-        Called with each scenario name before it runs.
+    names : iterable of str, optional
+        Figure names; default every figure.
 
     Returns
     -------
-    dict
-        Scenario name -> ScenarioResult (ExperimentResult for the Sec. VIII
-        experiments, names ``"exp_..."``).
+    list of str
 
     Raises
     ------
     ValueError
         For an unknown figure name.
-    """
-    from .experiments import EXPERIMENTS, run_experiment
-    from .scenarios import run
 
-    cache = {} if cache is None else cache
+    Examples
+    --------
+    >>> runs_needed(["fig5", "fig8", "fig7"])
+    ['fig8', 'fig7']
+    """
+    names = figure_names() if names is None else list(names)
+    out: list[str] = []
     for fig in names:
         _check_name(fig)
-        for sc in FIGURE_RUNS[fig]:
-            if sc not in cache:
-                if progress is not None:
-                    progress(sc)
-                cache[sc] = run_experiment(sc) if sc in EXPERIMENTS else run(sc)
-    return cache
+        out += [r for r in FIGURE_RUNS[fig] if r not in out]
+    return out
+
+
+def _require(name: str, results: Mapping | None) -> Mapping:
+    """``results`` if it holds every run figure ``name`` draws (figures never run them)."""
+    _check_name(name)
+    results = {} if results is None else results
+    missing = [r for r in FIGURE_RUNS[name] if r not in results]
+    if missing:
+        raise ValueError(
+            f"{name} draws the runs {missing}, not in results: compute them with "
+            f"fti_analysis.paper.runs.results_for({missing!r})"
+        )
+    return results
 
 
 def _check_name(name: str) -> None:
@@ -678,15 +681,16 @@ _DATA: dict[str, Callable[..., FigureData]] = {
 }
 
 
-def figure_data(name: str, results: dict | None = None) -> FigureData:
-    """The series figure ``name`` draws (Figs. 2-17), running the scenarios it needs.
+def figure_data(name: str, results: Mapping | None = None) -> FigureData:
+    """The series figure ``name`` draws (Figs. 2-17), from the results of its runs.
 
     Parameters
     ----------
     name : str
         ``"fig2"`` ... ``"fig17"`` (Fig. 1 is a diagram and draws no data).
-    results : dict, optional
-        Scenario name -> result already computed (shared and updated in place).
+    results : mapping, optional
+        Run name -> result, holding at least ``FIGURE_RUNS[name]``
+        (:func:`fti_analysis.paper.runs.results_for`); Figs. 14 and 16 need none.
 
     Returns
     -------
@@ -695,19 +699,19 @@ def figure_data(name: str, results: dict | None = None) -> FigureData:
     Raises
     ------
     ValueError
-        For an unknown figure name, or ``"fig1"``.
+        For an unknown figure name, ``"fig1"``, or a run missing from ``results``
+        (figures never start simulations).
 
     Examples
     --------
-    >>> data = figure_data("fig14")
+    >>> data = figure_data("fig14")   # drawn from the model: no run needed
     >>> data.labels[0], data.xlim
     ('start pose', (-0.2, 1.0))
     """
     _check_name(name)
     if name not in _DATA:
         raise ValueError(f"{name!r} is a diagram drawn from code; it draws no data series")
-    results = results_for([name], cache=results)
-    return _DATA[name](results)
+    return _DATA[name](_require(name, results))
 
 
 #: Figure name -> plotting function.
@@ -732,16 +736,16 @@ FIGURES: dict[str, Callable[..., Figure]] = {
 }
 
 
-def make_figure(name: str, results: dict | None = None) -> Figure:
-    """Figure ``name`` (``"fig1"`` ... ``"fig17"``), running the scenarios it needs.
+def make_figure(name: str, results: Mapping | None = None) -> Figure:
+    """Figure ``name`` (``"fig1"`` ... ``"fig17"``), drawn from the results of its runs.
 
     Parameters
     ----------
     name : str
         Figure name, one of :func:`figure_names`.
-    results : dict, optional
-        Scenario name -> ScenarioResult already computed (shared and updated in
-        place with the runs this figure needs).
+    results : mapping, optional
+        Run name -> result, holding at least ``FIGURE_RUNS[name]``
+        (:func:`fti_analysis.paper.runs.results_for`).
 
     Returns
     -------
@@ -751,7 +755,7 @@ def make_figure(name: str, results: dict | None = None) -> Figure:
     Raises
     ------
     ValueError
-        For an unknown figure name.
+        For an unknown figure name, or a run missing from ``results``.
 
     Examples
     --------
@@ -759,15 +763,13 @@ def make_figure(name: str, results: dict | None = None) -> Figure:
     >>> fig.axes[0].get_title()[:6]
     'Fig. 1'
     """
-    _check_name(name)
-    results = results_for([name], cache=results)
-    return FIGURES[name](results)
+    return FIGURES[name](_require(name, results))
 
 
 def save_figures(
     names: Iterable[str] | None = None,
     out: str | Path = "figures",
-    results: dict | None = None,
+    results: Mapping | None = None,
     progress: Callable[[str, Path], None] | None = None,
 ) -> list[Path]:
     """Write ``<out>/<name>.png`` for each figure (all when ``names`` is None).
@@ -778,8 +780,9 @@ def save_figures(
         Figure names; default every figure.
     out : str or Path
         Output folder (created if missing).
-    results : dict, optional
-        Scenario results already computed (shared and updated).
+    results : mapping, optional
+        Run name -> result, holding the runs of every figure in ``names``
+        (:func:`runs_needed`, :func:`fti_analysis.paper.runs.results_for`).
     progress : callable, optional
         Called as ``progress(name, path)`` after each figure is written.
 
@@ -788,11 +791,11 @@ def save_figures(
     list of Path
     """
     names = figure_names() if names is None else list(names)
+    results = {} if results is None else results
     for n in names:
-        _check_name(n)
+        _require(n, results)
     out = Path(out)
     out.mkdir(parents=True, exist_ok=True)
-    results = {} if results is None else results
     paths = []
     for n in names:
         fig = make_figure(n, results)
