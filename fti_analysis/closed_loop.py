@@ -620,6 +620,8 @@ def linearize(op: ClosedLoopPoint) -> LoopLinearization:
     """
     import control
 
+    if not isinstance(op, ClosedLoopPoint):
+        raise TypeError(f"op must be a ClosedLoopPoint (from operating_point), got {op!r}")
     x0 = op.x0
     for adapt in (True, False):
         r = (loop_step(op, x0, adapt) - x0) / _SCALE
@@ -895,6 +897,11 @@ def loop_map(op: ClosedLoopPoint, x: ArrayLike, eta: float | None = None) -> np.
     >>> bool(np.allclose(loop_map(op, op.x0), op.x0, atol=1e-9))
     True
     """
+    if not isinstance(op, ClosedLoopPoint):
+        raise TypeError(f"op must be a ClosedLoopPoint (from operating_point), got {op!r}")
+    x = as_finite("x", x)
+    if x.shape != (14,):
+        raise ValueError(f"x must hold the 14 loop states (STATE_NAMES), got shape {x.shape}")
     x = np.asarray(x, dtype=float)
     for j in range(op.n_lam):
         x = loop_step(op, x, j == 0, eta)

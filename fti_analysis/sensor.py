@@ -33,7 +33,12 @@ from numpy.typing import ArrayLike
 
 from ._validation import as_count, as_finite, as_nonnegative, as_positive
 
-__all__ = ["ForceSensor", "SensorState"]
+__all__ = ["ForceSensor", "SensorState", "MAX_DELAY_SAMPLES", "MIN_RESOLUTION"]
+
+#: Longest delay of a reading (control periods): the design layer's limit too.
+MAX_DELAY_SAMPLES = 256
+#: Smallest non-zero quantisation step (N): a reading divided by a smaller one overflows.
+MIN_RESOLUTION = 1e-9
 
 # Noise is drawn from the Generator in blocks of this many 3-axis samples.  Fixed, so
 # that a seed and a number of reads determine the readings.
@@ -69,13 +74,13 @@ class ForceSensor:
         about 9 degrees at 5 Hz, the order of the force loop's natural frequency
         ``sqrt(ke / m)``; the next stage, 7.81 Hz, would lag by 33 degrees there.
     delay_samples : int, optional
-        Delay (control periods) of a reading, >= 0.  Default 1: the controller reads
-        the sensor card at the start of a control period and the value it gets was
-        latched by the card at the previous period, so the force used at instant k
-        is that of instant k - 1.
+        Delay (control periods) of a reading, 0 ... :data:`MAX_DELAY_SAMPLES` (256).
+        Default 1: the controller reads the sensor card at the start of a control
+        period and the value it gets was latched by the card at the previous period,
+        so the force used at instant k is that of instant k - 1.
     resolution : float, optional
-        Quantisation step (N) of a reading, >= 0; 0 (default) for none, the noise
-        being larger than a count.
+        Quantisation step (N) of a reading: 0 (default) for none, the noise being
+        larger than a count, or at least :data:`MIN_RESOLUTION` (1e-9 N).
     seed : int, optional
         Seed of the :func:`numpy.random.default_rng` that draws the noise, >= 0.
 
@@ -119,7 +124,17 @@ class ForceSensor:
         object.__setattr__(
             self, "delay_samples", as_count("delay_samples", self.delay_samples, minimum=0)
         )
+        if self.delay_samples > MAX_DELAY_SAMPLES:
+            raise ValueError(
+                f"delay_samples must be at most {MAX_DELAY_SAMPLES} (MAX_DELAY_SAMPLES, the "
+                f"design layer's limit), got {self.delay_samples!r}"
+            )
         object.__setattr__(self, "resolution", float(as_nonnegative("resolution", self.resolution)))
+        if 0.0 < self.resolution < MIN_RESOLUTION:
+            raise ValueError(
+                f"resolution must be 0 (none) or at least {MIN_RESOLUTION:g} N (a reading "
+                f"divided by it must stay finite), got {self.resolution!r}"
+            )
         object.__setattr__(self, "seed", as_count("seed", self.seed, minimum=0))
 
     @property

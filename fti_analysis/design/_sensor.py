@@ -6,13 +6,13 @@ import math
 from dataclasses import dataclass
 
 from .._validation import as_count, as_positive
+from ..sensor import MAX_DELAY_SAMPLES
 
 __all__ = ["Sensor", "MAX_DELAY_SAMPLES"]
 
-#: The longest sensor delay (controller ticks) a :class:`Sensor` accepts.  Each tick
-#: of delay is one state of the loop map, so the bound keeps an eigenvalue problem
-#: of at most about 260 × 260; a real wrist sensor is a few ticks late.
-MAX_DELAY_SAMPLES = 256
+# MAX_DELAY_SAMPLES is one limit with fti_analysis.sensor.ForceSensor: a tick of delay is
+# one state of the loop map, so the bound keeps an eigenvalue problem of at most about
+# 260 x 260; a real wrist sensor is a few ticks late.
 
 
 @dataclass(frozen=True)

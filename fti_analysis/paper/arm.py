@@ -23,7 +23,7 @@ from numpy.typing import ArrayLike
 
 from .._generated import puma560_arm3 as _cached
 from .._smalllinalg import solve3
-from .._validation import as_finite, as_nonnegative, check_joint_limits
+from .._validation import as_finite, as_nonnegative, as_positive, check_joint_limits
 from . import puma560
 from .puma560 import D4, GRAVITY, LINKS, DHLink
 
@@ -360,7 +360,8 @@ class Arm:
         numpy.ndarray
             Shape (3,), N m.
         """
-        return np.array(self._f["h"](_vec3("q", q), _vec3("qd", qd), self._p))
+        qdv = _vec3("qd", qd)
+        return _finite_result("h", np.array(self._f["h"](_vec3("q", q), qdv, self._p)), qdv)
 
     def friction(self, qd: ArrayLike) -> np.ndarray:
         """Joint friction tau_f = coulomb sgn(q') + viscous q' (Sec. VII-A).
@@ -564,7 +565,7 @@ class Arm:
             b1 -= c * _sgn(qdv[0]) + v * qdv[0]
             b2 -= c * _sgn(qdv[1]) + v * qdv[1]
             b3 -= c * _sgn(qdv[2]) + v * qdv[2]
-        return np.array(solve3(r[:9], (b1, b2, b3)))
+        return _finite_result("forward_dynamics", np.array(solve3(r[:9], (b1, b2, b3))), qdv)
 
     # --- limits and inverse kinematics ----------------------------------------------
     def within_limits(self, q: ArrayLike) -> bool:
@@ -652,7 +653,10 @@ class Arm:
         """
         target = np.array(_vec3("x", x))
         seed = np.array(_vec3("q0", q0))
-        tol = float(as_finite("tol", tol))
+        tol = float(as_positive("tol", tol))
+        max_cond = float(as_positive("max_cond", max_cond))
+        if max_cond < 1.0:
+            raise ValueError(f"max_cond must be at least 1 (a condition number), got {max_cond!r}")
         self._check_reach(target)
         from scipy.optimize import root
 
@@ -704,6 +708,16 @@ class Arm:
                 f"x = {x.tolist()} is out of reach: its distance {dist:.4f} m from the "
                 f"shoulder lies outside [{lo:.4f}, {hi:.4f}] m"
             )
+
+
+def _finite_result(method: str, out: np.ndarray, qd) -> np.ndarray:
+    """``out``, or a ValueError when finite input overflowed (the velocity terms)."""
+    if not np.all(np.isfinite(out)):
+        raise ValueError(
+            f"{method}: the result overflows for finite input (qd = {list(qd)!r} rad/s: the "
+            "velocity terms exceed the float range)"
+        )
+    return out
 
 
 def _sgn(v: float) -> float:

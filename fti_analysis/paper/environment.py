@@ -243,7 +243,13 @@ def contact_force(x: float, xe: float, ke: float) -> float:
     x_ = float(as_finite("x", x))
     xe_ = float(as_finite("xe", xe))
     ke_ = float(as_positive("ke", ke))
-    return _contact_force(x_, xe_, ke_)
+    fe = _contact_force(x_, xe_, ke_)
+    if not math.isfinite(fe):
+        raise ValueError(
+            f"contact_force overflows: ke (x - xe) = {ke_!r} * ({x_!r} - {xe_!r}) exceeds the "
+            "float range"
+        )
+    return fe
 
 
 def _contact_force(x: float, xe: float, ke: float) -> float:

@@ -583,6 +583,10 @@ def variant(name: str, field: str, value: float) -> Experiment:
     """
     if field not in SWEEP:
         raise ValueError(f"unknown sweep field {field!r}; known: {', '.join(SWEEP)}")
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+        raise TypeError(
+            f"value must be a real number (the new {field} or its factor), got {value!r}"
+        )
     base = experiment(name)
     if field == "ke":
         return experiment(name, ke=base.surface.ke * value)

@@ -50,7 +50,7 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_perturbation
+from .._validation import as_finite, as_nonnegative, as_perturbation, as_positive
 from ..controller import (
     BurrForceStep,
     ConstantForce,
@@ -60,6 +60,7 @@ from ..controller import (
 )
 from ..sim import SimulationResult, simulate, window_metrics
 from .environment import (
+    _SHAPES,
     KE_BURR,
     KE_CRACK,
     KE_FIG2,
@@ -160,6 +161,24 @@ class Scenario:
     T: float = T_CONTROL
     lam: float = LAM
     notes: str = field(default="", compare=False)
+
+    def __post_init__(self) -> None:
+        # each field checked under its own name (an override such as run("fig8", dxe=nan)
+        # is blamed on dxe, not on the controller's x_e' it becomes)
+        if not isinstance(self.gains, ImpedanceGains):
+            raise TypeError(f"gains must be an ImpedanceGains, got {self.gains!r}")
+        for name in ("dxe", "t_feature"):
+            object.__setattr__(self, name, float(as_finite(name, getattr(self, name))))
+        for name in ("eta", "depth", "fd", "t_feature"):
+            object.__setattr__(self, name, float(as_nonnegative(name, getattr(self, name))))
+        for name in ("feature_time", "duration", "T", "lam"):
+            object.__setattr__(self, name, float(as_positive(name, getattr(self, name))))
+        if self.fd_step is not None:
+            object.__setattr__(self, "fd_step", float(as_nonnegative("fd_step", self.fd_step)))
+        if self.shape not in _SHAPES:
+            raise ValueError(f"shape must be one of {', '.join(_SHAPES)}, got {self.shape!r}")
+        if self.inner not in ("tdc", "ct"):
+            raise ValueError(f"inner must be 'tdc' or 'ct', got {self.inner!r}")
 
     def wall(self, x0: float, z_start: float) -> Wall:
         """The wall for a start position ``(x0 - GAP, ., z_start)``."""
@@ -466,6 +485,8 @@ def scenario(name: str) -> Scenario:
     >>> scenario("fig8").eta
     0.3
     """
+    if not isinstance(name, str):
+        raise TypeError(f"name must be a scenario name (str), got {name!r}")
     try:
         return SCENARIOS[name]
     except KeyError:
@@ -541,7 +562,10 @@ def run(
     from .arm import nominal_arm, true_arm
     from .puma560 import Q_READY
 
-    sc = scenario(name_or_scenario) if isinstance(name_or_scenario, str) else name_or_scenario
+    if isinstance(name_or_scenario, Scenario):
+        sc = name_or_scenario
+    else:
+        sc = scenario(name_or_scenario)  # a TypeError for anything but a name
     if overrides:
         sc = replace(sc, **overrides)
     if model not in ("nominal", "exact"):

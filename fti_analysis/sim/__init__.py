@@ -30,7 +30,7 @@ Examples
 
 from ._plant import Plant, coulomb_torque, plant_friction
 from ._result import SimulationDiverged, SimulationResult, force_metrics, window_metrics
-from ._simulate import F_MAX, QD_MAX, simulate
+from ._simulate import F_MAX, MAX_SUBSTEPS, QD_MAX, simulate
 
 __all__ = [
     "simulate",
@@ -43,4 +43,5 @@ __all__ = [
     "plant_friction",
     "QD_MAX",
     "F_MAX",
+    "MAX_SUBSTEPS",
 ]

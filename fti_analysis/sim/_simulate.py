@@ -28,11 +28,14 @@ from ..env import fast_force
 from ._plant import Plant
 from ._result import SimulationDiverged, SimulationResult
 
-__all__ = ["simulate", "QD_MAX", "F_MAX"]
+__all__ = ["simulate", "QD_MAX", "F_MAX", "MAX_SUBSTEPS"]
 
 #: Divergence bounds (defaults): joint speed (rad/s) and contact force (N).
 QD_MAX = 20.0
 F_MAX = 5_000.0
+#: Most RK4 substeps a run may take (``max_substeps``): minutes of work on this
+#: project's machine (a 6-s Sec. VII run takes 6 000, a 20-s Sec. VIII run 32 000).
+MAX_SUBSTEPS = 2_000_000
 
 
 def _joints(plant: object) -> int:
@@ -68,6 +71,7 @@ def simulate(
     raise_on_divergence: bool = False,
     progress=None,
     record=None,
+    max_substeps: int = MAX_SUBSTEPS,
 ) -> SimulationResult:
     """Run the force loop from rest at ``q0`` for ``duration`` seconds.
 
@@ -112,6 +116,9 @@ def simulate(
         Called as ``record(t, controller)`` after the controller's step at every
         sample; it returns a tuple of floats (the same length each time), kept as
         the result's ``extra`` (e.g. the reference, or an orientation error).
+    max_substeps : int
+        The most RK4 substeps, ``(duration / T) n_sub``, the run may take (default
+        :data:`MAX_SUBSTEPS`): more is refused before anything runs.
 
     Returns
     -------
@@ -122,7 +129,7 @@ def simulate(
     ValueError
         A non-positive duration, a bad ``n_sub``, a ``q0``/``tau0`` of the wrong
         length or not finite, ``q0`` outside the limits, a controller for another
-        number of joints.
+        number of joints, more work than ``max_substeps``.
     TypeError
         A plant, controller or environment without the interface.
     SimulationDiverged
@@ -181,6 +188,14 @@ def simulate(
     tau0 = _vec("tau0", tau0, n)
     T = float(controller.T)
     direction = tuple(float(v) for v in getattr(controller, "direction", (0.0, 0.0, -1.0)))
+    max_substeps = as_count("max_substeps", max_substeps, 1)
+    work = duration / T * n_sub
+    if not work <= max_substeps:
+        raise ValueError(
+            f"duration / T * n_sub = {work:.3g} RK4 substeps exceeds max_substeps = "
+            f"{max_substeps} (duration={duration!r} s, controller T={T!r} s, n_sub={n_sub}); "
+            "shorten the run or raise max_substeps"
+        )
     steps = int(round(duration / T)) + 1
     rhs = Plant(plant, force, n)
     q, qd = q.tolist(), [0.0] * n

@@ -1,0 +1,90 @@
+"""Bad input of the simulation side and the catalogue (issue 17's reproducers), each a
+clear ValueError or TypeError naming the parameter, and a diverging run that returns."""
+
+import math
+
+import numpy as np
+import pytest
+
+
+def test_sensor_refuses_delays_and_resolutions_it_cannot_honour():
+    from fti_analysis.sensor import MAX_DELAY_SAMPLES, MIN_RESOLUTION, ForceSensor
+
+    with pytest.raises(ValueError, match="^delay_samples must be at most 256"):
+        ForceSensor(delay_samples=10**9)  # was: an 8 GB allocation
+    with pytest.raises(ValueError, match="^resolution must be 0 .none. or at least 1e-09 N"):
+        ForceSensor(resolution=1e-310)  # was: accepted, every reading overflowed
+    assert ForceSensor(delay_samples=MAX_DELAY_SAMPLES, resolution=MIN_RESOLUTION)
+
+
+@pytest.mark.parametrize(
+    "call",
+    [
+        lambda: __import__("fti_analysis.paper.scenarios", fromlist=["run"]).run("fig8", T=1e-9),
+        lambda: __import__("fti_analysis.paper.experiments", fromlist=["x"]).run_experiment(
+            "exp_flat", duration=1e300
+        ),
+    ],
+    ids=["T=1e-9", "duration=1e300"],
+)
+def test_work_beyond_the_limit_is_refused_before_anything_runs(call):
+    with pytest.raises(ValueError, match=r"RK4 substeps exceeds max_substeps = 2000000"):
+        call()  # were: hangs
+
+
+def test_a_diverging_experiment_returns_its_result_and_metrics():
+    from fti_analysis.paper.experiments import run_experiment
+
+    res = run_experiment("exp_flat", eta=50.0)  # was: IndexError, the result lost
+    assert res.diverged and 0.5 < res.t_diverged < 1.5 and "exceeds" in res.reason
+    assert res.metrics["t_diverged"] == res.t_diverged
+
+
+def test_finite_input_that_overflows_is_an_error_not_nan():
+    from fti_analysis.paper.arm import nominal_arm
+    from fti_analysis.paper.environment import contact_force
+
+    arm = nominal_arm()
+    with pytest.raises(ValueError, match="^forward_dynamics: the result overflows"):
+        arm.forward_dynamics([0, 0.5, -2], [1e200] * 3, [0, 0, 0])
+    with pytest.raises(ValueError, match="^h: the result overflows"):
+        arm.h([0, 0.5, -2], [1e200] * 3)
+    with pytest.raises(ValueError, match="^contact_force overflows"):
+        contact_force(1e300, -1e300, 1e300)
+    assert np.all(np.isfinite(arm.forward_dynamics([0, 0.5, -2], [1.0] * 3, [0, 0, 0])))
+
+
+def test_wrong_objects_are_type_errors_naming_the_parameter():
+    from fti_analysis import closed_loop as cl
+    from fti_analysis.paper.experiments import variant
+    from fti_analysis.paper.scenarios import run
+
+    with pytest.raises(TypeError, match="^name must be a scenario name"):
+        run(None)  # was: AttributeError
+    with pytest.raises(TypeError, match="^op must be a ClosedLoopPoint"):
+        cl.linearize(None)
+    with pytest.raises(ValueError, match="^x must hold the 14 loop states"):
+        cl.loop_map(cl.operating_point("fig8"), [0.0] * 13)  # was: IndexError
+    with pytest.raises(TypeError, match="^value must be a real number"):
+        variant("exp_flat", "eta", "x")
+
+
+@pytest.mark.parametrize("field", ["dxe", "t_feature", "fd_step", "feature_time", "duration"])
+def test_scenario_overrides_are_blamed_on_their_own_names(field):
+    from fti_analysis.paper.scenarios import run
+
+    with pytest.raises(ValueError, match=rf"^{field} must be"):
+        run("fig8", **{field: math.nan})  # were: blamed on xe_est, z0, f1
+
+
+def test_ikine_options_are_checked():
+    from fti_analysis.paper.arm import nominal_arm
+
+    arm = nominal_arm()
+    q = [0.0, 0.5, -2.0]
+    with pytest.raises(ValueError, match="^max_cond must be finite"):
+        arm.ikine(arm.fkine(q), q, max_cond=math.nan)  # was: the singularity guard off
+    with pytest.raises(ValueError, match="^max_cond must be at least 1"):
+        arm.ikine(arm.fkine(q), q, max_cond=0.5)
+    with pytest.raises(ValueError, match="^tol must be positive"):
+        arm.ikine(arm.fkine(q), q, tol=-1.0)
