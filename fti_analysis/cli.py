@@ -156,6 +156,57 @@ def _cmd_design(args: argparse.Namespace) -> int:
     return 0
 
 
+def _out_folder(path: str, option: str):
+    """The output folder ``path`` of ``option``, created and writable, checked before any
+    work (a ValueError naming the option otherwise)."""
+    import os
+    from pathlib import Path
+
+    folder = Path(path)
+    if folder.exists() and not folder.is_dir():
+        raise ValueError(f"{option}: {path!r} is a file, not a folder")
+    try:
+        folder.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"{option}: cannot create the folder {path!r} ({exc.strerror})") from None
+    if not os.access(folder, os.W_OK):
+        raise ValueError(f"{option}: the folder {path!r} is not writable")
+    return folder
+
+
+def _out_file(path: str | None, option: str) -> None:
+    """Check, before any work, that the file ``path`` of ``option`` can be written."""
+    import os
+    from pathlib import Path
+
+    if path is None:
+        return
+    target = Path(path)
+    if target.is_dir():
+        raise ValueError(f"{option}: {path!r} is a folder, not a file")
+    parent = target.parent if str(target.parent) else Path(".")
+    if not parent.is_dir():
+        raise ValueError(f"{option}: the folder of {path!r} does not exist")
+    if not os.access(parent, os.W_OK) or (target.exists() and not os.access(target, os.W_OK)):
+        raise ValueError(f"{option}: {path!r} is not writable")
+
+
+def _readme_file(path: str | None, marker: str, option: str = "--readme") -> None:
+    """Check, before any work, that the README ``path`` exists with the ``marker`` markers."""
+    from pathlib import Path
+
+    if path is None:
+        return
+    target = Path(path)
+    if not target.is_file():
+        raise ValueError(f"{option}: no such file {path!r}")
+    _out_file(path, option)
+    text = target.read_text(encoding="utf-8")
+    for tag in (f"<!-- {marker}:start -->", f"<!-- {marker}:end -->"):
+        if tag not in text:
+            raise ValueError(f"{option}: {path!r} has no {tag} marker")
+
+
 def _run_cache(args: argparse.Namespace):
     """The runs' cache of a command: a RunCache in ``--cache`` (default
     ``$XDG_CACHE_HOME/fti-analysis`` or ``~/.cache/fti-analysis``), or a dict with
@@ -191,7 +242,10 @@ def _cmd_figures(args: argparse.Namespace) -> int:
     from .paper.figures import figure_names, runs_needed, save_figures
 
     names = args.names or figure_names()
-    results = _results(runs_needed(names), args)
+    needed = runs_needed(names)  # (unknown names refused first)
+    _readme_file(args.readme, "gallery")
+    _out_folder(args.out, "--out")
+    results = _results(needed, args)
     print(f"writing {len(names)} figure(s) to {args.out}/")
     save_figures(
         names,
@@ -225,6 +279,9 @@ def _cmd_claims(args: argparse.Namespace) -> int:
     path = Path(args.seeds) if args.seeds else Path("figures") / "seeds.csv"
     if args.seeds and not path.exists():
         raise ValueError(f"--seeds: no such file {args.seeds!r} (write it with fti-analysis seeds)")
+    _out_file(args.out, "--out")
+    _out_file(args.json, "--json")
+    _readme_file(args.readme, "claims")
     if path.exists():
         seeds = read_sensitivity(path)
         print(f"seed distribution of the experiments from {path}")
@@ -246,8 +303,8 @@ def _cmd_claims(args: argparse.Namespace) -> int:
 
 
 def _cmd_sensitivity(args: argparse.Namespace) -> int:
-    from pathlib import Path
 
+    from ._validation import as_count
     from .paper.experiments import (
         read_sensitivity,
         sensitivity,
@@ -255,8 +312,8 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
         write_sensitivity,
     )
 
-    out = Path(args.out)
-    out.mkdir(parents=True, exist_ok=True)
+    as_count("--jobs", args.jobs, 1)  # before the folder is made
+    out = _out_folder(args.out, "--out")
     print(f"sensitivity sweep of the Sec. VIII experiments ({args.jobs} process(es))")
     rows = sensitivity(
         jobs=args.jobs,
@@ -277,6 +334,7 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
 def _cmd_errata(args: argparse.Namespace) -> int:
     from .errata import errata_markdown
 
+    _readme_file(args.readme, "errata")
     table = errata_markdown()
     print(table)
     if args.readme:
@@ -299,6 +357,12 @@ def _cmd_seeds(args: argparse.Namespace) -> int:
     )
 
     seeds = tuple(range(args.n)) if args.n is not None else SEEDS
+    from ._validation import as_count
+
+    as_count("--jobs", args.jobs, 1)
+    _readme_file(args.readme, "seeds")
+    _out_folder(str(Path(args.out).parent), "--out")
+    _out_file(args.out, "--out")
     print(f"seed distribution of the Sec. VIII experiments: {len(seeds)} seeds each")
     rows = seed_distribution(
         seeds=seeds,
@@ -311,7 +375,6 @@ def _cmd_seeds(args: argparse.Namespace) -> int:
         ),
     )
     out = Path(args.out)
-    out.parent.mkdir(parents=True, exist_ok=True)
     write_sensitivity(rows, out)
     print(f"written {out}")
     table = seeds_markdown(read_sensitivity(out))  # as written, with the CSV's rounding
@@ -505,6 +568,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     try:
         return args.func(args)
     except (ValueError, TypeError) as exc:
+        print(f"fti-analysis: error: {exc}", file=sys.stderr)
+        return 2
+    except OSError as exc:  # a file system failure past the checks: no traceback either
         print(f"fti-analysis: error: {exc}", file=sys.stderr)
         return 2
 

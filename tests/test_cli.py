@@ -169,3 +169,41 @@ def test_bounds_and_design_take_the_tdc_inner_loop(capsys):
     assert "--robot-mass and --model-mass need --inner tdc" in capsys.readouterr().err
     assert main(["bounds", "--inner", "tdc"]) == 2
     assert "needs robot_mass" in capsys.readouterr().err
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["figures", "fig1", "--out", "/proc/x", "--no-cache"], "--out: cannot create the folder"),
+        (["figures", "fig1", "--out", "FILE", "--no-cache"], "'FILE' is a file, not a folder"),
+        (["figures", "fig1", "--readme", "/nonexistent.md", "--out", "NEW", "--no-cache"],
+         "--readme: no such file '/nonexistent.md'"),
+        (["claims", "--out", "/proc/x/claims.md", "--no-cache"],
+         "--out: the folder of '/proc/x/claims.md' does not exist"),
+        (["claims", "--readme", "FILE", "--no-cache"], "--readme: 'FILE' has no <!-- claims:start"),
+        (["sensitivity", "--out", "/proc/x"], "--out: cannot create the folder"),
+        (["sensitivity", "--jobs", "0", "--out", "NEW"], "--jobs must be >= 1, got 0"),
+        (["seeds", "--out", "/proc/x/s.csv"], "--out: cannot create the folder '/proc/x'"),
+        (["errata", "--readme", "/nonexistent.md"], "--readme: no such file"),
+    ],
+)  # fmt: skip
+def test_output_paths_are_checked_before_any_work(tmp_path, capsys, monkeypatch, argv, message):
+    """A bad --out/--readme/--jobs is "fti-analysis: error: ..." with exit 2 at once: no
+    traceback, no simulation first (each would fail the test), no folder made."""
+    from fti_analysis.paper import experiments, runs
+
+    def no_work(*args, **kwargs):
+        raise AssertionError("a simulation started before the arguments were checked")
+
+    for module, name in ((runs, "run"), (experiments, "seed_distribution"),
+                         (experiments, "sensitivity")):  # fmt: skip
+        monkeypatch.setattr(module, name, no_work)
+    afile = tmp_path / "afile"
+    afile.write_text("no markers here\n")
+    new = tmp_path / "new"
+    argv = [str(afile) if a == "FILE" else str(new) if a == "NEW" else a for a in argv]
+    message = message.replace("FILE", str(afile))
+    assert main(argv) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("fti-analysis: error: ") and message in err
+    assert not new.exists()
