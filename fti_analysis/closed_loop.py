@@ -1037,13 +1037,15 @@ def validate(
     eta : float
         Update rate of the run.
     dx : float
-        Initial displacement of the wrist centre into the wall (m).
+        Initial displacement of the wrist centre into the wall (m), > 0 and at most
+        half the equilibrium penetration f_d/k_e (a small perturbation).
     duration : float
-        Simulated time (s).
+        Simulated time (s), > 0.
     skip : float
-        Transient skipped before the fit (s).
+        Transient skipped before the fit (s), >= 0, leaving at least 8 adaptation
+        periods before ``duration``.
     limit : float
-        Largest |f_d - f_e| (N) inside the fit window.
+        Largest |f_d - f_e| (N) inside the fit window, > 0.
     coulomb : bool
         Keep the plant's Coulomb friction (verdict only: the rate is not that of
         the linearization).
@@ -1067,8 +1069,24 @@ def validate(
     from .paper.environment import Environment, StepStiffness, Wall
     from .sim import simulate
 
+    if not isinstance(op, ClosedLoopPoint):
+        raise TypeError(f"op must be a ClosedLoopPoint (from operating_point), got {op!r}")
     eta = float(as_nonnegative("eta", eta))
     dx = float(as_positive("dx", dx))
+    depth = op.fd / op.ke  # the equilibrium's penetration
+    if dx > 0.5 * depth:
+        raise ValueError(
+            f"dx must be a small perturbation: at most half the equilibrium penetration "
+            f"fd/ke = {depth:.3g} m, got {dx!r}"
+        )
+    duration = float(as_positive("duration", duration))
+    skip = float(as_nonnegative("skip", skip))
+    limit = float(as_positive("limit", limit))
+    if skip + 8 * op.lam > duration:
+        raise ValueError(
+            f"skip must leave at least 8 adaptation periods ({8 * op.lam:g} s) to fit before "
+            f"the end of the run: skip={skip!r} s, duration={duration!r} s"
+        )
     lin = linearize(op) if lin is None else lin
     plant = op.plant if coulomb else _no_coulomb(op.plant)
     ctrl = ForceTrackingController(

@@ -88,3 +88,20 @@ def test_ikine_options_are_checked():
         arm.ikine(arm.fkine(q), q, max_cond=0.5)
     with pytest.raises(ValueError, match="^tol must be positive"):
         arm.ikine(arm.fkine(q), q, tol=-1.0)
+
+
+@pytest.mark.parametrize(
+    "kwargs, message",
+    [
+        ({"skip": 5.0, "duration": 0.5}, "^skip must leave at least 8 adaptation periods"),
+        ({"skip": -1.0}, "^skip must be non-negative"),
+        ({"dx": 0.5}, "^dx must be a small perturbation"),
+        ({"limit": 0.0}, "^limit must be positive"),
+    ],
+)
+def test_validation_runs_refuse_windows_and_perturbations_they_cannot_fit(kwargs, message):
+    from fti_analysis import closed_loop as cl
+
+    op = cl.operating_point("fig8")
+    with pytest.raises(ValueError, match=message):  # were: rho = NaN, a (-200, 101)
+        cl.validate(op, 0.3, **kwargs)  # window, numpy's zero-size array error
