@@ -33,6 +33,7 @@ from . import _quasipoly, _sampled
 from ._validation import as_count, as_finite, as_nonnegative, as_positive, scalar_or_array
 
 __all__ = [
+    "MAX_BAND_BRANCHES",
     "taylor_eta_bound",
     "MODELS",
     "BETA_RANGE",
@@ -53,6 +54,10 @@ __all__ = [
     "QuasiPolynomialRoots",
     "chain_root_estimate",
 ]
+
+#: The most root branches (bands of height 2 pi / lam) :func:`quasipolynomial_roots`
+#: searches: the default band is 10 of them; 1000 take seconds, 8000 took 22 s.
+MAX_BAND_BRANCHES = 1000
 
 #: The discrete-time models of the loop: see the module docstring.
 MODELS = _sampled.MODELS
@@ -780,7 +785,8 @@ def quasipolynomial_roots(
     lam : float
         Delay / sampling period λ (s), > 0.
     band : float, optional
-        Half-height of the region in rad/s; default 10·2π/λ (ten chains each side).
+        Half-height of the region in rad/s; default 10·2π/λ (ten chains each side),
+        at most :data:`MAX_BAND_BRANCHES` chains (1000·2π/λ).
 
     Returns
     -------
@@ -815,6 +821,12 @@ def quasipolynomial_roots(
     ke_ = float(as_positive("ke", ke))
     lam_ = float(as_positive("lam", lam))
     band_ = 10 * 2 * np.pi / lam_ if band is None else float(as_positive("band", band))
+    if band_ * lam_ > MAX_BAND_BRANCHES * 2 * np.pi:
+        raise ValueError(
+            f"band must be at most {MAX_BAND_BRANCHES} root branches, "
+            f"{MAX_BAND_BRANCHES} * 2 pi / lam = {MAX_BAND_BRANCHES * 2 * np.pi / lam_:.4g} rad/s "
+            f"(MAX_BAND_BRANCHES; the work grows with band * lam), got {band!r}"
+        )
     qp_ranges = (
         QP_BETA_RANGE,
         QP_KAPPA_RANGE,

@@ -105,3 +105,17 @@ def test_validation_runs_refuse_windows_and_perturbations_they_cannot_fit(kwargs
     op = cl.operating_point("fig8")
     with pytest.raises(ValueError, match=message):  # were: rho = NaN, a (-200, 101)
         cl.validate(op, 0.3, **kwargs)  # window, numpy's zero-size array error
+
+
+def test_root_search_and_stiffness_schedules_refuse_what_they_cannot_do():
+    from fti_analysis.paper.environment import StepStiffness
+    from fti_analysis.stability import MAX_BAND_BRANCHES, quasipolynomial_roots
+
+    with pytest.raises(ValueError, match="^band must be at most 1000 root branches"):
+        quasipolynomial_roots(0.3, 1.0, 600.0, 4e4, 0.005, band=1e9)  # was: a hang
+    r = quasipolynomial_roots(0.3, 1.0, 600.0, 4e4, 0.005, band=MAX_BAND_BRANCHES * 6.28 / 0.005)
+    assert r.roots.size > 0
+    with pytest.raises(TypeError, match="^values must be a sequence of stiffnesses"):
+        StepStiffness(values=5, switch_times=())  # was: "object of type 'int' has no len()"
+    with pytest.raises(ValueError, match="^values must be positive"):
+        StepStiffness(values=(-1.0,), switch_times=())

@@ -105,7 +105,7 @@ def test_bad_walls_and_schedules_raise_value_error_naming_the_parameter():
         Wall(x0=0.6, shape="crack", length=0.0)
     with pytest.raises(ValueError, match="depth"):
         Wall(x0=0.6, shape="crack", depth=-0.01)
-    with pytest.raises(ValueError, match="ke"):
+    with pytest.raises(ValueError, match="^values must be positive"):
         StepStiffness(values=(40_000.0, -1.0), switch_times=(1.0,))
     with pytest.raises(ValueError, match="switch_times"):
         StepStiffness(values=(40_000.0, 1.0), switch_times=())
@@ -132,7 +132,7 @@ def test_contact_force_rejects_pulling_walls_and_non_finite_positions(x, xe, ke,
     "values, switch_times, name",
     [
         ((), (), "values"),
-        ((40_000.0, 0.0), (1.0,), "ke"),
+        ((40_000.0, 0.0), (1.0,), "values"),  # the parameter's own name
         ((40_000.0, 80_000.0), (math.nan,), "switch_times"),
         ((40_000.0, 80_000.0, 40_000.0), (2.0, 2.0), "switch_times"),
         ((40_000.0, 80_000.0, 40_000.0), (4.0, 2.0), "switch_times"),

@@ -138,10 +138,12 @@ class StepStiffness:
     switch_times: tuple[float, ...]
 
     def __post_init__(self) -> None:
-        if isinstance(self.values, str | bytes) or len(self.values) == 0:
+        if isinstance(self.values, str | bytes) or not hasattr(self.values, "__len__"):
+            raise TypeError(f"values must be a sequence of stiffnesses (N/m), got {self.values!r}")
+        if len(self.values) == 0:
             raise ValueError(f"values must hold at least one stiffness, got {self.values!r}")
-        as_positive("ke", np.asarray(self.values))
-        if isinstance(self.switch_times, str | bytes):
+        as_positive("values", np.asarray(self.values))
+        if isinstance(self.switch_times, str | bytes) or not hasattr(self.switch_times, "__len__"):
             raise TypeError(f"switch_times must be a sequence of times, got {self.switch_times!r}")
         if len(self.switch_times) != len(self.values) - 1:
             raise ValueError(
