@@ -9,6 +9,9 @@ __all__ = [
     "as_positive",
     "as_nonnegative",
     "as_finite",
+    "positive_float",
+    "nonnegative_float",
+    "finite_float",
     "as_count",
     "samples_per_period",
     "check_joint_limits",
@@ -144,3 +147,34 @@ def as_callback(name: str, value: object):
     if value is not None and not callable(value):
         raise TypeError(f"{name} must be callable or None, got {type(value).__name__}: {value!r}")
     return value
+
+
+def _single(name: str, value: object, arr: np.ndarray) -> float:
+    if arr.ndim != 0:
+        raise TypeError(f"{name} must be a single number, got {value!r}")
+    return float(arr)
+
+
+def finite_float(name: str, value: object) -> float:
+    """``value`` as a float: one finite real number, or an error naming ``name``.
+
+    Examples
+    --------
+    >>> finite_float("x", 2)
+    2.0
+    >>> finite_float("x", [1.0, 2.0])
+    Traceback (most recent call last):
+        ...
+    TypeError: x must be a single number, got [1.0, 2.0]
+    """
+    return _single(name, value, as_finite(name, value))
+
+
+def positive_float(name: str, value: object) -> float:
+    """``value`` as a float: one finite number > 0, or an error naming ``name``."""
+    return _single(name, value, as_positive(name, value))
+
+
+def nonnegative_float(name: str, value: object) -> float:
+    """``value`` as a float: one finite number >= 0, or an error naming ``name``."""
+    return _single(name, value, as_nonnegative(name, value))

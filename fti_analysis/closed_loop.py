@@ -59,7 +59,15 @@ from numpy.typing import ArrayLike
 if TYPE_CHECKING:
     from .paper.arm import Arm
 
-from ._validation import as_count, as_finite, as_nonnegative, as_positive, samples_per_period
+from ._validation import (
+    as_count,
+    as_finite,
+    as_nonnegative,
+    as_positive,
+    nonnegative_float,
+    positive_float,
+    samples_per_period,
+)
 from .analysis import LoopMap, TdcEigenvalues, eta_bound_scan, loop_state_names
 from .analysis._loop import FD_STEP, _scales
 from .analysis._loop import _jacobian as loop_jacobian
@@ -139,7 +147,7 @@ class ScaledInertiaModel:
 
     def __init__(self, arm, scale: float) -> None:
         self.arm = arm
-        self.scale = float(as_positive("scale", scale))
+        self.scale = positive_float("scale", scale)
 
     def terms(self, q: ArrayLike, qd: ArrayLike):
         """``(s D, h, J, J' q')`` of the wrapped arm."""
@@ -297,20 +305,20 @@ def operating_point(
     schedule = {"49": KE_FIG2, "50": KE_FIG3, "51": KE_CRACK, "52": KE_BURR}[sc.stiffness]
     plant = true_arm() if plant is None else plant
     model = nominal_arm() if model is None else model
-    ke_ = float(as_positive("ke", schedule(0.0) if ke is None else ke))
-    eta_ = float(as_nonnegative("eta", sc.eta if eta is None else eta))
-    fd_ = float(as_positive("fd", sc.fd if fd is None else fd))
-    T_ = float(as_positive("T", sc.T if T is None else T))
-    lam_ = float(as_positive("lam", sc.lam if lam is None else lam))
+    ke_ = positive_float("ke", schedule(0.0) if ke is None else ke)
+    eta_ = nonnegative_float("eta", sc.eta if eta is None else eta)
+    fd_ = positive_float("fd", sc.fd if fd is None else fd)
+    T_ = positive_float("T", sc.T if T is None else T)
+    lam_ = positive_float("lam", sc.lam if lam is None else lam)
     samples_per_period(T_, lam_)
     gb = [float(v) for v in sc.gains.b]
     if b is not None:
-        gb[0] = float(as_positive("b", b))
+        gb[0] = positive_float("b", b)
     m_ = tuple(float(v) for v in sc.gains.m)
     kc = tuple(float(v) for v in sc.gains.k_contact)
     if kc[0] != 0.0:
         raise ValueError(f"the scenario's contact K must be 0 along x (Eq. (41)), got {kc!r}")
-    s = float(as_positive("dhat_scale", dhat_scale))
+    s = positive_float("dhat_scale", dhat_scale)
     n_sub = _default_n_sub(T_) if n_sub is None else _check_n_sub(n_sub)
     X0 = np.asarray(plant.fkine(np.asarray(Q_READY, float)), float)
     x_wall = float(X0[0]) + scn.GAP
@@ -374,11 +382,11 @@ def replace_point(op: ClosedLoopPoint, **changes) -> ClosedLoopPoint:
     (80000.0, 1, 20)
     """
     if "b" in changes:
-        b = float(as_positive("b", changes.pop("b")))
+        b = positive_float("b", changes.pop("b"))
         changes["b"] = (b, *op.b[1:])
     if "T" in changes or "lam" in changes:
-        T = float(as_positive("T", changes.get("T", op.T)))
-        lam = float(as_positive("lam", changes.get("lam", op.lam)))
+        T = positive_float("T", changes.get("T", op.T))
+        lam = positive_float("lam", changes.get("lam", op.lam))
         samples_per_period(T, lam)
         changes["T"], changes["lam"] = T, lam
     if "n_sub" in changes:
@@ -532,7 +540,7 @@ class LoopLinearization:
 
     def monodromy(self, eta: float | None = None) -> np.ndarray:
         """The one-λ state matrix A1^(n-1) A0(η) for any η (default the point's)."""
-        eta = self.point.eta if eta is None else float(as_nonnegative("eta", eta))
+        eta = self.point.eta if eta is None else nonnegative_float("eta", eta)
         P = np.linalg.matrix_power(self.A1, self.point.n_lam - 1)
         return P @ (self.A0 + eta * self.dA0)
 
@@ -743,10 +751,10 @@ def loop_verdict(
     """
     from .stability import ZETA_OSCILLATORY, _min_damping
 
-    zmin = ZETA_OSCILLATORY if zeta_min is None else float(as_positive("zeta_min", zeta_min))
+    zmin = ZETA_OSCILLATORY if zeta_min is None else positive_float("zeta_min", zeta_min)
     if zmin >= 1.0:
         raise ValueError(f"zeta_min must be below 1, got {zeta_min!r}")
-    eta = lin.point.eta if eta is None else float(as_nonnegative("eta", eta))
+    eta = lin.point.eta if eta is None else nonnegative_float("eta", eta)
     z = lin.poles(eta)
     if eta == 0.0:
         z = np.delete(z, np.argmin(np.abs(z - 1.0)))
@@ -1071,17 +1079,17 @@ def validate(
 
     if not isinstance(op, ClosedLoopPoint):
         raise TypeError(f"op must be a ClosedLoopPoint (from operating_point), got {op!r}")
-    eta = float(as_nonnegative("eta", eta))
-    dx = float(as_positive("dx", dx))
+    eta = nonnegative_float("eta", eta)
+    dx = positive_float("dx", dx)
     depth = op.fd / op.ke  # the equilibrium's penetration
     if dx > 0.5 * depth:
         raise ValueError(
             f"dx must be a small perturbation: at most half the equilibrium penetration "
             f"fd/ke = {depth:.3g} m, got {dx!r}"
         )
-    duration = float(as_positive("duration", duration))
-    skip = float(as_nonnegative("skip", skip))
-    limit = float(as_positive("limit", limit))
+    duration = positive_float("duration", duration)
+    skip = nonnegative_float("skip", skip)
+    limit = positive_float("limit", limit)
     if skip + 8 * op.lam > duration:
         raise ValueError(
             f"skip must leave at least 8 adaptation periods ({8 * op.lam:g} s) to fit before "

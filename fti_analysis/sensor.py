@@ -31,7 +31,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from ._validation import as_count, as_finite, as_nonnegative, as_positive
+from ._validation import (
+    as_count,
+    as_finite,
+    nonnegative_float,
+    positive_float,
+)
 
 __all__ = ["ForceSensor", "SensorState", "MAX_DELAY_SAMPLES", "MIN_RESOLUTION"]
 
@@ -109,7 +114,7 @@ class ForceSensor:
     seed: int = 0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "noise_std", float(as_nonnegative("noise_std", self.noise_std)))
+        object.__setattr__(self, "noise_std", nonnegative_float("noise_std", self.noise_std))
         if isinstance(self.cutoff_hz, int | float | np.integer | np.floating) and not isinstance(
             self.cutoff_hz, bool | np.bool_
         ):
@@ -117,7 +122,7 @@ class ForceSensor:
                 object.__setattr__(self, "cutoff_hz", math.inf)
             else:
                 object.__setattr__(
-                    self, "cutoff_hz", float(as_positive("cutoff_hz", self.cutoff_hz))
+                    self, "cutoff_hz", positive_float("cutoff_hz", self.cutoff_hz)
                 )
         else:
             raise TypeError(f"cutoff_hz must be a real number, got {self.cutoff_hz!r}")
@@ -129,7 +134,7 @@ class ForceSensor:
                 f"delay_samples must be at most {MAX_DELAY_SAMPLES} (MAX_DELAY_SAMPLES, the "
                 f"design layer's limit), got {self.delay_samples!r}"
             )
-        object.__setattr__(self, "resolution", float(as_nonnegative("resolution", self.resolution)))
+        object.__setattr__(self, "resolution", nonnegative_float("resolution", self.resolution))
         if 0.0 < self.resolution < MIN_RESOLUTION:
             raise ValueError(
                 f"resolution must be 0 (none) or at least {MIN_RESOLUTION:g} N (a reading "
@@ -164,7 +169,7 @@ class ForceSensor:
         f = as_finite("f0", f0)
         if f.shape != (3,):
             raise ValueError(f"f0 must be a 3-vector (Fx, Fy, Fz), got shape {f.shape}: {f0!r}")
-        T_ = float(as_positive("T", T))
+        T_ = positive_float("T", T)
         return SensorState(self, (float(f[0]), float(f[1]), float(f[2])), T_)
 
     def describe(self) -> str:

@@ -30,7 +30,15 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from . import _quasipoly, _sampled
-from ._validation import as_count, as_finite, as_nonnegative, as_positive, scalar_or_array
+from ._validation import (
+    as_count,
+    as_finite,
+    as_nonnegative,
+    as_positive,
+    nonnegative_float,
+    positive_float,
+    scalar_or_array,
+)
 
 __all__ = [
     "MAX_BAND_BRANCHES",
@@ -481,7 +489,7 @@ def stability_verdict(
     >>> stability_verdict(0.75, 1.0, 600.0, [35_000.0, 45_000.0], 0.005)   # Fig. 3
     'oscillatory'
     """
-    zmin = float(as_positive("zeta_min", zeta_min))
+    zmin = positive_float("zeta_min", zeta_min)
     if zmin >= 1:
         raise ValueError(f"zeta_min must be below 1, got {zeta_min!r}")
     ke_ = as_positive("ke", ke)
@@ -640,9 +648,9 @@ def stable_periods(
     3.333
     """
     _check_model(model)
-    eta_ = float(as_positive("eta", eta))
-    m_ = float(as_positive("m", m))
-    b_ = float(as_positive("b", b))
+    eta_ = positive_float("eta", eta)
+    m_ = positive_float("m", m)
+    b_ = positive_float("b", b)
     ke_ = np.atleast_1d(as_positive("ke", ke)).ravel()
     rng = as_positive("lam_range", lam_range)
     if rng.shape != (2,):
@@ -815,12 +823,12 @@ def quasipolynomial_roots(
     >>> bool(qp.rightmost.real > 0), round(qp.rightmost.imag / (2 * np.pi))  # Hz
     (True, 200)
     """
-    eta_ = float(as_nonnegative("eta", eta))
-    m_ = float(as_positive("m", m))
-    b_ = float(as_positive("b", b))
-    ke_ = float(as_positive("ke", ke))
-    lam_ = float(as_positive("lam", lam))
-    band_ = 10 * 2 * np.pi / lam_ if band is None else float(as_positive("band", band))
+    eta_ = nonnegative_float("eta", eta)
+    m_ = positive_float("m", m)
+    b_ = positive_float("b", b)
+    ke_ = positive_float("ke", ke)
+    lam_ = positive_float("lam", lam)
+    band_ = 10 * 2 * np.pi / lam_ if band is None else positive_float("band", band)
     if band_ * lam_ > MAX_BAND_BRANCHES * 2 * np.pi:
         raise ValueError(
             f"band must be at most {MAX_BAND_BRANCHES} root branches, "
@@ -895,7 +903,7 @@ def chain_root_estimate(
         raise ValueError(f"n must hold integers, got {n!r}")
     if np.any(n_ == 0):
         raise ValueError(f"n must be non-zero, got {n!r}")
-    eta_ = float(as_nonnegative("eta", eta))
+    eta_ = nonnegative_float("eta", eta)
     beta, kappa = _groups(m, b, ke, lam)
     lam_ = float(lam)
     w = 2 * np.pi * n_

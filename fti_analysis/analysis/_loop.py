@@ -40,7 +40,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_count, as_finite, as_nonnegative, as_positive
+from .._validation import (
+    as_count,
+    as_finite,
+    finite_float,
+    nonnegative_float,
+    positive_float,
+)
 
 __all__ = ["RobotLoop", "robot_loop", "loop_state_names", "eta_bound_scan", "LoopMap"]
 
@@ -199,7 +205,7 @@ class RobotLoop:
 
     def monodromy(self, eta: float | None = None) -> np.ndarray:
         """The loop over one adaptation period, ``A_1^(n_lam - 1) (A_0 + eta dA_0)``."""
-        eta = self.eta if eta is None else float(as_nonnegative("eta", eta))
+        eta = self.eta if eta is None else nonnegative_float("eta", eta)
         P = np.linalg.matrix_power(self.A1, self.n_lam - 1)
         return P @ (self.A0 + eta * self.dA0)
 
@@ -288,7 +294,7 @@ def robot_loop(
             f"a redundant arm ({n} joints, {rows} task rows) has a neutral self-motion at "
             "rest; use analysis.pose_force_loop for its force axis"
         )
-    t_ref = 1e6 if t_ref is None else float(as_finite("t_ref", t_ref))
+    t_ref = 1e6 if t_ref is None else finite_float("t_ref", t_ref)
     T = float(controller.T)
     n_sub = max(2, math.ceil(T / SUBSTEP - 1e-9)) if n_sub is None else as_count("n_sub", n_sub, 1)
     q_guess = as_finite("q_guess", q_guess)
@@ -384,9 +390,9 @@ def eta_bound_scan(
     >>> round(eta_bound_scan(lambda eta: abs(1.0 - eta), 3.0), 6)   # |1 - eta| < 1 on (0, 2)
     2.0
     """
-    eta_max = float(as_positive("eta_max", eta_max))
+    eta_max = positive_float("eta_max", eta_max)
     num = as_count("num", num, 2)
-    rtol = float(as_positive("rtol", rtol))
+    rtol = positive_float("rtol", rtol)
     if rtol >= 1.0:
         raise ValueError(f"rtol must be below 1 (a relative resolution), got {rtol!r}")
     grid = np.linspace(0.0, eta_max, num + 1)[1:]

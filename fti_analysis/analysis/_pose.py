@@ -7,7 +7,7 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_finite, as_positive
+from .._validation import as_finite, positive_float
 
 __all__ = ["TdcEigenvalues", "tdc_eigenvalues", "apparent_inertia", "pose_force_loop"]
 
@@ -77,7 +77,7 @@ def tdc_eigenvalues(plant, model, q: ArrayLike, scale: float = 1.0) -> TdcEigenv
     """
     from scipy.linalg import eigh
 
-    s = float(as_positive("scale", scale))
+    s = positive_float("scale", scale)
     qv = as_finite("q", q).ravel()
     D, Dm = _inertia(plant, "plant", qv), _inertia(model, "model", qv)
     mu = eigh(Dm, D, eigvals_only=True)  # D^{-1} D_model v = mu v

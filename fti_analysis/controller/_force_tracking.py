@@ -20,7 +20,11 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._smalllinalg import matvec
-from .._validation import as_nonnegative, as_positive, samples_per_period
+from .._validation import (
+    nonnegative_float,
+    positive_float,
+    samples_per_period,
+)
 from ._impedance import Impedance6, ImpedanceGains
 from ._laws import (
     adaptive_update,
@@ -170,10 +174,10 @@ class ForceTrackingController:
         if not isinstance(inner, str) or inner not in INNER_LOOPS:
             raise ValueError(f"inner must be one of {INNER_LOOPS}, got {inner!r}")
         self.direction = check_direction("direction", direction)
-        self.T = float(as_positive("T", T))
-        self.lam = self.T if lam is None else float(as_positive("lam", lam))
+        self.T = positive_float("T", T)
+        self.lam = self.T if lam is None else positive_float("lam", lam)
         self.n_lam = samples_per_period(self.T, self.lam)
-        self.eta = float(as_nonnegative("eta", eta))
+        self.eta = nonnegative_float("eta", eta)
         if callable(fd):
             if not callable(getattr(fd, "reset", None)):
                 raise TypeError(f"fd must be a float or a profile with reset(), got {fd!r}")
@@ -181,10 +185,10 @@ class ForceTrackingController:
             self.fd_value = None
         else:
             self.fd_profile = None
-            self.fd_value = float(as_nonnegative("fd", fd))
-        self.contact_threshold = float(as_nonnegative("contact_threshold", contact_threshold))
-        self.damping = float(as_nonnegative("damping", damping))
-        self.null_damping = float(as_nonnegative("null_damping", null_damping))
+            self.fd_value = nonnegative_float("fd", fd)
+        self.contact_threshold = nonnegative_float("contact_threshold", contact_threshold)
+        self.damping = nonnegative_float("damping", damping)
+        self.null_damping = nonnegative_float("null_damping", null_damping)
         self.update = update
         self.inner = inner
         self.impedance = impedance

@@ -16,7 +16,12 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_finite, as_nonnegative, as_positive
+from .._validation import (
+    as_finite,
+    finite_float,
+    nonnegative_float,
+    positive_float,
+)
 from ._laws import check_direction
 
 __all__ = ["minimum_jerk", "ApproachReference", "TraverseReference", "TravelReference"]
@@ -104,8 +109,8 @@ class ApproachReference:
         object.__setattr__(self, "p0", tuple(float(v) for v in p0))
         object.__setattr__(self, "R0", _rotation("R0", self.R0))
         object.__setattr__(self, "direction", check_direction("direction", self.direction))
-        object.__setattr__(self, "distance", float(as_nonnegative("distance", self.distance)))
-        object.__setattr__(self, "t_approach", float(as_positive("t_approach", self.t_approach)))
+        object.__setattr__(self, "distance", nonnegative_float("distance", self.distance))
+        object.__setattr__(self, "t_approach", positive_float("t_approach", self.t_approach))
 
     def floats(self, t: float) -> tuple[tuple, tuple, tuple]:
         """Reference position, velocity and acceleration at ``t`` as float tuples.
@@ -181,11 +186,11 @@ class TraverseReference:
     t_move: float = 3.0
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "t_approach", float(as_positive("t_approach", self.t_approach)))
+        object.__setattr__(self, "t_approach", positive_float("t_approach", self.t_approach))
         for name in ("x0", "y0", "z_start", "z_est", "distance"):
-            object.__setattr__(self, name, float(as_finite(name, getattr(self, name))))
-        object.__setattr__(self, "duration", float(as_positive("duration", self.duration)))
-        object.__setattr__(self, "t_move", float(as_nonnegative("t_move", self.t_move)))
+            object.__setattr__(self, name, finite_float(name, getattr(self, name)))
+        object.__setattr__(self, "duration", positive_float("duration", self.duration))
+        object.__setattr__(self, "t_move", nonnegative_float("t_move", self.t_move))
         R0 = as_finite("R0", self.R0).reshape(-1)
         if (
             R0.shape != (9,)
@@ -256,8 +261,8 @@ class TravelReference:
 
     def __post_init__(self) -> None:
         for name in ("xe_est", "y", "z0", "v", "t_start"):
-            object.__setattr__(self, name, float(as_finite(name, getattr(self, name))))
-        object.__setattr__(self, "t_blend", float(as_positive("t_blend", self.t_blend)))
+            object.__setattr__(self, name, finite_float(name, getattr(self, name)))
+        object.__setattr__(self, "t_blend", positive_float("t_blend", self.t_blend))
 
     def __call__(self, t: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         Xr, Xrd, Xrdd = self.floats(t)

@@ -8,7 +8,14 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_count, as_nonnegative, as_positive, samples_per_period, scalar_or_array
+from .._validation import (
+    as_count,
+    as_nonnegative,
+    as_positive,
+    positive_float,
+    samples_per_period,
+    scalar_or_array,
+)
 from . import _loopmap
 from ._sensor import MAX_DELAY_SAMPLES, Sensor
 
@@ -200,14 +207,14 @@ class ForceLoop:
         for name, value in (("m", m), ("b", b), ("lam", lam)):
             if np.ndim(value):
                 raise TypeError(f"{name} must be a number, got {value!r}")
-        self.m = float(as_positive("m", m))
-        self.b = float(as_positive("b", b))
-        self.lam = float(as_positive("lam", lam))
+        self.m = positive_float("m", m)
+        self.b = positive_float("b", b)
+        self.lam = positive_float("lam", lam)
         if T is None:
             T = self.lam
         elif np.ndim(T):
             raise TypeError(f"T must be a number, got {T!r}")
-        T_ = float(as_positive("T", T))
+        T_ = positive_float("T", T)
         if T_ > self.lam * (1 + 1e-9):
             raise ValueError(
                 f"T must not exceed lam (lam = N T with N >= 1), got T={T!r}, lam={lam!r}"
@@ -247,11 +254,11 @@ class ForceLoop:
             for name, value in (("robot_mass", robot_mass), ("model_mass", model_mass)):
                 if np.ndim(value):
                     raise TypeError(f"{name} must be a number, got {value!r}")
-            self.robot_mass = float(as_positive("robot_mass", robot_mass))
+            self.robot_mass = positive_float("robot_mass", robot_mass)
             self.model_mass = (
                 self.robot_mass
                 if model_mass is None
-                else float(as_positive("model_mass", model_mass))
+                else positive_float("model_mass", model_mass)
             )
         if sensor.cutoff_hz is not None:
             lo, hi = GROUP_RANGE
@@ -263,7 +270,9 @@ class ForceLoop:
                     "no filter: pass cutoff_hz=None)"
                 )
         self._st = self._structure(sensor.delay_samples)
-        self._check_group("b", self.b * self.T / self.m, "beta_T = b T/m")
+        # the group's parameters, all named: any of them may be the one out of range
+        self._check_group("m, b and T (lam unless T is given)", self.b * self.T / self.m,
+                          "beta_T = b T/m")  # fmt: skip
 
     # ------------------------------------------------------------------ helpers
     def _structure(self, delay: int) -> _loopmap.Structure:
@@ -317,7 +326,7 @@ class ForceLoop:
         ke_ = as_positive("ke", ke)
         if ke_.size > MAX_POINTS:
             raise ValueError(f"ke holds {ke_.size} values; at most {MAX_POINTS} per call")
-        self._check_group("ke", ke_ * self.T**2 / self.m, "kappa_T = ke T^2/m")
+        self._check_group("ke (with m and T)", ke_ * self.T**2 / self.m, "kappa_T = ke T^2/m")
         if self.inner == "tdc":
             for mass, label in ((self.robot_mass, "robot_mass"), (self.model_mass, "model_mass")):
                 self._check_group("ke", ke_ * self.T**2 / mass, f"ke T^2/{label}")
@@ -476,8 +485,8 @@ class ForceLoop:
         for name, value in (("ke_min", ke_min), ("ke_max", ke_max)):
             if np.ndim(value):
                 raise TypeError(f"{name} must be a number, got {value!r}")
-        lo = float(as_positive("ke_min", ke_min))
-        hi = float(as_positive("ke_max", ke_max))
+        lo = positive_float("ke_min", ke_min)
+        hi = positive_float("ke_max", ke_max)
         if lo > hi:
             raise ValueError(
                 f"ke_min must not exceed ke_max, got ke_min={ke_min!r}, ke_max={ke_max!r}"
@@ -596,7 +605,7 @@ class ForceLoop:
             periods = 200 if rho <= 0 else math.log(1e-4) / math.log(min(rho, 1 - 1e-9))
             ticks = int(min(max(periods, 20) * self.N, 200_000))
         else:
-            dur = float(as_positive("duration", duration))
+            dur = positive_float("duration", duration)
             ticks = int(math.ceil(dur / self.T))
             if ticks > 2_000_000:
                 raise ValueError(f"duration {duration!r} s is more than 2e6 ticks of T={self.T:g}")
@@ -659,15 +668,15 @@ class ForceLoop:
             raise TypeError(f"eta and ke must be numbers, got eta={eta!r}, ke={ke!r}")
         eta_ = float(self._eta(eta))
         ke_ = float(self._ke(ke))
-        fd_ = None if fd is None else float(as_positive("fd", fd))
-        depth_ = float(as_positive("depth", depth))
-        flank = float(as_positive("flank_time", flank_time))
+        fd_ = None if fd is None else positive_float("fd", fd)
+        depth_ = positive_float("depth", depth)
+        flank = positive_float("flank_time", flank_time)
         k1 = int(round(flank / self.T))
         if k1 < 1:
             raise ValueError(
                 f"flank_time must be at least one tick T={self.T:g} s, got {flank_time!r}"
             )
-        dur = 3.0 * flank if duration is None else float(as_positive("duration", duration))
+        dur = 3.0 * flank if duration is None else positive_float("duration", duration)
         ticks = int(math.ceil(dur / self.T - 1e-9))
         if ticks > 2_000_000:
             raise ValueError(f"duration {dur!r} s is more than 2e6 ticks of T={self.T:g}")

@@ -7,7 +7,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._validation import as_positive
+from .._validation import positive_float
 from . import _loopmap
 from ._forceloop import ForceLoop, StepResponse, _min_damping
 
@@ -290,7 +290,7 @@ def _b_range(loop: ForceLoop, eta: float, kes: np.ndarray) -> tuple[float, float
 def make_design(loop: ForceLoop, ke_min, ke_max, zeta_min) -> Design:
     if np.ndim(zeta_min):
         raise TypeError(f"zeta_min must be a number, got {zeta_min!r}")
-    zmin = float(as_positive("zeta_min", zeta_min))
+    zmin = positive_float("zeta_min", zeta_min)
     if zmin >= 1.0:
         raise ValueError(f"zeta_min must be below 1, got {zeta_min!r}")
     lo, hi = loop._interval(ke_min, ke_max)

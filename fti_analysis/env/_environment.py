@@ -18,7 +18,7 @@ from typing import Protocol, runtime_checkable
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_finite, as_nonnegative, as_positive
+from .._validation import as_finite, nonnegative_float, positive_float
 from ._surfaces import CurvedSheet, FlatSurface
 
 __all__ = ["Environment", "Wall", "SurfaceEnvironment", "fast_force", "FastEnvForce"]
@@ -90,8 +90,8 @@ class Wall:
 
         object.__setattr__(self, "normal", check_direction("normal", self.normal))
         object.__setattr__(self, "point", _vec3("point", self.point))
-        object.__setattr__(self, "ke", float(as_positive("ke", self.ke)))
-        object.__setattr__(self, "damping", float(as_nonnegative("damping", self.damping)))
+        object.__setattr__(self, "ke", positive_float("ke", self.ke))
+        object.__setattr__(self, "damping", nonnegative_float("damping", self.damping))
 
     def depth(self, p: ArrayLike) -> float:
         """Penetration ``normal . (point - p)`` (m): > 0 inside the wall.

@@ -59,7 +59,13 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_finite, as_nonnegative, as_positive, scalar_or_array
+from .._validation import (
+    as_finite,
+    finite_float,
+    nonnegative_float,
+    positive_float,
+    scalar_or_array,
+)
 
 __all__ = ["FlatSurface", "CurvedSheet", "FastForce"]
 
@@ -88,9 +94,9 @@ def _friction(mu: float, fn: float, v_t: np.ndarray, v_eps: float) -> np.ndarray
 
 
 def _check_common(obj: FlatSurface | CurvedSheet) -> None:
-    object.__setattr__(obj, "ke", float(as_positive("ke", obj.ke)))
-    object.__setattr__(obj, "mu", float(as_nonnegative("mu", obj.mu)))
-    object.__setattr__(obj, "v_eps", float(as_positive("v_eps", obj.v_eps)))
+    object.__setattr__(obj, "ke", positive_float("ke", obj.ke))
+    object.__setattr__(obj, "mu", nonnegative_float("mu", obj.mu))
+    object.__setattr__(obj, "v_eps", positive_float("v_eps", obj.v_eps))
 
 
 def _friction_text(mu: float, v_eps: float) -> str:
@@ -137,7 +143,7 @@ class FlatSurface:
     v_eps: float = 1e-3
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "z0", float(as_finite("z0", self.z0)))
+        object.__setattr__(self, "z0", finite_float("z0", self.z0))
         _check_common(self)
 
     def height(self, x: ArrayLike, y: ArrayLike = 0.0) -> float | np.ndarray:
@@ -311,9 +317,9 @@ class CurvedSheet:
     v_eps: float = 1e-3
 
     def __post_init__(self) -> None:
-        object.__setattr__(self, "x_crest", float(as_finite("x_crest", self.x_crest)))
-        object.__setattr__(self, "z_crest", float(as_finite("z_crest", self.z_crest)))
-        object.__setattr__(self, "radius", float(as_positive("radius", self.radius)))
+        object.__setattr__(self, "x_crest", finite_float("x_crest", self.x_crest))
+        object.__setattr__(self, "z_crest", finite_float("z_crest", self.z_crest))
+        object.__setattr__(self, "radius", positive_float("radius", self.radius))
         _check_common(self)
 
     @property

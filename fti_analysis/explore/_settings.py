@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass, replace
 
-from .._validation import as_count, as_nonnegative, as_positive
+from .._validation import as_count, nonnegative_float, positive_float
 from ..design import UPDATES, ForceLoop, Sensor
 
 __all__ = ["LoopSettings", "INNERS"]
@@ -74,16 +74,16 @@ class LoopSettings:
 
     def __post_init__(self) -> None:
         for name in ("m", "b", "ke_min", "ke_max", "ke", "rate_hz", "fd"):
-            object.__setattr__(self, name, float(as_positive(name, getattr(self, name))))
+            object.__setattr__(self, name, positive_float(name, getattr(self, name)))
         if self.ke_min > self.ke_max:
             raise ValueError(
                 f"ke_min must not exceed ke_max, got ke_min={self.ke_min!r}, ke_max={self.ke_max!r}"
             )
         object.__setattr__(self, "n_lam", as_count("n_lam", self.n_lam, minimum=1))
         object.__setattr__(self, "delay", as_count("delay", self.delay, minimum=0))
-        object.__setattr__(self, "eta", float(as_nonnegative("eta", self.eta)))
+        object.__setattr__(self, "eta", nonnegative_float("eta", self.eta))
         if self.cutoff_hz is not None:
-            object.__setattr__(self, "cutoff_hz", float(as_positive("cutoff_hz", self.cutoff_hz)))
+            object.__setattr__(self, "cutoff_hz", positive_float("cutoff_hz", self.cutoff_hz))
         if self.update not in UPDATES:
             raise ValueError(f"update must be one of {UPDATES}, got {self.update!r}")
         if self.inner not in INNERS:

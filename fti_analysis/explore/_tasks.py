@@ -21,7 +21,7 @@ from dataclasses import dataclass, field, replace
 
 import numpy as np
 
-from .._validation import as_callback, as_positive
+from .._validation import as_callback, positive_float
 from ._settings import LoopSettings
 
 __all__ = ["RobotRun", "RobotTask", "ArmTask", "ScenarioTask"]
@@ -147,10 +147,10 @@ class ArmTask(RobotTask):
         self.plant, self.model, self.impedance = plant, model, impedance
         self.reference, self.direction, self.axis = reference, tuple(n), axis
         self.environment, self.q0 = environment, np.asarray(q0, float)
-        self.duration = float(as_positive("duration", duration))
-        self.ke = float(as_positive("ke", ke))
+        self.duration = positive_float("duration", duration)
+        self.ke = positive_float("ke", ke)
         self.sensor, self.n_sub = sensor, n_sub
-        self.contact_threshold = float(as_positive("contact_threshold", contact_threshold))
+        self.contact_threshold = positive_float("contact_threshold", contact_threshold)
         self.name = str(name)
 
     @classmethod

@@ -23,7 +23,12 @@ from numpy.typing import ArrayLike
 
 from .._generated import puma560_arm3 as _cached
 from .._smalllinalg import solve3
-from .._validation import as_finite, as_nonnegative, as_positive, check_joint_limits
+from .._validation import (
+    check_joint_limits,
+    finite_float,
+    nonnegative_float,
+    positive_float,
+)
 from . import puma560
 from .puma560 import D4, GRAVITY, LINKS, DHLink
 
@@ -143,15 +148,15 @@ class Arm:
         if len(links) != 3 or not all(isinstance(link, DHLink) for link in links):
             raise ValueError(f"links must be three DHLink, got {links!r}")
         self.links = links
-        self.d4 = float(as_finite("d4", d4))
-        self.tool_mass = float(as_nonnegative("tool_mass", tool_mass))
+        self.d4 = finite_float("d4", d4)
+        self.tool_mass = nonnegative_float("tool_mass", tool_mass)
         offset = (0.0, 0.0, self.d4) if tool_offset is None else tool_offset
         self.tool_offset = np.array(_vec3("tool_offset", offset))
         self.tool_offset.flags.writeable = False
-        self.coulomb = float(as_nonnegative("coulomb", coulomb))
-        self.viscous = float(as_nonnegative("viscous", viscous))
+        self.coulomb = nonnegative_float("coulomb", coulomb)
+        self.viscous = nonnegative_float("viscous", viscous)
         self.motor_inertia = bool(motor_inertia)
-        self.g0 = float(as_nonnegative("g0", g0))
+        self.g0 = nonnegative_float("g0", g0)
         self.name = str(name)
         self.qlim = puma560.qlim(links)
         self.qlim.flags.writeable = False
@@ -653,8 +658,8 @@ class Arm:
         """
         target = np.array(_vec3("x", x))
         seed = np.array(_vec3("q0", q0))
-        tol = float(as_positive("tol", tol))
-        max_cond = float(as_positive("max_cond", max_cond))
+        tol = positive_float("tol", tol)
+        max_cond = positive_float("max_cond", max_cond)
         if max_cond < 1.0:
             raise ValueError(f"max_cond must be at least 1 (a condition number), got {max_cond!r}")
         self._check_reach(target)

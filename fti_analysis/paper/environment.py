@@ -25,7 +25,14 @@ from dataclasses import dataclass
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_finite, as_nonnegative, as_positive
+from .._validation import (
+    as_finite,
+    as_nonnegative,
+    as_positive,
+    finite_float,
+    nonnegative_float,
+    positive_float,
+)
 
 __all__ = [
     "Wall",
@@ -75,10 +82,10 @@ class Wall:
     def __post_init__(self) -> None:
         if self.shape not in _SHAPES:
             raise ValueError(f"shape must be one of {_SHAPES}, got {self.shape!r}")
-        object.__setattr__(self, "x0", float(as_finite("x0", self.x0)))
-        object.__setattr__(self, "depth", float(as_nonnegative("depth", self.depth)))
-        object.__setattr__(self, "z0", float(as_finite("z0", self.z0)))
-        object.__setattr__(self, "length", float(as_positive("length", self.length)))
+        object.__setattr__(self, "x0", finite_float("x0", self.x0))
+        object.__setattr__(self, "depth", nonnegative_float("depth", self.depth))
+        object.__setattr__(self, "z0", finite_float("z0", self.z0))
+        object.__setattr__(self, "length", positive_float("length", self.length))
 
     def xe(self, z: float) -> float:
         """Surface position along x at travel coordinate ``z`` (m)."""
@@ -242,9 +249,9 @@ def contact_force(x: float, xe: float, ke: float) -> float:
     >>> contact_force(0.49, 0.5, 40_000.0)
     0.0
     """
-    x_ = float(as_finite("x", x))
-    xe_ = float(as_finite("xe", xe))
-    ke_ = float(as_positive("ke", ke))
+    x_ = finite_float("x", x)
+    xe_ = finite_float("xe", xe)
+    ke_ = positive_float("ke", ke)
     fe = _contact_force(x_, xe_, ke_)
     if not math.isfinite(fe):
         raise ValueError(
@@ -301,7 +308,7 @@ class Environment:
         ValueError
             For a non-finite ``t`` or a ``p`` that is not a finite 3-vector.
         """
-        t = float(as_finite("t", t))
+        t = finite_float("t", t)
         p = as_finite("p", p)
         if p.shape != (3,):
             raise ValueError(f"p must have 3 entries (x, y, z), got {p.tolist()!r}")

@@ -32,7 +32,16 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_count, as_finite, as_nonnegative, as_perturbation, as_positive
+from .._validation import (
+    as_count,
+    as_finite,
+    as_nonnegative,
+    as_perturbation,
+    as_positive,
+    finite_float,
+    nonnegative_float,
+    positive_float,
+)
 from ..env import CurvedSheet, FlatSurface
 from ..sensor import ForceSensor
 from .parameters import (
@@ -473,7 +482,7 @@ def simulate_experiment(
 
     if not isinstance(exp, Experiment):
         raise TypeError(f"exp must be an Experiment, got {exp!r}")
-    duration = exp.duration if duration is None else float(as_positive("duration", duration))
+    duration = exp.duration if duration is None else positive_float("duration", duration)
     plant, ctrl, q0 = build(exp)
     if q0_perturbation is not None:
         q0 = q0 + as_perturbation("q0_perturbation", q0_perturbation, 6)
@@ -935,13 +944,13 @@ def experiment_metrics(
         ``hold_in_band``, ``t_end < t_move`` or a desired force that is not positive
         at first contact.
     """
-    band = float(as_positive("band", band))
+    band = positive_float("band", band)
     if band >= 1.0:
         raise ValueError(f"band must be a fraction of f_d in (0, 1), got {band!r}")
-    peak_window = float(as_positive("peak_window", peak_window))
-    hold_in_band = float(as_nonnegative("hold_in_band", hold_in_band))
-    t_move = float(as_finite("t_move", t_move))
-    t_end = float(as_finite("t_end", t_end))
+    peak_window = positive_float("peak_window", peak_window)
+    hold_in_band = nonnegative_float("hold_in_band", hold_in_band)
+    t_move = finite_float("t_move", t_move)
+    t_end = finite_float("t_end", t_end)
     if t_end < t_move:
         raise ValueError(f"t_end must not be before t_move, got t_move={t_move!r}, t_end={t_end!r}")
     out: dict[str, float] = {}

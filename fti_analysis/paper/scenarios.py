@@ -50,7 +50,12 @@ from dataclasses import dataclass, field, replace
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_finite, as_nonnegative, as_perturbation, as_positive
+from .._validation import (
+    as_perturbation,
+    finite_float,
+    nonnegative_float,
+    positive_float,
+)
 from ..controller import (
     BurrForceStep,
     ConstantForce,
@@ -168,13 +173,13 @@ class Scenario:
         if not isinstance(self.gains, ImpedanceGains):
             raise TypeError(f"gains must be an ImpedanceGains, got {self.gains!r}")
         for name in ("dxe", "t_feature"):
-            object.__setattr__(self, name, float(as_finite(name, getattr(self, name))))
+            object.__setattr__(self, name, finite_float(name, getattr(self, name)))
         for name in ("eta", "depth", "fd", "t_feature"):
-            object.__setattr__(self, name, float(as_nonnegative(name, getattr(self, name))))
+            object.__setattr__(self, name, nonnegative_float(name, getattr(self, name)))
         for name in ("feature_time", "duration", "T", "lam"):
-            object.__setattr__(self, name, float(as_positive(name, getattr(self, name))))
+            object.__setattr__(self, name, positive_float(name, getattr(self, name)))
         if self.fd_step is not None:
-            object.__setattr__(self, "fd_step", float(as_nonnegative("fd_step", self.fd_step)))
+            object.__setattr__(self, "fd_step", nonnegative_float("fd_step", self.fd_step))
         if self.shape not in _SHAPES:
             raise ValueError(f"shape must be one of {', '.join(_SHAPES)}, got {self.shape!r}")
         if self.inner not in ("tdc", "ct"):

@@ -21,7 +21,7 @@ from collections.abc import Callable, Sequence
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_finite, as_nonnegative, check_joint_limits
+from .._validation import as_finite, as_nonnegative, check_joint_limits, nonnegative_float
 from ._codegen import build_chain, compile_chain
 from .dh import DHLink, FrameLink, JointFriction, Tool
 
@@ -670,7 +670,7 @@ class SerialArm:
         target = _rigid("T", T)
         rot_t = target[:3, :3]
         seed = np.array(self._q("q0", q0))
-        tol = float(as_nonnegative("tol", tol))
+        tol = nonnegative_float("tol", tol)
         n = self.n
         kin = self._f["kin"]
         zero = (0.0,) * n

@@ -13,7 +13,7 @@ from typing import Any
 
 import numpy as np
 
-from .._validation import as_positive
+from .._validation import positive_float
 
 __all__ = ["SimulationResult", "SimulationDiverged", "force_metrics", "window_metrics"]
 
@@ -241,11 +241,11 @@ def force_metrics(
     ValueError
         For parameters out of range.
     """
-    band = float(as_positive("band", band))
+    band = positive_float("band", band)
     if band >= 1.0:
         raise ValueError(f"band must be a fraction of f_d in (0, 1), got {band!r}")
-    window = float(as_positive("window", window))
-    peak_window = float(as_positive("peak_window", peak_window))
+    window = positive_float("window", window)
+    peak_window = positive_float("peak_window", peak_window)
     nan = math.nan
     out = dict(
         t_end=nan,

@@ -23,7 +23,7 @@ import math
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import as_callback, as_count, as_finite, as_positive
+from .._validation import as_callback, as_count, as_finite, positive_float
 from ..env import fast_force
 from ._plant import Plant
 from ._result import SimulationDiverged, SimulationResult
@@ -151,10 +151,10 @@ def simulate(
     >>> res.diverged, round(float(res.f_press[-1]), 1)
     (False, 20.0)
     """
-    duration = float(as_positive("duration", duration))
+    duration = positive_float("duration", duration)
     n_sub = as_count("n_sub", n_sub, 1)
-    qd_max = float(as_positive("qd_max", qd_max))
-    f_max = float(as_positive("f_max", f_max))
+    qd_max = positive_float("qd_max", qd_max)
+    f_max = positive_float("f_max", f_max)
     as_callback("progress", progress)
     as_callback("record", record)
     if not callable(getattr(plant, "unchecked_functions", None)):

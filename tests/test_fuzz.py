@@ -1,0 +1,151 @@
+"""Fuzzing the public surface (issue 17): every call returns finite values of the
+documented shape, or raises ValueError/TypeError whose message names the parameter.
+
+Derandomized (tests/conftest.py), bounded examples; each strategy mixes bad values (NaN,
++-inf, 0, negatives, 1e+-300, complex, bool, None, str, wrong lengths) with good ones.
+"""
+
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+BAD_SCALARS = st.sampled_from(
+    [math.nan, math.inf, -math.inf, 0.0, -1.0, 1e-300, 1e300, -1e300, 1 + 2j, True, None,
+     "x", [1.0, 2.0], ()]
+)  # fmt: skip
+GOOD = {
+    "m": st.floats(0.1, 100.0),
+    "b": st.floats(1.0, 5000.0),
+    "ke": st.floats(1e3, 1e6),
+    "lam": st.floats(1e-4, 0.05),
+    "eta": st.floats(0.0, 2.0),
+}
+
+
+def _args(names, bad_name, bad_value, good):
+    return {n: (bad_value if n == bad_name else good[n]) for n in names}
+
+
+def _check(call, kwargs, bad_name):
+    """The property: finite output, or an error naming ``bad_name``."""
+    try:
+        out = call(**kwargs)
+    except (ValueError, TypeError) as exc:
+        assert bad_name in str(exc), (bad_name, kwargs[bad_name], str(exc))
+        return None
+    arr = np.asarray(out, dtype=float)
+    assert np.all(np.isfinite(arr)) or np.all(np.isinf(arr) & (arr > 0)), (kwargs, out)
+    return out
+
+
+@settings(max_examples=60)
+@given(
+    bad_name=st.sampled_from(["m", "b", "lam"]),
+    bad=BAD_SCALARS,
+    good=st.fixed_dictionaries(GOOD),
+)
+def test_taylor_eta_bound(bad_name, bad, good):
+    from fti_analysis.stability import taylor_eta_bound
+
+    _check(taylor_eta_bound, _args(["m", "b", "lam"], bad_name, bad, good), bad_name)
+
+
+@settings(max_examples=60)
+@given(
+    bad_name=st.sampled_from(["m", "b", "ke", "lam"]),
+    bad=BAD_SCALARS,
+    good=st.fixed_dictionaries(GOOD),
+)
+def test_exact_eta_bound(bad_name, bad, good):
+    from fti_analysis.stability import exact_eta_bound
+
+    _check(exact_eta_bound, _args(["m", "b", "ke", "lam"], bad_name, bad, good), bad_name)
+
+
+@settings(max_examples=40)
+@given(
+    bad_name=st.sampled_from(["m", "b", "lam"]),
+    bad=BAD_SCALARS,
+    good=st.fixed_dictionaries(GOOD),
+)
+def test_force_loop_bound(bad_name, bad, good):
+    from fti_analysis.design import ForceLoop
+
+    def call(m, b, lam):
+        return ForceLoop(m, b, lam).eta_bound(1e5)
+
+    _check(call, _args(["m", "b", "lam"], bad_name, bad, good), bad_name)
+
+
+@settings(max_examples=40)
+@given(
+    bad_name=st.sampled_from(["cutoff_hz", "delay_samples", "noise_std", "resolution", "seed"]),
+    bad=BAD_SCALARS,
+)
+def test_force_sensor(bad_name, bad):
+    from fti_analysis.sensor import ForceSensor
+
+    good = {"cutoff_hz": 31.25, "delay_samples": 1, "noise_std": 0.1, "resolution": 0.0, "seed": 0}
+    kwargs = dict(good, **{bad_name: bad})
+    if bad_name == "cutoff_hz" and bad is None:
+        return  # None is the documented "no filter"
+    _check(lambda **kw: ForceSensor(**kw).start((0.0, 0.0, 0.0), 0.005).read(), kwargs, bad_name)
+
+
+@settings(max_examples=40)
+@given(bad_name=st.sampled_from(["normal", "point", "ke", "damping"]), bad=BAD_SCALARS)
+def test_wall(bad_name, bad):
+    from fti_analysis.env import Wall
+
+    good = {"normal": (0.0, 0.0, 1.0), "point": (0.0, 0.0, 0.4), "ke": 1e5, "damping": 0.0}
+    kwargs = dict(good, **{bad_name: bad})
+    _check(lambda **kw: Wall(**kw).force(0.0, (0, 0, 0.3999), (0, 0, 0)), kwargs, bad_name)
+
+
+@pytest.fixture(scope="module")
+def puma6():
+    from fti_analysis.paper.puma560 import Q_NOMINAL6, nominal_arm6
+
+    return nominal_arm6(), np.array(Q_NOMINAL6)
+
+
+@settings(max_examples=40)
+@given(
+    method=st.sampled_from(["inertia", "gravity", "fkine", "jacobian"]),
+    index=st.integers(0, 5),
+    bad=BAD_SCALARS,
+)
+def test_serial_arm_state(puma6, method, index, bad):
+    arm, q0 = puma6
+    q = list(q0)
+    q[index] = bad
+    _check(lambda q: getattr(arm, method)(q), {"q": q}, "q")
+
+
+@settings(max_examples=30)
+@given(
+    bad_name=st.sampled_from(["duration", "n_sub"]),
+    bad=BAD_SCALARS,
+)
+def test_simulate_arguments(bad_name, bad):
+    from fti_analysis.controller import ForceTrackingController, ImpedanceGains
+    from fti_analysis.paper.arm import nominal_arm, true_arm
+    from fti_analysis.paper.environment import Environment, StepStiffness, Wall
+    from fti_analysis.paper.puma560 import Q_READY
+    from fti_analysis.paper.scenarios import _KE, TravelReference  # noqa: F401
+    from fti_analysis.sim import simulate
+
+    gains = ImpedanceGains(b=(440, 40, 440), k=(300, 100, 300), k_contact=(0, 100, 100))
+    ctrl = ForceTrackingController(nominal_arm(), gains,
+                                   TravelReference(xe_est=0.7, y=0.0, z0=0.6), (1, 0, 0), 20.0,
+                                   0.001, 0.005, contact_threshold=0.0)  # fmt: skip
+    env = Environment(Wall(x0=0.7), StepStiffness(values=(4e4,), switch_times=()))
+    kwargs = {"duration": 0.01, "n_sub": 1, bad_name: bad}
+
+    def call(duration, n_sub):
+        return simulate(true_arm(), ctrl, env, Q_READY, duration, n_sub=n_sub).f_press[-1]
+
+    _check(call, kwargs, bad_name)
