@@ -477,15 +477,12 @@ class _SpringWall:
 _MAPS: dict[int, tuple] = {}
 
 
-def _loop_map_of(op: ClosedLoopPoint) -> LoopMap:
-    """:class:`fti_analysis.analysis.LoopMap` of the point: the general controller
-    (position task, force along x) on the point's plant and spring wall."""
-    entry = _MAPS.get(id(op))
-    if entry is not None and entry[0] is op:
-        return entry[1]
+def _controller_of(op: ClosedLoopPoint, eta: float):
+    """The point's controller: the general one on the position task, force along x, the
+    contact K of the point, x_e' at the wall, an ideal sensor (threshold 0)."""
     from .controller import ForceTrackingController, ImpedanceGains, TravelReference
 
-    ctrl = ForceTrackingController(
+    return ForceTrackingController(
         op.controller_model(),
         ImpedanceGains(b=op.b, k=(0.0, *op.k[1:]), k_contact=op.k, m=op.m),
         TravelReference(xe_est=op.x_wall, y=op.y, z0=op.z),
@@ -493,9 +490,18 @@ def _loop_map_of(op: ClosedLoopPoint) -> LoopMap:
         fd=op.fd,
         T=op.T,
         lam=op.lam,
-        eta=op.eta,
+        eta=eta,
         contact_threshold=0.0,
     )
+
+
+def _loop_map_of(op: ClosedLoopPoint) -> LoopMap:
+    """:class:`fti_analysis.analysis.LoopMap` of the point: the general controller
+    (position task, force along x) on the point's plant and spring wall."""
+    entry = _MAPS.get(id(op))
+    if entry is not None and entry[0] is op:
+        return entry[1]
+    ctrl = _controller_of(op, op.eta)
     lmap = LoopMap(op.plant, ctrl, _SpringWall(op.ke, op.x_wall), t_ref=0.0, n_sub=op.n_sub)
     if len(_MAPS) >= 64:
         _MAPS.clear()
@@ -1073,7 +1079,6 @@ def validate(
     >>> v.predicted_stable, v.simulated_stable, abs(v.rel_diff) < 0.05
     (True, True, True)
     """
-    from .controller import ForceTrackingController, ImpedanceGains, TravelReference
     from .paper.environment import Environment, StepStiffness, Wall
     from .sim import simulate
 
@@ -1097,17 +1102,7 @@ def validate(
         )
     lin = linearize(op) if lin is None else lin
     plant = op.plant if coulomb else _no_coulomb(op.plant)
-    ctrl = ForceTrackingController(
-        op.controller_model(),
-        ImpedanceGains(b=op.b, k=(0.0, *op.k[1:]), k_contact=op.k, m=op.m),
-        TravelReference(xe_est=op.x_wall, y=op.y, z0=op.z),
-        direction=(1.0, 0.0, 0.0),
-        fd=op.fd,
-        T=op.T,
-        lam=op.lam,
-        eta=eta,
-        contact_threshold=0.0,
-    )
+    ctrl = _controller_of(op, eta)
     env = Environment(Wall(x0=op.x_wall), StepStiffness(values=(op.ke,), switch_times=()))
     J = np.asarray(op.plant.jacobian(op.q), float)
     dq = np.linalg.solve(J, np.array([dx, 0.0, 0.0]))
