@@ -114,8 +114,13 @@ def _default_n_sub(T: float) -> int:
 
 
 def _check_n_sub(n_sub: object) -> int:
-    """``n_sub`` as an int >= 1, or ValueError/TypeError naming it."""
-    return as_count("n_sub", n_sub, 1)
+    """``n_sub`` as an int in [1, MAX_N_SUB], or ValueError/TypeError naming it."""
+    from .analysis._loop import MAX_N_SUB
+
+    n = as_count("n_sub", n_sub, 1)
+    if n > MAX_N_SUB:
+        raise ValueError(f"n_sub must be at most {MAX_N_SUB} substeps per period, got {n_sub!r}")
+    return n
 
 
 class ScaledInertiaModel:

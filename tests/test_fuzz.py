@@ -149,3 +149,76 @@ def test_simulate_arguments(bad_name, bad):
         return simulate(true_arm(), ctrl, env, Q_READY, duration, n_sub=n_sub).f_press[-1]
 
     _check(call, kwargs, bad_name)
+
+
+@pytest.fixture(scope="module")
+def arm3():
+    from fti_analysis.paper.arm import nominal_arm
+
+    return nominal_arm()
+
+
+CONTROLLER_GOOD = {"fd": 20.0, "T": 0.001, "lam": 0.005, "eta": 0.3, "contact_threshold": 0.0,
+                   "damping": 0.0, "null_damping": 10.0}  # fmt: skip
+
+
+@settings(max_examples=60)
+@given(bad_name=st.sampled_from(sorted(CONTROLLER_GOOD)), bad=BAD_SCALARS)
+def test_force_tracking_controller_parameters(arm3, bad_name, bad):
+    from fti_analysis.controller import ForceTrackingController, ImpedanceGains, TravelReference
+
+    gains = ImpedanceGains(b=(440, 40, 440), k=(300, 100, 300), k_contact=(0, 100, 100))
+    ref = TravelReference(xe_est=0.7, y=0.0, z0=0.6)
+    kwargs = dict(CONTROLLER_GOOD, **{bad_name: bad})
+    if bad_name == "lam" and bad is None:
+        return  # None is the documented default (lam = T)
+
+    def call(**kw):
+        c = ForceTrackingController(arm3, gains, ref, (1.0, 0.0, 0.0), **kw)
+        return c.step(0.0, [0.0, 0.7, -2.9], [0.0, 0.0, 0.0], (0.0, 0.0, 0.0))
+
+    _check(call, kwargs, bad_name)
+
+
+@settings(max_examples=40)
+@given(bad_name=st.sampled_from(["direction", "ke", "m"]), bad=BAD_SCALARS)
+def test_pose_force_loop(puma6, bad_name, bad):
+    from fti_analysis.analysis import pose_force_loop
+
+    arm, q0 = puma6
+    good = {"direction": (0.0, 0.0, -1.0), "ke": 1e5, "m": 50.0}
+    kw = dict(good, **{bad_name: bad})
+
+    def call(direction, ke, m):
+        return pose_force_loop(arm, q0, direction, m, 1571.0, 0.005).eta_bound(ke)
+
+    _check(call, kw, bad_name)
+
+
+@settings(max_examples=20)
+@given(bad_name=st.sampled_from(["q_guess", "t_ref", "n_sub"]), bad=BAD_SCALARS)
+def test_robot_loop_arguments(puma6, bad_name, bad):
+    from fti_analysis.analysis import robot_loop
+    from fti_analysis.controller import ApproachReference, ForceTrackingController
+    from fti_analysis.env import Wall
+    from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT
+
+    arm, q0 = puma6
+    T0 = arm.fkine(q0)
+    wall = Wall((0, 0, 1), T0[:3, 3] - (0, 0, 0.0002), ke=1e5)
+    ref = ApproachReference(T0[:3, 3], T0[:3, :3], (0, 0, -1), 0.015, 1.5)
+    ctrl = ForceTrackingController(arm, IMPEDANCE_EXPERIMENT, ref, (0, 0, -1), fd=20.0,
+                                   T=0.005, eta=0.05)  # fmt: skip
+    good = {"q_guess": q0, "t_ref": None, "n_sub": None}
+    kw = dict(good, **{bad_name: bad})
+    if bad is None and bad_name != "q_guess":
+        return  # None is the documented default
+    if bad_name == "q_guess" and not isinstance(bad, list | tuple | str):
+        q = list(q0)
+        q[2] = bad
+        kw["q_guess"] = q
+
+    def call(q_guess, t_ref, n_sub):
+        return robot_loop(arm, ctrl, wall, q_guess, t_ref=t_ref, n_sub=n_sub).eta_bound()
+
+    _check(call, kw, bad_name)

@@ -57,6 +57,8 @@ STATE_SCALES = (1e-4, 1e-3, 1e-1, 1e-3, 1e-5, 1.0)
 FD_STEP = 1e-2
 #: Longest Runge-Kutta substep of the default ``n_sub`` (s).
 SUBSTEP = 2.5e-4
+#: Most Runge-Kutta substeps per controller period (each Jacobian column runs 2 periods).
+MAX_N_SUB = 1000
 
 
 def loop_state_names(n: int) -> tuple[str, ...]:
@@ -155,7 +157,15 @@ def _rest_point(controller, plant_map: LoopMap, q_guess: np.ndarray, tol: float 
                 e = np.zeros(n)
                 e[j] = h
                 Ju[:, j] = (u(q + e) - u(q - e)) / (2 * h)
-            step = np.linalg.solve(Ju, -r)
+            try:
+                step = np.linalg.solve(Ju, -r)
+            except np.linalg.LinAlgError:
+                step = np.full(n, np.nan)
+            if not (np.all(np.isfinite(step)) and np.all(np.isfinite(Ju))):
+                raise ValueError(
+                    f"no contact rest point found near q_guess={np.asarray(q_guess).tolist()!r}: "
+                    "the commanded acceleration is singular or not finite there"
+                )
             # damped: never more than 0.05 rad per joint and iteration
             scale = min(1.0, 0.05 / max(float(np.max(np.abs(step))), 1e-300))
             q = q + scale * step
@@ -250,8 +260,8 @@ def robot_loop(
     t_ref : float, optional
         Time at which the reference is held (s); default 1e6 s (a finished approach).
     n_sub : int, optional
-        Runge-Kutta substeps per controller period; default so that a substep is at
-        most 0.25 ms (at least 2).
+        Runge-Kutta substeps per controller period, at most :data:`MAX_N_SUB` (1000);
+        default so that a substep is at most 0.25 ms (at least 2).
 
     Returns
     -------
@@ -297,6 +307,8 @@ def robot_loop(
     t_ref = 1e6 if t_ref is None else finite_float("t_ref", t_ref)
     T = float(controller.T)
     n_sub = max(2, math.ceil(T / SUBSTEP - 1e-9)) if n_sub is None else as_count("n_sub", n_sub, 1)
+    if n_sub > MAX_N_SUB:
+        raise ValueError(f"n_sub must be at most {MAX_N_SUB} substeps per period, got {n_sub!r}")
     q_guess = as_finite("q_guess", q_guess)
     if q_guess.shape != (n,):
         raise ValueError(f"q_guess must have {n} entries, got shape {q_guess.shape}")
