@@ -198,27 +198,6 @@ class Plant:
         F = self.contact(t, p, v)
         return (float(F[0]), float(F[1]), float(F[2])), tuple(p)
 
-    def balance(self, t: float, q: list, qd: list, tau: list):
-        """(D, r, F): D q'' = r - f_coulomb, r = tau - h - v q' - J_v^T F (floats)."""
-        D, h = self.terms(q, qd)
-        n = self.n
-        if self.needs_velocity:
-            p, v, J = self._tip(q, qd)
-        else:  # (the environment ignores the velocity: _tip without it, inlined)
-            p, _, J, _ = self.kin(q, qd)
-            v = None
-        F0, F1, F2 = F = self.contact(t, p, v)
-        vv = self.v
-        if F0 != 0.0 or F1 != 0.0 or F2 != 0.0:
-            n2 = 2 * n
-            r = [
-                tau[j] - h[j] - vv[j] * qd[j] - (J[j] * F0 + J[n + j] * F1 + J[n2 + j] * F2)
-                for j in range(n)
-            ]
-        else:
-            r = [tau[j] - h[j] - vv[j] * qd[j] for j in range(n)]
-        return D, r, F
-
     def period(self, t, q, qd, tau, T, n_sub, sensor):
         """One control period from ``t`` with the torque held: RK4, ``n_sub`` substeps.
 
