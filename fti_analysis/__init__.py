@@ -47,6 +47,7 @@ MODULES: tuple[str, ...] = (
     "sim",
     "analysis",
     "design",
+    "sweep",
     "explore",
     "derivation",
     "routh",
@@ -72,6 +73,7 @@ HEADLINES: dict[str, str] = {
     "Explorer": "explore",
     "taylor_eta_bound": "stability",
     "exact_eta_bound": "stability",
+    "run_sweep": "sweep",
 }
 
 __all__ = sorted(HEADLINES) + list(MODULES)

@@ -1,4 +1,4 @@
-"""Command-line entry point ``fti-analysis``: bounds, figures, claims, sensitivity."""
+"""Command-line entry point ``fti-analysis``: bounds, figures, claims, sweeps."""
 
 from __future__ import annotations
 
@@ -302,9 +302,48 @@ def _cmd_claims(args: argparse.Namespace) -> int:
     return 0
 
 
-def _cmd_sensitivity(args: argparse.Namespace) -> int:
+def _sweep_client(args: argparse.Namespace):
+    """The client of a sweep command, checked before any work: ``--scheduler`` (or
+    ``DASK_SCHEDULER_ADDRESS``) connects at once; ``--serial`` runs in this process;
+    otherwise None (a local cluster of ``--workers`` processes)."""
+    import os
 
     from ._validation import as_count
+
+    if args.workers is not None:
+        as_count("--workers", args.workers, 1)
+    address = args.scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS") or None
+    if address and args.serial:
+        raise ValueError("--serial and --scheduler (or DASK_SCHEDULER_ADDRESS) exclude each other")
+    if address:
+        from .sweep import connect
+
+        return connect(address, timeout=args.connect_timeout)
+    return "serial" if args.serial else None
+
+
+def _sweep_store(path: str):
+    from .sweep import SweepStore
+
+    return SweepStore(path)
+
+
+def _describe(client, workers) -> str:
+    if client == "serial":
+        return "in this process"
+    if client is None:
+        import os
+
+        return f"on a local Dask cluster of {workers or os.cpu_count()} process(es)"
+    return f"on the Dask scheduler {client.scheduler.address}"
+
+
+def _close(client) -> None:
+    if client is not None and client != "serial":
+        client.close()
+
+
+def _cmd_sensitivity(args: argparse.Namespace) -> int:
     from .paper.experiments import (
         read_sensitivity,
         sensitivity,
@@ -312,23 +351,83 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
         write_sensitivity,
     )
 
-    as_count("--jobs", args.jobs, 1)  # before the folder is made
     out = _out_folder(args.out, "--out")
-    print(f"sensitivity sweep of the Sec. VIII experiments ({args.jobs} process(es))")
-    rows = sensitivity(
-        jobs=args.jobs,
-        progress=lambda r: print(
-            f"  {r['experiment']} {r['field']} {r['value']}: overshoot "
-            f"{r['overshoot_pct']:.0f} %, band {r['band_motion_pct']:.1f} %",
-            flush=True,
-        ),
-    )
+    store = _sweep_store(args.store or str(out / "sensitivity.store.csv"))
+    client = _sweep_client(args)
+    try:
+        print(
+            f"sensitivity sweep of the Sec. VIII experiments {_describe(client, args.workers)}; "
+            f"rows stream to {store.path} (run again to resume)"
+        )
+        rows = sensitivity(
+            client=client, workers=args.workers, store=store, progress=not args.no_progress
+        )
+    finally:
+        _close(client)
     write_sensitivity(rows, out / "sensitivity.csv")
     # the table from the CSV as written, so that both files show the same rounding
     table = sensitivity_markdown(read_sensitivity(out / "sensitivity.csv"))
     (out / "sensitivity.md").write_text(table + "\n", encoding="utf-8")
     print(f"written {out / 'sensitivity.csv'} and {out / 'sensitivity.md'}")
-    return 0
+    return _report_failed(rows)
+
+
+def _report_failed(rows) -> int:
+    """Exit status 1, with the errors, when a run of the sweep raised."""
+    failed = [r for r in rows if r.get("status") == "failed"]
+    for r in failed:
+        print(f"fti-analysis: a run failed: {r.get('error')}", file=sys.stderr)
+    return 1 if failed else 0
+
+
+def _cmd_montecarlo(args: argparse.Namespace) -> int:
+    from ._validation import as_count
+    from .paper.experiments import EXPERIMENTS
+    from .paper.montecarlo import FIELDS, montecarlo, montecarlo_figure, montecarlo_markdown
+    from .sweep import parse_vary
+
+    if args.experiment not in EXPERIMENTS:
+        raise ValueError(
+            f"EXPERIMENT must be one of {', '.join(EXPERIMENTS)}, got {args.experiment!r}"
+        )
+    n = as_count("--n", args.n, 1)
+    seed = as_count("--seed", args.seed, 0)
+    vary = {}
+    for text in args.vary:
+        field, dist = parse_vary(text, FIELDS)
+        if field in vary:
+            raise ValueError(f"--vary: {field!r} is given twice")
+        vary[field] = dist
+    out = _out_folder(args.out, "--out")
+    stem = f"{args.experiment}_seed{seed}"  # a larger --n extends the same draws
+    store = _sweep_store(args.store or str(out / f"{stem}.store.csv"))
+    client = _sweep_client(args)
+    try:
+        print(
+            f"Monte Carlo of {args.experiment}: {n} runs {_describe(client, args.workers)}; "
+            f"rows stream to {store.path} (run again to resume)"
+        )
+        res = montecarlo(
+            args.experiment,
+            vary,
+            n,
+            seed,
+            client=client,
+            workers=args.workers,
+            store=store,
+            progress=not args.no_progress,
+        )
+    finally:
+        _close(client)
+    table = montecarlo_markdown(res.rows, args.experiment, vary, seed)
+    print(table)
+    (out / f"{stem}.md").write_text(table + "\n", encoding="utf-8")
+    montecarlo_figure(res.rows).savefig(out / f"{stem}.png", dpi=120)
+    print(
+        f"written {out / (stem + '.md')} and {out / (stem + '.png')} "
+        f"({res.computed} runs computed, {res.reused} from the store)"
+    )
+    return _report_failed(res.rows)
 
 
 def _cmd_errata(args: argparse.Namespace) -> int:
@@ -348,6 +447,7 @@ def _cmd_errata(args: argparse.Namespace) -> int:
 def _cmd_seeds(args: argparse.Namespace) -> int:
     from pathlib import Path
 
+    from ._validation import as_count
     from .paper.experiments import (
         SEEDS,
         read_sensitivity,
@@ -356,24 +456,28 @@ def _cmd_seeds(args: argparse.Namespace) -> int:
         write_sensitivity,
     )
 
-    seeds = tuple(range(args.n)) if args.n is not None else SEEDS
-    from ._validation import as_count
-
-    as_count("--jobs", args.jobs, 1)
+    seeds = tuple(range(as_count("--n", args.n, 1))) if args.n is not None else SEEDS
     _readme_file(args.readme, "seeds")
     _out_folder(str(Path(args.out).parent), "--out")
     _out_file(args.out, "--out")
-    print(f"seed distribution of the Sec. VIII experiments: {len(seeds)} seeds each")
-    rows = seed_distribution(
-        seeds=seeds,
-        jobs=args.jobs,
-        progress=lambda r: print(
-            f"  {r['experiment']} seed {r['value']:.0f}: overshoot "
-            f"{r['overshoot_pct']:.0f} %, settling {r['settling_time']:.2f} s, band "
-            f"{r['band_motion_pct']:.1f} %",
-            flush=True,
-        ),
-    )
+    store = _sweep_store(args.store or str(Path(args.out).with_suffix(".store.csv")))
+    client = _sweep_client(args)
+    try:
+        print(
+            f"seed distribution of the Sec. VIII experiments: {len(seeds)} seeds each, "
+            f"{_describe(client, args.workers)}; rows stream to {store.path}"
+        )
+        rows = seed_distribution(
+            seeds=seeds,
+            client=client,
+            workers=args.workers,
+            store=store,
+            progress=not args.no_progress,
+        )
+    finally:
+        _close(client)
+    if _report_failed(rows):
+        return 1
     out = Path(args.out)
     write_sensitivity(rows, out)
     print(f"written {out}")
@@ -421,6 +525,42 @@ def _loop_arguments(p: argparse.ArgumentParser) -> None:
         default=None,
         help="with --inner tdc: the controller's model of it (default: --robot-mass)",
     )
+
+
+def _mc_fields() -> dict[str, str]:
+    from .paper.montecarlo import FIELDS
+
+    return FIELDS
+
+
+def _sweep_arguments(p: argparse.ArgumentParser, store_default: str) -> None:
+    p.add_argument(
+        "--scheduler",
+        default=None,
+        metavar="ADDR",
+        help="a running Dask scheduler, e.g. tcp://host:8786 (default: "
+        "$DASK_SCHEDULER_ADDRESS, else a local cluster)",
+    )
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=None,
+        help="processes of the local cluster (default: one per CPU)",
+    )
+    p.add_argument("--serial", action="store_true", help="run in this process, without Dask")
+    p.add_argument(
+        "--store",
+        default=None,
+        metavar="PATH",
+        help=f"CSV the finished runs stream to and resume from (default: {store_default})",
+    )
+    p.add_argument(
+        "--connect-timeout",
+        type=float,
+        default=10.0,
+        help="seconds to wait for --scheduler (default: %(default)s)",
+    )
+    p.add_argument("--no-progress", action="store_true", help="no progress bar")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -547,7 +687,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="README",
         help="replace the table between the seeds markers of this README",
     )
-    p.add_argument("--jobs", type=int, default=2, help="worker processes (default: 2)")
+    _sweep_arguments(p, "OUT with .store.csv for .csv")
     p.set_defaults(func=_cmd_seeds)
 
     p = sub.add_parser(
@@ -555,8 +695,39 @@ def build_parser() -> argparse.ArgumentParser:
         help="sweep the assumptions of the simulated Sec. VIII experiments (Figs. 15, 17)",
     )
     p.add_argument("--out", default="figures", help="output folder (default: figures/)")
-    p.add_argument("--jobs", type=int, default=2, help="worker processes (default: 2)")
+    _sweep_arguments(p, "OUT/sensitivity.store.csv")
     p.set_defaults(func=_cmd_sensitivity)
+
+    p = sub.add_parser(
+        "montecarlo",
+        help="Monte Carlo of a Sec. VIII experiment under uncertain parameters, on Dask",
+        description=(
+            "Run EXPERIMENT --n times with the --vary parameters drawn at random (and a "
+            "sensor-noise seed each), then write the distribution table (median and "
+            "5-95 % range of the overshoot, settling time and traverse band; the shares "
+            "of runs settled, unstable by the one-axis design bound, diverged, failed) "
+            "and a histogram figure.  Fields: "
+            + "; ".join(f"{k}: {v}" for k, v in _mc_fields().items())
+            + ".  Distributions: uniform:LO:HI, loguniform:LO:HI, normal:MEAN:STD, "
+            "lognormal:MEDIAN:SIGMA."
+        ),
+    )
+    p.add_argument("experiment", metavar="EXPERIMENT", help="exp_flat or exp_curved")
+    p.add_argument("--n", type=int, default=200, help="runs (default: %(default)s)")
+    p.add_argument(
+        "--seed", type=int, default=0, help="seed of the random draws (default: %(default)s)"
+    )
+    p.add_argument(
+        "--vary",
+        action="append",
+        default=[],
+        metavar="FIELD=KIND:A:B",
+        help="an uncertain parameter, e.g. ke=lognormal:1e5:0.5 (N/m) or "
+        "friction=uniform:0.5:2 (x the toolbox's friction); repeat for more",
+    )
+    p.add_argument("--out", default="montecarlo", help="output folder (default: %(default)s/)")
+    _sweep_arguments(p, "OUT/EXPERIMENT_seedS.store.csv")
+    p.set_defaults(func=_cmd_montecarlo)
 
     return parser
 

@@ -15,6 +15,8 @@ The only place where the paper's data meets the machinery (:mod:`fti_analysis.ro
 * :mod:`~fti_analysis.paper.scenarios`: one scenario per curve of Figs. 2-13, run on the
   general controller and simulator; :mod:`~fti_analysis.paper.experiments`: the two
   experiments of Sec. VIII, their sweeps and seed distributions;
+  :mod:`~fti_analysis.paper.montecarlo`: the experiments under uncertain stiffness,
+  friction, tool mass and sensor noise, on :mod:`fti_analysis.sweep`;
 * :mod:`~fti_analysis.paper.figures`, :mod:`~fti_analysis.paper.claims`: the figures and
   the paper's claims as measured checks, computed from results.
 
@@ -40,8 +42,10 @@ MODULES: tuple[str, ...] = (
     "environment",
     "scenarios",
     "experiments",
+    "montecarlo",
     "figures",
     "claims",
+    "runs",
 )
 
 __all__ = list(MODULES)

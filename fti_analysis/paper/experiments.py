@@ -73,6 +73,8 @@ __all__ = [
     "SWEEP",
     "variant",
     "sensitivity",
+    "sensitivity_row",
+    "ROW_METRICS",
     "SEEDS",
     "seed_distribution",
     "write_sensitivity",
@@ -617,28 +619,68 @@ def variant(name: str, field: str, value: float) -> Experiment:
     return experiment(name, **{field: value})
 
 
-def _sweep_row(job: tuple) -> dict:
-    """One run of the sweep (top level, so that worker processes can call it)."""
-    name, field_, value, exp = job
-    res = run_experiment(exp)
+#: The metrics of a sweep row (:func:`sensitivity_row`), the columns of ``sensitivity.csv``.
+ROW_METRICS: tuple[str, ...] = (
+    "overshoot_pct",
+    "settling_time",
+    "settled",
+    "band_motion_pct",
+    "rms_motion",
+)
+
+
+def _row_metrics(res: ExperimentResult) -> dict:
     m = res.metrics
-    keys = ("overshoot_pct", "settling_time", "settled", "band_motion_pct", "rms_motion")
-    return {
-        "experiment": name,
-        "field": field_,
-        "value": value,
-        **{k: m[k] for k in keys},
-        "diverged": bool(res.diverged),
-    }
+    out = {k: m[k] for k in ROW_METRICS}
+    out["diverged"] = bool(res.diverged)
+    if res.diverged:
+        out["t_diverged"] = float(res.t_diverged)
+        out["reason"] = str(res.reason)
+    return out
+
+
+def sensitivity_row(experiment: str, field: str, value: float | None = None) -> dict:
+    """One run of the sensitivity sweep: the experiment with one assumption changed.
+
+    A sweep function for :func:`fti_analysis.sweep.run_sweep` (module level, keyword
+    arguments, scalars out).
+
+    Parameters
+    ----------
+    experiment : str
+        ``"exp_flat"`` or ``"exp_curved"``.
+    field : str
+        ``"nominal"``, or a key of :data:`SWEEP` (see :func:`variant`).
+    value : float, optional
+        The changed value or factor (None for the nominal run).
+
+    Returns
+    -------
+    dict
+        :data:`ROW_METRICS` and ``diverged`` (with ``t_diverged`` and ``reason`` when
+        the run diverged: its metrics are those of the part that ran).
+    """
+    if experiment not in EXPERIMENTS:
+        raise ValueError(f"unknown experiment {experiment!r}; known: {', '.join(EXPERIMENTS)}")
+    if field == "nominal":
+        exp = EXPERIMENTS[experiment]
+    else:
+        exp = variant(experiment, field, value)
+    return _row_metrics(run_experiment(exp))
 
 
 def sensitivity(
     names: tuple[str, ...] = ("exp_flat", "exp_curved"),
     fields: tuple[str, ...] | None = None,
-    jobs: int = 1,
-    progress: Callable[[dict], None] | None = None,
+    *,
+    client: object = None,
+    workers: int | None = None,
+    store: str | Path | None = None,
+    progress: bool | Callable[[dict], None] = False,
 ) -> list[dict]:
     """Metrics of each experiment with one assumption changed at a time.
+
+    Runs :func:`sensitivity_row` through :func:`fti_analysis.sweep.run_sweep` (Dask).
 
     Parameters
     ----------
@@ -646,28 +688,51 @@ def sensitivity(
         Experiments to sweep.
     fields : tuple of str, optional
         Keys of :data:`SWEEP` (default all).
-    jobs : int
-        Worker processes (>= 1); the rows do not depend on it.
-    progress : callable, optional
-        Called with each finished row.
+    client, workers, store, progress
+        As :func:`fti_analysis.sweep.run_sweep` takes them (default: a local cluster
+        of one process per CPU, rows kept in memory, no progress bar).  With a
+        ``store`` an interrupted sweep resumes where it stopped.
 
     Returns
     -------
     list of dict
         One row per run, the nominal first for each experiment: ``experiment``,
-        ``field`` (``"nominal"`` for the nominal run), ``value``, and the metrics
+        ``field`` (``"nominal"`` for the nominal run), ``value``, the metrics
         ``overshoot_pct``, ``settling_time``, ``settled``, ``band_motion_pct``,
-        ``rms_motion``, ``diverged``.
+        ``rms_motion``, ``diverged``, and the sweep's ``status`` and ``error`` (a
+        run that raised is a ``"failed"`` row, its metrics None).  The rows do not
+        depend on the client or the number of workers.
     """
     fields = tuple(SWEEP) if fields is None else tuple(fields)
     for f in fields:
         if f not in SWEEP:
             raise ValueError(f"unknown sweep field {f!r}; known: {', '.join(SWEEP)}")
-    work = []
     for name in names:
-        work.append((name, "nominal", None, experiment(name)))
-        work += [(name, f, v, variant(name, f, v)) for f in fields for v in SWEEP[f][1]]
-    return _run_rows(work, jobs, progress)
+        if name not in EXPERIMENTS:
+            raise ValueError(f"unknown experiment {name!r}; known: {', '.join(EXPERIMENTS)}")
+    params = []
+    for name in names:
+        params.append({"experiment": name, "field": "nominal", "value": None})
+        params += [
+            {"experiment": name, "field": f, "value": v} for f in fields for v in SWEEP[f][1]
+        ]
+    return _sweep_rows(params, client, workers, store, progress)
+
+
+def _sweep_rows(params, client, workers, store, progress) -> list[dict]:
+    from ..sweep import run_sweep
+    from .runs import code_digest
+
+    res = run_sweep(
+        sensitivity_row,
+        params,
+        client=client,
+        workers=workers,
+        store=store,
+        progress=progress,
+        version=code_digest()[:16],
+    )
+    return [{c: r.get(c) for c in (*_COLUMNS, "status", "error")} for r in res.rows]
 
 
 #: The sensor-noise seeds of the distributions on which the claims of Figs. 15 and 17
@@ -678,14 +743,18 @@ SEEDS: tuple[int, ...] = tuple(range(20))
 def seed_distribution(
     names: tuple[str, ...] = ("exp_flat", "exp_curved"),
     seeds: tuple[int, ...] = SEEDS,
-    jobs: int = 1,
-    progress: Callable[[dict], None] | None = None,
+    *,
+    client: object = None,
+    workers: int | None = None,
+    store: str | Path | None = None,
+    progress: bool | Callable[[dict], None] = False,
 ) -> list[dict]:
     """Metrics of each experiment over sensor-noise seeds (everything else nominal).
 
     The stick/slip of the joints' friction makes some metrics depend on the noise
     realization (and on last-bit differences, ``figures/spread.json``), so the claims
-    of Figs. 15 and 17 are decided on this distribution, not on one run.
+    of Figs. 15 and 17 are decided on this distribution, not on one run.  Runs through
+    :func:`fti_analysis.sweep.run_sweep`.
 
     Parameters
     ----------
@@ -693,10 +762,8 @@ def seed_distribution(
         Experiments.
     seeds : tuple of int
         Sensor-noise seeds, each >= 0 (default :data:`SEEDS`, 20 seeds).
-    jobs : int
-        Worker processes (>= 1); the rows do not depend on it.
-    progress : callable, optional
-        Called with each finished row.
+    client, workers, store, progress
+        As :func:`sensitivity` takes them.
 
     Returns
     -------
@@ -706,28 +773,11 @@ def seed_distribution(
     seeds = tuple(as_count("seeds", k, 0) for k in seeds)
     if not seeds:
         raise ValueError("seeds must name at least one seed, got ()")
-    work = [(name, "seed", float(k), variant(name, "seed", k)) for name in names for k in seeds]
-    return _run_rows(work, jobs, progress)
-
-
-def _run_rows(work: list, jobs: int, progress: Callable[[dict], None] | None) -> list[dict]:
-    jobs = as_count("jobs", jobs, 1)
-    if jobs == 1:
-        rows = []
-        for job in work:
-            rows.append(_sweep_row(job))
-            if progress is not None:
-                progress(rows[-1])
-        return rows
-    from concurrent.futures import ProcessPoolExecutor
-
-    with ProcessPoolExecutor(max_workers=jobs) as pool:
-        rows = []
-        for row in pool.map(_sweep_row, work):
-            rows.append(row)
-            if progress is not None:
-                progress(row)
-    return rows
+    for name in names:
+        if name not in EXPERIMENTS:
+            raise ValueError(f"unknown experiment {name!r}; known: {', '.join(EXPERIMENTS)}")
+    params = [{"experiment": name, "field": "seed", "value": k} for name in names for k in seeds]
+    return _sweep_rows(params, client, workers, store, progress)
 
 
 _COLUMNS = (
