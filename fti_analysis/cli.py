@@ -351,10 +351,12 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
         write_sensitivity,
     )
 
-    out = _out_folder(args.out, "--out")
-    store = _sweep_store(args.store or str(out / "sensitivity.store.csv"))
-    client = _sweep_client(args)
+    if args.store:
+        _sweep_store(args.store)
+    client = _sweep_client(args)  # connects now: an unreachable scheduler fails before work
     try:
+        out = _out_folder(args.out, "--out")
+        store = _sweep_store(args.store or str(out / "sensitivity.store.csv"))
         print(
             f"sensitivity sweep of the Sec. VIII experiments {_describe(client, args.workers)}; "
             f"rows stream to {store.path} (run again to resume)"
@@ -398,11 +400,13 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
         if field in vary:
             raise ValueError(f"--vary: {field!r} is given twice")
         vary[field] = dist
-    out = _out_folder(args.out, "--out")
-    stem = f"{args.experiment}_seed{seed}"  # a larger --n extends the same draws
-    store = _sweep_store(args.store or str(out / f"{stem}.store.csv"))
-    client = _sweep_client(args)
+    if args.store:
+        _sweep_store(args.store)
+    client = _sweep_client(args)  # connects now: an unreachable scheduler fails before work
     try:
+        out = _out_folder(args.out, "--out")
+        stem = f"{args.experiment}_seed{seed}"  # a larger --n extends the same draws
+        store = _sweep_store(args.store or str(out / f"{stem}.store.csv"))
         print(
             f"Monte Carlo of {args.experiment}: {n} runs {_describe(client, args.workers)}; "
             f"rows stream to {store.path} (run again to resume)"
@@ -457,11 +461,13 @@ def _cmd_seeds(args: argparse.Namespace) -> int:
     )
 
     seeds = tuple(range(as_count("--n", args.n, 1))) if args.n is not None else SEEDS
+    if args.workers is not None:
+        as_count("--workers", args.workers, 1)
     _readme_file(args.readme, "seeds")
     _out_folder(str(Path(args.out).parent), "--out")
     _out_file(args.out, "--out")
     store = _sweep_store(args.store or str(Path(args.out).with_suffix(".store.csv")))
-    client = _sweep_client(args)
+    client = _sweep_client(args)  # connects now: an unreachable scheduler fails before work
     try:
         print(
             f"seed distribution of the Sec. VIII experiments: {len(seeds)} seeds each, "
@@ -744,6 +750,12 @@ def main(argv: Sequence[str] | None = None) -> int:
     except OSError as exc:  # a file system failure past the checks: no traceback either
         print(f"fti-analysis: error: {exc}", file=sys.stderr)
         return 2
+    except ImportError as exc:  # an optional part not installed (the dask extra)
+        print(f"fti-analysis: error: {exc}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("fti-analysis: interrupted; finished runs are kept in the store", file=sys.stderr)
+        return 130
 
 
 if __name__ == "__main__":  # pragma: no cover

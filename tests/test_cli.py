@@ -182,21 +182,48 @@ def test_bounds_and_design_take_the_tdc_inner_loop(capsys):
          "--out: the folder of '/proc/x/claims.md' does not exist"),
         (["claims", "--readme", "FILE", "--no-cache"], "--readme: 'FILE' has no <!-- claims:start"),
         (["sensitivity", "--out", "/proc/x"], "--out: cannot create the folder"),
-        (["sensitivity", "--jobs", "0", "--out", "NEW"], "--jobs must be >= 1, got 0"),
+        (["sensitivity", "--workers", "0", "--out", "NEW"], "--workers must be >= 1, got 0"),
+        (["sensitivity", "--store", "/proc/x/s.csv", "--out", "NEW"],
+         "store: the folder of '/proc/x/s.csv' does not exist"),
+        (["sensitivity", "--scheduler", "tcp://127.0.0.1:9", "--connect-timeout", "1",
+          "--out", "NEW"], "no Dask scheduler answered at 'tcp://127.0.0.1:9' within 1 s"),
+        (["seeds", "--workers", "0", "--out", "NEW"], "--workers must be >= 1, got 0"),
+        (["montecarlo", "exp_wavy", "--out", "NEW"], "EXPERIMENT must be one of exp_flat"),
+        (["montecarlo", "exp_flat", "--n", "0", "--out", "NEW"], "--n must be >= 1, got 0"),
+        (["montecarlo", "exp_flat", "--vary", "colour=uniform:0:1", "--out", "NEW"],
+         "--vary: unknown field 'colour'; known: ke, eta, friction"),
+        (["montecarlo", "exp_flat", "--vary", "ke=gauss:1e5:2", "--out", "NEW"],
+         "--vary ke: unknown distribution 'gauss'; known: uniform, loguniform"),
+        (["montecarlo", "exp_flat", "--vary", "ke=uniform:2e5:1e5", "--out", "NEW"],
+         "--vary ke: uniform: LO must not exceed HI, got 200000.0 > 100000.0"),
+        (["montecarlo", "exp_flat", "--vary", "ke=lognormal:1e5", "--out", "NEW"],
+         "--vary ke: the distribution must read KIND:A:B"),
+        (["montecarlo", "exp_flat", "--vary", "ke=lognormal:x:0.5", "--out", "NEW"],
+         "--vary ke: lognormal:MEDIAN:SIGMA"),
+        (["montecarlo", "exp_flat", "--vary", "ke", "--out", "NEW"],
+         "--vary must read FIELD=KIND:A:B, got 'ke'"),
+        (["montecarlo", "exp_flat", "--vary", "ke=normal:1e5:nan", "--out", "NEW"],
+         "normal second number must be finite (no NaN or infinity), got nan"),
+        (["montecarlo", "exp_flat", "--vary", "eta=uniform:0:1", "--vary", "eta=uniform:0:2",
+          "--out", "NEW"], "--vary: 'eta' is given twice"),
+        (["montecarlo", "exp_flat", "--serial", "--scheduler", "tcp://127.0.0.1:9",
+          "--out", "NEW"], "--serial and --scheduler"),
         (["seeds", "--out", "/proc/x/s.csv"], "--out: cannot create the folder '/proc/x'"),
         (["errata", "--readme", "/nonexistent.md"], "--readme: no such file"),
     ],
 )  # fmt: skip
 def test_output_paths_are_checked_before_any_work(tmp_path, capsys, monkeypatch, argv, message):
-    """A bad --out/--readme/--jobs is "fti-analysis: error: ..." with exit 2 at once: no
-    traceback, no simulation first (each would fail the test), no folder made."""
-    from fti_analysis.paper import experiments, runs
+    """A bad --out/--readme/--workers/--vary/--scheduler is "fti-analysis: error: ..."
+    with exit 2 at once: no traceback, no simulation first (each would fail the test),
+    no folder made."""
+    from fti_analysis.paper import experiments, montecarlo, runs
 
     def no_work(*args, **kwargs):
         raise AssertionError("a simulation started before the arguments were checked")
 
     for module, name in ((runs, "run"), (experiments, "seed_distribution"),
-                         (experiments, "sensitivity")):  # fmt: skip
+                         (experiments, "sensitivity"), (montecarlo, "montecarlo"),
+                         (experiments, "run_experiment")):  # fmt: skip
         monkeypatch.setattr(module, name, no_work)
     afile = tmp_path / "afile"
     afile.write_text("no markers here\n")
