@@ -7,15 +7,18 @@
    wall x workers / sets minus the task's own time measured on the workers in the
    same run (``elapsed_s`` of each row), so that the machine's timing noise between
    runs does not enter it; its share of the task's time says which batch keeps it
-   under 10 %.
+   under 10 %.  Then the overhead against the same sweep run serially, best of three
+   alternating runs, on 1 worker (a core left to the client and the scheduler) and on
+   2 workers (all of this 2-core machine).
 2. **Scaling**: 16 three-link scenario runs (``paper.runs.run("fig8", eta=...)``,
    about 0.7 s each) serially, on 1 worker and on 2 workers (cluster start-up timed
-   apart), the throughput per worker, and a projection to 64 workers.
+   apart), the throughput per worker and the parallel efficiency.
 3. **The 46-run sensitivity sweep** of the Sec. VIII experiments (about 18 s a run):
    serially against a 2-worker ``LocalCluster`` started by ``run_sweep`` itself
-   (start-up included), and whether both give the same rows.
+   (start-up included), whether both give the same rows, and a projection to 64
+   workers from the measured time a run and the efficiency of part 2.
 
-Run: ``python benchmarks/bench_sweep.py [--skip-sensitivity]`` (about 25 minutes with
+Run: ``python benchmarks/bench_sweep.py [--parts 1,2,3]`` (about 25 minutes with
 part 3 on two cores); the output is committed in ``benchmarks/results/bench_sweep.txt``.
 """
 
@@ -88,26 +91,32 @@ def tiny_tasks() -> None:
     finally:
         client.close()
         cluster.close()
-    # one worker leaves a core to the client and the scheduler: Dask's own overhead
-    client, cluster, _ = _cluster(1)
-    try:
-        run_sweep(fn, params[:40], client=client, progress=False)
-        t0 = time.perf_counter()
-        res = run_sweep(fn, params, client=client, progress=False)
-        wall = time.perf_counter() - t0
-        work = float(np.mean(res.column("elapsed_s")))
-        share = (wall / n - work) / work
+    # Dask's overhead against the same sweep run serially: best of three, alternating
+    print("   against the serial sweep (best of 3 alternating runs each, batch auto):")
+    for w in (1, 2):
+        client, cluster, _ = _cluster(w)
+        try:
+            run_sweep(fn, params[:40], client=client, progress=False)
+            ser, dist = [], []
+            for _ in range(3):
+                t0 = time.perf_counter()
+                run_sweep(fn, params, client="serial", progress=False)
+                ser.append(time.perf_counter() - t0)
+                t0 = time.perf_counter()
+                run_sweep(fn, params, client=client, progress=False)
+                dist.append(time.perf_counter() - t0)
+        finally:
+            client.close()
+            cluster.close()
+        share = (min(dist) * w - min(ser)) / min(ser)
         print(
-            f"   1 worker, batch auto ({n} sets; a core left to the client and the "
-            f"scheduler): {wall:.2f} s wall, overhead {100 * share:.0f} % of the task "
+            f"   {w} worker(s): serial {min(ser):.2f} s, Dask {min(dist):.2f} s wall; overhead "
+            f"(wall x workers - serial) / serial = {100 * share:.0f} % "
             f"({'under' if share < 0.1 else 'over'} 10 %)"
         )
-    finally:
-        client.close()
-        cluster.close()
 
 
-def scaling() -> None:
+def scaling() -> float:
     from fti_analysis.paper.runs import run
     from fti_analysis.sweep import run_sweep
 
@@ -136,18 +145,11 @@ def scaling() -> None:
             f"{t_serial / walls[n]:.2f}, rows as serial: {_strip(res.rows) == _strip(serial.rows)}"
         )
     eff = walls[1] / (2 * walls[2])
-    print(f"   parallel efficiency at 2 workers: {eff:.2f}")
-    per_run_18 = 18.0
-    print(
-        "   projection to 64 workers (one core each): the scheduler hands out a task in "
-        "well under a millisecond\n   (part 1), so 18-s six-axis runs scale with the "
-        f"workers: 1000 Monte Carlo runs take about 1000 x {per_run_18:.0f} s / 64 / "
-        f"{eff:.2f} = {1000 * per_run_18 / 64 / eff / 60:.0f} min, against "
-        f"{1000 * per_run_18 / 3600:.1f} h on one core"
-    )
+    print(f"   parallel efficiency at 2 workers (1-worker time / (2 x 2-worker time)): {eff:.2f}")
+    return eff
 
 
-def sensitivity_sweep() -> None:
+def sensitivity_sweep(eff: float | None) -> None:
     from fti_analysis.paper.experiments import sensitivity
 
     print("3. the 46-run sensitivity sweep of the Sec. VIII experiments")
@@ -164,17 +166,30 @@ def sensitivity_sweep() -> None:
         f"   speed-up {ratio:.2f} (target >= 1.7: {'met' if ratio >= 1.7 else 'MISSED'}); "
         f"same rows: {serial == dist}"
     )
+    per_run = t_serial / len(serial)
+    eff = t_serial / (2 * t_dist) if eff is None else eff
+    print(
+        f"   projection to 64 workers (one core each): {per_run:.1f} s a six-axis run here; the "
+        "scheduler hands out a task in\n   milliseconds (part 1), so such runs scale with the "
+        f"workers at the efficiency measured ({eff:.2f}):\n   1000 Monte Carlo runs take about "
+        f"1000 x {per_run:.1f} s / 64 / {eff:.2f} = {1000 * per_run / 64 / eff / 60:.1f} min, "
+        f"against {1000 * per_run / 3600:.1f} h on one core"
+    )
 
 
 def main() -> None:
     ap = argparse.ArgumentParser()
-    ap.add_argument("--skip-sensitivity", action="store_true")
+    ap.add_argument("--parts", default="1,2,3", help="which parts to run (default: all)")
     args = ap.parse_args()
+    parts = {int(p) for p in args.parts.split(",")}
     print(f"bench_sweep on {os.cpu_count()} CPU(s)")
-    tiny_tasks()
-    scaling()
-    if not args.skip_sensitivity:
-        sensitivity_sweep()
+    eff = None
+    if 1 in parts:
+        tiny_tasks()
+    if 2 in parts:
+        eff = scaling()
+    if 3 in parts:
+        sensitivity_sweep(eff)
 
 
 if __name__ == "__main__":

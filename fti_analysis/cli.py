@@ -400,6 +400,7 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
         if field in vary:
             raise ValueError(f"--vary: {field!r} is given twice")
         vary[field] = dist
+    _readme_file(args.readme, "montecarlo")
     if args.store:
         _sweep_store(args.store)
     client = _sweep_client(args)  # connects now: an unreachable scheduler fails before work
@@ -431,6 +432,11 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
         f"written {out / (stem + '.md')} and {out / (stem + '.png')} "
         f"({res.computed} runs computed, {res.reused} from the store)"
     )
+    if args.readme:
+        from .paper.claims import write_readme_table
+
+        write_readme_table(args.readme, table, marker="montecarlo")
+        print(f"Monte Carlo table written to {args.readme}")
     return _report_failed(res.rows)
 
 
@@ -732,6 +738,12 @@ def build_parser() -> argparse.ArgumentParser:
         "friction=uniform:0.5:2 (x the toolbox's friction); repeat for more",
     )
     p.add_argument("--out", default="montecarlo", help="output folder (default: %(default)s/)")
+    p.add_argument(
+        "--readme",
+        default=None,
+        metavar="README",
+        help="replace the table between the montecarlo markers of this README",
+    )
     _sweep_arguments(p, "OUT/EXPERIMENT_seedS.store.csv")
     p.set_defaults(func=_cmd_montecarlo)
 

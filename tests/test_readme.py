@@ -15,7 +15,8 @@ def test_readme_has_python_examples():
 
 
 @pytest.mark.parametrize("index", range(len(BLOCKS)))
-def test_readme_python_example_runs(index):
+def test_readme_python_example_runs(index, tmp_path, monkeypatch):
+    monkeypatch.chdir(tmp_path)  # a block that writes a file (a sweep's store) writes it here
     exec(compile(BLOCKS[index], f"README.md python block {index}", "exec"), {})
 
 
@@ -567,3 +568,40 @@ def test_readme_robot_loop_numbers_are_computed():
         f"the whole loop's η* is {whole.eta_bound():.4f} against {one.eta_bound(1e5):.4f} "
         "for the one-axis loop" in flat
     )
+
+
+MC_VARY = {"ke": ("lognormal", 1e5, 0.5), "friction": ("uniform", 0.5, 2.0),
+           "tool_mass": ("uniform", 0.5, 2.0)}  # fmt: skip
+MC_STORE = ROOT / "figures" / "montecarlo" / "exp_flat_seed1.store.csv"
+
+
+def test_readme_montecarlo_table_is_computed_from_the_committed_store():
+    from fti_analysis.paper.montecarlo import montecarlo_markdown, montecarlo_params
+    from fti_analysis.sweep import Distribution, SweepStore
+
+    vary = {k: Distribution(*v) for k, v in MC_VARY.items()}
+    rows = SweepStore(MC_STORE).rows()
+    table = montecarlo_markdown(rows, "exp_flat", vary, 1)
+    assert _section("montecarlo") == table
+    md = (ROOT / "figures" / "montecarlo" / "exp_flat_seed1.md").read_text(encoding="utf-8")
+    assert md == table + "\n"
+    # the store holds exactly the 40 draws of seed 1 (the same on every machine)
+    params = montecarlo_params("exp_flat", vary, 40, 1)
+    cols = ("ke", "friction", "tool_mass", "seed")
+    assert [tuple(r[c] for c in cols) for r in rows] == [tuple(p[c] for c in cols) for p in params]
+    assert all(r["status"] == "ok" for r in rows)
+
+
+@pytest.mark.parametrize("index", [0, 17])
+def test_committed_montecarlo_rows_agree_with_fresh_runs(index):
+    """Two rows re-run: the overshoot within 0.1 percentage points (above the largest
+    spread of an overshoot in ``figures/spread.json``, 0.03), the design bound to 1e-9."""
+    from fti_analysis.paper.montecarlo import experiment_row
+    from fti_analysis.sweep import SweepStore
+
+    row = SweepStore(MC_STORE).rows()[index]
+    fresh = experiment_row("exp_flat", seed=row["seed"],
+                           **{k: row[k] for k in ("ke", "friction", "tool_mass")})  # fmt: skip
+    assert abs(fresh["overshoot_pct"] - row["overshoot_pct"]) < 0.1
+    assert fresh["eta_bound"] == pytest.approx(row["eta_bound"], rel=1e-9)
+    assert fresh["unstable"] == row["unstable"] and fresh["diverged"] == row["diverged"]

@@ -142,6 +142,19 @@ def test_a_write_cut_short_by_a_kill_is_dropped_and_the_store_stays_readable(tmp
     assert path.read_text().count("\n") == 3  # header and two whole rows
 
 
+def test_appends_after_another_writer_or_a_new_column_read_the_file_again(tmp_path):
+    path = tmp_path / "s.csv"
+    a, b = SweepStore(path), SweepStore(path)
+    row = {"status": "ok", "error": None, "elapsed_s": 0.0}
+    a.append([{"key": "1", **row, "y": 1.0}])
+    a.append([{"key": "2", **row, "y": 2.0}])  # the fast path: no read
+    b.append([{"key": "3", **row, "z": 3.0}])  # another writer, a new column
+    a.append([{"key": "4", **row, "y": 4.0}])  # a sees the size change and reads again
+    rows = SweepStore(path).rows()
+    assert [(r["key"], r["y"], r["z"]) for r in rows] == [
+        ("1", 1.0, None), ("2", 2.0, None), ("3", None, 3.0), ("4", 4.0, None)]  # fmt: skip
+
+
 def test_a_new_column_rewrites_the_header_atomically(tmp_path):
     path = tmp_path / "s.csv"
     s = SweepStore(path)

@@ -59,6 +59,7 @@ def histogram_figure(
             ax.text(0.5, 0.5, "no finite values", ha="center", transform=ax.transAxes)
         ax.set_xlabel(labels.get(m, m))
         ax.set_ylabel("runs")
+        ax.set_title(f"{s['n']} of {len(rows)} runs with a value", fontsize="medium")
     n = stats["runs"]["n"]
     fig.suptitle(
         f"{n} runs: {100 * stats['runs']['diverged']:.0f} % diverged, "

@@ -29,6 +29,7 @@ __all__ = [
     "evaluate",
     "STATUSES",
     "TARGET_TASK_S",
+    "MIN_TASKS_PER_WORKER",
 ]
 
 #: A row's ``status``: the function returned (``"ok"``), returned a run that diverged
@@ -119,9 +120,13 @@ def row_key(fn: Callable, params: Mapping, version: str | None = None) -> str:
     >>> row_key(f, {"m": 1.0}) == row_key(f, {"m": 1.0}, version="2")
     False
     """
+    return _key(_fn_name(fn), params, version)
+
+
+def _key(name: str, params: Mapping, version: str | None) -> str:
     text = json.dumps(
         {
-            "fn": _fn_name(fn),
+            "fn": name,
             "params": {k: encode_value(v) for k, v in sorted(params.items())},
             "version": version,
         },
@@ -131,15 +136,15 @@ def row_key(fn: Callable, params: Mapping, version: str | None = None) -> str:
 
 
 def _normalise(row: dict) -> dict:
-    """A row as the store reads it back (so stored and fresh rows compare equal)."""
-    out = {}
+    """A row as the store reads it back (so stored and fresh rows compare equal).
+
+    Numbers, bools and None read back as themselves (floats are written by ``repr``);
+    only a string can read back as something else (``"3"`` as the int 3)."""
+    out = dict(row)
+    out["error"] = row.get("error") or None
     for k, v in row.items():
-        if k in ("key", "status"):
-            out[k] = v
-        elif k == "error":
-            out[k] = v or None
-        else:
-            out[k] = decode_value(encode_value(v))
+        if isinstance(v, str) and k not in ("key", "status", "error"):
+            out[k] = decode_value(v)
     return out
 
 
@@ -356,7 +361,8 @@ def run_sweep(
         each worker goes alone; the time of the first to finish sets the batch of the
         rest, so that a task holds about :data:`TARGET_TASK_S` of work (Dask's
         overhead is a few ms a task, ``benchmarks/bench_sweep.py``) and each worker
-        still gets at least four tasks.  Heavy runs go one a task.
+        still gets at least :data:`MIN_TASKS_PER_WORKER` tasks.  Heavy runs go one a
+        task.
     version : str, optional
         Part of each row's key: rows stored under another version are not reused.
     retry_failed : bool
@@ -406,7 +412,8 @@ def run_sweep(
     if version is not None and not isinstance(version, str):
         raise TypeError(f"version must be a string, got {version!r}")
 
-    keys = [row_key(fn, p, version) for p in plist]
+    name = _fn_name(fn)
+    keys = [_key(name, p, version) for p in plist]
     known: dict[str, dict] = {}
     if store is not None:
         known = {
@@ -457,11 +464,16 @@ def run_sweep(
 TARGET_TASK_S = 1.0
 
 
+#: The least number of tasks a worker gets from the automatic batch size, so that the
+#: last tasks, which leave the other workers idle, are short against the whole sweep.
+MIN_TASKS_PER_WORKER = 16
+
+
 def _auto_batch(t_first: float, remaining: int, n_workers: int) -> int:
-    """Sets per task: enough for :data:`TARGET_TASK_S` of work, but at least four tasks
-    a worker (so that the workers stay evenly loaded to the end)."""
+    """Sets per task: enough for :data:`TARGET_TASK_S` of work, but at least
+    :data:`MIN_TASKS_PER_WORKER` tasks a worker."""
     want = math.ceil(TARGET_TASK_S / max(t_first, 1e-9))
-    cap = max(1, math.ceil(remaining / (4 * n_workers)))
+    cap = max(1, math.ceil(remaining / (MIN_TASKS_PER_WORKER * n_workers)))
     return max(1, min(want, cap))
 
 

@@ -98,6 +98,7 @@ class SweepStore:
         parent = self.path.parent if str(self.path.parent) else Path(".")
         if not parent.is_dir():
             raise ValueError(f"store: the folder of {str(path)!r} does not exist")
+        self._tail: tuple[list[str], int] | None = None  # (header, size) after our append
         self._read()  # refuse a file that is not a store now, not after the first run
 
     # -- reading ---------------------------------------------------------------------
@@ -166,16 +167,21 @@ class SweepStore:
         rows = [dict(r) for r in rows]
         if not rows:
             return
-        header, lines, end = self._read()
-        cols = list(RESERVED) if header is None else list(header)
         for r in rows:
             missing = [k for k in RESERVED if k not in r]
             if missing:
                 raise ValueError(f"a store row needs the columns {missing}, got {sorted(r)}")
+        # the fast path: the file is as our last append left it, and no new column
+        size = self.path.stat().st_size if self.path.exists() else -1
+        if self._tail is not None and self._tail[1] == size:
+            header = self._tail[0]
+            if all(k in header for r in rows for k in r):
+                self._write_at(header, size, rows)
+                return
+        header, lines, end = self._read()
+        cols = list(RESERVED) if header is None else list(header)
+        for r in rows:
             cols += [k for k in r if k not in cols]
-
-        def line(r: Mapping) -> list[str]:
-            return [_one_line(encode_value(r.get(c))) for c in cols]
 
         if header is None or cols != header:
             buf = io.StringIO(newline="")
@@ -183,25 +189,35 @@ class SweepStore:
             w.writerow(cols)
             for old in lines:
                 w.writerow(old + [""] * (len(cols) - len(old)))
-            for r in rows:
-                w.writerow(line(r))
             tmp = self.path.with_name(self.path.name + ".tmp")
             with open(tmp, "w", encoding="utf-8", newline="") as fh:
-                fh.write(buf.getvalue())
+                fh.write(buf.getvalue() + _csv_lines(cols, rows))
                 fh.flush()
                 os.fsync(fh.fileno())
             os.replace(tmp, self.path)
+            self._tail = (cols, self.path.stat().st_size)
             return
+        self._write_at(cols, end, rows)
+
+    def _write_at(self, cols: list[str], end: int, rows: list[dict]) -> None:
+        """Append ``rows`` at byte ``end`` (cutting off anything after it), durably."""
+        data = _csv_lines(cols, rows).encode("utf-8")
         with open(self.path, "r+b") as fh:
             fh.truncate(end)  # drop a cut-short last line
             fh.seek(end)
-            buf = io.StringIO(newline="")
-            w = csv.writer(buf, lineterminator="\n")
-            for r in rows:
-                w.writerow(line(r))
-            fh.write(buf.getvalue().encode("utf-8"))
+            fh.write(data)
             fh.flush()
             os.fsync(fh.fileno())
+        self._tail = (cols, end + len(data))
+
+
+def _csv_lines(cols: list[str], rows: list[dict]) -> str:
+    """``rows`` as CSV lines in the order of ``cols`` (a missing value is empty)."""
+    buf = io.StringIO(newline="")
+    w = csv.writer(buf, lineterminator="\n")
+    for r in rows:
+        w.writerow([_one_line(encode_value(r.get(c))) for c in cols])
+    return buf.getvalue()
 
 
 def _one_line(text: str) -> str:
