@@ -16,7 +16,11 @@
 3. **The 46-run sensitivity sweep** of the Sec. VIII experiments (about 18 s a run):
    serially against a 2-worker ``LocalCluster`` started by ``run_sweep`` itself
    (start-up included), whether both give the same rows, and a projection to 64
-   workers from the measured time a run and the efficiency of part 2.
+   workers from the measured time a run and this sweep's parallel efficiency.
+
+The machine's speed drifts by up to 2x over tens of seconds (the same 0.4-s run took
+0.41-0.82 s within a minute), so single timings here carry that noise; part 1 takes the
+best of three alternating runs.
 
 Run: ``python benchmarks/bench_sweep.py [--parts 1,2,3]`` (about 25 minutes with
 part 3 on two cores); the output is committed in ``benchmarks/results/bench_sweep.txt``.
@@ -149,7 +153,7 @@ def scaling() -> float:
     return eff
 
 
-def sensitivity_sweep(eff: float | None) -> None:
+def sensitivity_sweep() -> None:
     from fti_analysis.paper.experiments import sensitivity
 
     print("3. the 46-run sensitivity sweep of the Sec. VIII experiments")
@@ -167,11 +171,11 @@ def sensitivity_sweep(eff: float | None) -> None:
         f"same rows: {serial == dist}"
     )
     per_run = t_serial / len(serial)
-    eff = t_serial / (2 * t_dist) if eff is None else eff
+    eff = t_serial / (2 * t_dist)  # this sweep's own parallel efficiency on 2 workers
     print(
         f"   projection to 64 workers (one core each): {per_run:.1f} s a six-axis run here; the "
         "scheduler hands out a task in\n   milliseconds (part 1), so such runs scale with the "
-        f"workers at the efficiency measured ({eff:.2f}):\n   1000 Monte Carlo runs take about "
+        f"workers at this sweep's efficiency ({eff:.2f}):\n   1000 Monte Carlo runs take about "
         f"1000 x {per_run:.1f} s / 64 / {eff:.2f} = {1000 * per_run / 64 / eff / 60:.1f} min, "
         f"against {1000 * per_run / 3600:.1f} h on one core"
     )
@@ -183,13 +187,12 @@ def main() -> None:
     args = ap.parse_args()
     parts = {int(p) for p in args.parts.split(",")}
     print(f"bench_sweep on {os.cpu_count()} CPU(s)")
-    eff = None
     if 1 in parts:
         tiny_tasks()
     if 2 in parts:
-        eff = scaling()
+        scaling()
     if 3 in parts:
-        sensitivity_sweep(eff)
+        sensitivity_sweep()
 
 
 if __name__ == "__main__":

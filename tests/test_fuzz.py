@@ -222,3 +222,77 @@ def test_robot_loop_arguments(puma6, bad_name, bad):
         return robot_loop(arm, ctrl, wall, q_guess, t_ref=t_ref, n_sub=n_sub).eta_bound()
 
     _check(call, kw, bad_name)
+
+
+@settings(max_examples=60)
+@given(
+    bad_name=st.sampled_from(["batch_size", "workers", "version", "progress", "params"]),
+    bad=BAD_SCALARS,
+)
+def test_run_sweep_arguments(bad_name, bad):
+    """Each argument of run_sweep: a serial sweep of the Taylor bound, or an error naming it
+    (before any run)."""
+    from fti_analysis.stability import taylor_eta_bound
+    from fti_analysis.sweep import run_sweep
+
+    kw = {"params": [{"m": 1.0, "b": 600.0, "lam": 0.005}], "batch_size": 2, "workers": 1,
+          "version": "v", "progress": False, bad_name: bad}  # fmt: skip
+    try:
+        res = run_sweep(taylor_eta_bound, client="serial", **kw)
+    except (ValueError, TypeError) as exc:
+        assert bad_name in str(exc), (bad_name, bad, str(exc))
+        return
+    assert res.rows[0]["result"] == 0.75
+
+
+@settings(max_examples=80)
+@given(
+    value=st.one_of(BAD_SCALARS, st.floats(allow_nan=True, allow_infinity=True),
+                    st.text(max_size=8), st.lists(st.floats(), max_size=2)),
+    key=st.sampled_from(["m", "b", "lam"]),
+)  # fmt: skip
+def test_sweep_parameter_values(value, key):
+    """A parameter set's value: a row (ok or failed, never a crash of the sweep) or an
+    error naming ``params[0][key]``."""
+    from fti_analysis.stability import taylor_eta_bound
+    from fti_analysis.sweep import run_sweep
+
+    p = {"m": 1.0, "b": 600.0, "lam": 0.005, key: value}
+    try:
+        res = run_sweep(taylor_eta_bound, [p], client="serial", progress=False)
+    except (ValueError, TypeError) as exc:
+        assert f"params[0][{key!r}]" in str(exc), (value, str(exc))
+        return
+    (row,) = res.rows
+    if row["status"] == "ok":
+        assert math.isfinite(row["result"])
+    else:
+        assert row["status"] == "failed" and key in row["error"], row
+
+
+@settings(max_examples=100)
+@given(
+    text=st.one_of(
+        st.text(max_size=30),
+        st.builds(lambda f, k, a, b: f"{f}={k}:{a}:{b}",
+                  st.sampled_from(["ke", "eta", "colour", ""]),
+                  st.sampled_from(["uniform", "loguniform", "normal", "lognormal", "x"]),
+                  st.one_of(st.floats(allow_nan=True), st.just("a")),
+                  st.one_of(st.floats(allow_nan=True), st.just(""))),
+    )
+)  # fmt: skip
+def test_parse_vary(text):
+    """``--vary``: a distribution whose draws are finite, or an error that says --vary."""
+    from fti_analysis.sweep import parse_vary
+
+    try:
+        field, dist = parse_vary(text, ("ke", "eta"))
+    except ValueError as exc:
+        assert "--vary" in str(exc), (text, str(exc))
+        return
+    try:
+        x = dist.sample(np.random.default_rng(0), 50)
+    except ValueError as exc:
+        assert str(dist) in str(exc) and "overflows" in str(exc), (text, str(exc))
+        return
+    assert field in ("ke", "eta") and np.all(np.isfinite(x)), (text, x)

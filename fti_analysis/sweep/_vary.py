@@ -68,15 +68,26 @@ class Distribution:
 
     def sample(self, rng: np.random.Generator, n: int) -> np.ndarray:
         """``n`` draws from ``rng`` (numpy's own generators: the same numbers on every
-        machine for one seed)."""
-        if self.kind == "uniform":
-            return rng.uniform(self.a, self.b, n)
-        if self.kind == "loguniform":
-            u = rng.uniform(math.log(self.a), math.log(self.b), n)
-            return np.array([math.exp(x) for x in u])
-        if self.kind == "normal":
-            return rng.normal(self.a, self.b, n)
-        return rng.lognormal(math.log(self.a), self.b, n)
+        machine for one seed).
+
+        Raises
+        ------
+        ValueError
+            If a draw overflows to infinity (numbers near the float range).
+        """
+        with np.errstate(over="ignore", invalid="ignore"):
+            if self.kind == "uniform":
+                x = rng.uniform(self.a, self.b, n)
+            elif self.kind == "loguniform":
+                u = rng.uniform(math.log(self.a), math.log(self.b), n)
+                x = np.array([math.exp(v) if v < 709.0 else math.inf for v in u])
+            elif self.kind == "normal":
+                x = rng.normal(self.a, self.b, n)
+            else:
+                x = rng.lognormal(math.log(self.a), self.b, n)
+        if not np.all(np.isfinite(x)):
+            raise ValueError(f"{self}: a draw overflows the float range; use smaller numbers")
+        return x
 
     def __str__(self) -> str:
         return f"{self.kind}:{self.a:g}:{self.b:g}"
