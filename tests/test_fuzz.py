@@ -242,7 +242,10 @@ def test_run_sweep_arguments(bad_name, bad):
     except (ValueError, TypeError) as exc:
         assert bad_name in str(exc), (bad_name, bad, str(exc))
         return
-    assert res.rows[0]["result"] == 0.75
+    if bad_name == "params":  # an empty sequence is an empty sweep
+        assert bad == () and res.rows == () and res.computed == 0
+    else:
+        assert res.rows[0]["result"] == 0.75
 
 
 @settings(max_examples=80)

@@ -605,3 +605,33 @@ def test_committed_montecarlo_rows_agree_with_fresh_runs(index):
     assert abs(fresh["overshoot_pct"] - row["overshoot_pct"]) < 0.1
     assert fresh["eta_bound"] == pytest.approx(row["eta_bound"], rel=1e-9)
     assert fresh["unstable"] == row["unstable"] and fresh["diverged"] == row["diverged"]
+
+
+def test_readme_sweep_benchmark_numbers_are_the_committed_benchmark_output():
+    out = (ROOT / "benchmarks" / "results" / "bench_sweep.txt").read_text(encoding="utf-8")
+    flat = " ".join(README.split())
+    serial = re.search(r"3\. .*?serial: ([0-9]+) s \(46 runs\)", out, flags=re.S)[1]
+    dist = re.search(r"2-worker LocalCluster \(start-up included\): ([0-9]+) s", out)[1]
+    ratio, verdict = re.search(r"speed-up ([0-9.]+) \(target >= 1.7: (met|MISSED)\)", out).groups()
+    assert "same rows: True" in out.split("3. ")[1]
+    task_ms = re.search(r"1\. .*?serial: [0-9.]+ s, ([0-9.]+) ms a set", out, flags=re.S)[1]
+    alone = re.search(r"batch    1 .*?overhead +([0-9.]+) ms a set", out)[1]
+    auto = re.search(r"batch auto .*?overhead +([0-9.]+) ms a set", out)[1]
+    w1 = re.search(r"1 worker\(s\): serial .*?= ([0-9]+) %", out)[1]
+    w2 = re.search(r"2 worker\(s\): serial .*?= ([0-9]+) %", out)[1]
+    rate1 = re.search(r"1 worker\(s\): +[0-9.]+ s .*?([0-9.]+) runs/s,", out)[1]
+    rate2 = re.search(r"2 worker\(s\): +[0-9.]+ s .*?([0-9.]+) runs/s,", out)[1]
+    proj, hours = re.search(r"= ([0-9.]+) min, against ([0-9.]+) h on one core", out).groups()
+    assert (float(ratio) >= 1.7) == (verdict == "met")
+    assert (
+        f"the 46-run sensitivity sweep takes {serial} s serially and {dist} s on a 2-worker "
+        f"LocalCluster, start-up included: speed-up {ratio} (target ≥ 1.7: {verdict})" in flat
+    )
+    assert f"(`ForceLoop.eta_bound`, {task_ms} ms) costs Dask {alone} ms a task alone" in flat
+    assert f"batched automatically, {auto} ms a set" in flat
+    assert f"the overhead is {w1} % on 1 worker and {w2} % on 2 workers" in flat
+    met = int(w1) < 10 and int(w2) < 10
+    assert ("the aim of under 10 % is met" in flat) == met
+    assert ("the aim of under 10 % is not met in this run" in flat) == (not met)
+    assert f"{rate1} runs/s on 1 worker and {rate2} on 2" in flat
+    assert f"about {proj} min, against {hours} h on one core" in flat
