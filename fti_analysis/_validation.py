@@ -88,7 +88,8 @@ def scalar_or_array(arr: np.ndarray) -> float | np.ndarray:
 def as_count(name: str, value: object, minimum: int = 1) -> int:
     """Return ``value`` as an int >= ``minimum``, or raise naming ``name``.
 
-    Integral floats (``3.0``) are accepted; ``2.7``, NaN, booleans and strings are not.
+    Integral floats (``3.0``) are accepted up to 2**53, where a float still counts one
+    by one; ``2.7``, ``1e300``, NaN, booleans and strings are not.
     """
     if isinstance(value, bool | np.bool_) or not isinstance(
         value, int | float | np.integer | np.floating
@@ -96,6 +97,11 @@ def as_count(name: str, value: object, minimum: int = 1) -> int:
         raise TypeError(f"{name} must be an integer, got {value!r}")
     if not np.isfinite(value) or int(value) != value:
         raise ValueError(f"{name} must be an integer, got {value!r}")
+    if isinstance(value, float | np.floating) and abs(value) > 2.0**53:
+        raise ValueError(
+            f"{name} must be an integer, got the float {value!r} (beyond 2**53 a float is "
+            "not an exact count; pass an int)"
+        )
     if int(value) < minimum:
         raise ValueError(f"{name} must be >= {minimum}, got {value!r}")
     return int(value)

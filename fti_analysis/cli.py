@@ -41,7 +41,11 @@ def _parse_ke(text: str) -> tuple[float, float]:
 
 
 def _loop_from_args(args: argparse.Namespace):
+    from ._validation import positive_float
     from .design import ForceLoop, Sensor
+
+    for opt in ("m", "b", "lam"):  # named as the user typed them
+        positive_float(f"--{opt}", getattr(args, opt))
 
     if args.rate is not None and not (math.isfinite(args.rate) and args.rate > 0):
         raise ValueError(f"--rate must be a positive frequency in Hz, got {args.rate!r}")

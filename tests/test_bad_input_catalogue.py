@@ -119,3 +119,28 @@ def test_root_search_and_stiffness_schedules_refuse_what_they_cannot_do():
         StepStiffness(values=5, switch_times=())  # was: "object of type 'int' has no len()"
     with pytest.raises(ValueError, match="^values must be positive"):
         StepStiffness(values=(-1.0,), switch_times=())
+
+
+def test_counts_complex_vectors_unreachable_starts_and_cli_options_are_named():
+    from fti_analysis._validation import as_count
+    from fti_analysis.cli import main
+    from fti_analysis.paper.arm import nominal_arm
+    from fti_analysis.paper.experiments import run_experiment
+    from fti_analysis.sensor import ForceSensor
+
+    assert as_count("n", 3.0) == 3 and as_count("n", 2**60) == 2**60
+    with pytest.raises(ValueError, match=r"^seed must be an integer, got the float 1e\+300"):
+        ForceSensor(seed=1e300)  # was: accepted, a count no float can hold
+    with pytest.raises(TypeError, match="^q must be real, got a complex array"):
+        nominal_arm().inertia(np.array([1j, 0.0, 0.0]))  # was: the real part, a warning
+    with pytest.raises(ValueError, match=r"^x0, y0 = \(5.0, -0.15\): the start point .* out of"):
+        run_experiment("exp_flat", x0=5.0)  # was: the solver's "TCP target" only
+    assert main(["bounds", "--m", "-1"]) == 2
+
+
+def test_cli_names_the_option_the_user_typed(capsys):
+    from fti_analysis.cli import main
+
+    for opt in ("--m", "--b", "--lam"):
+        assert main(["bounds", opt, "nan"]) == 2
+        assert f"fti-analysis: error: {opt} must be finite" in capsys.readouterr().err

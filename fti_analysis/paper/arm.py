@@ -24,6 +24,7 @@ from numpy.typing import ArrayLike
 from .._generated import puma560_arm3 as _cached
 from .._smalllinalg import solve3
 from .._validation import (
+    as_finite,
     check_joint_limits,
     finite_float,
     nonnegative_float,
@@ -66,16 +67,12 @@ def _functions(links: tuple[DHLink, ...], d4: float) -> dict[str, Callable[..., 
 
 
 def _vec3(name: str, value: ArrayLike) -> tuple[float, float, float]:
-    """A finite 3-vector as a tuple of floats, or ValueError/TypeError naming ``name``."""
-    try:
-        arr = np.asarray(value, dtype=float)
-    except (TypeError, ValueError) as exc:
-        raise TypeError(f"{name} must be a 3-vector of real numbers, got {value!r}") from exc
+    """A finite 3-vector as a tuple of floats, or ValueError/TypeError naming ``name``
+    (the shared validator: complex, bool and string entries are TypeErrors)."""
+    arr = as_finite(name, value)
     if arr.shape != (3,):
         raise ValueError(f"{name} must be a 3-vector (shape (3,)), got shape {arr.shape}")
     x, y, z = arr.tolist()
-    if not (math.isfinite(x) and math.isfinite(y) and math.isfinite(z)):
-        raise ValueError(f"{name} must be finite (no NaN or infinity), got {arr!r}")
     return x, y, z
 
 

@@ -342,7 +342,15 @@ def start_pose(exp: Experiment, arm: SerialArm | None = None) -> np.ndarray:
     T = np.eye(4)
     T[:3, :3] = np.array(R_DOWN).reshape(3, 3)
     T[:3, 3] = (exp.x0, exp.y0, z)
-    return arm.ikine(T, Q_NOMINAL6)
+    try:
+        return arm.ikine(T, Q_NOMINAL6)
+    except ValueError as exc:  # name the experiment's fields, not the solver's target
+        if "out of reach" not in str(exc):
+            raise
+        raise ValueError(
+            f"x0, y0 = ({exp.x0!r}, {exp.y0!r}): the start point above the surface is out of "
+            f"the arm's reach ({exc})"
+        ) from None
 
 
 def force_axis_inertia(exp: Experiment | str) -> tuple[float, float]:
