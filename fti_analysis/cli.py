@@ -41,11 +41,14 @@ def _parse_ke(text: str) -> tuple[float, float]:
 
 
 def _loop_from_args(args: argparse.Namespace):
-    from ._validation import positive_float
+    from ._validation import as_count, positive_float
     from .design import ForceLoop, Sensor
 
     for opt in ("m", "b", "lam"):  # named as the user typed them
         positive_float(f"--{opt}", getattr(args, opt))
+    if args.sensor_cutoff is not None:
+        positive_float("--sensor-cutoff", args.sensor_cutoff)
+    as_count("--sensor-delay", args.sensor_delay, 0)
 
     if args.rate is not None and not (math.isfinite(args.rate) and args.rate > 0):
         raise ValueError(f"--rate must be a positive frequency in Hz, got {args.rate!r}")
@@ -58,9 +61,21 @@ def _loop_from_args(args: argparse.Namespace):
         if args.inner == "ideal"
         else {"robot_mass": args.robot_mass, "model_mass": args.model_mass}
     )
-    return ForceLoop(
-        args.m, args.b, args.lam, T=T, update=args.update, sensor=sensor, inner=args.inner, **tdc
-    )
+    try:
+        return ForceLoop(
+            args.m,
+            args.b,
+            args.lam,
+            T=T,
+            update=args.update,
+            sensor=sensor,
+            inner=args.inner,
+            **tdc,
+        )
+    except ValueError as exc:  # the period T is the user's --rate
+        if T is None or "T" not in str(exc):
+            raise
+        raise ValueError(f"--rate {args.rate!r} Hz with --lam {args.lam!r} s: {exc}") from None
 
 
 def _exact_lines(m: float, b: float, lam: float, ke: tuple[float, float], loop) -> list:

@@ -86,10 +86,11 @@ def test_bounds_with_rate_sensor_and_range_uses_the_implemented_loop(capsys):
         (["--ke", "1e5:1e4"], "--ke: LO must not exceed HI"),
         (["--ke", "abc"], "--ke must be a number"),
         (["--ke", "-4"], "--ke must be positive"),
-        (["--rate", "300"], "lam must be an integer multiple of T"),
+        (["--rate", "300"],
+         "--rate 300.0 Hz with --lam 0.005 s: lam must be an integer multiple of T"),
         (["--rate", "0"], "--rate must be a positive"),
-        (["--sensor-cutoff", "-1"], "cutoff_hz must be positive"),
-        (["--sensor-delay", "-2"], "delay_samples must be >= 0"),
+        (["--sensor-cutoff", "-1"], "--sensor-cutoff must be positive"),
+        (["--sensor-delay", "-2"], "--sensor-delay must be >= 0"),
     ],
 )
 def test_bounds_and_design_bad_loop_options_exit_2_naming_them(extra, text, capsys):

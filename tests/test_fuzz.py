@@ -299,3 +299,66 @@ def test_parse_vary(text):
         assert str(dist) in str(exc) and "overflows" in str(exc), (text, str(exc))
         return
     assert field in ("ke", "eta") and np.all(np.isfinite(x)), (text, x)
+
+
+@settings(max_examples=80)
+@given(bad_name=st.sampled_from(["d", "a", "alpha", "offset", "m", "Jm", "G"]), bad=BAD_SCALARS)
+def test_dh_link(bad_name, bad):
+    """A DH link's numbers: a link, or an error naming the field."""
+    from fti_analysis.robot import DHLink
+
+    try:
+        link = DHLink(**{bad_name: bad})
+    except (ValueError, TypeError) as exc:
+        assert bad_name in str(exc), (bad_name, bad, str(exc))
+        return
+    assert math.isfinite(float(getattr(link, bad_name)))
+
+
+@settings(max_examples=80, deadline=None)
+@given(
+    bad_name=st.sampled_from(["m", "b", "ke_min", "ke_max", "ke", "rate_hz", "n_lam",
+                              "cutoff_hz", "delay", "eta", "fd"]),
+    bad=BAD_SCALARS,
+)  # fmt: skip
+def test_explorer_settings(bad_name, bad):
+    """The explorer's settings: a valid LoopSettings, or an error naming the field."""
+    from fti_analysis.explore import LoopSettings
+
+    good = dict(m=50.0, b=1571.0, ke_min=1e4, ke_max=1e6, ke=1e5, rate_hz=200.0)
+    try:
+        s = LoopSettings(**{**good, bad_name: bad})
+    except (ValueError, TypeError) as exc:
+        assert bad_name in str(exc), (bad_name, bad, str(exc))
+        return
+    value = getattr(s, bad_name)
+    assert value is None or math.isfinite(float(value)) or math.isinf(float(value))
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    option=st.sampled_from(["--m", "--b", "--lam", "--rate", "--sensor-cutoff",
+                            "--sensor-delay", "--ke"]),
+    text=st.sampled_from(["nan", "inf", "-inf", "0", "-1", "1e-300", "1e300", "x", "", "1:",
+                          "2e5:1e4", "True", "1+2j"]),
+)  # fmt: skip
+def test_cli_bounds_options(option, text):
+    """``fti-analysis bounds OPTION TEXT``: exit 0 with finite numbers printed, or exit 2
+    with one "error:" line that names the option (never a traceback or a NaN)."""
+    import contextlib
+    import io
+
+    from fti_analysis.cli import main
+
+    out, err = io.StringIO(), io.StringIO()
+    with contextlib.redirect_stdout(out), contextlib.redirect_stderr(err):
+        try:
+            rc = main(["bounds", option, text])
+        except SystemExit as exc:  # argparse's own "invalid float value"
+            rc = exc.code
+    if rc == 0:
+        assert "nan" not in out.getvalue().lower(), (option, text, out.getvalue())
+    else:
+        assert rc == 2, (option, text, rc)
+        last = err.getvalue().strip().splitlines()[-1]
+        assert "error: " in last and (option in last or option[2:] in last), (option, text, last)
