@@ -564,6 +564,17 @@ def _mc_fields() -> dict[str, str]:
     return FIELDS
 
 
+def _cache_arguments(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--cache",
+        default=None,
+        metavar="DIR",
+        help="keep the runs here between commands (default: $XDG_CACHE_HOME/fti-analysis or "
+        "~/.cache/fti-analysis; a run is reused only by the same package code)",
+    )
+    p.add_argument("--no-cache", action="store_true", help="run everything afresh, keep nothing")
+
+
 def _sweep_arguments(p: argparse.ArgumentParser, store_default: str) -> None:
     p.add_argument(
         "--scheduler",
@@ -662,14 +673,7 @@ def build_parser() -> argparse.ArgumentParser:
         metavar="README",
         help="also write the gallery between the gallery markers of this README",
     )
-    p.add_argument(
-        "--cache",
-        default=None,
-        metavar="DIR",
-        help="keep the runs here between commands (default: $XDG_CACHE_HOME/fti-analysis or "
-        "~/.cache/fti-analysis; a run is reused only by the same package code)",
-    )
-    p.add_argument("--no-cache", action="store_true", help="run everything afresh, keep nothing")
+    _cache_arguments(p)
     p.set_defaults(func=_cmd_figures)
 
     p = sub.add_parser("claims", help="check the paper's simulation claims; print the table")
@@ -687,14 +691,7 @@ def build_parser() -> argparse.ArgumentParser:
         "figures/seeds.csv, computed when that file is missing)",
     )
     p.add_argument("--json", default=None, help="also write the claims as JSON to this file")
-    p.add_argument(
-        "--cache",
-        default=None,
-        metavar="DIR",
-        help="keep the runs here between commands (default: $XDG_CACHE_HOME/fti-analysis or "
-        "~/.cache/fti-analysis; a run is reused only by the same package code)",
-    )
-    p.add_argument("--no-cache", action="store_true", help="run everything afresh, keep nothing")
+    _cache_arguments(p)
     p.set_defaults(func=_cmd_claims)
 
     p = sub.add_parser("errata", help="print the errata of Eqs. (17)-(33) as a markdown table")

@@ -361,3 +361,21 @@ def test_a_bad_vary_string_names_what_is_wrong(text, message):
     with pytest.raises(ValueError) as info:
         parse_vary(text, ("ke", "friction"))
     assert message in str(info.value)
+
+
+def test_a_failed_sensitivity_row_is_written_and_tabled_as_failed(tmp_path):
+    from fti_analysis.paper.experiments import (
+        read_sensitivity,
+        sensitivity_markdown,
+        sensitivity_row,
+        write_sensitivity,
+    )
+
+    row = evaluate(sensitivity_row, {"experiment": "exp_flat", "field": "ke", "value": -1.0})
+    assert row["status"] == "failed" and "ke" in row["error"]
+    cols = ("experiment", "field", "value", "overshoot_pct", "settling_time", "settled",
+            "band_motion_pct", "rms_motion", "diverged")  # fmt: skip
+    write_sensitivity([{c: row.get(c) for c in cols}], tmp_path / "s.csv")
+    back = read_sensitivity(tmp_path / "s.csv")
+    assert back[0]["overshoot_pct"] is None
+    assert sensitivity_markdown(back).splitlines()[-1].endswith("| -1 | failed | | |")

@@ -861,6 +861,9 @@ def sensitivity_markdown(rows: list[dict]) -> str:
     for r in rows:
         label = "nominal" if r["field"] == "nominal" else SWEEP[r["field"]][0]
         value = "" if r["value"] is None else f"{r['value']:g}"
+        if r["overshoot_pct"] is None:  # a run that raised (its error is in the store)
+            lines.append(f"| {r['experiment']} | {label} | {value} | failed | | |")
+            continue
         ts = f"{r['settling_time']:.2f}" + ("" if r["settled"] else " (not settled)")
         if r["diverged"]:
             ts = "diverged"
