@@ -635,3 +635,15 @@ def test_readme_sweep_benchmark_numbers_are_the_committed_benchmark_output():
     assert ("the aim of under 10 % is not met in this run" in flat) == (not met)
     assert f"{rate1} runs/s on 1 worker and {rate2} on 2" in flat
     assert f"about {proj} min, against {hours} h on one core" in flat
+
+
+def test_readme_bad_input_counts_are_the_committed_checker_output():
+    out = (ROOT / "benchmarks" / "results" / "check_bad_input.txt").read_text(encoding="utf-8")
+    n = re.search(r"^(\d+) cases", out)[1]
+    clear = re.search(r"\| clear error naming the parameter \| (\d+) \|", out)[1]
+    legal = re.search(r"\| legal, fine \| (\d+) \|", out)[1]
+    bad = re.search(r"not as expected: (\d+) of", out)[1]
+    assert int(clear) + int(legal) + int(bad) <= int(n)
+    flat = " ".join(README.split())
+    assert f"`tools/check_bad_input.py` runs {n} bad and extreme inputs" in flat
+    assert f"{clear} clear errors naming the parameter, {legal} legal results, {bad} not as" in flat
