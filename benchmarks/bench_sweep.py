@@ -12,10 +12,12 @@
    2 workers (all of this 2-core machine).
 2. **Scaling**: 16 three-link scenario runs (``paper.runs.run("fig8", eta=...)``,
    about 0.7 s each) serially, on 1 worker and on 2 workers (cluster start-up timed
-   apart), the throughput per worker and the parallel efficiency.
+   apart), the throughput per worker and the parallel efficiency; beside them the
+   previous design, a 2-process ``ProcessPoolExecutor``.
 3. **The 46-run sensitivity sweep** of the Sec. VIII experiments (about 18 s a run):
    serially against a 2-worker ``LocalCluster`` started by ``run_sweep`` itself
-   (start-up included), whether both give the same rows, and a projection to 64
+   (start-up included) and the previous design's process pool, whether they give the
+   same rows, and a projection to 64
    workers from the measured time a run and this sweep's parallel efficiency.
 
 The machine's speed drifts by up to 2x over tens of seconds (the same 0.4-s run took
@@ -39,6 +41,22 @@ import numpy as np
 def _strip(rows):
     """Rows without their wall times (the only column that may differ)."""
     return [{k: v for k, v in r.items() if k != "elapsed_s"} for r in rows]
+
+
+def _kw_call(job):
+    """``fn(**params)`` (top level, for the process pool of the previous design)."""
+    fn, params = job
+    return fn(**params)
+
+
+def _process_pool(fn, params, n: int) -> tuple[float, list]:
+    """The previous design: ``concurrent.futures.ProcessPoolExecutor.map``, start-up included."""
+    from concurrent.futures import ProcessPoolExecutor
+
+    t0 = time.perf_counter()
+    with ProcessPoolExecutor(max_workers=n) as pool:
+        out = list(pool.map(_kw_call, [(fn, p) for p in params]))
+    return time.perf_counter() - t0, out
 
 
 def _cluster(n: int):
@@ -148,6 +166,14 @@ def scaling() -> float:
             f"{rate:.2f} runs/s, {rate / n:.2f} runs/s a worker, speed-up over serial "
             f"{t_serial / walls[n]:.2f}, rows as serial: {_strip(res.rows) == _strip(serial.rows)}"
         )
+    t_pool, out = _process_pool(run, params, 2)
+    same = [r.metrics for r in out] == [
+        {k: v for k, v in r.items() if k in out[0].metrics} for r in serial.rows
+    ]
+    print(
+        f"   previous design, a 2-process ProcessPoolExecutor (start-up included): "
+        f"{t_pool:.1f} s; Dask 2 workers / pool: {walls[2] / t_pool:.2f}; metrics as serial: {same}"
+    )
     eff = walls[1] / (2 * walls[2])
     print(f"   parallel efficiency at 2 workers (1-worker time / (2 x 2-worker time)): {eff:.2f}")
     return eff
@@ -166,6 +192,17 @@ def sensitivity_sweep() -> None:
     t_dist = time.perf_counter() - t0
     ratio = t_serial / t_dist
     print(f"   2-worker LocalCluster (start-up included): {t_dist:.0f} s")
+    from fti_analysis.paper.experiments import sensitivity_row
+
+    params = [{k: r[k] for k in ("experiment", "field", "value")} for r in serial]
+    t_pool, out = _process_pool(sensitivity_row, params, 2)
+    same_pool = [{k: o[k] for k in ("overshoot_pct", "band_motion_pct")} for o in out] == [
+        {k: r[k] for k in ("overshoot_pct", "band_motion_pct")} for r in serial
+    ]
+    print(
+        f"   previous design, a 2-process ProcessPoolExecutor: {t_pool:.0f} s; Dask / pool "
+        f"{t_dist / t_pool:.2f}; metrics as serial: {same_pool}"
+    )
     print(
         f"   speed-up {ratio:.2f} (target >= 1.7: {'met' if ratio >= 1.7 else 'MISSED'}); "
         f"same rows: {serial == dist}"
