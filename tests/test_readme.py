@@ -627,6 +627,10 @@ def test_readme_sweep_benchmark_numbers_are_the_committed_benchmark_output():
         f"the 46-run sensitivity sweep takes {serial} s serially and {dist} s on a 2-worker "
         f"LocalCluster, start-up included: speed-up {ratio} (target ≥ 1.7: {verdict})" in flat
     )
+    pool, pool_ratio = re.search(
+        r"ProcessPoolExecutor: ([0-9]+) s; Dask / pool ([0-9.]+); metrics as serial: True", out
+    ).groups()
+    assert f"a 2-process `ProcessPoolExecutor`, took {pool} s (Dask / pool {pool_ratio})" in flat
     assert f"(`ForceLoop.eta_bound`, {task_ms} ms) costs Dask {alone} ms a task alone" in flat
     assert f"batched automatically, {auto} ms a set" in flat
     assert f"the overhead is {w1} % on 1 worker and {w2} % on 2 workers" in flat

@@ -12,7 +12,9 @@ distribution of the metrics.
 
 from ._plot import histogram_figure
 from ._run import (
+    MIN_TASKS_PER_WORKER,
     STATUSES,
+    TARGET_TASK_S,
     SchedulerUnreachable,
     SweepResult,
     connect,
@@ -32,6 +34,8 @@ __all__ = [
     "evaluate",
     "row_key",
     "STATUSES",
+    "TARGET_TASK_S",
+    "MIN_TASKS_PER_WORKER",
     "RESERVED",
     "Distribution",
     "KINDS",
