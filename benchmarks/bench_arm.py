@@ -1,4 +1,4 @@
-"""Benchmark of the PUMA 560 arm model (issue 4): hot-loop call times, codegen and import.
+"""Benchmark of the PUMA 560 arm model: hot-loop call times, codegen and import.
 
 Targets: ``Arm.terms`` (D, h, J, J'q' together) <= 30 us a call; cold derivation plus
 code generation <= 20 s; warm import of the package <= 1 s.  Beside them, the time of

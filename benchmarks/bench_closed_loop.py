@@ -1,10 +1,10 @@
-"""Benchmark of the robot-loop stability analysis (issue 6).
+"""Benchmark of the robot-loop stability analysis.
 
 Times, at the Fig. 8 operating point (1 kHz controller, λ = 5 ms): building the
 operating point, one linearization (2 × 30 one-period maps by central differences),
 one exact η bound from it (scan + bisection on the spectral radius), a 10-point k_e
 sweep with η* at each point, and one validation run against the simulator (1 s of
-simulated time).  No targets were set by the issue; the figures show what a notebook
+simulated time).  No targets were set; the figures show what a notebook
 or a design loop can afford.
 
 Run: ``python benchmarks/bench_closed_loop.py`` (best of several repeats,

@@ -1,4 +1,4 @@
-"""Benchmark of the design layer (issue 13): ForceLoop's exact bounds against a naive bisection.
+"""Benchmark of the design layer: ForceLoop's exact bounds against a naive bisection.
 
 Targets, for the loop with a sensor filter and delay (Sec. VIII's m = 50, b = 1571,
 λ = 5 ms at a 1 kHz controller, N = 5, immediate update, 31.25 Hz low-pass, one tick

@@ -1,4 +1,4 @@
-"""Benchmark of the explorer (issue 14): one slider move, all 1-D views recomputed and redrawn.
+"""Benchmark of the explorer: one slider move, all 1-D views recomputed and redrawn.
 
 Target: <= 150 ms per move (the median over a sweep of moves of each control), on
 both presets.  A move is timed from setting ``controls[name].value`` to the return

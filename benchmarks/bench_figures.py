@@ -1,7 +1,7 @@
 """Benchmark of the main job, ``fti-analysis figures``, old commit against new, in one run.
 
-The architecture issue asks that the whole ``figures`` command be no slower than before
-the redesign on the same machine.  This script checks the old commit out into a
+The redesign onto one architecture was to leave the whole ``figures`` command no slower
+than before, on the same machine.  This script checks the old commit out into a
 temporary git worktree and runs the command there and in this tree alternately, in
 fresh subprocesses (``python -c "...cli.main(['figures', '--out', dir])"`` with the
 tree on ``PYTHONPATH``), ``REPEATS`` times each, and prints the best wall time of

@@ -1,4 +1,4 @@
-"""Benchmark of the exact stability bound (issue 3): one η*, a 256 × 256 chart, the naive reference.
+"""Benchmark of the exact stability bound: one η*, a 256 × 256 chart, the naive reference.
 
 Targets: one ``exact_eta_bound`` <= 5 ms; a 256 × 256 ``stability_chart`` <= 2 s.
 Beside them, the naive reference (``control.c2d`` once per point, then a scan of η

@@ -288,6 +288,7 @@ def _cmd_claims(args: argparse.Namespace) -> int:
         CLAIM_RUNS,
         EXPERIMENT_RUNS,
         claims_markdown,
+        claims_summary,
         evaluate_claims,
         write_claims,
         write_readme_table,
@@ -318,6 +319,7 @@ def _cmd_claims(args: argparse.Namespace) -> int:
         write_claims(rows, args.json)
     if args.readme:
         write_readme_table(args.readme, table)
+    print(claims_summary(rows))
     return 0
 
 
@@ -614,6 +616,9 @@ def build_parser() -> argparse.ArgumentParser:
             "Jung, Hsia & Bonitz (IEEE TCST 2004)."
         ),
     )
+    from . import __version__
+
+    parser.add_argument("--version", action="version", version=f"%(prog)s {__version__}")
     sub = parser.add_subparsers(dest="command", required=True, metavar="COMMAND")
 
     p = sub.add_parser(

@@ -142,7 +142,7 @@ d.eq28()
 
 # %% [markdown]
 # Cleared of its denominator, the characteristic quasi-polynomial (its zeros are the
-# closed-loop poles; issue 3's numerics use it):
+# closed-loop poles; the exact bounds of `fti_analysis.stability` use it):
 
 # %%
 qp = d.quasi_polynomial()

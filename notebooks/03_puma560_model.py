@@ -115,7 +115,7 @@ checks = {
 for name, err in checks.items():
     worst = max(err(q, v) for q, v in zip(qs, qds, strict=True))
     assert worst < 1e-13, (name, worst)
-    print(f"{name:14s} max relative error < 1e-13   (issue's requirement: 1e-9)")
+    print(f"{name:14s} max relative error < 1e-13   (required: 1e-9)")
 
 # %% [markdown]
 # ## Nominal model and true plant
@@ -164,7 +164,7 @@ kinetic = np.array([arm.kinetic_energy(x[:3], x[3:]) for x in sol.y.T])
 drift = np.max(np.abs(energy - energy[0])) / abs(energy[0])
 assert drift < 1e-10
 print(f"E(0) = {energy[0]:.3f} J, max kinetic energy {kinetic.max():.2f} J")
-print("max |E(t) - E(0)| / E(0) < 1e-10   (issue's requirement: 1e-6)")
+print("max |E(t) - E(0)| / E(0) < 1e-10   (required: 1e-6)")
 
 fig, ax = plt.subplots(figsize=(7, 3))
 ax.plot(sol.t, kinetic, label="kinetic")

@@ -358,7 +358,7 @@ for name, kw in CASES:
             f"{label:>30} {v.eta:6.3f} | {v.rho:7.4f} {v.rho_force:7.4f} {v.rho_measured:7.4f} "
             f"{abs(100 * v.rel_diff):8.3f} | {verdict(v.predicted_stable):>9}  {verdict(v.simulated_stable):>9}"
         )
-        assert abs(v.rel_diff) < 0.05  # the tolerance (found: ~1e-5)
+        assert abs(v.rel_diff) < 0.05  # the stated tolerance, 5 % (found: ~1e-5)
         assert v.predicted_stable == v.simulated_stable == (f < 1)
 
 # %%

@@ -132,8 +132,8 @@ assert tdc.eta_bound(3e5) > etas["exp_flat"] and all(e < eta_tdc for e in etas.v
 # %% [markdown]
 # So for the loop the simulations actually run, both of the paper's η are safe over
 # the whole assumed range.  The one-axis picture leaves out the coupling to the other
-# axes; the robot-level analysis with the same sensor and update options is the next
-# step (the architecture issue, then issue 13's item 5).
+# axes; the whole robot loop, `analysis.robot_loop` (notebook 07, section 5), takes it
+# in.
 
 # %% [markdown]
 # ## 3. The chart η*(β, κ) with and without the filter and the delay

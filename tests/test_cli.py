@@ -235,3 +235,12 @@ def test_output_paths_are_checked_before_any_work(tmp_path, capsys, monkeypatch,
     err = capsys.readouterr().err
     assert err.startswith("fti-analysis: error: ") and message in err
     assert not new.exists()
+
+
+def test_version_is_the_installed_distributions(capsys):
+    from importlib.metadata import version
+
+    with pytest.raises(SystemExit) as info:
+        main(["--version"])
+    assert info.value.code == 0
+    assert capsys.readouterr().out.strip() == f"fti-analysis {version('fti-analysis')}"

@@ -404,7 +404,7 @@ def test_readme_robot_benchmark_numbers_are_the_committed_benchmark_output():
     ) in flat
     assert (
         f"{value('ratio ours terms+kin / pinocchio rnea', panda)}× and "
-        f"{value('ratio backend=', panda)}×, so the issue's goal of 3× is missed"
+        f"{value('ratio backend=', panda)}×, so the goal of 3× is missed"
     ) in flat
     assert "generated code: MISSED" in out
     backend_full = float(value("SerialArm(backend=", panda)) / float(

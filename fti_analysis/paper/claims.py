@@ -47,6 +47,7 @@ __all__ = [
     "wall_gap",
     "evaluate_claims",
     "claims_markdown",
+    "claims_summary",
     "write_claims",
     "read_claims",
     "write_readme_table",
@@ -828,6 +829,32 @@ def read_claims(path: str | Path) -> list[Claim]:
     import json
 
     return [Claim(**c) for c in json.loads(Path(path).read_text(encoding="utf-8"))]
+
+
+def claims_summary(claims: list[Claim]) -> str:
+    """One line: how many claims reproduce, and the figures of those that do not.
+
+    Parameters
+    ----------
+    claims : list of Claim
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> ok = Claim("Fig. 3", "a", "m", "1", True, "reproduced", {})
+    >>> no = Claim("Fig. 15 (sim.)", "b", "m", "2", False, "not reproduced: x", {})
+    >>> claims_summary([ok, no, ok])
+    '2 of 3 claims reproduced; not reproduced: Fig. 15 (sim.)'
+    """
+    if not claims:
+        raise ValueError("claims must hold at least one claim, got none")
+    passed = sum(c.passed for c in claims)
+    line = f"{passed} of {len(claims)} claims reproduced"
+    failed = list(dict.fromkeys(c.figure for c in claims if not c.passed))
+    return line + (f"; not reproduced: {', '.join(failed)}" if failed else "")
 
 
 def claims_markdown(claims: list[Claim]) -> str:

@@ -248,7 +248,7 @@ def parameter_digest(links: tuple[DHLink, ...] = LINKS, d4: float = D4) -> str:
     return hashlib.sha256(text.encode()).hexdigest()
 
 
-# --- the six-axis arm (issue 7): the wrist links, friction and the nominal pose ------
+# --- the six-axis arm (Sec. VIII): the wrist links, friction and the nominal pose -----
 # Appended after the three-link data; nothing above changes, so the digest of the
 # generated three-link module stays valid.
 __all__ += [
