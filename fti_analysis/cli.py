@@ -566,6 +566,17 @@ def _mc_fields() -> dict[str, str]:
     return FIELDS
 
 
+def _readme_argument(
+    p: argparse.ArgumentParser, marker: str, what: str = "replace the table"
+) -> None:
+    p.add_argument(
+        "--readme",
+        default=None,
+        metavar="README",
+        help=f"{what} between the {marker} markers of this README",
+    )
+
+
 def _cache_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--cache",
@@ -672,23 +683,13 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("names", nargs="*", metavar="NAME", help="fig1 ... fig17 (default: all)")
     p.add_argument("--out", default="figures", help="output folder (default: figures/)")
-    p.add_argument(
-        "--readme",
-        default=None,
-        metavar="README",
-        help="also write the gallery between the gallery markers of this README",
-    )
+    _readme_argument(p, "gallery", "also write the gallery")
     _cache_arguments(p)
     p.set_defaults(func=_cmd_figures)
 
     p = sub.add_parser("claims", help="check the paper's simulation claims; print the table")
     p.add_argument("--out", default=None, help="also write the markdown table to this file")
-    p.add_argument(
-        "--readme",
-        default=None,
-        metavar="README",
-        help="replace the table between the claims markers of this README",
-    )
+    _readme_argument(p, "claims")
     p.add_argument(
         "--seeds",
         default=None,
@@ -700,12 +701,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_claims)
 
     p = sub.add_parser("errata", help="print the errata of Eqs. (17)-(33) as a markdown table")
-    p.add_argument(
-        "--readme",
-        default=None,
-        metavar="README",
-        help="replace the table between the errata markers of this README",
-    )
+    _readme_argument(p, "errata")
     p.set_defaults(func=_cmd_errata)
 
     p = sub.add_parser(
@@ -714,12 +710,7 @@ def build_parser() -> argparse.ArgumentParser:
     )
     p.add_argument("--out", default="figures/seeds.csv", help="CSV file (default: %(default)s)")
     p.add_argument("--n", type=int, default=None, help="seeds 0 .. n-1 (default: 20)")
-    p.add_argument(
-        "--readme",
-        default=None,
-        metavar="README",
-        help="replace the table between the seeds markers of this README",
-    )
+    _readme_argument(p, "seeds")
     _sweep_arguments(p, "OUT with .store.csv for .csv")
     p.set_defaults(func=_cmd_seeds)
 
@@ -759,12 +750,7 @@ def build_parser() -> argparse.ArgumentParser:
         "friction=uniform:0.5:2 (x the toolbox's friction); repeat for more",
     )
     p.add_argument("--out", default="montecarlo", help="output folder (default: %(default)s/)")
-    p.add_argument(
-        "--readme",
-        default=None,
-        metavar="README",
-        help="replace the table between the montecarlo markers of this README",
-    )
+    _readme_argument(p, "montecarlo")
     _sweep_arguments(p, "OUT/EXPERIMENT_seedS.store.csv")
     p.set_defaults(func=_cmd_montecarlo)
 

@@ -728,17 +728,10 @@ def sensitivity(
 
 
 def _sweep_rows(params, client, workers, store, progress) -> list[dict]:
-    from ..sweep import run_sweep
-    from .runs import code_digest
+    from .runs import sweep
 
-    res = run_sweep(
-        sensitivity_row,
-        params,
-        client=client,
-        workers=workers,
-        store=store,
-        progress=progress,
-        version=code_digest()[:16],
+    res = sweep(
+        sensitivity_row, params, client=client, workers=workers, store=store, progress=progress
     )
     return [{c: r.get(c) for c in (*_COLUMNS, "status", "error")} for r in res.rows]
 

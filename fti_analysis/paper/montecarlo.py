@@ -217,18 +217,11 @@ def montecarlo(
     -------
     fti_analysis.sweep.SweepResult
     """
-    from ..sweep import run_sweep
-    from .runs import code_digest
+    from .runs import sweep
 
     params = montecarlo_params(experiment, vary, n, seed)
-    return run_sweep(
-        experiment_row,
-        params,
-        client=client,
-        workers=workers,
-        store=store,
-        progress=progress,
-        version=code_digest()[:16],
+    return sweep(
+        experiment_row, params, client=client, workers=workers, store=store, progress=progress
     )
 
 

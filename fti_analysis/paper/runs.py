@@ -23,7 +23,7 @@ from collections.abc import Callable, Iterable, MutableMapping
 from pathlib import Path
 from typing import Any
 
-__all__ = ["VARIANTS", "run", "results_for", "RunCache", "code_digest", "run_names"]
+__all__ = ["VARIANTS", "run", "results_for", "RunCache", "code_digest", "run_names", "sweep"]
 
 #: Named variants of scenarios: name -> (scenario, fields changed).
 VARIANTS: dict[str, tuple[str, dict]] = {
@@ -207,3 +207,26 @@ class RunCache(MutableMapping):
     def clear(self) -> None:
         for p in self._files():
             p.unlink()
+
+
+def sweep(fn, params, **options):
+    """:func:`fti_analysis.sweep.run_sweep` of a catalogue run function, its rows keyed by
+    :func:`code_digest` (so that a store's rows of other code are not reused).
+
+    Parameters
+    ----------
+    fn : callable
+        A module-level run function (``experiments.sensitivity_row``,
+        ``montecarlo.experiment_row``, :func:`run`).
+    params : sequence of mapping
+        Its keyword arguments, one mapping per run.
+    **options
+        ``client``, ``workers``, ``store``, ``progress`` ... of ``run_sweep``.
+
+    Returns
+    -------
+    fti_analysis.sweep.SweepResult
+    """
+    from ..sweep import run_sweep
+
+    return run_sweep(fn, params, version=code_digest()[:16], **options)
