@@ -158,8 +158,8 @@ def test_readme_table_is_written_between_the_markers(shared, tmp_path):
         write_readme_table(bad, "| a |")
 
 
-def test_readme_claims_section_is_the_generated_table():
-    text = (ROOT / "README.md").read_text(encoding="utf-8")
+def test_guide_claims_section_is_the_generated_table():
+    text = (ROOT / "docs" / "guide" / "claims.md").read_text(encoding="utf-8")
     start, end = "<!-- claims:start -->\n", "\n<!-- claims:end -->"
     section = text[text.index(start) + len(start) : text.index(end)]
     assert section == claims_markdown(COMMITTED)

@@ -1,5 +1,5 @@
 """The project speaks of itself: no tracker words ("issue") in the package, the notebooks,
-the README, the committed results, the benchmarks or the CLI's output."""
+the README, the documentation, the committed results, the benchmarks or the CLI's output."""
 
 import re
 from pathlib import Path
@@ -17,6 +17,12 @@ PLACES = [
     *sorted((ROOT / "tools").glob("*.py")),
     *[p for p in sorted((ROOT / "figures").rglob("*")) if p.suffix in (".md", ".json", ".csv")],
     ROOT / "README.md",
+    *[  # the documentation's sources, not its build outputs (docs/_build, docs/_notebooks)
+        p
+        for p in sorted((ROOT / "docs").rglob("*.md"))
+        if not any(part.startswith("_") for part in p.relative_to(ROOT / "docs").parts)
+    ],
+    *sorted((ROOT / "docs").glob("*.py")),
 ]
 
 

@@ -1,4 +1,5 @@
-"""The README is the front door: its Python examples run, and the numbers it quotes are current."""
+"""The README is the front door, the guide (docs/guide/*.md) its long form: their Python
+examples run, and the numbers they quote are current."""
 
 import re
 from pathlib import Path
@@ -7,17 +8,85 @@ import pytest
 
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text(encoding="utf-8")
-BLOCKS = re.findall(r"```python\n(.*?)```", README, flags=re.S)
+GUIDE_PAGES = (
+    "findings", "theory", "design", "robots", "sweeps", "explorer", "paper", "claims",
+    "library", "layout",
+)  # fmt: skip
+GUIDE = {
+    name: (ROOT / "docs" / "guide" / f"{name}.md").read_text(encoding="utf-8")
+    for name in GUIDE_PAGES
+}
+DOCS = "\n\n".join([README, *GUIDE.values()])  # the README and the whole guide
+SOURCES = {"README.md": README, **{f"docs/guide/{n}.md": g for n, g in GUIDE.items()}}
+BLOCKS = [
+    (name, block)
+    for name, text in SOURCES.items()
+    for block in re.findall(r"```python\n(.*?)```", text, flags=re.S)
+]
+
+
+def _page(name: str) -> str:
+    """One guide page, whitespace folded to single spaces."""
+    return " ".join(GUIDE[name].split())
 
 
 def test_readme_has_python_examples():
-    assert len(BLOCKS) >= 4
+    assert sum(name == "README.md" for name, _ in BLOCKS) >= 4 and len(BLOCKS) >= 10
 
 
-@pytest.mark.parametrize("index", range(len(BLOCKS)))
+def test_the_guide_has_every_page_and_the_readme_links_each():
+    on_disk = {p.stem for p in (ROOT / "docs" / "guide").glob("*.md")} - {"index"}
+    assert on_disk == set(GUIDE_PAGES)
+    for name in GUIDE_PAGES:
+        assert f"](docs/guide/{name}.md)" in README, name
+
+
+def test_readme_reads_as_a_user_guide_in_order():
+    # what it is for, set-up, quick starts, design your own loop, glossary, gallery, docs
+    order = [
+        "## Set up and run",
+        "## Quick start",
+        "### Explore",
+        "### Call the bounds and the design",
+        "### Trust: the tests and the claims",
+        "## Design your own loop",
+        "## Glossary",
+        "## Figures and the paper's claims",
+        "## Documentation",
+        "## Choices made where the paper is silent",
+    ]
+    at = [README.index(h) for h in order]
+    assert at == sorted(at)
+    assert len(README.splitlines()) < 450  # the long results live in docs/guide
+
+
+def test_readme_glossary_names_units_and_which_m_and_period():
+    rows = {r[0]: r for r in _table_after("## Glossary")}
+    for symbol, unit in (("m", "kg"), ("b", "N s/m"), ("k_e", "N/m"), ("η", "dimensionless"),
+                         ("T", "s"), ("λ", "s"), ("Ω", "m/s"), ("f_d, f_e", "N")):  # fmt: skip
+        assert rows[symbol][2] == unit, (symbol, rows[symbol])
+    assert "not the robot's mass" in rows["m"][3]
+    assert "controller period" in rows["T"][3] and "adaptation period" in rows["λ"][3]
+
+
+def test_readme_claims_summary_is_the_committed_claims():
+    from fti_analysis.paper.claims import claims_summary, read_claims
+
+    committed = read_claims(ROOT / "figures" / "claims.json")
+    assert _section("claims-summary") == claims_summary(committed)
+
+
+def test_readme_gallery_is_generated():
+    from fti_analysis.paper.figures import gallery_markdown
+
+    assert _section("gallery") == gallery_markdown("figures")
+
+
+@pytest.mark.parametrize("index", range(len(BLOCKS)), ids=lambda i: f"{BLOCKS[i][0]}-{i}")
 def test_readme_python_example_runs(index, tmp_path, monkeypatch):
     monkeypatch.chdir(tmp_path)  # a block that writes a file (a sweep's store) writes it here
-    exec(compile(BLOCKS[index], f"README.md python block {index}", "exec"), {})
+    name, block = BLOCKS[index]
+    exec(compile(block, f"{name} python block {index}", "exec"), {})
 
 
 def test_readme_quoted_numbers_match_the_library():
@@ -25,21 +94,21 @@ def test_readme_quoted_numbers_match_the_library():
     from fti_analysis.paper.scenarios import run
     from fti_analysis.stability import exact_eta_bound, taylor_eta_bound
 
-    assert "# 0.75, the bound (32)" in README
+    assert "# 0.75, the bound (32)" in README and "# 0.0395: exact at k_e = 1e5 N/m" in README
     assert round(taylor_eta_bound(m=1.0, b=600.0, lam=0.005), 4) == 0.75
     assert "# 0.7931, no Taylor step" in README
     assert round(exact_eta_bound(1.0, 600.0, 40_000.0, 0.005), 4) == 0.7931
     assert exact_eta_bound(1.0, 600.0, 40_000.0, 0.005, model="digital") == 0.0
-    assert "exact η* of the robot loop: 0.782" in README
+    assert "exact η* of the robot loop: 0.782" in GUIDE["paper"]
     op = cl.operating_point("fig8", T=0.001)
     assert round(cl.closed_loop_eta_bound(cl.linearize(op)), 3) == 0.782
-    assert "# ≈ 0.15 N" in README
+    assert "# ≈ 0.15 N" in GUIDE["paper"]
     assert abs(run("fig8").metrics["mean_err_flank1"] - 0.15) < 0.01
 
 
 def _section(marker: str) -> str:
     start, end = f"<!-- {marker}:start -->\n", f"\n<!-- {marker}:end -->"
-    return README[README.index(start) + len(start) : README.index(end)]
+    return DOCS[DOCS.index(start) + len(start) : DOCS.index(end)]
 
 
 def test_readme_errata_table_is_generated_from_errata():
@@ -99,7 +168,7 @@ def test_readme_experiment_numbers_are_the_committed_results():
         f"over {len(seeds) // 2} noise seeds": True,
     }  # fmt: skip
     for text, holds in quoted.items():
-        assert holds and text in " ".join(README.split()), text
+        assert holds and text in _page("paper"), text
 
 
 def test_readme_front_page_numbers_are_computed():
@@ -114,7 +183,7 @@ def test_readme_front_page_numbers_are_computed():
     from fti_analysis.paper.parameters import DESIGN_POINTS
     from fti_analysis.stability import exact_eta_bound, taylor_eta_bound
 
-    text = " ".join(README.split())
+    text = _page("findings")
     assert f"with {len(errata())} printed slips" in text
     margins = []
     for key in ("fig3", "fig8", "fig10_b200", "fig11_12"):
@@ -137,7 +206,7 @@ def test_readme_front_page_numbers_are_computed():
 
 def _table_after(heading: str) -> list[list[str]]:
     """Cells of the first markdown table after the line starting with ``heading``."""
-    lines = README[README.index(heading) :].splitlines()
+    lines = DOCS[DOCS.index(heading) :].splitlines()
     start = next(i for i, ln in enumerate(lines) if ln.startswith("|"))
     rows = []
     for ln in lines[start + 2 :]:
@@ -206,7 +275,7 @@ def test_readme_robot_loop_prose_numbers_are_computed():
     from fti_analysis.paper.parameters import DESIGN_POINTS
     from fti_analysis.stability import exact_eta_bound, taylor_eta_bound
 
-    text = " ".join(README.split())
+    text = " ".join(DOCS.split())
     op8 = cl.operating_point("fig8", T=0.001)
     ev = cl.tdc_eigenvalues(op8.q)
     assert ", ".join(f"{e:.3f}" for e in np.sort(ev.eigenvalues)) + " for the" in text
@@ -233,7 +302,7 @@ def test_readme_simulation_numbers_are_computed():
     from fti_analysis.paper.claims import CLAIM_RUNS, evaluate_claims, read_claims
     from fti_analysis.paper.scenarios import run, scenario
 
-    text = " ".join(README.split())
+    text = " ".join(DOCS.split())
     # RK4 substeps: the largest change of the force over the crack scenario, 1 -> 4 substeps
     dfe = np.max(np.abs(run("fig8").fe - run("fig8", n_sub=4).fe))
     assert f"1 → 4 substeps changes the force by ≤ {np.ceil(dfe * 100) / 100:.2f} N" in text
@@ -253,8 +322,7 @@ def test_readme_simulation_numbers_are_computed():
 
 
 def _design_section() -> str:
-    start = README.index("### Design your own loop")
-    return README[start : README.index("### The PUMA 560 arm")]
+    return GUIDE["design"]
 
 
 def test_readme_design_numbers_are_computed():
@@ -264,7 +332,7 @@ def test_readme_design_numbers_are_computed():
     from fti_analysis.design import ForceLoop, Sensor, eta_chart
 
     text = _design_section()
-    front = README[: README.index("## Set up and run")]
+    front = GUIDE["findings"]
     jr3 = Sensor(31.25, 1)
     loops = {
         ("ideal", "literal"): ForceLoop(50.0, 1571.0, 0.005),
@@ -381,8 +449,7 @@ def test_readme_design_benchmark_numbers_are_the_committed_benchmark_output():
 
 def test_readme_robot_benchmark_numbers_are_the_committed_benchmark_output():
     out = (ROOT / "benchmarks" / "results" / "bench_robot.txt").read_text(encoding="utf-8")
-    start = README.index("### Bring your own robot")
-    flat = " ".join(README[start : README.index("### The PUMA 560 arm")].split())
+    flat = _page("robots")
 
     def value(label: str, after: str = "") -> str:
         text = out[out.index(after) :] if after else out
@@ -426,8 +493,7 @@ def test_readme_your_robot_table_is_computed():
     from fti_analysis.design import ForceLoop, Sensor
     from fti_analysis.robot import Tool, from_roboticstoolbox, from_urdf
 
-    start = README.index("### Your robot's force loop")
-    text = README[start : README.index("### The PUMA 560 arm")]
+    text = GUIDE["robots"]
     urdf = Path(rtbdata.__path__[0]) / "xacro/kuka_description/kuka_kr16/urdf/kr16_2.urdf"
     arms = {
         "Panda (roboticstoolbox, 7 joints)": (
@@ -452,8 +518,7 @@ def test_readme_your_robot_table_is_computed():
 
 
 def _explore_section() -> str:
-    start = README.index("### Explore live")
-    return " ".join(README[start : README.index("### The PUMA 560 arm")].split())
+    return _page("explorer")
 
 
 def test_readme_explorer_numbers_are_computed():
@@ -504,7 +569,7 @@ def test_readme_main_job_time_is_the_committed_benchmark_output():
     out = (ROOT / "benchmarks" / "results" / "bench_figures.txt").read_text(encoding="utf-8")
     new = float(re.search(r"new \w+:\s+([0-9.]+) s", out)[1])
     ratio = re.search(r"ratio new / old: ([0-9.]+)", out)[1]
-    flat = " ".join(README.split())
+    flat = " ".join(DOCS.split())
     assert f"(about {new:.0f} s on this project's 2-core machine," in flat
     assert "same files written (17): True" in out
     runs = {k: [float(v) for v in re.search(rf"{k} \w+:.*runs: ([0-9., ]+)\)", out)[1].split(",")]
@@ -524,7 +589,7 @@ def test_readme_main_job_time_is_the_committed_benchmark_output():
 
 def test_readme_simulation_benchmark_numbers_are_the_committed_benchmark_output():
     out = (ROOT / "benchmarks" / "results" / "bench_simulation.txt").read_text(encoding="utf-8")
-    flat = " ".join(README.split())
+    flat = " ".join(DOCS.split())
     one = re.search(r"one 6-s scenario .*?: ([0-9.]+) s", out)[1]
     every = re.search(r"all figures, Figs. 1-13 .*?: ([0-9.]+) s", out)[1]
     rtb_rate = re.search(r"PD hold: ([0-9.]+) s per simulated s", out)[1]
@@ -563,7 +628,7 @@ def test_readme_robot_loop_numbers_are_computed():
                                    eta=0.1)  # fmt: skip
     whole = robot_loop(plant, ctrl, wall, q0)
     one = pose_force_loop(plant, whole.q, down, 50.0, 1571.0, 0.005, model=model)
-    flat = " ".join(README.split())
+    flat = " ".join(DOCS.split())
     assert (
         f"the whole loop's η* is {whole.eta_bound():.4f} against {one.eta_bound(1e5):.4f} "
         "for the one-axis loop" in flat
@@ -609,7 +674,7 @@ def test_committed_montecarlo_rows_agree_with_fresh_runs(index):
 
 def test_readme_sweep_benchmark_numbers_are_the_committed_benchmark_output():
     out = (ROOT / "benchmarks" / "results" / "bench_sweep.txt").read_text(encoding="utf-8")
-    flat = " ".join(README.split())
+    flat = " ".join(DOCS.split())
     serial = re.search(r"3\. .*?serial: ([0-9]+) s \(46 runs\)", out, flags=re.S)[1]
     dist = re.search(r"2-worker LocalCluster \(start-up included\): ([0-9]+) s", out)[1]
     ratio, verdict = re.search(r"speed-up ([0-9.]+) \(target >= 1.7: (met|MISSED)\)", out).groups()
@@ -648,6 +713,6 @@ def test_readme_bad_input_counts_are_the_committed_checker_output():
     legal = re.search(r"\| legal, fine \| (\d+) \|", out)[1]
     bad = re.search(r"not as expected: (\d+) of", out)[1]
     assert int(clear) + int(legal) + int(bad) <= int(n)
-    flat = " ".join(README.split())
+    flat = " ".join(DOCS.split())
     assert f"`tools/check_bad_input.py` runs {n} bad and extreme inputs" in flat
     assert f"{clear} clear errors naming the parameter, {legal} legal results, {bad} not as" in flat
