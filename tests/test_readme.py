@@ -10,7 +10,7 @@ ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text(encoding="utf-8")
 GUIDE_PAGES = (
     "findings", "theory", "design", "robots", "sweeps", "explorer", "paper", "claims",
-    "library", "layout",
+    "library", "choices", "layout",
 )  # fmt: skip
 GUIDE = {
     name: (ROOT / "docs" / "guide" / f"{name}.md").read_text(encoding="utf-8")
