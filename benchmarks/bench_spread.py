@@ -24,6 +24,7 @@ from __future__ import annotations
 
 import argparse
 import json
+import math
 import os
 import subprocess
 import sys
@@ -88,8 +89,8 @@ def sensitive_numbers(perturb, sweep: str) -> dict[str, float]:
             key = name if k == 0 else seed_key(name, k)
             R[key] = run_experiment(variant(name, "seed", k), q0_perturbation=dq6)
     for key, res in R.items():
-        for metric, value in res.metrics.items():
-            out[f"run/{key}/{metric}"] = float(value)
+        for metric, value in _numbers(res.metrics):
+            out[f"run/{key}/{metric}"] = value
     seeds = read_sensitivity(ROOT / "figures" / "seeds.csv")
     for c in evaluate_claims(R, seeds=seeds):
         for path, value in flatten(c.values).items():
@@ -100,9 +101,18 @@ def sensitive_numbers(perturb, sweep: str) -> dict[str, float]:
         rows = list(ASSERTED_SWEEP)
     for name, field, value in rows:
         res = run_experiment(variant(name, field, value), q0_perturbation=dq6)
-        for metric, v in res.metrics.items():
-            out[f"sweep/{name}/{field}={value:g}/{metric}"] = float(v)
+        for metric, v in _numbers(res.metrics):
+            out[f"sweep/{name}/{field}={value:g}/{metric}"] = v
     return out
+
+
+def _numbers(metrics):
+    """A run's metrics as floats: flags as 0/1, an undefined number (None, e.g. the
+    settling time of a run that did not settle) as NaN, so that a variant where it is
+    defined and one where it is not spread infinitely; strings (a reason) left out."""
+    for metric, value in metrics.items():
+        if not isinstance(value, str):
+            yield metric, math.nan if value is None else float(value)
 
 
 def _variants():

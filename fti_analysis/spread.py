@@ -49,6 +49,18 @@ MAX_REL_TOLERANCE = 0.5
 def flatten(values: object, prefix: str = "") -> dict[str, float]:
     """Numbers of a nested dict/list structure as ``{"a.b[1]": float}`` (None dropped).
 
+    Parameters
+    ----------
+    values : object
+        A number, or a mapping, list or tuple of them, nested; strings and None are
+        dropped.
+    prefix : str, optional
+        The key of ``values`` itself; default none.
+
+    Returns
+    -------
+    dict of str to float
+
     Examples
     --------
     >>> flatten({"a": 1, "b": [2.5, None], "c": {"d": True}})
@@ -72,6 +84,15 @@ def flatten(values: object, prefix: str = "") -> dict[str, float]:
 def spread_of(samples: Iterable[float]) -> float:
     """``max - min`` of the samples: 0 when all are the same non-finite value, ``inf``
     when finite and non-finite samples mix or the non-finite ones differ.
+
+    Parameters
+    ----------
+    samples : iterable of float
+        The values of one number across the variants.
+
+    Returns
+    -------
+    float
 
     Examples
     --------
@@ -144,8 +165,24 @@ def tolerance(spread: Mapping[str, float], key: str, value: float) -> float:
     return SPREAD_FACTOR * spread[key] + REL_FLOOR * abs(value) + _ABS_FLOOR
 
 
-def within(spread: Mapping[str, float], key: str, fresh: float, committed: float) -> bool:
+def within(
+    spread: Mapping[str, float], key: str, fresh: float | None, committed: float | None
+) -> bool:
     """Whether ``fresh`` agrees with ``committed`` within :func:`tolerance` (NaN == NaN).
+
+    None (a number that is not defined, e.g. the settling time of a run that did not
+    settle) agrees only with None.
+
+    Parameters
+    ----------
+    spread : mapping
+        From :func:`read_spread`.
+    key : str
+        The number's key.
+    fresh : float or None
+        The number just computed.
+    committed : float or None
+        The committed number.
 
     Examples
     --------
@@ -157,16 +194,33 @@ def within(spread: Mapping[str, float], key: str, fresh: float, committed: float
     True
     >>> within({"run/x/m": 0.0}, "run/x/m", 5.0, float("inf"))
     False
+    >>> within({"run/x/m": 0.0}, "run/x/m", None, None), within({}, "run/x/m", 3.2, None)
+    (True, False)
     """
+    if fresh is None or committed is None:
+        return fresh is None and committed is None
     fresh, committed = float(fresh), float(committed)
     if not (math.isfinite(fresh) and math.isfinite(committed)):  # exact: inf == inf, NaN == NaN
         return fresh == committed or (math.isnan(fresh) and math.isnan(committed))
     return abs(fresh - committed) <= tolerance(spread, key, committed)
 
 
-def reproducible(spread: Mapping[str, float], key: str, value: float) -> bool:
+def reproducible(spread: Mapping[str, float], key: str, value: float | None) -> bool:
     """Whether the number is the same in every variant, or :func:`tolerance` is at most
     :data:`MAX_REL_TOLERANCE` of ``|value|``.
+
+    A None value (not defined, e.g. a settling time where the run did not settle) is
+    reproducible where the key's spread is 0: :func:`within` then asks that the fresh
+    value be None too.
+
+    Parameters
+    ----------
+    spread : mapping
+        From :func:`read_spread`.
+    key : str
+        The number's key.
+    value : float or None
+        The committed value.
 
     Examples
     --------
@@ -175,9 +229,11 @@ def reproducible(spread: Mapping[str, float], key: str, value: float) -> bool:
     >>> reproducible({"k": 0.0}, "k", 0.0)
     True
     """
-    value = float(value)
     if spread[key] == 0.0:  # the same in every variant (also a 0 or an infinite value)
         return True
+    if value is None:
+        return False
+    value = float(value)
     if not math.isfinite(value):
         return False
     return tolerance(spread, key, value) <= MAX_REL_TOLERANCE * abs(value)

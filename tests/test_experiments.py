@@ -268,23 +268,26 @@ def test_slower_approach_and_softer_contact_give_less_overshoot(runs, asserted_r
 
 def test_sheet_without_joint_friction_settles(runs, asserted_rows):
     res = asserted_rows[("exp_curved", "friction", 0.0)]
-    assert res.metrics["settled"] == 1.0 and runs["exp_curved"].metrics["settled"] == 0.0
+    assert res.metrics["settled"] is True and runs["exp_curved"].metrics["settled"] is False
     assert res.metrics["settling_time"] < 1.5
+    assert runs["exp_curved"].metrics["settling_time"] is None
 
 
 def test_sensitivity_csv_round_trip(tmp_path):
     rows = [
         {"experiment": "exp_flat", "field": "nominal", "value": None, "overshoot_pct": 12.5,
-         "settling_time": 1.25, "settled": 1.0, "band_motion_pct": 7.0, "rms_motion": 0.3,
-         "diverged": False},
+         "settling_time": 1.25, "settled": True, "settling_reason": None,
+         "band_motion_pct": 7.0, "rms_motion": 0.3, "diverged": False},
         {"experiment": "exp_flat", "field": "ke", "value": 0.3, "overshoot_pct": 1234567.0,
-         "settling_time": 3.0, "settled": 0.0, "band_motion_pct": 70.0, "rms_motion": 1.0,
-         "diverged": True},
+         "settling_time": None, "settled": False,
+         "settling_reason": "the run stopped before the traverse", "band_motion_pct": 70.0,
+         "rms_motion": 1.0, "diverged": True},
     ]  # fmt: skip
     write_sensitivity(rows, tmp_path / "s.csv")
     back = read_sensitivity(tmp_path / "s.csv")
     assert back[0] == rows[0]
     assert back[1]["overshoot_pct"] == 1.23457e6 and back[1]["diverged"] is True
+    assert back[1]["settled"] is False and back[1]["settling_time"] is None
     table = sensitivity_markdown(back)
     assert "| exp_flat | surface stiffness k_e (x nominal) | 0.3 |" in table
     assert "diverged" in table and "1.25" in table

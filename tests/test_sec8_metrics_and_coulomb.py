@@ -78,12 +78,14 @@ def test_metrics_on_a_hand_built_force_record():
     assert m["t_contact"] == 1.0
     assert m["overshoot_pct"] == pytest.approx(60.0)
     assert m["settling_time"] == pytest.approx(2.0)  # back inside at 3.0 s
-    assert m["settled"] == 1.0
-    # inside the band only for the last 0.2 s before the traverse: not settled
+    assert m["settled"] is True and m["settling_reason"] is None
+    # inside the band only for the last 0.2 s before the traverse: not settled, and no
+    # settling time (back inside at 3.8 s would read as 2.8 s)
     f2 = f.copy()
     f2[(t >= 1.3) & (t < 3.8)] = 21.5
     m2 = experiment_metrics(_fake(t, f2, f2 > 1.0), t_move=4.0, t_end=19.0)
-    assert m2["settling_time"] == pytest.approx(2.8) and m2["settled"] == 0.0
+    assert m2["settling_time"] is None and m2["settled"] is False
+    assert m2["settling_reason"] == "back inside the band less than 0.5 s before the traverse"
     assert m["band_motion_pct"] == pytest.approx(15.0)
     assert m["rms_motion"] == pytest.approx(3.0 * math.sqrt(20 / 3001), rel=1e-9)
     assert m["contact_losses"] == 0.0
@@ -91,20 +93,23 @@ def test_metrics_on_a_hand_built_force_record():
 
 def test_metrics_of_a_run_that_stops_out_of_the_band_say_it_never_settled():
     # a diverged run ends during the hold with the force out of the band: no settling
-    # time (NaN, not an index past the end), not settled, no traverse metrics
+    # time (None, not an index past the end), not settled, no traverse metrics
     t = np.round(np.arange(0, 2.0001, 0.005), 10)
     f = np.where(t >= 1.0, 35.0, 0.0)
     res = _fake(t, f, f > 1.0)
     res.diverged, res.t_diverged = True, 2.0
     m = experiment_metrics(res, t_move=4.0, t_end=19.0)
-    assert math.isnan(m["settling_time"]) and m["settled"] == 0.0
+    assert m["settling_time"] is None and m["settled"] is False
+    assert m["settling_reason"] == "the run stopped before the traverse"
     assert m["overshoot_pct"] == pytest.approx(75.0) and math.isnan(m["band_motion_pct"])
     assert m["t_diverged"] == 2.0
 
 
-def test_metrics_without_contact_are_nan():
+def test_metrics_without_contact_are_nan_and_not_settled():
     t = np.arange(0, 1, 0.005)
     m = experiment_metrics(_fake(t, np.zeros_like(t), np.zeros(len(t), bool)), 0.5, 0.9)
+    assert m.pop("settled") is False and m.pop("settling_time") is None
+    assert m.pop("settling_reason") == "no contact"
     assert all(math.isnan(v) for v in m.values())
 
 

@@ -83,7 +83,8 @@ def test_huge_eta_diverges_with_time_reason_and_finite_metrics_on_the_part_that_
     assert m["t_diverged"] == res.t_diverged and m["t_end"] == res.t[-1]
     for key in ("t_contact", "overshoot_pct", "mean_abs_error", "max_abs_error", "rms_error"):
         assert math.isfinite(m[key]), key
-    assert math.isnan(m["settling_time"])  # it never settled
+    assert m["settling_time"] is None and m["settled"] is False  # it never settled
+    assert m["settling_reason"] == "outside the band at the end of the run"
     with pytest.raises(SimulationDiverged, match="exceeds"):
         plant, ctrl, q0 = _general(exp, eta=1e3)
         simulate(plant, ctrl, _wall(exp), q0, 3.0, raise_on_divergence=True)

@@ -59,6 +59,7 @@ if TYPE_CHECKING:
 __all__ = [
     "ExperimentResult",
     "experiment_metrics",
+    "SETTLING_REASONS",
     "Experiment",
     "EXPERIMENTS",
     "ASSUMPTIONS",
@@ -482,6 +483,20 @@ def simulate_experiment(
     """Simulate a scenario (no metrics): the general controller and simulator of
     :func:`build`, recording X_r and e_o; ``duration`` shortens the run (s, > 0).
 
+    Parameters
+    ----------
+    exp : Experiment
+        The experiment.
+    duration : float, optional
+        Run length (s), > 0; default the experiment's.
+    q0_perturbation : float or array_like of 6 float, optional
+        Added to the initial joint angles (rad).
+
+    Returns
+    -------
+    ExperimentResult
+        Without metrics.
+
     Examples
     --------
     >>> res = simulate_experiment(experiment("exp_flat"), 0.5)
@@ -526,6 +541,17 @@ def experiment_result(sim, surface) -> ExperimentResult:
     ``sim`` must have recorded X_r and e_o (``record=`` of
     :func:`fti_analysis.sim.simulate`, as :func:`run_experiment` does); the pressing
     forces are -F_z, the surface height is taken under the tip.
+
+    Parameters
+    ----------
+    sim : fti_analysis.sim.SimulationResult
+        The run, with X_r and e_o recorded.
+    surface : fti_analysis.env.FlatSurface or fti_analysis.env.CurvedSheet
+        The experiment's surface.
+
+    Returns
+    -------
+    ExperimentResult
     """
     extra = sim.extra
     if extra is None or extra.shape[1] != 6:
@@ -632,6 +658,7 @@ ROW_METRICS: tuple[str, ...] = (
     "overshoot_pct",
     "settling_time",
     "settled",
+    "settling_reason",
     "band_motion_pct",
     "rms_motion",
 )
@@ -706,9 +733,11 @@ def sensitivity(
     list of dict
         One row per run, the nominal first for each experiment: ``experiment``,
         ``field`` (``"nominal"`` for the nominal run), ``value``, the metrics
-        ``overshoot_pct``, ``settling_time``, ``settled``, ``band_motion_pct``,
-        ``rms_motion``, ``diverged``, and the sweep's ``status`` and ``error`` (a
-        run that raised is a ``"failed"`` row, its metrics None).  The rows do not
+        ``overshoot_pct``, ``settling_time`` (None when not settled), ``settled``
+        (bool), ``settling_reason`` (None when settled, else why not: see
+        :func:`experiment_metrics`), ``band_motion_pct``, ``rms_motion``, ``diverged``,
+        and the sweep's ``status`` and ``error`` (a run that raised is a
+        ``"failed"`` row, its metrics None).  The rows do not
         depend on the client or the number of workers.
     """
     fields = tuple(SWEEP) if fields is None else tuple(fields)
@@ -788,6 +817,7 @@ _COLUMNS = (
     "overshoot_pct",
     "settling_time",
     "settled",
+    "settling_reason",
     "band_motion_pct",
     "rms_motion",
     "diverged",
@@ -796,6 +826,10 @@ _COLUMNS = (
 
 def write_sensitivity(rows: list[dict], path: str | Path) -> None:
     """Write the rows of :func:`sensitivity` as CSV (floats with 6 significant digits).
+
+    The flags ``settled`` and ``diverged`` are written ``True``/``False``; a None (the
+    settling time and reason of a run that did not settle, the metrics of a failed
+    run) is an empty field; a column a row lacks is empty too.
 
     Parameters
     ----------
@@ -808,11 +842,12 @@ def write_sensitivity(rows: list[dict], path: str | Path) -> None:
         w = csv.writer(fh, lineterminator="\n")
         w.writerow(_COLUMNS)
         for r in rows:
-            w.writerow([f"{r[c]:.6g}" if isinstance(r[c], float) else r[c] for c in _COLUMNS])
+            vals = [r.get(c) for c in _COLUMNS]
+            w.writerow([f"{v:.6g}" if isinstance(v, float) else v for v in vals])
 
 
 def read_sensitivity(path: str | Path) -> list[dict]:
-    """Read a CSV written by :func:`write_sensitivity` (numbers back as floats).
+    """Read a CSV written by :func:`write_sensitivity`.
 
     Parameters
     ----------
@@ -821,15 +856,28 @@ def read_sensitivity(path: str | Path) -> list[dict]:
     Returns
     -------
     list of dict
+        Numbers as floats; ``settled`` and ``diverged`` as bool (``True``/``False``,
+        and ``1``/``0`` as files written before the flags were bools hold them);
+        ``settling_reason`` as str; an empty field as None (also a flag's: a failed
+        run's).
+
+    Raises
+    ------
+    ValueError
+        For a flag that is neither ``True``/``False`` nor ``1``/``0``.
     """
     import csv
 
     def conv(key, text):
         if key in ("experiment", "field"):
             return text
-        if key == "diverged":
-            return text == "True"
-        return None if text in ("", "None") else float(text)
+        if text in ("", "None"):
+            return None
+        if key in ("settled", "diverged"):
+            if text in ("True", "False", "1", "0", "1.0", "0.0"):
+                return text in ("True", "1", "1.0")
+            raise ValueError(f"{path}: {key} must be True or False, got {text!r}")
+        return text if key == "settling_reason" else float(text)
 
     with open(path, newline="", encoding="utf-8") as fh:
         return [{k: conv(k, v) for k, v in row.items()} for row in csv.DictReader(fh)]
@@ -857,7 +905,11 @@ def sensitivity_markdown(rows: list[dict]) -> str:
         if r["overshoot_pct"] is None:  # a run that raised (its error is in the store)
             lines.append(f"| {r['experiment']} | {label} | {value} | failed | | |")
             continue
-        ts = f"{r['settling_time']:.2f}" + ("" if r["settled"] else " (not settled)")
+        if r["settled"]:
+            ts = f"{r['settling_time']:.2f}"
+        else:
+            reason = r.get("settling_reason")
+            ts = "not settled" + (f" ({reason})" if reason else "")
         if r["diverged"]:
             ts = "diverged"
         lines.append(
@@ -871,8 +923,8 @@ def seed_statistics(rows: list[dict], key: str) -> dict:
     """Median, 90th percentile (linear interpolation), range and count of one metric.
 
     For ``key = "settling_time"`` a run that did not settle before the traverse
-    counts as never settling (infinite), so half the seeds unsettled make the median
-    infinite.
+    (``settled`` False, ``settling_time`` None) counts as never settling (infinite),
+    so half the seeds unsettled make the median infinite.
 
     Parameters
     ----------
@@ -888,13 +940,16 @@ def seed_statistics(rows: list[dict], key: str) -> dict:
 
     Examples
     --------
-    >>> rows = [{"settling_time": t, "settled": s} for t, s in ((1.0, 1), (2.0, 1), (3.2, 0))]
+    >>> rows = [{"settling_time": t, "settled": t is not None} for t in (1.0, 2.0, None)]
     >>> st = seed_statistics(rows, "settling_time")
     >>> st["median"], st["max"]
     (2.0, inf)
     """
     if key == "settling_time":
-        x = np.array([r[key] if r["settled"] else np.inf for r in rows], dtype=float)
+        x = np.array(
+            [r[key] if r["settled"] and r[key] is not None else np.inf for r in rows],
+            dtype=float,
+        )
     else:
         x = np.array([float(r[key]) for r in rows], dtype=float)
     if not x.size:
@@ -956,6 +1011,17 @@ def seeds_markdown(rows: list[dict]) -> str:
     return "\n".join(lines)
 
 
+#: Why a Sec. VIII run did not settle (:func:`experiment_metrics`' ``settling_reason``),
+#: by precedence; ``{hold}`` is ``hold_in_band``.  A settled run's reason is None.
+SETTLING_REASONS: dict[str, str] = {
+    "no_contact": "no contact",
+    "stopped": "the run stopped before the traverse",
+    "late_contact": "first contact less than {hold:g} s before the traverse",
+    "outside": "outside the band when the traverse starts",
+    "late": "back inside the band less than {hold:g} s before the traverse",
+}
+
+
 def experiment_metrics(
     res: ExperimentResult,
     t_move: float,
@@ -963,7 +1029,7 @@ def experiment_metrics(
     band: float = 0.05,
     peak_window: float = 1.0,
     hold_in_band: float = 0.5,
-) -> dict[str, float]:
+) -> dict[str, float | bool | str | None]:
     """The numbers Sec. VIII reports, measured on a run's sensor reading ``f``.
 
     Parameters
@@ -983,13 +1049,18 @@ def experiment_metrics(
     -------
     dict
         ``t_contact`` (s); ``overshoot_pct`` = 100 (peak f - f_d) / f_d within
-        ``peak_window`` of contact (the paper: "approximately 60%"); ``settling_time``
-        (s from contact to the first sample after which |f - f_d| stays within
-        ``band`` f_d until the traverse starts; the paper: "approximately 2 s"),
-        ``settled`` (1.0 when that sample is at least ``hold_in_band`` before
-        ``t_move``); ``band_motion_pct`` = 100 max |f - f_d| / f_d during the traverse
-        (the paper: "within +-20%"); ``rms_motion`` (N); ``contact_losses`` after first
-        contact; NaN where undefined.
+        ``peak_window`` of contact (the paper: "approximately 60%"); ``settled``
+        (bool: the force is back inside ``band`` f_d at least ``hold_in_band`` before
+        ``t_move`` and stays there until ``t_move``); ``settling_time`` (float, s from
+        contact to the first sample after which ``|f - f_d|`` stays within ``band`` f_d
+        until the traverse starts, the paper: "approximately 2 s"; None when the run
+        did not settle, never a number then); ``settling_reason`` (None when settled,
+        else why not, one of :data:`SETTLING_REASONS`: no contact, the run stopped
+        before the traverse, first contact too late, outside the band when the
+        traverse starts, back inside too late); ``band_motion_pct`` = 100 max
+        ``|f - f_d|`` / f_d during the traverse (the paper: "within +-20%");
+        ``rms_motion`` (N); ``contact_losses`` after first contact; ``t_diverged`` for
+        a diverged run; NaN where a number is undefined (no contact, no traverse).
 
     Raises
     ------
@@ -1007,20 +1078,24 @@ def experiment_metrics(
     t_end = finite_float("t_end", t_end)
     if t_end < t_move:
         raise ValueError(f"t_end must not be before t_move, got t_move={t_move!r}, t_end={t_end!r}")
-    out: dict[str, float] = {}
+    out: dict[str, float | bool | str | None] = {}
     t, f, fd = res.t, res.f, res.fd
     idx = np.nonzero(res.contact)[0]
     nan = math.nan
     if idx.size == 0:
-        return dict(
+        out = dict(
             t_contact=nan,
             overshoot_pct=nan,
-            settling_time=nan,
-            settled=nan,
+            settling_time=None,
+            settled=False,
+            settling_reason=SETTLING_REASONS["no_contact"],
             band_motion_pct=nan,
             rms_motion=nan,
             contact_losses=nan,
         )
+        if res.diverged:
+            out["t_diverged"] = float(res.t_diverged)
+        return out
     tc = float(t[idx[0]])
     fd0 = float(fd[idx[0]])
     if not fd0 > 0.0:
@@ -1030,14 +1105,27 @@ def experiment_metrics(
     out["overshoot_pct"] = float(100.0 * (np.max(f[w]) - fd0) / fd0)
     hold = (t >= tc) & (t < t_move)
     outside = np.nonzero(hold & (np.abs(f - fd) > band * fd0))[0]
-    if outside.size and outside[-1] + 1 >= t.size:  # never back inside: the run stopped out
-        back = math.inf  # of the band (a diverged run ends there)
+    # the first sample back inside (inf: the run stopped out of the band, during the hold)
+    if outside.size and outside[-1] + 1 >= t.size:
+        back = math.inf
     else:
-        back = float(t[outside[-1] + 1]) if outside.size else tc  # first sample back inside
-    out["settling_time"] = back - tc if math.isfinite(back) else nan
+        back = float(t[outside[-1] + 1]) if outside.size else tc
     # a run that stopped before the traverse has not shown that it stays in the band
-    ended_early = bool(res.diverged) and float(t[-1]) < t_move
-    out["settled"] = float(back <= t_move - hold_in_band and not ended_early)
+    if bool(res.diverged) and float(t[-1]) < t_move:
+        why = "stopped"
+    elif tc > t_move - hold_in_band:
+        why = "late_contact"
+    elif back >= t_move:
+        why = "outside"
+    elif back > t_move - hold_in_band:
+        why = "late"
+    else:
+        why = None
+    out["settled"] = why is None
+    out["settling_time"] = back - tc if why is None else None
+    out["settling_reason"] = (
+        None if why is None else SETTLING_REASONS[why].format(hold=hold_in_band)
+    )
     m = (t >= t_move) & (t <= t_end)
     if m.any():
         e = f[m] - fd[m]

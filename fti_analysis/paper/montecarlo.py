@@ -123,8 +123,10 @@ def experiment_row(experiment: str, seed: int = 0, **fields: float) -> dict:
     Returns
     -------
     dict
-        ``overshoot_pct``, ``settling_time`` (None when the force never settles
-        before the traverse), ``settled`` (bool), ``band_motion_pct``, ``rms_motion``,
+        The metrics of :func:`~fti_analysis.paper.experiments.experiment_metrics`, as
+        it types them: ``overshoot_pct``, ``settling_time`` (None when the force does
+        not settle before the traverse), ``settled`` (bool), ``settling_reason`` (None
+        when settled, else why not), ``band_motion_pct``, ``rms_motion``,
         ``diverged`` (bool, with ``t_diverged`` and ``reason``: the metrics are then
         those of the part that ran), ``eta_bound`` (:func:`design_bound`) and
         ``unstable`` (bool: the run's η is at or above it).
@@ -139,11 +141,11 @@ def experiment_row(experiment: str, seed: int = 0, **fields: float) -> dict:
     exp = _experiment_of(experiment, seed, fields)
     res = run_experiment(exp)
     m = res.metrics
-    settled = bool(m["settled"] == 1.0)
     out = {
         "overshoot_pct": m["overshoot_pct"],
-        "settling_time": m["settling_time"] if settled else None,
-        "settled": settled,
+        "settling_time": m["settling_time"],
+        "settled": m["settled"],
+        "settling_reason": m["settling_reason"],
         "band_motion_pct": m["band_motion_pct"],
         "rms_motion": m["rms_motion"],
         "diverged": bool(res.diverged),

@@ -19,7 +19,15 @@ __all__ = ["SimulationResult", "SimulationDiverged", "force_metrics", "window_me
 
 
 class SimulationDiverged(RuntimeError):
-    """Raised by :func:`simulate` with ``raise_on_divergence=True`` when a run diverges."""
+    """Raised by :func:`simulate` with ``raise_on_divergence=True`` when a run diverges.
+
+    Parameters
+    ----------
+    t : float
+        When the run diverged (s).
+    reason : str
+        Why (the limit that was crossed).
+    """
 
     def __init__(self, t: float, reason: str) -> None:
         super().__init__(f"simulation diverged at t = {t:.4f} s: {reason}")
@@ -113,8 +121,14 @@ class SimulationResult:
         """Measured pressing force ``f_meas . direction`` (N), shape (N,)."""
         return self.f_meas @ np.array(self.direction)
 
-    def metrics(self, **kwargs: Any) -> dict[str, float]:
-        """:func:`force_metrics` of this run (keyword arguments passed on)."""
+    def metrics(self, **kwargs: Any) -> dict[str, float | bool | str | None]:
+        """:func:`force_metrics` of this run (keyword arguments passed on).
+
+        Parameters
+        ----------
+        **kwargs
+            Passed on to :func:`force_metrics`.
+        """
         return force_metrics(self, **kwargs)
 
     def to_dict(self) -> dict[str, np.ndarray]:
@@ -208,7 +222,7 @@ def force_metrics(
     window: float = 1.0,
     peak_window: float = 1.0,
     measured: bool = False,
-) -> dict[str, float]:
+) -> dict[str, float | bool | str | None]:
     """Force-tracking numbers of a run, on the part that ran.
 
     Parameters
@@ -228,8 +242,11 @@ def force_metrics(
     dict
         ``t_end`` (last sample, s); ``t_contact`` (first contact, s);
         ``overshoot_pct`` = 100 (peak - f_d) / f_d within ``peak_window``;
-        ``settling_time`` (s from contact to the first sample after which
-        ``|f - f_d| <= band f_d`` to the end of the run; NaN if it ends outside);
+        ``settled`` (bool: the force is inside ``band f_d`` at the last sample);
+        ``settling_time`` (float, s from contact to the first sample after which
+        ``|f - f_d| <= band f_d`` to the end of the run; None when not settled, never
+        a number then); ``settling_reason`` (None when settled, else why not: ``"no
+        contact"``, ``"no sample"`` or ``"outside the band at the end of the run"``);
         ``mean_abs_error``, ``max_abs_error``, ``rms_error`` (N) of ``|f - f_d|``
         over the last ``window`` s of the part that ran (in contact or not);
         ``peak_force`` (N, the largest pressing force); ``contact_losses``;
@@ -251,7 +268,9 @@ def force_metrics(
         t_end=nan,
         t_contact=nan,
         overshoot_pct=nan,
-        settling_time=nan,
+        settling_time=None,
+        settled=False,
+        settling_reason="no sample",
         mean_abs_error=nan,
         max_abs_error=nan,
         rms_error=nan,
@@ -274,6 +293,7 @@ def force_metrics(
     out["peak_force"] = float(np.max(f))
     idx = np.nonzero(result.contact)[0]
     if idx.size == 0:
+        out["settling_reason"] = "no contact"
         return out
     i0 = int(idx[0])
     tc = float(t[i0])
@@ -284,10 +304,11 @@ def force_metrics(
         out["overshoot_pct"] = float(100.0 * (np.max(f[w]) - fd0) / fd0)
     after = np.arange(t.size) >= i0
     outside = np.nonzero(after & (e > band * fd0))[0]
-    if outside.size == 0:
-        out["settling_time"] = 0.0
-    elif outside[-1] + 1 < t.size:
-        out["settling_time"] = float(t[outside[-1] + 1]) - tc
+    if outside.size == 0 or outside[-1] + 1 < t.size:
+        back = float(t[outside[-1] + 1]) if outside.size else tc
+        out.update(settling_time=back - tc, settled=True, settling_reason=None)
+    else:
+        out["settling_reason"] = "outside the band at the end of the run"
     c = result.contact[i0:].astype(int)
     out["contact_losses"] = float(np.sum(np.diff(c) < 0))
     return out
@@ -298,7 +319,7 @@ def window_metrics(
     settle: float = 0.5,
     band: float = 2.0,
     windows: dict[str, tuple[float, float]] | None = None,
-) -> dict[str, float]:
+) -> dict[str, float | bool | str | None]:
     """Force-tracking metrics of a run along one force axis, with named time windows.
 
     The metrics of the Sec. VII simulations (:func:`fti_analysis.paper.scenarios.run`):
@@ -324,20 +345,25 @@ def window_metrics(
     -------
     dict
         ``t_contact`` (first contact, s), ``overshoot`` (peak ``fe - fd`` in the
-        first 0.5 s of contact, N), ``settling_time`` (time after contact until the
-        error stays within ``band``, s), ``rms_error`` (RMS of ``fd - fe`` from
+        first 0.5 s of contact, N), ``settled`` (bool: the error is within ``band`` at
+        the last sample), ``settling_time`` (float, s after contact until the error
+        stays within ``band``; None when not settled, never a number then),
+        ``settling_reason`` (None when settled, else ``"no contact"`` or ``"outside
+        the band at the end of the run"``), ``rms_error`` (RMS of ``fd - fe`` from
         ``t_contact + settle`` on, N), ``max_error`` (largest ``|fd - fe|`` there),
         ``contact_losses`` (how often contact was lost after first contact), plus the
         window metrics.  NaN where undefined (no contact).
     """
-    out: dict[str, float] = {}
+    out: dict[str, float | bool | str | None] = {}
     t, err = res.t, res.fd - res.fe
     idx = np.nonzero(res.contact)[0]
     if idx.size == 0:
         out.update(
             t_contact=math.nan,
             overshoot=math.nan,
-            settling_time=math.nan,
+            settling_time=None,
+            settled=False,
+            settling_reason="no contact",
             rms_error=math.nan,
             max_error=math.nan,
             contact_losses=math.nan,
@@ -348,7 +374,15 @@ def window_metrics(
         w = (t >= tc) & (t < tc + 0.5)
         out["overshoot"] = float(np.max(res.fe[w] - res.fd[w]))
         outside = np.nonzero((t >= tc) & (np.abs(err) > band))[0]
-        out["settling_time"] = float(t[outside[-1]] - tc) if outside.size else 0.0
+        if outside.size and outside[-1] == t.size - 1:
+            out.update(
+                settling_time=None,
+                settled=False,
+                settling_reason="outside the band at the end of the run",
+            )
+        else:
+            ts = float(t[outside[-1]] - tc) if outside.size else 0.0
+            out.update(settling_time=ts, settled=True, settling_reason=None)
         s = t >= tc + settle
         out["rms_error"] = float(np.sqrt(np.mean(err[s] ** 2))) if s.any() else math.nan
         out["max_error"] = float(np.max(np.abs(err[s]))) if s.any() else math.nan
