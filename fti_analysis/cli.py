@@ -1,11 +1,19 @@
-"""Command-line entry point ``fti-analysis``: bounds, figures, claims, sweeps."""
+"""Command-line entry point ``fti-analysis``: bounds, figures, claims, sweeps.
+
+Every command checks all its arguments and output paths before it simulates or writes
+anything; a bad one is ``fti-analysis: error: ...`` on stderr with exit status 2 (no
+traceback).  The long commands show tqdm progress bars on stderr, only when it is a
+terminal (``--no-progress``: none); their lines of output go to stdout.
+"""
 
 from __future__ import annotations
 
 import argparse
 import math
+import re
 import sys
 from collections.abc import Sequence
+from pathlib import Path
 
 import numpy as np
 
@@ -165,9 +173,14 @@ def _cmd_bounds(args: argparse.Namespace) -> int:
 def _cmd_design(args: argparse.Namespace) -> int:
     import json
 
+    from ._validation import positive_float
+
     ke = _parse_ke(args.ke)
     loop = _loop_from_args(args)
-    design = loop.design(ke[0], ke[1], zeta_min=args.zeta_min)
+    zeta_min = positive_float("--zeta-min", args.zeta_min)
+    if zeta_min >= 1:
+        raise ValueError(f"--zeta-min must be below 1, got {zeta_min!r}")
+    design = loop.design(ke[0], ke[1], zeta_min=zeta_min)
     if args.json:
         print(json.dumps(design.as_dict(), indent=2))
     else:
@@ -175,45 +188,90 @@ def _cmd_design(args: argparse.Namespace) -> int:
     return 0
 
 
-def _out_folder(path: str, option: str):
-    """The output folder ``path`` of ``option``, created and writable, checked before any
-    work (a ValueError naming the option otherwise)."""
-    import os
-    from pathlib import Path
+# -- checks of the arguments, all made before any work --------------------------------
 
+
+def _existing_ancestor(path: Path) -> Path:
+    """``path`` or the nearest of its parents that exists."""
+    while not path.exists() and path.parent != path:
+        path = path.parent
+    return path
+
+
+def _probe_folder(folder: Path) -> str | None:
+    """Create and remove a file in the existing ``folder``: None, or why it failed (a
+    real write, which also catches what ``os.access`` misses: a read-only file system,
+    /proc, or root on a read-only folder)."""
+    import tempfile
+
+    try:
+        with tempfile.NamedTemporaryFile(dir=folder, prefix=".fti-analysis-check-"):
+            return None
+    except OSError as exc:
+        return exc.strerror or str(exc)
+
+
+def _out_folder(path: str, option: str) -> Path:
+    """The output folder ``path`` of ``option``, checked before any work: a folder that
+    exists and takes files, or one that can be created (it is not created here:
+    :func:`_make_folder` does that once every check passed).  A ValueError naming the
+    option otherwise."""
     folder = Path(path)
     if folder.exists() and not folder.is_dir():
         raise ValueError(f"{option}: {path!r} is a file, not a folder")
+    base = _existing_ancestor(folder)
+    if not base.is_dir():
+        raise ValueError(
+            f"{option}: cannot create the folder {path!r}: {str(base)!r} is a file, not a folder"
+        )
+    why = _probe_folder(base)
+    if why is not None:
+        if base == folder:
+            raise ValueError(f"{option}: cannot write in the folder {path!r} ({why})")
+        raise ValueError(f"{option}: cannot create the folder {path!r} ({why})")
+    return folder
+
+
+def _make_folder(folder: Path, option: str) -> Path:
+    """Create the folder checked by :func:`_out_folder`."""
     try:
         folder.mkdir(parents=True, exist_ok=True)
     except OSError as exc:
-        raise ValueError(f"{option}: cannot create the folder {path!r} ({exc.strerror})") from None
-    if not os.access(folder, os.W_OK):
-        raise ValueError(f"{option}: the folder {path!r} is not writable")
+        raise ValueError(
+            f"{option}: cannot create the folder {str(folder)!r} ({exc.strerror})"
+        ) from None
     return folder
 
 
 def _out_file(path: str | None, option: str) -> None:
-    """Check, before any work, that the file ``path`` of ``option`` can be written."""
+    """Check, before any work, that the file ``path`` of ``option`` can be written (its
+    folder must exist)."""
     import os
-    from pathlib import Path
 
     if path is None:
         return
     target = Path(path)
     if target.is_dir():
         raise ValueError(f"{option}: {path!r} is a folder, not a file")
-    parent = target.parent if str(target.parent) else Path(".")
-    if not parent.is_dir():
+    parent = target.parent
+    base = _existing_ancestor(parent)
+    if not base.is_dir():
+        raise ValueError(f"{option}: {str(base)!r} is a file, not a folder (in {path!r})")
+    if base != parent:
         raise ValueError(f"{option}: the folder of {path!r} does not exist")
-    if not os.access(parent, os.W_OK) or (target.exists() and not os.access(target, os.W_OK)):
-        raise ValueError(f"{option}: {path!r} is not writable")
+    if target.exists():
+        try:  # opened for appending and closed: the content is not touched
+            os.close(os.open(target, os.O_WRONLY | os.O_APPEND))
+        except OSError as exc:
+            raise ValueError(f"{option}: {path!r} is not writable ({exc.strerror})") from None
+        return
+    why = _probe_folder(parent)
+    if why is not None:
+        raise ValueError(f"{option}: cannot write {path!r} in its folder ({why})")
 
 
 def _readme_file(path: str | None, marker: str, option: str = "--readme") -> None:
     """Check, before any work, that the README ``path`` exists with the ``marker`` markers."""
-    from pathlib import Path
-
     if path is None:
         return
     target = Path(path)
@@ -226,32 +284,106 @@ def _readme_file(path: str | None, marker: str, option: str = "--readme") -> Non
             raise ValueError(f"{option}: {path!r} has no {tag} marker")
 
 
+def _distinct(*paths: tuple[str, str | None]) -> None:
+    """Refuse two options that name the same output file."""
+    seen: dict[Path, str] = {}
+    for option, path in paths:
+        if path is None:
+            continue
+        key = Path(path).resolve()
+        if key in seen:
+            raise ValueError(f"{seen[key]} and {option} name the same file {path!r}")
+        seen[key] = option
+
+
 def _run_cache(args: argparse.Namespace):
-    """The runs' cache of a command: a RunCache in ``--cache`` (default
+    """The runs' cache of a command, checked: a RunCache in ``--cache`` (default
     ``$XDG_CACHE_HOME/fti-analysis`` or ``~/.cache/fti-analysis``), or a dict with
     ``--no-cache``."""
     import os
-    from pathlib import Path
 
     from .paper.runs import RunCache
 
     if args.no_cache:
         return {}
     folder = args.cache
+    option = "--cache"
     if folder is None:
         base = os.environ.get("XDG_CACHE_HOME") or str(Path.home() / ".cache")
         folder = str(Path(base) / "fti-analysis")
-    return RunCache(folder)
+        option = "the run cache (--cache's default)"
+    return RunCache(_out_folder(folder, option))
 
 
-def _results(names, args: argparse.Namespace) -> dict:
-    """Run (or read from the cache) the runs ``names``, one line each."""
+def _store_file(path: str | None) -> None:
+    """Check ``--store``: a file that can be written, and a sweep store if it exists."""
+    if path is None:
+        return
+    _out_file(path, "--store")
+    try:
+        _sweep_store(path)  # refuses a file that is not a sweep store
+    except ValueError as exc:  # the library says "store: ...": name the option as typed
+        text = str(exc)
+        raise ValueError("--" + text if text.startswith("store: ") else text) from None
+
+
+# -- progress -------------------------------------------------------------------------
+
+
+def _show_progress(args: argparse.Namespace) -> bool:
+    """Progress bars: on stderr, only when it is a terminal, and not with --no-progress."""
+    isatty = getattr(sys.stderr, "isatty", None)
+    return not getattr(args, "no_progress", False) and bool(isatty and isatty())
+
+
+def _bar(args: argparse.Namespace, total: int, desc: str, unit: str):
+    """A tqdm bar on stderr (a disabled one when :func:`_show_progress` says no), cleared
+    when it closes: the lines printed stay, the bar does not."""
+    from tqdm import tqdm
+
+    return tqdm(
+        total=total,
+        desc=desc,
+        unit=unit,
+        file=sys.stderr,
+        disable=not _show_progress(args),
+        leave=False,
+        dynamic_ncols=True,
+    )
+
+
+def _say(line: str) -> None:
+    """Print a line to stdout above any progress bar."""
+    from tqdm import tqdm
+
+    tqdm.write(line, file=sys.stdout)
+    sys.stdout.flush()
+
+
+def _results(names, args: argparse.Namespace, cache, log: bool = True) -> dict:
+    """Run (or read from the cache) the runs ``names``, under a progress bar; with
+    ``log`` one line each.  Returns the results and prints nothing else."""
     from .paper.runs import results_for
 
-    def say(name: str, cached: bool) -> None:
-        print(f"  run {name}: {'cached' if cached else 'simulating'}", flush=True)
+    out: dict = {}
+    counts = {True: 0, False: 0}
+    with _bar(args, len(names), "runs", "run") as bar:
 
-    return results_for(names, cache=_run_cache(args), progress=say)
+        def say(name: str, cached: bool) -> None:
+            counts[cached] += 1
+            bar.set_postfix_str(f"{name} ({'cached' if cached else 'simulating'})")
+            if log:
+                _say(f"  run {name}: {'cached' if cached else 'simulating'}")
+
+        for name in names:
+            out.update(results_for([name], cache=cache, progress=say))
+            bar.update(1)
+    if not log:
+        _say(f"{len(names)} runs: {counts[True]} from the cache, {counts[False]} simulated")
+    return out
+
+
+# -- the commands ---------------------------------------------------------------------
 
 
 def _cmd_figures(args: argparse.Namespace) -> int:
@@ -261,57 +393,101 @@ def _cmd_figures(args: argparse.Namespace) -> int:
     from .paper.figures import figure_names, runs_needed, save_figures
 
     names = args.names or figure_names()
-    needed = runs_needed(names)  # (unknown names refused first)
+    needed = runs_needed(names)  # refuses an unknown name
     _readme_file(args.readme, "gallery")
-    _out_folder(args.out, "--out")
-    results = _results(needed, args)
-    print(f"writing {len(names)} figure(s) to {args.out}/")
-    save_figures(
-        names,
-        args.out,
-        results=results,
-        progress=lambda name, path: print(f"  {name}: {path}", flush=True),
-    )
+    cache = _run_cache(args)
+    out = _out_folder(args.out, "--out")
+
+    _make_folder(out, "--out")
+    results = _results(needed, args, cache)
+    _say(f"writing {len(names)} figure(s) to {args.out}/")
+    with _bar(args, len(names), "figures", "figure") as bar:
+
+        def done(name: str, path) -> None:
+            bar.update(1)
+            _say(f"  {name}: {path}")
+
+        save_figures(names, out, results=results, progress=done)
     if args.readme:
         from .paper.claims import write_readme_table
         from .paper.figures import gallery_markdown
 
         write_readme_table(args.readme, gallery_markdown(args.out), marker="gallery")
-        print(f"gallery written to {args.readme}")
+        _say(f"gallery written to {args.readme}")
     return 0
 
 
-def _cmd_claims(args: argparse.Namespace) -> int:
-    from pathlib import Path
+def _seed_rows(path: Path, option: str | None) -> list[dict]:
+    """The seed distribution in ``path``, checked for the claims (a ValueError naming
+    ``option``, or the default file, otherwise)."""
+    from .paper.claims import EXPERIMENT_RUNS
+    from .paper.experiments import read_sensitivity
 
+    what = option or f"the seed distribution {str(path)!r} (--seeds' default)"
+    hint = "write it with fti-analysis seeds"
+    try:
+        rows = read_sensitivity(path)
+    except (ValueError, KeyError, UnicodeDecodeError) as exc:
+        raise ValueError(f"{what}: not a CSV of fti-analysis seeds ({exc}; {hint})") from None
+    for name in EXPERIMENT_RUNS:
+        mine = [r for r in rows if r.get("experiment") == name and r.get("field") == "seed"]
+        if not mine:
+            raise ValueError(f"{what}: no seed rows of {name!r} in {str(path)!r} ({hint})")
+        bad = [r.get("value") for r in mine if r.get("diverged")]
+        if bad:
+            raise ValueError(f"{what}: seed runs of {name!r} diverged: seeds {bad}")
+    return rows
+
+
+def _cmd_claims(args: argparse.Namespace) -> int:
     from .paper.claims import (
         CLAIM_RUNS,
         EXPERIMENT_RUNS,
         claims_markdown,
         claims_summary,
+        claims_text,
         evaluate_claims,
         write_claims,
         write_readme_table,
     )
-    from .paper.experiments import read_sensitivity, seed_distribution
 
-    seeds = None
     path = Path(args.seeds) if args.seeds else Path("figures") / "seeds.csv"
-    if args.seeds and not path.exists():
+    if args.seeds and not path.is_file():
+        if path.is_dir():
+            raise ValueError(f"--seeds: {args.seeds!r} is a folder, not a file")
         raise ValueError(f"--seeds: no such file {args.seeds!r} (write it with fti-analysis seeds)")
+    seeds = _seed_rows(path, "--seeds" if args.seeds else None) if path.is_file() else None
+    if seeds is None:
+        import importlib.util
+
+        if importlib.util.find_spec("distributed") is None:
+            raise ImportError(
+                f"{path} not found, and computing the seed distribution needs Dask "
+                "distributed (pip install 'fti-analysis[dask]'): pass --seeds"
+            )
     _out_file(args.out, "--out")
     _out_file(args.json, "--json")
     _readme_file(args.readme, "claims")
-    if path.exists():
-        seeds = read_sensitivity(path)
-        print(f"seed distribution of the experiments from {path}")
+    _readme_file(args.summary, "claims-summary", "--summary")
+    _distinct(
+        ("--out", args.out),
+        ("--json", args.json),
+        ("--readme", args.readme),
+        ("--summary", args.summary),
+    )
+    cache = _run_cache(args)
+
+    if seeds is not None:
+        _say(f"seed distribution of the experiments from {path}")
     else:
-        print(f"{path} not found: computing the seed distribution (40 six-axis runs)")
-        seeds = seed_distribution(EXPERIMENT_RUNS)
-    results = _results([*CLAIM_RUNS, *EXPERIMENT_RUNS], args)
+        from .paper.experiments import seed_distribution
+
+        _say(f"{path} not found: computing the seed distribution (40 six-axis runs)")
+        seeds = seed_distribution(EXPERIMENT_RUNS, progress=_show_progress(args))
+    results = _results([*CLAIM_RUNS, *EXPERIMENT_RUNS], args, cache, log=False)
     rows = evaluate_claims(results, seeds=seeds)
     table = claims_markdown(rows)
-    print(table)
+    print(table if args.markdown else claims_text(rows))
     if args.out:
         with open(args.out, "w", encoding="utf-8") as fh:
             fh.write(table + "\n")
@@ -319,23 +495,40 @@ def _cmd_claims(args: argparse.Namespace) -> int:
         write_claims(rows, args.json)
     if args.readme:
         write_readme_table(args.readme, table)
+    if args.summary:
+        write_readme_table(args.summary, claims_summary(rows), marker="claims-summary")
     print(claims_summary(rows))
     return 0
 
 
-def _sweep_client(args: argparse.Namespace):
-    """The client of a sweep command, checked before any work: ``--scheduler`` (or
-    ``DASK_SCHEDULER_ADDRESS``) connects at once; ``--serial`` runs in this process;
-    otherwise None (a local cluster of ``--workers`` processes)."""
+def _sweep_checks(args: argparse.Namespace) -> None:
+    """The options every sweep command shares, checked before any work (no connection yet)."""
+    import importlib.util
     import os
 
-    from ._validation import as_count
+    from ._validation import as_count, positive_float
 
     if args.workers is not None:
         as_count("--workers", args.workers, 1)
+    positive_float("--connect-timeout", args.connect_timeout)
     address = args.scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS") or None
     if address and args.serial:
         raise ValueError("--serial and --scheduler (or DASK_SCHEDULER_ADDRESS) exclude each other")
+    if not args.serial and importlib.util.find_spec("distributed") is None:
+        raise ImportError(
+            "the sweep needs Dask distributed (pip install 'fti-analysis[dask]'), or --serial"
+        )
+    _store_file(args.store)
+
+
+def _sweep_client(args: argparse.Namespace):
+    """The client of a sweep command, after :func:`_sweep_checks`: ``--scheduler`` (or
+    ``DASK_SCHEDULER_ADDRESS``) connects at once, so that an unreachable scheduler fails
+    before any work; ``--serial`` runs in this process; otherwise None (a local cluster of
+    ``--workers`` processes)."""
+    import os
+
+    address = args.scheduler or os.environ.get("DASK_SCHEDULER_ADDRESS") or None
     if address:
         from .sweep import connect
 
@@ -347,6 +540,13 @@ def _sweep_store(path: str):
     from .sweep import SweepStore
 
     return SweepStore(path)
+
+
+def _default_store(path: Path) -> None:
+    """Check a store that a sweep would resume from in its output folder, if it exists."""
+    if path.exists():
+        _out_file(str(path), "the store (--store's default)")
+        _sweep_store(str(path))
 
 
 def _describe(client, workers) -> str:
@@ -372,18 +572,23 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
         write_sensitivity,
     )
 
-    if args.store:
-        _sweep_store(args.store)
+    _sweep_checks(args)
+    out = _out_folder(args.out, "--out")
+    if out.is_dir():
+        for name in ("sensitivity.csv", "sensitivity.md"):
+            _out_file(str(out / name), "--out")
+    _default_store(out / "sensitivity.store.csv")
+    _distinct(("--store", args.store), ("--out", str(out / "sensitivity.csv")))
     client = _sweep_client(args)  # connects now: an unreachable scheduler fails before work
     try:
-        out = _out_folder(args.out, "--out")
+        _make_folder(out, "--out")
         store = _sweep_store(args.store or str(out / "sensitivity.store.csv"))
-        print(
+        _say(
             f"sensitivity sweep of the Sec. VIII experiments {_describe(client, args.workers)}; "
             f"rows stream to {store.path} (run again to resume)"
         )
         rows = sensitivity(
-            client=client, workers=args.workers, store=store, progress=not args.no_progress
+            client=client, workers=args.workers, store=store, progress=_show_progress(args)
         )
     finally:
         _close(client)
@@ -391,7 +596,7 @@ def _cmd_sensitivity(args: argparse.Namespace) -> int:
     # the table from the CSV as written, so that both files show the same rounding
     table = sensitivity_markdown(read_sensitivity(out / "sensitivity.csv"))
     (out / "sensitivity.md").write_text(table + "\n", encoding="utf-8")
-    print(f"written {out / 'sensitivity.csv'} and {out / 'sensitivity.md'}")
+    _say(f"written {out / 'sensitivity.csv'} and {out / 'sensitivity.md'}")
     return _report_failed(rows)
 
 
@@ -422,14 +627,19 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
             raise ValueError(f"--vary: {field!r} is given twice")
         vary[field] = dist
     _readme_file(args.readme, "montecarlo")
-    if args.store:
-        _sweep_store(args.store)
+    _sweep_checks(args)
+    out = _out_folder(args.out, "--out")
+    stem = f"{args.experiment}_seed{seed}"  # a larger --n extends the same draws
+    if out.is_dir():
+        for suffix in (".md", ".png"):
+            _out_file(str(out / f"{stem}{suffix}"), "--out")
+    _default_store(out / f"{stem}.store.csv")
+    _distinct(("--store", args.store), ("--out", str(out / f"{stem}.md")))
     client = _sweep_client(args)  # connects now: an unreachable scheduler fails before work
     try:
-        out = _out_folder(args.out, "--out")
-        stem = f"{args.experiment}_seed{seed}"  # a larger --n extends the same draws
+        _make_folder(out, "--out")
         store = _sweep_store(args.store or str(out / f"{stem}.store.csv"))
-        print(
+        _say(
             f"Monte Carlo of {args.experiment}: {n} runs {_describe(client, args.workers)}; "
             f"rows stream to {store.path} (run again to resume)"
         )
@@ -441,7 +651,7 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
             client=client,
             workers=args.workers,
             store=store,
-            progress=not args.no_progress,
+            progress=_show_progress(args),
         )
     finally:
         _close(client)
@@ -449,7 +659,7 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
     print(table)
     (out / f"{stem}.md").write_text(table + "\n", encoding="utf-8")
     montecarlo_figure(res.rows).savefig(out / f"{stem}.png", dpi=120)
-    print(
+    _say(
         f"written {out / (stem + '.md')} and {out / (stem + '.png')} "
         f"({res.computed} runs computed, {res.reused} from the store)"
     )
@@ -457,7 +667,7 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
         from .paper.claims import write_readme_table
 
         write_readme_table(args.readme, table, marker="montecarlo")
-        print(f"Monte Carlo table written to {args.readme}")
+        _say(f"Monte Carlo table written to {args.readme}")
     return _report_failed(res.rows)
 
 
@@ -476,8 +686,6 @@ def _cmd_errata(args: argparse.Namespace) -> int:
 
 
 def _cmd_seeds(args: argparse.Namespace) -> int:
-    from pathlib import Path
-
     from ._validation import as_count
     from .paper.experiments import (
         SEEDS,
@@ -488,15 +696,20 @@ def _cmd_seeds(args: argparse.Namespace) -> int:
     )
 
     seeds = tuple(range(as_count("--n", args.n, 1))) if args.n is not None else SEEDS
-    if args.workers is not None:
-        as_count("--workers", args.workers, 1)
     _readme_file(args.readme, "seeds")
-    _out_folder(str(Path(args.out).parent), "--out")
-    _out_file(args.out, "--out")
-    store = _sweep_store(args.store or str(Path(args.out).with_suffix(".store.csv")))
+    _sweep_checks(args)
+    folder = _out_folder(str(Path(args.out).parent), "--out")
+    if folder.is_dir():
+        _out_file(args.out, "--out")
+    store_path = args.store or str(Path(args.out).with_suffix(".store.csv"))
+    if args.store is None:
+        _default_store(Path(store_path))
+    _distinct(("--store", store_path), ("--out", args.out))
     client = _sweep_client(args)  # connects now: an unreachable scheduler fails before work
     try:
-        print(
+        _make_folder(folder, "--out")
+        store = _sweep_store(store_path)
+        _say(
             f"seed distribution of the Sec. VIII experiments: {len(seeds)} seeds each, "
             f"{_describe(client, args.workers)}; rows stream to {store.path}"
         )
@@ -505,7 +718,7 @@ def _cmd_seeds(args: argparse.Namespace) -> int:
             client=client,
             workers=args.workers,
             store=store,
-            progress=not args.no_progress,
+            progress=_show_progress(args),
         )
     finally:
         _close(client)
@@ -513,57 +726,111 @@ def _cmd_seeds(args: argparse.Namespace) -> int:
         return 1
     out = Path(args.out)
     write_sensitivity(rows, out)
-    print(f"written {out}")
+    _say(f"written {out}")
     table = seeds_markdown(read_sensitivity(out))  # as written, with the CSV's rounding
     print(table)
     if args.readme:
         from .paper.claims import write_readme_table
 
         write_readme_table(args.readme, table, marker="seeds")
-        print(f"seed table written to {args.readme}")
+        _say(f"seed table written to {args.readme}")
     return 0
+
+
+# -- the parser -----------------------------------------------------------------------
+
+_PROGRESS = (
+    "progress bars go to stderr, only when it is a terminal (none in a pipe, a file or CI logs)"
+)
+_PROGRESS_SENTENCE = _PROGRESS[0].upper() + _PROGRESS[1:]
 
 
 def _loop_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
-        "--rate", type=float, default=None, help="controller rate 1/T in Hz (default: 1/lam)"
+        "--rate",
+        type=float,
+        default=None,
+        metavar="HZ",
+        help="controller rate 1/T [Hz]; lam/T must be a whole number (default: 1/lam)",
     )
     p.add_argument(
-        "--sensor-cutoff", type=float, default=None, help="sensor low-pass cut-off in Hz (none)"
+        "--sensor-cutoff",
+        type=float,
+        default=None,
+        metavar="HZ",
+        help="force sensor's low-pass cut-off frequency [Hz] (default: none, no filter)",
     )
     p.add_argument(
-        "--sensor-delay", type=int, default=0, help="sensor delay in controller ticks (0)"
+        "--sensor-delay",
+        type=int,
+        default=0,
+        metavar="TICKS",
+        help="force sensor's delay between sample and use [controller ticks], an integer "
+        ">= 0 (default: 0)",
     )
     p.add_argument(
         "--update",
         default="literal",
         choices=("literal", "immediate"),
-        help="error timing of the adaptive law (17) (default: literal, as printed)",
+        help="when the force error enters Omega in the adaptive law (17): literal, the error "
+        "of the previous update instant, as printed; immediate, the error at the update "
+        "instant (default: literal)",
     )
     p.add_argument(
         "--inner",
         default="ideal",
         choices=("ideal", "tdc"),
-        help="inner loop: ideal (the command realised exactly) or tdc, time-delay control (42)",
+        help="inner loop: ideal (the command realised exactly) or tdc, time-delay control (42) "
+        "(default: ideal)",
     )
     p.add_argument(
         "--robot-mass",
         type=float,
         default=None,
-        help="with --inner tdc: the robot's inertia along the force axis in kg",
+        metavar="KG",
+        help="with --inner tdc: the robot's effective inertia along the force axis at the pose "
+        "[kg]",
     )
     p.add_argument(
         "--model-mass",
         type=float,
         default=None,
-        help="with --inner tdc: the controller's model of it (default: --robot-mass)",
+        metavar="KG",
+        help="with --inner tdc: the controller's model of that inertia, the D-hat of (42) [kg] "
+        "(default: --robot-mass)",
     )
 
 
-def _mc_fields() -> dict[str, str]:
+def _impedance_arguments(p: argparse.ArgumentParser, m: float, b: float, where: str) -> None:
+    p.add_argument(
+        "--m",
+        type=float,
+        default=m,
+        help="target impedance inertia m of (41) in the force direction, not the robot's mass "
+        f"[kg] (default: {m:g}, {where})",
+    )
+    p.add_argument(
+        "--b",
+        type=float,
+        default=b,
+        help=f"target impedance damping b of (41) [N s/m] (default: {b:g}, {where})",
+    )
+    p.add_argument(
+        "--lam",
+        type=float,
+        default=LAM_PAPER,
+        help="adaptation period lambda of (17): Omega is updated every lambda, the paper's "
+        "sampling period [s] (default: %(default)s)",
+    )
+
+
+def _mc_fields() -> str:
     from .paper.montecarlo import FIELDS
 
-    return FIELDS
+    def unit(text: str) -> str:  # "(N/m)" at the end, not an equation's "(17)"
+        return "" if re.search(r"\((?!\d+\))[^()]+\)$", text) else " (dimensionless)"
+
+    return "; ".join(f"{k}: {v}{unit(v)}" for k, v in FIELDS.items())
 
 
 def _readme_argument(
@@ -573,7 +840,7 @@ def _readme_argument(
         "--readme",
         default=None,
         metavar="README",
-        help=f"{what} between the {marker} markers of this README",
+        help=f"{what} between the {marker} markers of this README (it must have them)",
     )
 
 
@@ -588,6 +855,15 @@ def _cache_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument("--no-cache", action="store_true", help="run everything afresh, keep nothing")
 
 
+def _progress_argument(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--no-progress",
+        action="store_true",
+        help="no progress bar, even when stderr is a terminal (without this flag a bar is "
+        "shown on stderr, and only when it is a terminal)",
+    )
+
+
 def _sweep_arguments(p: argparse.ArgumentParser, store_default: str) -> None:
     p.add_argument(
         "--scheduler",
@@ -600,7 +876,8 @@ def _sweep_arguments(p: argparse.ArgumentParser, store_default: str) -> None:
         "--workers",
         type=int,
         default=None,
-        help="processes of the local cluster (default: one per CPU)",
+        metavar="N",
+        help="processes of the local cluster [count] (default: one per CPU)",
     )
     p.add_argument("--serial", action="store_true", help="run in this process, without Dask")
     p.add_argument(
@@ -613,9 +890,10 @@ def _sweep_arguments(p: argparse.ArgumentParser, store_default: str) -> None:
         "--connect-timeout",
         type=float,
         default=10.0,
-        help="seconds to wait for --scheduler (default: %(default)s)",
+        metavar="S",
+        help="how long to wait for --scheduler to answer [s] (default: %(default)s)",
     )
-    p.add_argument("--no-progress", action="store_true", help="no progress bar")
+    _progress_argument(p)
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -626,6 +904,12 @@ def build_parser() -> argparse.ArgumentParser:
             "Analysis toolkit for the force-tracking impedance controller of "
             "Jung, Hsia & Bonitz (IEEE TCST 2004)."
         ),
+        epilog=(
+            "Every command checks all its arguments and output paths before it simulates or "
+            "writes anything: a bad one is 'fti-analysis: error: ...' on stderr with exit "
+            f"status 2.  The long commands (figures, claims, seeds, sensitivity, montecarlo) "
+            f"show progress; {_PROGRESS}.  'fti-analysis COMMAND --help' for each."
+        ),
     )
     from . import __version__
 
@@ -635,69 +919,106 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "bounds",
         help="print the Taylor bound (32) and the exact bounds on eta, for the loop as implemented",
+        description="The Taylor bound (32) on the update rate eta of (17), beside the exact "
+        "bounds without the Taylor step: of the sampled impedance (16), and of the digital "
+        "loop as implemented (rate, sensor, inner loop).  Takes about a second.",
     )
-    p.add_argument("--m", type=float, default=M_SIM, help="target inertia m (default: 1, Fig. 3)")
-    p.add_argument(
-        "--b", type=float, default=_FIG3.b, help="target damping b (default: 600, Fig. 3)"
-    )
-    p.add_argument(
-        "--lam",
-        type=float,
-        default=LAM_PAPER,
-        help="adaptation period lambda in s (default: 0.005)",
-    )
+    _impedance_arguments(p, M_SIM, _FIG3.b, "Fig. 3")
     p.add_argument(
         "--ke",
         default=f"{min(_FIG3.ke):g}:{max(_FIG3.ke):g}",
-        help="stiffness in N/m, a value or LO:HI (default: %(default)s, Fig. 3's schedule (50))",
+        help="environment stiffness k_e [N/m], a value or an interval LO:HI "
+        "(default: %(default)s, Fig. 3's schedule (50))",
     )
     _loop_arguments(p)
     p.add_argument(
-        "--paper", action="store_true", help="also list the bound for every paper design point"
+        "--paper", action="store_true", help="also list the bounds for every paper design point"
     )
     p.set_defaults(func=_cmd_bounds)
 
     p = sub.add_parser(
         "design",
         help="a certified eta/b design of the loop as implemented, over a stiffness range",
+        description="The update rate eta and the damping range certified stable over a "
+        "stiffness interval for the loop as implemented, the exact bound eta* beside the "
+        "Taylor bound (32).  Takes about a second.",
     )
-    p.add_argument("--m", type=float, default=M_EXPERIMENT, help="target inertia m (default: 50)")
-    p.add_argument(
-        "--b", type=float, default=B_EXPERIMENT_Z, help="target damping b (default: 1571)"
-    )
-    p.add_argument(
-        "--lam", type=float, default=LAM_PAPER, help="adaptation period in s (default: 0.005)"
-    )
+    _impedance_arguments(p, M_EXPERIMENT, B_EXPERIMENT_Z, "Sec. VIII")
     p.add_argument(
         "--ke",
         default=f"{KE_EXPERIMENT[0]:g}:{KE_EXPERIMENT[1]:g}",
-        help="stiffness range LO:HI in N/m (default: %(default)s, assumed for Sec. VIII)",
+        help="environment stiffness k_e [N/m], an interval LO:HI or a value "
+        "(default: %(default)s, assumed for Sec. VIII)",
     )
     _loop_arguments(p)
-    p.add_argument("--zeta-min", type=float, default=0.3, help="least damping of every pole (0.3)")
+    p.add_argument(
+        "--zeta-min",
+        type=float,
+        default=0.3,
+        metavar="ZETA",
+        help="least damping ratio zeta that every pole must keep at the recommended eta, "
+        "0 < zeta-min < 1 [dimensionless] (default: %(default)s)",
+    )
     p.add_argument("--json", action="store_true", help="print the design as JSON")
     p.set_defaults(func=_cmd_design)
 
     p = sub.add_parser(
-        "figures", help="simulate and write the paper's Figs. 1-17 as PNG (one line per figure)"
+        "figures",
+        help="simulate and write the paper's Figs. 1-17 as PNG (one line per figure)",
+        description="Simulate the runs the figures need (or read them from the cache) and "
+        "write each figure as NAME.png: about 20 s for all of them on 2 cores.  One line "
+        "per run and per figure on stdout; " + _PROGRESS + ".",
     )
     p.add_argument("names", nargs="*", metavar="NAME", help="fig1 ... fig17 (default: all)")
     p.add_argument("--out", default="figures", help="output folder (default: figures/)")
     _readme_argument(p, "gallery", "also write the gallery")
     _cache_arguments(p)
+    _progress_argument(p)
     p.set_defaults(func=_cmd_figures)
 
-    p = sub.add_parser("claims", help="check the paper's simulation claims; print the table")
-    p.add_argument("--out", default=None, help="also write the markdown table to this file")
+    p = sub.add_parser(
+        "claims",
+        help="check the paper's claims on the simulated numbers; one row per claim",
+        description="Check each claim of the paper on the simulated runs (about a minute "
+        "without the cache) and print one row per claim: its number and figure, "
+        "reproduced yes or no, the paper's claim, the measured numbers and, when not "
+        "reproduced, why; then a one-line summary.  --markdown prints the full table "
+        "instead (the one --out and --readme write).  " + _PROGRESS_SENTENCE + ".",
+    )
+    p.add_argument(
+        "--markdown",
+        action="store_true",
+        help="print the markdown table (as --out and --readme write it) instead of the rows",
+    )
+    p.add_argument(
+        "--out",
+        default=None,
+        metavar="FILE",
+        help="also write the markdown table to this file (figures/claims.md)",
+    )
     _readme_argument(p, "claims")
+    p.add_argument(
+        "--summary",
+        default=None,
+        metavar="README",
+        help="replace the one-line summary between the claims-summary markers of this README "
+        "(it must have them)",
+    )
     p.add_argument(
         "--seeds",
         default=None,
+        metavar="CSV",
         help="seed distribution of the experiments (a CSV of fti-analysis seeds; default: "
         "figures/seeds.csv, computed when that file is missing)",
     )
-    p.add_argument("--json", default=None, help="also write the claims as JSON to this file")
+    p.add_argument(
+        "--json",
+        default=None,
+        metavar="FILE",
+        help="also write the claims as JSON to this file (figures/claims.json)",
+    )
     _cache_arguments(p)
+    _progress_argument(p)
     p.set_defaults(func=_cmd_claims)
 
     p = sub.add_parser("errata", help="print the errata of Eqs. (17)-(33) as a markdown table")
@@ -707,9 +1028,16 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "seeds",
         help="run the Sec. VIII experiments over sensor-noise seeds (the claims' distribution)",
+        description="Run both simulated Sec. VIII experiments once per sensor-noise seed "
+        "(minutes; the rows stream to the store, run again to resume) and write the CSV "
+        "the claims are decided on.  " + _PROGRESS_SENTENCE + ".",
     )
-    p.add_argument("--out", default="figures/seeds.csv", help="CSV file (default: %(default)s)")
-    p.add_argument("--n", type=int, default=None, help="seeds 0 .. n-1 (default: 20)")
+    p.add_argument(
+        "--out", default="figures/seeds.csv", help="CSV file to write (default: %(default)s)"
+    )
+    p.add_argument(
+        "--n", type=int, default=None, help="number of seeds, 0 .. n-1 [count] (default: 20)"
+    )
     _readme_argument(p, "seeds")
     _sweep_arguments(p, "OUT with .store.csv for .csv")
     p.set_defaults(func=_cmd_seeds)
@@ -717,6 +1045,9 @@ def build_parser() -> argparse.ArgumentParser:
     p = sub.add_parser(
         "sensitivity",
         help="sweep the assumptions of the simulated Sec. VIII experiments (Figs. 15, 17)",
+        description="Sweep the assumptions of the simulated Sec. VIII experiments (46 runs, "
+        "minutes; the rows stream to the store, run again to resume) and write "
+        "OUT/sensitivity.csv and OUT/sensitivity.md.  " + _PROGRESS_SENTENCE + ".",
     )
     p.add_argument("--out", default="figures", help="output folder (default: figures/)")
     _sweep_arguments(p, "OUT/sensitivity.store.csv")
@@ -730,23 +1061,30 @@ def build_parser() -> argparse.ArgumentParser:
             "sensor-noise seed each), then write the distribution table (median and "
             "5-95 % range of the overshoot, settling time and traverse band; the shares "
             "of runs settled, unstable by the one-axis design bound, diverged, failed) "
-            "and a histogram figure.  Fields: "
-            + "; ".join(f"{k}: {v}" for k, v in _mc_fields().items())
-            + ".  Distributions: uniform:LO:HI, loguniform:LO:HI, normal:MEAN:STD, "
-            "lognormal:MEDIAN:SIGMA."
+            "and a histogram figure.  Fields, in their units: "
+            + _mc_fields()
+            + ".  Distributions: uniform:LO:HI, loguniform:LO:HI, normal:MEAN:STD (in the "
+            "field's unit), lognormal:MEDIAN:SIGMA (MEDIAN in the field's unit, SIGMA of its "
+            "logarithm, dimensionless).  " + _PROGRESS_SENTENCE + "."
         ),
     )
     p.add_argument("experiment", metavar="EXPERIMENT", help="exp_flat or exp_curved")
-    p.add_argument("--n", type=int, default=200, help="runs (default: %(default)s)")
     p.add_argument(
-        "--seed", type=int, default=0, help="seed of the random draws (default: %(default)s)"
+        "--n", type=int, default=200, help="number of runs [count] (default: %(default)s)"
+    )
+    p.add_argument(
+        "--seed",
+        type=int,
+        default=0,
+        help="seed of the random draws [integer] >= 0 (default: %(default)s)",
     )
     p.add_argument(
         "--vary",
         action="append",
         default=[],
         metavar="FIELD=KIND:A:B",
-        help="an uncertain parameter, e.g. ke=lognormal:1e5:0.5 (N/m) or "
+        help="an uncertain parameter, A and B in the field's unit (above), e.g. "
+        "ke=lognormal:1e5:0.5 (median 1e5 [N/m], sigma 0.5 [dimensionless]) or "
         "friction=uniform:0.5:2 (x the toolbox's friction); repeat for more",
     )
     p.add_argument("--out", default="montecarlo", help="output folder (default: %(default)s/)")
@@ -773,7 +1111,13 @@ def main(argv: Sequence[str] | None = None) -> int:
         print(f"fti-analysis: error: {exc}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("fti-analysis: interrupted; finished runs are kept in the store", file=sys.stderr)
+        if args.command in ("seeds", "sensitivity", "montecarlo"):
+            kept = "; finished runs are kept in the store (run again to resume)"
+        elif args.command in ("figures", "claims") and not args.no_cache:
+            kept = "; finished runs are kept in the cache"
+        else:
+            kept = ""
+        print(f"fti-analysis: interrupted{kept}", file=sys.stderr)
         return 130
 
 

@@ -1,8 +1,13 @@
 """The console script: the bounds subcommand prints the paper's numbers; errors are clear."""
 
+from pathlib import Path
+
 import pytest
 
 from fti_analysis.cli import main
+
+ROOT = Path(__file__).resolve().parents[1]
+README = str(ROOT / "README.md")
 
 
 def test_bounds_default_prints_fig3_bound(capsys):
@@ -86,8 +91,10 @@ def test_bounds_with_rate_sensor_and_range_uses_the_implemented_loop(capsys):
         (["--ke", "1e5:1e4"], "--ke: LO must not exceed HI"),
         (["--ke", "abc"], "--ke must be a number"),
         (["--ke", "-4"], "--ke must be positive"),
-        (["--rate", "300"],
-         "--rate 300.0 Hz with --lam 0.005 s: lam must be an integer multiple of T"),
+        (
+            ["--rate", "300"],
+            "--rate 300.0 Hz with --lam 0.005 s: lam must be an integer multiple of T",
+        ),
         (["--rate", "0"], "--rate must be a positive"),
         (["--sensor-cutoff", "-1"], "--sensor-cutoff must be positive"),
         (["--sensor-delay", "-2"], "--sensor-delay must be >= 0"),
@@ -211,30 +218,100 @@ def test_bounds_and_design_take_the_tdc_inner_loop(capsys):
           "--out", "NEW"], "--serial and --scheduler"),
         (["seeds", "--out", "/proc/x/s.csv"], "--out: cannot create the folder '/proc/x'"),
         (["errata", "--readme", "/nonexistent.md"], "--readme: no such file"),
+        (["figures", "fig99", "--out", "NEW"], "unknown figure 'fig99'; known: fig1, fig2"),
+        (["figures", "fig1", "--out", "/proc", "--no-cache"],
+         "--out: cannot write in the folder '/proc'"),  # exists; os.access says yes to root
+        (["figures", "fig1", "--out", "FILE/sub", "--no-cache"],
+         "--out: cannot create the folder 'FILE/sub': 'FILE' is a file, not a folder"),
+        (["figures", "fig7", "--out", "NEW", "--cache", "/proc/cache"],
+         "--cache: cannot create the folder '/proc/cache'"),
+        (["figures", "fig7", "--out", "NEW", "--cache", "FILE"],
+         "--cache: 'FILE' is a file, not a folder"),
+        (["claims", "--out", "FILE/claims.md", "--no-cache"],
+         "--out: 'FILE' is a file, not a folder (in 'FILE/claims.md')"),
+        (["claims", "--json", "/proc/claims.json", "--no-cache"],
+         "--json: cannot write '/proc/claims.json' in its folder"),
+        (["claims", "--out", "TMP/c.md", "--json", "TMP/c.md", "--no-cache"],
+         "--out and --json name the same file"),
+        (["claims", "--seeds", "FILE", "--no-cache"], "--seeds: no seed rows of 'exp_flat'"),
+        (["claims", "--seeds", "TMP", "--no-cache"], "--seeds: 'TMP' is a folder, not a file"),
+        (["claims", "--seeds", "README", "--no-cache"], "--seeds: not a CSV of fti-analysis seeds"),
+        (["seeds", "--connect-timeout", "-1", "--out", "NEW/s.csv"],
+         "--connect-timeout must be positive, got -1.0"),
+        (["seeds", "--out", "TMP/s.csv", "--store", "TMP/s.csv"],
+         "--store and --out name the same file"),
+        (["sensitivity", "--store", "/proc/s.csv", "--out", "NEW"],
+         "--store: cannot write '/proc/s.csv' in its folder"),
+        (["sensitivity", "--out", "/proc"], "--out: cannot write in the folder '/proc'"),
+        (["montecarlo", "exp_flat", "--store", "FILE", "--out", "NEW"],
+         "--store: 'FILE' is not a sweep store"),
+        (["montecarlo", "exp_flat", "--n", "3", "--out", "FILE/mc"],
+         "--out: cannot create the folder 'FILE/mc': 'FILE' is a file, not a folder"),
+        (["design", "--zeta-min", "1.5"], "--zeta-min must be below 1, got 1.5"),
+        (["design", "--zeta-min", "-0.1"], "--zeta-min must be positive, got -0.1"),
     ],
 )  # fmt: skip
 def test_output_paths_are_checked_before_any_work(tmp_path, capsys, monkeypatch, argv, message):
-    """A bad --out/--readme/--workers/--vary/--scheduler is "fti-analysis: error: ..."
-    with exit 2 at once: no traceback, no simulation first (each would fail the test),
-    no folder made."""
-    from fti_analysis.paper import experiments, montecarlo, runs
+    """A bad argument or output path (--out, --readme, --cache, --store, --seeds, --json,
+    --workers, --vary, --scheduler, a figure name, --zeta-min) is "fti-analysis: error: ..."
+    with exit 2 at once: no traceback, nothing printed or simulated first (each would fail
+    the test), no folder or file made."""
+    from fti_analysis.paper import claims, experiments, figures, montecarlo, runs
 
     def no_work(*args, **kwargs):
         raise AssertionError("a simulation started before the arguments were checked")
 
     for module, name in ((runs, "run"), (experiments, "seed_distribution"),
                          (experiments, "sensitivity"), (montecarlo, "montecarlo"),
-                         (experiments, "run_experiment")):  # fmt: skip
+                         (experiments, "run_experiment"), (figures, "save_figures"),
+                         (claims, "evaluate_claims")):  # fmt: skip
         monkeypatch.setattr(module, name, no_work)
     afile = tmp_path / "afile"
     afile.write_text("no markers here\n")
     new = tmp_path / "new"
-    argv = [str(afile) if a == "FILE" else str(new) if a == "NEW" else a for a in argv]
-    message = message.replace("FILE", str(afile))
+    names = {"FILE": str(afile), "NEW": str(new), "TMP": str(tmp_path), "README": README}
+
+    def path(arg: str) -> str:  # FILE/sub -> <tmp>/afile/sub
+        head, sep, rest = arg.partition("/")
+        return names.get(head, head) + sep + rest
+
+    argv = [path(a) for a in argv]
+    for token, value in names.items():
+        message = message.replace(f"'{token}", f"'{value}")
+    before = sorted(tmp_path.rglob("*"))
     assert main(argv) == 2
-    err = capsys.readouterr().err
+    out, err = capsys.readouterr()
     assert err.startswith("fti-analysis: error: ") and message in err
-    assert not new.exists()
+    assert len(err.splitlines()) == 1 and out == ""  # nothing printed before the error
+    assert not new.exists() and sorted(tmp_path.rglob("*")) == before  # nothing written
+
+
+def test_the_folder_check_is_a_real_write_and_agrees_with_the_file_system(tmp_path, capsys):
+    """A read-only folder: refused up front when a file cannot be made in it (any user but
+    root); for root, who may write there, the figure is written (``os.access`` alone would
+    answer "writable" for /proc as well, where nothing can be written)."""
+    import os
+    import stat
+
+    ro = tmp_path / "ro"
+    ro.mkdir()
+    ro.chmod(stat.S_IRUSR | stat.S_IXUSR)
+    try:
+        try:
+            (ro / "probe").write_text("x")
+            (ro / "probe").unlink()
+            writable = True
+        except OSError:
+            writable = False
+        rc = main(["figures", "fig1", "--out", str(ro), "--no-cache", "--no-progress"])
+        out, err = capsys.readouterr()
+        if writable:  # root
+            assert rc == 0 and (ro / "fig1.png").stat().st_size > 10_000
+        else:
+            assert rc == 2 and f"--out: cannot write in the folder '{ro}'" in err and out == ""
+            assert not os.listdir(ro)
+    finally:
+        ro.chmod(stat.S_IRWXU)
 
 
 def test_version_is_the_installed_distributions(capsys):
@@ -244,3 +321,317 @@ def test_version_is_the_installed_distributions(capsys):
         main(["--version"])
     assert info.value.code == 0
     assert capsys.readouterr().out.strip() == f"fti-analysis {version('fti-analysis')}"
+
+
+# -- units in --help ------------------------------------------------------------------
+
+UNIT = r"\[(kg|N s/m|N/m|N|m|s|Hz|controller ticks|dimensionless|count|integer)\]"
+NUMBER_TEXT = {"--ke", "--vary"}  # numbers given as text: KE or LO:HI, FIELD=KIND:A:B
+
+
+def _subparsers(parser):
+    sub = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction")
+    return sub.choices
+
+
+def _unitless(parsers) -> list[str]:
+    """``"COMMAND --option"`` for each numeric option whose help names no unit."""
+    import argparse
+    import re
+
+    bad = []
+    for command, p in parsers.items():
+        for a in p._actions:
+            if not a.option_strings or isinstance(a, argparse._HelpAction):
+                continue
+            numeric = a.type in (int, float) or NUMBER_TEXT & set(a.option_strings)
+            if numeric and not re.search(UNIT, a.help or ""):
+                bad.append(f"{command} {a.option_strings[-1]}")
+    return bad
+
+
+def test_every_numeric_option_states_its_unit_in_the_help():
+    from fti_analysis.cli import build_parser
+
+    parsers = _subparsers(build_parser())
+    assert set(parsers) >= {"bounds", "design", "figures", "claims", "seeds", "montecarlo"}
+    numeric = sum(
+        a.type in (int, float) for p in parsers.values() for a in p._actions if a.option_strings
+    )
+    assert numeric >= 20  # the walk sees the options (bounds alone has 7)
+    assert _unitless(parsers) == []
+
+
+def test_the_unit_check_flags_an_option_without_a_unit():
+    import argparse
+
+    p = argparse.ArgumentParser()
+    p.add_argument("--mass", type=float, help="the mass")
+    p.add_argument("--stiffness", type=float, help="stiffness [N/m]")
+    p.add_argument("--ticks", type=int, help="a delay [ms]")  # not a unit the CLI uses
+    p.add_argument("--ke", help="stiffness, LO:HI")
+    p.add_argument("--name", help="no number")
+    assert _unitless({"made-up": p}) == ["made-up --mass", "made-up --ticks", "made-up --ke"]
+
+
+def test_the_help_says_what_each_symbol_of_the_paper_is():
+    """m and b are the target impedance of (41), not the robot; lam is the adaptation
+    period of (17); the robot's inertia is --robot-mass (the TDC inner loop)."""
+    from fti_analysis.cli import build_parser
+
+    parsers = _subparsers(build_parser())
+    for command in ("bounds", "design"):
+        helps = {a.option_strings[-1]: a.help for a in parsers[command]._actions if a.help}
+        assert "target impedance inertia m of (41)" in helps["--m"]
+        assert "not the robot's mass [kg]" in helps["--m"]
+        assert "target impedance damping b of (41) [N s/m]" in helps["--b"]
+        assert "adaptation period lambda of (17)" in helps["--lam"] and "[s]" in helps["--lam"]
+        assert "environment stiffness k_e [N/m]" in helps["--ke"]
+        assert "robot's effective inertia" in helps["--robot-mass"]
+    text = parsers["montecarlo"].format_help()
+    assert "update rate eta of (17) (dimensionless)" in text
+    assert "ke: surface stiffness k_e (N/m)" in text
+
+
+# -- progress ---------------------------------------------------------------------------
+
+
+class _Terminal:
+    """A stderr that says it is a terminal and keeps what is written."""
+
+    def __init__(self):
+        import io
+
+        self.buffer = io.StringIO()
+
+    def write(self, text):
+        return self.buffer.write(text)
+
+    def flush(self):
+        pass
+
+    def isatty(self):
+        return True
+
+
+def test_figures_show_a_progress_bar_on_a_terminal_only(tmp_path, capsys, monkeypatch):
+    argv = ["figures", "fig1", "--out", str(tmp_path), "--no-cache"]
+    tty = _Terminal()
+    monkeypatch.setattr("sys.stderr", tty)
+    assert main(argv) == 0
+    assert "figures:" in tty.buffer.getvalue() and "1/1" in tty.buffer.getvalue()
+    assert f"  fig1: {tmp_path / 'fig1.png'}" in capsys.readouterr().out
+    quiet = _Terminal()
+    monkeypatch.setattr("sys.stderr", quiet)
+    assert main([*argv, "--no-progress"]) == 0
+    assert quiet.buffer.getvalue() == ""
+    assert "  fig1: " in capsys.readouterr().out
+    monkeypatch.undo()
+    assert main(argv) == 0  # stderr captured: not a terminal, no bar
+    out, err = capsys.readouterr()
+    assert err == "" and "  fig1: " in out
+
+
+# -- claims -------------------------------------------------------------------------------
+
+
+@pytest.fixture
+def committed_claims():
+    from fti_analysis.paper.claims import read_claims
+
+    return read_claims(ROOT / "figures" / "claims.json")
+
+
+@pytest.fixture
+def claims_without_runs(monkeypatch, committed_claims):
+    """``fti-analysis claims`` with its runs and their evaluation replaced by the committed
+    claims (the evaluation itself is tests/test_claims.py's): the CLI's part only.  Yields
+    the arguments each fake received."""
+    from fti_analysis.paper import claims, runs
+
+    seen = {"runs": [], "seeds": None}
+
+    def results_for(names, cache=None, progress=None, **overrides):
+        for name in names:
+            progress(name, False)
+            seen["runs"].append(name)
+        return {name: None for name in names}
+
+    def evaluate(results, experiments=True, seeds=None):
+        assert list(results) == seen["runs"]  # each run asked for once, in this order
+        seen["runs"], seen["evaluated"], seen["seeds"] = [], list(results), seeds
+        return committed_claims
+
+    monkeypatch.setattr(runs, "results_for", results_for)
+    monkeypatch.setattr(claims, "evaluate_claims", evaluate)
+    return seen
+
+
+def test_claims_prints_one_row_per_claim_within_100_columns_then_the_summary(
+    claims_without_runs, committed_claims, capsys, monkeypatch
+):
+    from fti_analysis.paper.claims import CLAIM_RUNS, EXPERIMENT_RUNS, claims_summary
+    from fti_analysis.paper.experiments import read_sensitivity
+
+    tty = _Terminal()
+    monkeypatch.setattr("sys.stderr", tty)
+    seeds = str(ROOT / "figures" / "seeds.csv")
+    assert main(["claims", "--seeds", seeds, "--no-cache"]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert claims_without_runs["evaluated"] == [*CLAIM_RUNS, *EXPERIMENT_RUNS]
+    assert claims_without_runs["seeds"] == read_sensitivity(seeds)
+    assert lines[0] == f"seed distribution of the experiments from {seeds}"
+    assert lines[1] == "21 runs: 0 from the cache, 21 simulated"
+    assert lines[-1] == claims_summary(committed_claims)
+    assert lines[-1].startswith("21 of 25 claims reproduced; not reproduced: Fig. 6")
+    assert max(len(s) for s in lines[2:]) <= 100 and not any("|" in s[:6] for s in lines)
+    rows = [s.split() for s in lines[3:-1] if s[:3].strip().isdigit()]
+    assert [int(r[0]) for r in rows] == list(range(1, 26))
+    verdicts = [s[33 - 12 : 33 - 2].strip() for s in lines[3:-1] if s[:3].strip().isdigit()]
+    assert verdicts == ["yes" if c.passed else "no" for c in committed_claims]
+    assert verdicts.count("no") == 4
+    assert "runs:" in tty.buffer.getvalue() and "/21" in tty.buffer.getvalue()
+
+
+def test_claims_markdown_prints_the_table_the_files_hold(
+    claims_without_runs, committed_claims, tmp_path, capsys
+):
+    from fti_analysis.paper.claims import claims_markdown, claims_summary, read_claims
+
+    table = claims_markdown(committed_claims)
+    readme = tmp_path / "README.md"
+    readme.write_text("a\n<!-- claims:start -->\nold\n<!-- claims:end -->\nb\n")
+    out_md, out_json = tmp_path / "claims.md", tmp_path / "claims.json"
+    argv = ["claims", "--seeds", str(ROOT / "figures" / "seeds.csv"), "--no-cache",
+            "--out", str(out_md), "--json", str(out_json), "--readme", str(readme)]  # fmt: skip
+    assert main([*argv, "--markdown"]) == 0
+    out = capsys.readouterr().out
+    assert f"\n{table}\n{claims_summary(committed_claims)}\n" in out
+    assert out_md.read_text() == table + "\n"  # as figures/claims.md
+    assert read_claims(out_json) == committed_claims
+    assert readme.read_text() == f"a\n<!-- claims:start -->\n{table}\n<!-- claims:end -->\nb\n"
+    assert main(argv) == 0  # the rows on the terminal; the files the same markdown
+    assert "| figure |" not in capsys.readouterr().out
+    assert out_md.read_text() == table + "\n"
+    # --summary writes the one-line summary between the README's claims-summary markers
+    front = tmp_path / "FRONT.md"
+    front.write_text("a\n<!-- claims-summary:start -->\nold\n<!-- claims-summary:end -->\nb\n")
+    assert main([*argv, "--summary", str(front)]) == 0
+    summary = claims_summary(committed_claims)
+    assert front.read_text() == (
+        f"a\n<!-- claims-summary:start -->\n{summary}\n<!-- claims-summary:end -->\nb\n"
+    )
+    capsys.readouterr()
+    assert main([*argv, "--summary", str(readme)]) == 2  # it has no claims-summary markers
+    assert "--summary: " in capsys.readouterr().err
+
+
+def test_claims_text_of_the_committed_claims(committed_claims):
+    """The rows of the 25 committed claims: numbered, yes/no as the verdict, no line over
+    the width, each part cut to max_lines with "...", whole when there is room."""
+    import re
+
+    from fti_analysis.paper.claims import claims_text
+
+    for width in (100, 72):
+        lines = claims_text(committed_claims, width=width).splitlines()
+        assert max(map(len, lines)) <= width and len(lines[0]) <= width
+        firsts = [s for s in lines[1:] if re.match(r"^ *\d+  ", s)]
+        assert len(firsts) == 25
+        for i, (line, c) in enumerate(zip(firsts, committed_claims, strict=True), start=1):
+            head = f"{i:>3}  {c.figure:<14}  {'yes' if c.passed else 'no':<10}  "
+            assert line.startswith(head), (line, head)
+            assert c.claim.startswith(line[len(head) :].removesuffix(" ..."))
+    rows = _rows(claims_text(committed_claims))
+    by_claim = dict(zip(range(25), rows, strict=True))
+    # claim 24 (Fig. 17 settling): its measured text and its reason are cut at 2 lines
+    c = committed_claims[23]
+    assert not c.passed and len(by_claim[23]) == 1 + 2 + 2
+    assert by_claim[23][2].endswith(" ...") and by_claim[23][4].endswith(" ...")
+    assert by_claim[23][3].lstrip().startswith("why not: 20 of 20 seeds do not settle")
+    # claim 4 (Fig. 3, reproduced): one line each, no reason
+    assert [s.strip() for s in by_claim[3]] == [
+        f"4  Fig. 3          yes         {committed_claims[3].claim}",
+        f"measured: {committed_claims[3].measured}",
+    ]
+    # with room for everything, the parts are whole
+    whole = _rows(claims_text(committed_claims, max_lines=20))
+    for c, row in zip(committed_claims, whole, strict=True):
+        text = " ".join(s.strip() for s in row)
+        assert c.claim in text and f"measured: {c.measured}" in text and "..." not in text[-4:]
+        if not c.passed:
+            assert "why not: " + c.verdict.removeprefix("not reproduced: ") in text
+
+
+def _rows(text: str) -> list[list[str]]:
+    """The lines of each row of claims_text (a row starts with its number)."""
+    import re
+
+    rows: list[list[str]] = []
+    for line in text.splitlines()[1:]:
+        if re.match(r"^ *\d+  ", line):
+            rows.append([])
+        rows[-1].append(line)
+    return rows
+
+
+def test_claims_text_refuses_no_claims_and_a_narrow_width(committed_claims):
+    from fti_analysis.paper.claims import claims_text
+
+    with pytest.raises(ValueError, match="^claims must hold at least one claim"):
+        claims_text([])
+    with pytest.raises(ValueError, match="^width must be >= 60, got 40"):
+        claims_text(committed_claims, width=40)
+    with pytest.raises(ValueError, match="^max_lines must be >= 1, got 0"):
+        claims_text(committed_claims, max_lines=0)
+    with pytest.raises(TypeError, match="^width must be an integer"):
+        claims_text(committed_claims, width="wide")
+
+
+@pytest.mark.parametrize(
+    "argv, module, name",
+    [
+        (["sensitivity", "--serial", "--out", "NEW"], "experiments", "sensitivity"),
+        (["seeds", "--serial", "--n", "2", "--out", "NEW/s.csv"], "experiments",
+         "seed_distribution"),
+        (["montecarlo", "exp_flat", "--serial", "--n", "2", "--out", "NEW"], "montecarlo",
+         "montecarlo"),
+    ],
+)  # fmt: skip
+def test_sweeps_show_their_bar_on_a_terminal_only(tmp_path, monkeypatch, argv, module, name):
+    """The sweep gets progress=True on a terminal, False with --no-progress or in a pipe."""
+    import importlib
+    import io
+
+    class Started(Exception):
+        pass
+
+    seen = []
+
+    def sweep(*args, progress=None, **kwargs):
+        seen.append(progress)
+        raise Started
+
+    monkeypatch.setattr(importlib.import_module(f"fti_analysis.paper.{module}"), name, sweep)
+    argv = [a.replace("NEW", str(tmp_path / "new")) for a in argv]
+    for stderr, extra in ((_Terminal(), []), (_Terminal(), ["--no-progress"]), (io.StringIO(), [])):
+        monkeypatch.setattr("sys.stderr", stderr)
+        with pytest.raises(Started):
+            main([*argv, *extra])
+    assert seen == [True, False, False]
+
+
+def test_an_interrupt_says_what_was_kept(tmp_path, capsys, monkeypatch):
+    from fti_analysis.paper import figures
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(figures, "save_figures", interrupted)
+    argv = ["figures", "fig1", "--out", str(tmp_path / "f")]
+    assert main([*argv, "--cache", str(tmp_path / "c")]) == 130
+    assert capsys.readouterr().err == (
+        "fti-analysis: interrupted; finished runs are kept in the cache\n"
+    )
+    assert main([*argv, "--no-cache"]) == 130
+    assert capsys.readouterr().err == "fti-analysis: interrupted\n"

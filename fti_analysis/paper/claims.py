@@ -48,6 +48,7 @@ __all__ = [
     "evaluate_claims",
     "claims_markdown",
     "claims_summary",
+    "claims_text",
     "write_claims",
     "read_claims",
     "write_readme_table",
@@ -63,7 +64,15 @@ EXPERIMENT_SEEDS: tuple[int, ...] = (1, 2)
 
 
 def seed_key(name: str, seed: int) -> str:
-    """Result key of experiment ``name`` with sensor-noise seed ``seed`` (``"exp_flat@seed1"``)."""
+    """Result key of experiment ``name`` with sensor-noise seed ``seed`` (``"exp_flat@seed1"``).
+
+    Parameters
+    ----------
+    name : str
+        The experiment (``"exp_flat"``, ``"exp_curved"``).
+    seed : int
+        The sensor-noise seed.
+    """
     return f"{name}@seed{seed}"
 
 
@@ -232,6 +241,18 @@ def _tc(res: ScenarioResult) -> float:
 
 def wall_gap(res: ScenarioResult, settle: float = 0.5) -> tuple[float, bool]:
     """Largest ``|x - x_e(z)|`` (m) from ``settle`` s after first contact, and contact held.
+
+    Parameters
+    ----------
+    res : fti_analysis.paper.scenarios.ScenarioResult
+        A Sec. VII run.
+    settle : float, optional
+        Time after the first contact from which the gap is measured (s); default 0.5.
+
+    Returns
+    -------
+    (float, bool)
+        The largest gap (m) and whether contact was held all that time.
 
     Examples
     --------
@@ -725,7 +746,8 @@ def experiment_claims(results: dict, seeds: list[dict]) -> list[Claim]:
         # quasi-static force line (41) at rest: f = f_d + b Omega, i.e. f_d - f = -b Omega;
         # a residual means the arm is not free to move there: the joints' friction holds it
         residual = gap_hold + b_omega
-        # a seed that does not settle before the traverse counts as never settling
+        # a seed that does not settle before the traverse (settled False, its settling
+        # time None) counts as never settling
         eff = [r["settling_time"] if r["settled"] else math.inf for r in rows]
         ts = _dist(rows, "settling_time")
         n_settled = sum(math.isfinite(v) for v in eff)
@@ -855,6 +877,85 @@ def claims_summary(claims: list[Claim]) -> str:
     line = f"{passed} of {len(claims)} claims reproduced"
     failed = list(dict.fromkeys(c.figure for c in claims if not c.passed))
     return line + (f"; not reproduced: {', '.join(failed)}" if failed else "")
+
+
+def claims_text(claims: list[Claim], width: int = 100, max_lines: int = 2) -> str:
+    """The claims as plain text for a terminal: one row per claim, no line over ``width``.
+
+    Each row starts with the claim's number (its place in ``claims``), its figure and
+    ``yes``/``no`` for reproduced, then the paper's claim; below it what was measured
+    and, for a claim not reproduced, why not.  Each of these parts is wrapped at word
+    boundaries to at most ``max_lines`` lines, the last one ending in ``...`` where
+    the text was cut (the whole text is in :func:`claims_markdown`).
+
+    Parameters
+    ----------
+    claims : list of Claim
+        From :func:`evaluate_claims` (or :func:`read_claims`).
+    width : int
+        Characters per line, >= 60.
+    max_lines : int
+        Lines per part (claim, measured, why not), >= 1.
+
+    Returns
+    -------
+    str
+        A header line and the rows, lines joined by newlines (no trailing newline).
+
+    Raises
+    ------
+    ValueError
+        For no claims, or ``width`` or ``max_lines`` out of range.
+    TypeError
+        For a ``width`` or ``max_lines`` that is not a whole number.
+
+    Examples
+    --------
+    >>> ok = Claim("Fig. 3", "eta = 0.2 gives the best force tracking", "m", "0.31 N",
+    ...            True, "reproduced", {})
+    >>> no = Claim("Fig. 15 (sim.)", "overshoot approximately 60%", "m", "median 12 %",
+    ...            False, "not reproduced: the contact mode is over-damped", {})
+    >>> print(claims_text([ok, no]))
+     #  figure          reproduced  the paper's claim / measured
+     1  Fig. 3          yes         eta = 0.2 gives the best force tracking
+                                    measured: 0.31 N
+     2  Fig. 15 (sim.)  no          overshoot approximately 60%
+                                    measured: median 12 %
+                                    why not: the contact mode is over-damped
+    """
+    import textwrap
+
+    from .._validation import as_count
+
+    if not claims:
+        raise ValueError("claims must hold at least one claim, got none")
+    width = as_count("width", width, 60)
+    max_lines = as_count("max_lines", max_lines, 1)
+    num = len(str(len(claims)))
+    fig = max(len("figure"), *(len(c.figure) for c in claims))
+    lead = f"{'#':>{num + 1}}  {'figure':<{fig}}  reproduced  "
+    if width < len(lead) + 20:
+        raise ValueError(f"width must leave 20 characters beside the figures, got {width}")
+    wrap = textwrap.TextWrapper(
+        width=width,
+        initial_indent=" " * len(lead),
+        subsequent_indent=" " * len(lead),
+        max_lines=max_lines,
+        placeholder=" ...",
+        break_on_hyphens=False,
+    )
+    lines = [(lead + "the paper's claim / measured")[:width]]
+    for i, c in enumerate(claims, start=1):
+        why = c.verdict.partition(":")[2].strip() if not c.passed else ""
+        parts = [c.claim, f"measured: {c.measured}"] + ([f"why not: {why}"] if why else [])
+        row = [
+            line
+            for part in parts
+            for line in wrap.wrap(" ".join(part.split())) or [wrap.initial_indent]
+        ]
+        first = f"{i:>{num + 1}}  {c.figure:<{fig}}  {'yes' if c.passed else 'no':<10}  "
+        lines += [first + row[0][len(lead) :], *row[1:]]
+    return "\n".join(lines)
 
 
 def claims_markdown(claims: list[Claim]) -> str:
