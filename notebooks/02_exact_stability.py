@@ -42,17 +42,20 @@
 # With $\eta = 0$ the frozen $\Omega$'s pole at $z = 1$ is left out.
 
 # %%
-import control
 import matplotlib.pyplot as plt
 import numpy as np
 
+from fti_analysis.paper.figures import (
+    eta_bound_curves_figure,
+    quasipolynomial_roots_figure,
+    root_locus_figure,
+    stability_chart_figure,
+)
 from fti_analysis.paper.parameters import DESIGN_POINTS, EXPERIMENT_POINTS
 from fti_analysis.stability import (
     ZETA_OSCILLATORY,
     chain_root_estimate,
-    closed_loop_poles,
     exact_eta_bound,
-    loop_transfer,
     quasipolynomial_roots,
     spectral_radius,
     stability_chart,
@@ -193,50 +196,11 @@ assert abs(periods[("fig8", 0.3)][1] - 2 * 1.0 / 440.0) < 1e-9
 beta = np.geomspace(0.02, 4.0, 200)
 kappa = np.geomspace(1e-3, 4.0, 200)
 charts = {mdl: stability_chart(beta, kappa, mdl) for mdl in ("sampled", "digital")}
-design_groups = [
-    (p.name, p.b * p.lam / p.m, k * p.lam**2 / p.m)
-    for p in list(DESIGN_POINTS.values()) + list(EXPERIMENT_POINTS.values())
-    for k in p.ke
-]
-fig, axes = plt.subplots(1, 2, figsize=(11, 4.2), sharey=True)
-for ax, (mdl, ch) in zip(axes, charts.items(), strict=True):
-    pc = ax.pcolormesh(
-        ch.beta, ch.kappa, ch.eta_star, shading="auto", vmin=0, vmax=1, cmap="viridis"
-    )
-    cs = ax.contour(
-        ch.beta,
-        ch.kappa,
-        ch.eta_star / ch.taylor[None, :],
-        levels=[0.9, 1.1, 2.0],
-        colors="w",
-        linewidths=0.8,
-    )
-    ax.clabel(cs, fmt={0.9: "0.9×Taylor", 1.1: "1.1×Taylor", 2.0: "2×Taylor"}, fontsize=7)
-    for name, bt, kp in design_groups:
-        ax.plot(bt, kp, "r^" if name.startswith("exp") else "ro", ms=5)
-    ax.set(
-        xscale="log",
-        yscale="log",
-        xlabel=r"$\beta = b\lambda/m$",
-        title=f"$\\eta^*$, model {mdl!r}",
-    )
-axes[0].set_ylabel(r"$\kappa = k_e\lambda^2/m$")
-fig.colorbar(pc, ax=axes, label=r"$\eta^*$")
+stability_chart_figure(charts)
 plt.show()
 
 # %%
-fig, axes = plt.subplots(1, 2, figsize=(11, 3.8), sharey=True)
-for ax, (mdl, ch) in zip(axes, charts.items(), strict=True):
-    for kv in (0.01, 0.1, 1.0, 2.0):
-        i = np.argmin(np.abs(ch.kappa - kv))
-        ax.plot(ch.beta, ch.eta_star[i], label=f"$\\kappa$ = {ch.kappa[i]:.2g}")
-    ax.plot(ch.beta, ch.taylor, "k--", label=r"Taylor $\beta/(\beta+1)$")
-    for p in DESIGN_POINTS.values():
-        for eta in p.etas:
-            ax.plot(p.b * p.lam / p.m, eta, "rx")
-    ax.set(xscale="log", xlabel=r"$\beta$", title=f"model {mdl!r} (x: paper's $\\eta$)")
-axes[0].set_ylabel(r"$\eta^*$")
-axes[0].legend(fontsize=8)
+eta_bound_curves_figure(charts)
 plt.show()
 
 # %% [markdown]
@@ -270,22 +234,7 @@ assert np.all(ch_d.eta_star[bad] == 0.0)  # digital: unstable for all eta there
 # %%
 p = DESIGN_POINTS["fig3"]
 ke3 = 40_000.0
-etas = np.concatenate([np.linspace(0, 1.5, 600)])
-fig, axes = plt.subplots(1, 2, figsize=(11, 5))
-for ax, mdl in zip(axes, ("sampled", "digital"), strict=True):
-    L = loop_transfer(p.m, p.b, ke3, p.lam, mdl)
-    rl = control.root_locus_map(L, gains=etas)
-    for j in range(rl.loci.shape[1]):
-        ax.plot(rl.loci[:, j].real, rl.loci[:, j].imag, "b-", lw=1)
-    th = np.linspace(0, 2 * np.pi, 400)
-    ax.plot(np.cos(th), np.sin(th), "k:", lw=0.8)
-    star = exact_eta_bound(p.m, p.b, ke3, p.lam, mdl)
-    for eta, mk in [(0.05, "go"), (0.2, "g^"), (0.75, "rs")] + ([(star, "k*")] if star > 0 else []):
-        z = closed_loop_poles(eta, p.m, p.b, ke3, p.lam, mdl)
-        ax.plot(z.real, z.imag, mk, ms=7, label=f"$\\eta$ = {eta:.3f}")
-    ax.set(aspect="equal", xlabel="Re z", ylabel="Im z", title=f"{mdl!r}, $\\eta^*$ = {star:.4f}")
-    ax.legend(fontsize=8, loc="lower left")
-axes[1].set_xlim(-2.6, 1.4)
+root_locus_figure(p.m, p.b, ke3, p.lam, etas=(0.05, 0.2, 0.75))
 plt.show()
 print(f"sampled: rho at eta = 0.75 is {spectral_radius(0.75, p.m, p.b, ke3, p.lam):.4f}")
 print(
@@ -349,15 +298,7 @@ for q in list(DESIGN_POINTS.values()) + list(EXPERIMENT_POINTS.values()):
 
 # %%
 qp = quasipolynomial_roots(0.2, p.m, p.b, ke3, p.lam)
-fig, ax = plt.subplots(figsize=(9, 3.5))
-ax.plot(qp.roots.real, qp.roots.imag / (2 * np.pi), "bo", ms=4)
-ax.axvline(0, color="k", lw=0.8)
-ax.set(
-    xlabel="Re s (1/s)",
-    ylabel="Im s / 2π (Hz)",
-    title=r"roots of (28), Fig. 3, $\eta$ = 0.2",
-    xscale="symlog",
-)
+quasipolynomial_roots_figure(qp, title=r"roots of (28), Fig. 3, $\eta$ = 0.2")
 plt.show()
 
 # %% [markdown]

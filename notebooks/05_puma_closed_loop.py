@@ -43,6 +43,7 @@ import numpy as np
 
 from fti_analysis import closed_loop as cl
 from fti_analysis import stability as st
+from fti_analysis.paper.figures import eta_bound_rate_figure, loop_poles_figure, validation_figure
 
 POINTS = {  # operating point -> stiffnesses of its schedule (N/m)
     "fig3_eta0.2": (35_000.0, 45_000.0),  # Fig. 3: b = 600, ke from (50)
@@ -75,19 +76,13 @@ assert lin8.spectral_radius() < 1
 # are the pair near $0.81 \pm 0.30j$ (the 1-D "sampled" model has $0.82 \pm 0.30j$).
 
 # %%
-th = np.linspace(0, 2 * np.pi, 400)
-fig, ax = plt.subplots(figsize=(4.5, 4.5))
-ax.plot(np.cos(th), np.sin(th), "k-", lw=0.8)
-for eta, c in ((0.3, "C0"), (0.78, "C1"), (0.9, "C3")):
-    p = lin8.poles(eta)
-    ax.plot(p.real, p.imag, "x", color=c, label=f"eta = {eta}")
 z1 = st.closed_loop_poles(0.3, 1.0, 440.0, 40_000.0, 0.005)
-ax.plot(z1.real, z1.imag, "o", mfc="none", color="C0", label="1-D sampled, eta = 0.3")
-ax.set_aspect("equal")
-ax.set_xlabel("Re z")
-ax.set_ylabel("Im z")
-ax.set_title("Fig. 8 point: robot-loop poles per lambda")
-ax.legend(fontsize=7)
+loop_poles_figure(
+    lin8,
+    etas=(0.3, 0.78, 0.9),
+    reference=("1-D sampled, $\\eta$ = 0.3", z1),
+    title="Fig. 8 point: robot-loop poles per lambda",
+)
 plt.show()
 
 # %% [markdown]
@@ -205,23 +200,20 @@ for name, dp in (("fig3_eta0.2", "fig3"), ("fig8", "fig8"), ("fig12_eta0.2", "fi
 
 # %%
 Ts = [0.005 / n for n in (1, 2, 3, 4, 5, 10, 20, 50)]
-fig, ax = plt.subplots(figsize=(6, 3.5))
+sweeps, refs = {}, {}
 for name, kes in POINTS.items():
     op = cl.operating_point(name, ke=kes[0])
     sw = cl.closed_loop_sweep(op, "T", Ts, eta_bound=True)
-    line = ax.semilogx(1 / np.array(Ts), sw.eta_star, "o-", label=f"{name}, ke = {kes[0]:.0f}")
     ref = st.exact_eta_bound(1.0, op.b[0], kes[0], op.lam)
-    ax.axhline(ref, color=line[0].get_color(), ls=":", lw=1)
+    label = f"{name}, ke = {kes[0]:.0f}"
+    sweeps[label], refs[label] = sw, ref
     print(
         name,
         "eta* vs 1/T (Hz):",
         {round(1 / T): round(float(e), 3) for T, e in zip(Ts, sw.eta_star, strict=True)},
     )
     assert abs(sw.eta_star[-1] / ref - 1) < 0.015
-ax.set_xlabel("controller rate 1/T (Hz)")
-ax.set_ylabel("robot-loop eta*")
-ax.set_title("dotted: 1-D sampled model")
-ax.legend(fontsize=7)
+eta_bound_rate_figure(Ts, sweeps, refs)
 plt.show()
 
 # %% [markdown]
@@ -362,15 +354,12 @@ for name, kw in CASES:
         assert v.predicted_stable == v.simulated_stable == (f < 1)
 
 # %%
-fig, axs = plt.subplots(1, 2, figsize=(9, 3.2), sharey=False)
-for ax, f in zip(axs, (0.9, 1.1), strict=True):
-    v = examples[("fig8", f)]
-    ax.plot(v.t, v.force_error * 1e3, "-", label="simulator")
-    ax.plot(v.t, v.force_error_linear * 1e3, "--", label="linear model")
-    ax.set_title(f"Fig. 8 point, eta = {v.eta:.3f} ({f} eta*)")
-    ax.set_xlabel("t (s)")
-axs[0].set_ylabel("fd - fe (mN)")
-axs[0].legend(fontsize=8)
+validation_figure(
+    {
+        f"Fig. 8 point, eta = {examples[('fig8', f)].eta:.3f} ({f} eta*)": examples[("fig8", f)]
+        for f in (0.9, 1.1)
+    }
+)
 plt.show()
 
 # %% [markdown]

@@ -153,3 +153,331 @@ def test_drawn_figure_shows_the_data_series(results, name):
         assert np.array_equal(ln.get_xdata(), c.x) and np.array_equal(ln.get_ydata(), c.y)
     assert ax.get_xlim() == data.xlim and ax.get_ylim() == data.ylim
     plt.close(fig)
+
+
+# --- Readability, measured in display coordinates after drawing -----------------------------
+
+
+def _densify(xy: np.ndarray, step: float = 1.0) -> np.ndarray:
+    """Points every ``step`` pixels along the polyline ``xy`` (display coordinates)."""
+    xy = np.asarray(xy, float)
+    xy = xy[np.all(np.isfinite(xy), axis=1)]
+    if len(xy) < 2:
+        return xy
+    out = [xy[:1]]
+    for p, q in zip(xy[:-1], xy[1:], strict=True):
+        n = max(int(np.ceil(np.hypot(*(q - p)) / step)), 1)
+        out.append(p + np.linspace(0.0, 1.0, n + 1)[1:, None] * (q - p))
+    return np.concatenate(out)
+
+
+def _path_points(path, transform) -> np.ndarray:
+    """Every pixel along a matplotlib Path in display coordinates, subpath by subpath
+    (a jump between subpaths is not drawn)."""
+    from matplotlib.path import Path
+
+    xy = transform.transform(path.vertices)
+    codes = np.full(len(xy), Path.LINETO) if path.codes is None else path.codes
+    parts, cur = [], []
+    for v, c in zip(xy, codes, strict=True):
+        if c == Path.MOVETO and cur:
+            parts.append(cur)
+            cur = []
+        if c == Path.CLOSEPOLY:  # its vertex is ignored: back to the subpath's start
+            cur.append(cur[0])
+        elif c != Path.STOP:
+            cur.append(v)
+    parts.append(cur)
+    return np.concatenate([_densify(np.array(q)) for q in parts if q])
+
+
+def _line_points(line, along: bool) -> np.ndarray:
+    """A Line2D's data points in display coordinates; ``along``: also every pixel of its
+    segments (a drawn line, not only its markers)."""
+    xy = np.column_stack([line.get_xdata(), line.get_ydata()]).astype(float)
+    pts = line.get_transform().transform(xy)
+    drawn_as_line = line.get_linestyle() not in ("None", "none", "", " ")
+    return _densify(pts) if along and drawn_as_line else pts
+
+
+def _inside(bbox, pts: np.ndarray, margin: float = 0.0) -> int:
+    """How many of the display points ``pts`` lie in ``bbox`` (grown by ``margin`` px)."""
+    if len(pts) == 0:
+        return 0
+    x, y = pts[:, 0], pts[:, 1]
+    return int(
+        np.sum(
+            (x >= bbox.x0 - margin)
+            & (x <= bbox.x1 + margin)
+            & (y >= bbox.y0 - margin)
+            & (y <= bbox.y1 + margin)
+        )
+    )
+
+
+def _covered(bbox, axes, along: bool = True) -> int:
+    """Data points (and, ``along``, pixels of drawn lines) of ``axes`` inside ``bbox``."""
+    return sum(_inside(bbox, _line_points(ln, along)) for ax in axes for ln in ax.get_lines())
+
+
+def test_the_overlap_check_flags_a_legend_placed_on_the_data():
+    fig, ax = plt.subplots()
+    ax.plot([0.0, 2.0], [0.5, 0.5], "o-", label="data")  # a line through the middle
+    fig.canvas.draw()
+    legend = ax.legend(loc="center")  # on the data's line, over nothing else
+    fig.canvas.draw()
+    assert _covered(legend.get_window_extent(), [ax]) > 0
+    assert _covered(legend.get_window_extent(), [ax], along=False) == 0  # no marker under it
+    legend = ax.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0))
+    fig.canvas.draw()
+    assert _covered(legend.get_window_extent(), [ax]) == 0
+    plt.close(fig)
+
+
+@pytest.mark.parametrize("fig", ["fig14", "fig16"])
+def test_setup_figure_legend_is_off_the_arm_and_the_surface(fig):
+    drawn = figures.FIGURES[fig]()
+    drawn.canvas.draw()
+    ax = drawn.axes[0]
+    legend = ax.get_legend()
+    # every pixel of every line (links, tool, surface) is outside the legend box
+    assert _covered(legend.get_window_extent(), [ax]) == 0
+    # and the check would see the legend where it was, over the upper arm
+    ax.legend(fontsize=8, loc="upper right")
+    drawn.canvas.draw()
+    assert _covered(ax.get_legend().get_window_extent(), [ax]) > 0
+    plt.close(drawn)
+
+
+def _inset_problems(sub, t_contact: float, t_settle: float, t_peak: float, peak: float):
+    """What the inset ``sub`` misses of the contact transient (empty: nothing)."""
+    (x0, x1), (y0, y1) = sub.get_xlim(), sub.get_ylim()
+    out = []
+    if not (x0 <= t_contact and x1 >= t_settle):
+        out.append(f"x-range {x0:.3f}-{x1:.3f} s misses contact-to-settle {t_contact}-{t_settle}")
+    if not x0 <= t_peak <= x1:
+        out.append(f"the peak at {t_peak} s is outside {x0:.3f}-{x1:.3f} s")
+    if not y0 <= peak <= y1:
+        out.append(f"the peak {peak:.2f} N is outside {y0:.2f}-{y1:.2f} N")
+    return out
+
+
+@pytest.mark.parametrize("name,fig", [("exp_flat", "fig15"), ("exp_curved", "fig17")])
+def test_experiment_figure_zooms_on_the_contact_transient_and_its_peak(experiment_runs, name, fig):
+    res, exp = experiment_runs[name], EXPERIMENTS[name]
+    drawn = figures.FIGURES[fig]({name: res})
+    drawn.canvas.draw()
+    ax = drawn.axes[0]
+    (sub,) = ax.child_axes
+    tc, ts = res.metrics["t_contact"], res.metrics["settling_time"]
+    # a run that never settles before the traverse (None, or NaN) is shown up to it
+    t_settle = tc + ts if ts is not None and np.isfinite(ts) else exp.t_move
+    # the peak of the Sec. VIII overshoot metric: f_z = -f_d (1 + overshoot) within 1 s
+    peak = -20.0 * (1.0 + res.metrics["overshoot_pct"] / 100.0)
+    w = (res.t >= tc) & (res.t <= tc + 1.0)
+    t_peak = float(res.t[w][np.argmin(-res.f[w])])
+    assert float(np.min(-res.f[w])) == pytest.approx(peak)
+    assert _inset_problems(sub, tc, t_settle, t_peak, peak) == []
+    # the inset draws the run's own samples, and is narrow enough to be a zoom
+    (main, fd) = [ln for ln in sub.get_lines()]
+    assert np.array_equal(main.get_ydata(), -res.f) and np.array_equal(fd.get_ydata(), -res.fd)
+    assert sub.get_xlim()[1] - sub.get_xlim()[0] < 0.3 * exp.duration
+    # neither the legend nor the inset covers a sample of the main axes' curves
+    assert _covered(ax.get_legend().get_window_extent(), [ax]) == 0
+    assert _covered(sub.get_window_extent(), [ax]) == 0
+    # the check sees a window that stops before settling or misses the peak
+    sub.set_xlim(tc, tc + 0.5 * (t_peak - tc))
+    assert len(_inset_problems(sub, tc, t_settle, t_peak, peak)) == 2
+    sub.set_xlim(tc - 0.1, t_settle + 0.1)
+    sub.set_ylim(peak + 5.0, 5.0)
+    assert len(_inset_problems(sub, tc, t_settle, t_peak, peak)) == 1
+    plt.close(drawn)
+
+
+def test_contact_window_without_settling_reaches_the_traverse():
+    t = np.linspace(0.0, 5.0, 501)
+    fz = np.where(t < 1.0, 0.0, -20.0 - 12.0 * np.sin(8.0 * (t - 1.0)) * (t >= 1.0))
+    for ts in (None, float("nan")):
+        t0, t1, y0, y1 = figures.contact_window(t, fz, {"t_contact": 1.0, "settling_time": ts}, 4.0)
+        assert t0 < 1.0 and t1 >= 4.0 and y0 <= -32.0 and y1 >= 0.0
+    assert figures.contact_window(t, fz, {"t_contact": float("nan")}, 4.0) is None
+
+
+def _arrow_labels(ax, tol: float = 20.0):
+    """Fig. 1: each signal label's nearest arrow, and the arrows with no label within
+    ``tol`` pixels of their path or sharing one (display coordinates)."""
+    from matplotlib.patches import FancyArrowPatch, FancyBboxPatch
+
+    renderer = ax.figure.canvas.get_renderer()
+    arrows = [p for p in ax.patches if isinstance(p, FancyArrowPatch)]
+    boxes = [p.get_window_extent(renderer) for p in ax.patches if isinstance(p, FancyBboxPatch)]
+    paths = [_path_points(a.get_path(), a.get_transform()) for a in arrows]
+
+    def in_a_box(t):
+        c = t.get_window_extent(renderer)
+        x, y = 0.5 * (c.x0 + c.x1), 0.5 * (c.y0 + c.y1)
+        return any(b.x0 <= x <= b.x1 and b.y0 <= y <= b.y1 for b in boxes)
+
+    labels = [t for t in ax.texts if not in_a_box(t)]
+    nearest = {}
+    for t in labels:
+        bb = t.get_window_extent(renderer)
+        d = [
+            float(
+                np.min(
+                    np.hypot(
+                        np.maximum(0.0, np.maximum(bb.x0 - p[:, 0], p[:, 0] - bb.x1)),
+                        np.maximum(0.0, np.maximum(bb.y0 - p[:, 1], p[:, 1] - bb.y1)),
+                    )
+                )
+            )
+            for p in paths
+        ]
+        i = int(np.argmin(d))
+        if d[i] <= tol:
+            nearest.setdefault(i, []).append(t.get_text())
+    unlabelled = [i for i in range(len(arrows)) if len(nearest.get(i, [])) != 1]
+    return arrows, labels, unlabelled
+
+
+def test_fig1_labels_every_arrow_of_the_block_diagram():
+    fig = figures.fig1()
+    fig.canvas.draw()
+    ax = fig.axes[0]
+    arrows, labels, unlabelled = _arrow_labels(ax)
+    assert len(arrows) == 9  # two inputs, seven signals between the six blocks
+    assert len(labels) == len(arrows)  # one label per arrow, none left over
+    assert unlabelled == []
+    assert {t.get_text() for t in labels} >= {"$\\Omega$", "V", "$\\tau$", "$f_d$"}
+    # the check sees an arrow that lost its label
+    next(t for t in ax.texts if t.get_text() == "$\\Omega$").remove()
+    fig.canvas.draw()
+    assert len(_arrow_labels(ax)[2]) == 1
+    plt.close(fig)
+
+
+@pytest.fixture(scope="module")
+def charts():
+    from fti_analysis.stability import stability_chart
+
+    beta, kappa = np.geomspace(0.02, 4.0, 200), np.geomspace(1e-3, 4.0, 200)
+    return {mdl: stability_chart(beta, kappa, mdl) for mdl in ("sampled", "digital")}
+
+
+def _label_distances(ax, ch) -> list[tuple[float, float, float]]:
+    """Each contour label on ``ax``: (level, pixels from the label's position to its
+    level's contour line recomputed from the chart by contourpy, pixels from the label's
+    position to the nearest pixel of that level's line as drawn, after the cut that
+    ``inline`` makes for the label, less half the label's diagonal)."""
+    import contourpy
+    from matplotlib.contour import ContourSet
+
+    ratio = ch.eta_star / ch.taylor[None, :]
+    gen = contourpy.contour_generator(ch.beta, ch.kappa, ratio)
+    (cs,) = [c for c in ax.collections if isinstance(c, ContourSet)]
+    renderer = ax.figure.canvas.get_renderer()
+    out = []
+    for t in ax.texts:
+        try:
+            level = float(t.get_text().split("×")[0])
+        except ValueError:
+            continue
+        pos = t.get_transform().transform(t.get_position())
+        lines = [_densify(ax.transData.transform(seg)) for seg in gen.lines(level) if len(seg) > 1]
+        on_line = min(float(np.min(np.hypot(*(ln - pos).T))) for ln in lines)
+        k = int(np.argmin(np.abs(np.asarray(cs.levels) - level)))
+        drawn = _path_points(cs.get_paths()[k], cs.get_transform())
+        bb = t.get_window_extent(renderer)
+        gap = float(np.min(np.hypot(*(drawn - pos).T))) - 0.5 * float(np.hypot(bb.width, bb.height))
+        out.append((level, on_line, gap))
+    return out
+
+
+def test_stability_chart_contour_labels_lie_on_their_lines(charts):
+    fig = figures.stability_chart_figure(charts)
+    fig.canvas.draw()
+    for ax, ch in zip(fig.axes[:2], charts.values(), strict=True):
+        dist = _label_distances(ax, ch)
+        ratio = ch.eta_star / ch.taylor[None, :]
+        present = [v for v in (0.9, 1.1, 2.0) if ratio.min() < v < ratio.max()]
+        assert sorted(v for v, _, _ in dist) == present  # one label per drawn level
+        assert max(d for _, d, _ in dist) <= 3.0  # pixels from the level's line
+        # the drawn line resumes right after the label: within 10 pixels of its half
+        # diagonal (clabel leaves 5 pixels each side; the layout rescales the axes after)
+        assert max(g for _, _, g in dist) <= 10.0
+    plt.close(fig)
+    # the check sees labels placed before the axes turned logarithmic: the cut made for
+    # them, measured on linear axes, removes decades of the line around them
+    ch = charts["sampled"]
+    fig, ax = plt.subplots()
+    cs = ax.contour(ch.beta, ch.kappa, ch.eta_star / ch.taylor[None, :], levels=[1.1, 2.0])
+    ax.clabel(cs, fmt={1.1: "1.1×Taylor", 2.0: "2×Taylor"})
+    ax.set(xscale="log", yscale="log")
+    fig.canvas.draw()
+    assert max(g for _, _, g in _label_distances(ax, ch)) > 20.0
+    plt.close(fig)
+
+
+def test_stability_chart_legend_names_the_markers_off_the_data(charts):
+    from fti_analysis.paper.parameters import DESIGN_POINTS, EXPERIMENT_POINTS
+
+    fig = figures.stability_chart_figure(charts)
+    fig.canvas.draw()
+    (legend,) = fig.legends
+    assert [t.get_text() for t in legend.get_texts()] == [
+        "Sec. VII simulations",
+        "Sec. VIII experiments (assumed $k_e$)",
+    ]
+    assert [h.get_marker() for h in legend.legend_handles] == ["o", "^"]
+    box = legend.get_window_extent()
+    panels = fig.axes[:2]
+    assert all(not box.overlaps(ax.get_window_extent()) for ax in panels)
+    assert _covered(box, panels) == 0
+    # the markers are the design points' (beta, kappa) at each of their stiffnesses
+    for ax in panels:
+        sims, exps = ax.get_lines()
+        want = [
+            (p.b * p.lam / p.m, k * p.lam**2 / p.m) for p in DESIGN_POINTS.values() for k in p.ke
+        ]
+        assert np.allclose(np.column_stack([sims.get_xdata(), sims.get_ydata()]), want)
+        n_exp = sum(len(p.ke) for p in EXPERIMENT_POINTS.values())
+        assert len(exps.get_xdata()) == n_exp and exps.get_marker() == "^"
+    plt.close(fig)
+
+
+def _distinct_styles(a, b) -> bool:
+    """Two series read apart: colours 0.3 apart in RGB and different markers."""
+    from matplotlib.colors import to_rgb
+
+    gap = float(np.linalg.norm(np.subtract(to_rgb(a.get_color()), to_rgb(b.get_color()))))
+    return gap > 0.3 and a.get_marker() != b.get_marker()
+
+
+def test_loop_poles_figure_tells_the_rates_apart_and_hides_no_pole():
+    from fti_analysis import closed_loop as cl
+    from fti_analysis.stability import closed_loop_poles
+
+    lin = cl.linearize(cl.operating_point("fig8"))
+    z1 = closed_loop_poles(0.3, 1.0, 440.0, 40_000.0, 0.005)
+    fig = figures.loop_poles_figure(lin, (0.3, 0.78, 0.9), reference=("1-D sampled", z1))
+    fig.canvas.draw()
+    ax = fig.axes[0]
+    series = {ln.get_label(): ln for ln in ax.get_lines()}
+    for eta in (0.3, 0.78, 0.9):  # each series is the loop's poles at its rate
+        ln = series[f"$\\eta$ = {eta:g}"]
+        assert np.allclose(ln.get_xdata() + 1j * ln.get_ydata(), lin.poles(eta))
+    a, b = series["$\\eta$ = 0.78"], series["$\\eta$ = 0.9"]
+    assert _distinct_styles(a, b)
+    # no pole marker and no pixel of the unit circle is under the legend
+    assert _covered(ax.get_legend().get_window_extent(), [ax]) == 0
+    # the check sees the old styles (orange and red crosses) as alike
+    old_a, old_b = (
+        plt.Line2D([], [], color="C1", marker="x"),
+        plt.Line2D([], [], color="C3", marker="x"),
+    )
+    assert not _distinct_styles(old_a, old_b)
+    # and a legend in the middle of the plot, as it was, over the poles near z = 0
+    ax.legend(fontsize=7)
+    fig.canvas.draw()
+    assert _covered(ax.get_legend().get_window_extent(), [ax], along=False) > 0
+    plt.close(fig)
