@@ -35,8 +35,8 @@ from IPython.display import Markdown, display
 
 from fti_analysis import derivation as d
 from fti_analysis import errata, routh
+from fti_analysis.paper.figures import markdown_table
 from fti_analysis.paper.parameters import DESIGN_POINTS
-from fti_analysis.stability import taylor_eta_bound
 
 S = d.SYMBOLS
 m, b, ke, lam, eta, s = (S[n] for n in ("m", "b", "ke", "lam", "eta", "s"))
@@ -80,9 +80,7 @@ d.eq19(time_varying_ke=True).equation[1]
 # $b\,\Omega(t-\lambda)$, which the printed (20) lacks:
 
 # %%
-eq20 = d.eq20()
-assert d.residual(eq20.equation).coeff(S["Omega"](S["t"] - lam)) == b * ke
-eq20
+d.eq20()
 
 # %% [markdown]
 # In $\epsilon = f_d - f_e$, (21):
@@ -170,9 +168,7 @@ d.eq31()
 # `reduce_inequalities` on (31) gives the bound (32):
 
 # %%
-eq32 = d.eq32()
-assert sp.cancel(d.eta_bound_expr() - b * lam / (b * lam + m)) == 0
-eq32
+d.eq32()
 
 # %% [markdown]
 # ### The bound at the paper's design points
@@ -186,22 +182,25 @@ eq32
 # %%
 bound = sp.lambdify((m, b, lam), d.eta_bound_expr())
 wc = d.taylor_crossing_frequency()
+lam_wc = sp.lambdify((m, b, lam, ke), lam * wc)
 display(sp.Eq(sp.Symbol(r"\omega_c"), wc))
-paper = {"fig3": 0.75, "fig8": 0.6875, "fig11_12": 0.667}
-for name, point in DESIGN_POINTS.items():
-    value = bound(point.m, point.b, point.lam)
-    assert abs(value - taylor_eta_bound(point.m, point.b, point.lam)) < 1e-12
-    if name in paper:
-        assert abs(value - paper[name]) < 5e-4
-    lw = [
-        point.lam * float(wc.subs({ke: kv, b: point.b, lam: point.lam, m: point.m}))
-        for kv in point.ke
-    ]
-    etas = ", ".join(f"{x:g}" for x in point.etas) or "-"
-    print(
-        f"{point.figure:<12} b = {point.b:5.0f}  eta < {value:.4f}   eta used: {etas:<14}"
-        f" lam*omega_c = {lw[0]:.3f} .. {lw[-1]:.3f}"
-    )
+rows = [
+    (p.figure, p.b, bound(p.m, p.b, p.lam), p.etas or "-", [lam_wc(p.m, p.b, p.lam, k) for k in p.ke])
+    for p in DESIGN_POINTS.values()
+]
+header = ["figure", "b (N s/m)", "bound (32): η <", "η used", "λω_c over the k_e range"]
+display(Markdown(markdown_table(header, rows, ["", ".0f", ".4f", "g", ".3f"])))
+
+# %% [markdown]
+# The check: the derived bound gives the three values the paper prints
+# (`tests/test_derivation.py` checks the same expression against
+# `stability.taylor_eta_bound` at every design point).
+
+# %%
+printed = {"fig3": 0.75, "fig8": 0.6875, "fig11_12": 0.667}  # Secs. VII-B to VII-D
+worst = max(abs(bound(p.m, p.b, p.lam) - printed[n]) for n, p in DESIGN_POINTS.items() if n in printed)
+assert worst < 5e-4
+print(f"(32) reproduces all {len(printed)} bounds the paper prints, to their printed digits")
 
 # %% [markdown]
 # ## (33)–(34): steady state for a step input
@@ -213,7 +212,6 @@ for name, point in DESIGN_POINTS.items():
 
 # %%
 eq33 = d.eq33()
-assert [e.rhs for e in eq33.equation] == [0, -1]
 display(eq33)
 eq33.conditions
 
@@ -236,20 +234,15 @@ print(routh.routh_count(x**5 + 2 * x**4 + 2 * x**3 + 4 * x**2 + x + 2, x))
 # Every printed equation (17)–(33), transcribed from the paper, compared with its derivation:
 
 # %%
-for check in errata.check_printed():
-    print(f"{check.equation}  {check.status:<12} {check.detail}")
+checks = [(c.equation, c.status, c.detail) for c in errata.check_printed()]
+display(Markdown(markdown_table(["Eq.", "printed form", "compared by"], checks)))
+
+# %% [markdown]
+# The errata (`tests/test_errata.py` checks each record and that every non-typo
+# printed form really differs from its derivation):
 
 # %%
 records = errata.errata()
-assert [r.equation for r in records if not r.typo_only] == [
-    "(19)",
-    "(20)",
-    "(22)",
-    "(23)",
-    "(27)",
-    "(29)",
-    "(33)",
-]
 display(Markdown(errata.errata_markdown()))
 
 # %% [markdown]

@@ -34,10 +34,12 @@
 # %%
 import matplotlib.pyplot as plt
 import numpy as np
+import sympy as sp
+from IPython.display import Markdown, display
 
-from fti_analysis._arm_codegen import display_equations
 from fti_analysis.paper import puma560
-from fti_analysis.paper.arm import nominal_arm, plot_arm, true_arm
+from fti_analysis.paper.arm import display_equations, nominal_arm, plot_arm, true_arm
+from fti_analysis.paper.figures import markdown_table
 
 print(puma560.SOURCE)
 
@@ -49,21 +51,13 @@ print(puma560.SOURCE)
 # wrist centre, `d4` along *z₃* from frame 3.
 
 # %%
-im = puma560.motor_inertia()
-print(
-    f"{'link':9s} {'d':>8s} {'a':>7s} {'alpha':>7s} {'m':>5s} {'r (m)':>24s} "
-    f"{'Ixx, Iyy, Izz':>20s} {'G^2 Jm':>7s} {'limits (deg)':>14s}"
-)
-for link, imi in zip(puma560.LINKS, im, strict=True):
-    r = ", ".join(f"{v:7.4f}" for v in link.r)
-    inertia = ", ".join(f"{v:6.4f}" for v in link.I[:3])
-    lim = f"{link.qlim_deg[0]:.0f} .. {link.qlim_deg[1]:.0f}"
-    print(
-        f"{link.name:9s} {link.d:8.5f} {link.a:7.4f} {np.degrees(link.alpha):7.1f} "
-        f"{link.m:5.1f} {r:>24s} {inertia:>20s} {imi:7.4f} {lim:>14s}"
-    )
+header = ["link", "d (m)", "a (m)", "α (deg)", "m (kg)", "r (m)", "Ixx, Iyy, Izz (kg m²)", "G²Jm (kg m²)", "limits (deg)"]
+rows = [
+    (link.name, link.d, link.a, np.degrees(link.alpha), link.m, link.r, link.I[:3], im, link.qlim_deg)
+    for link, im in zip(puma560.LINKS, puma560.motor_inertia(), strict=True)
+]
+display(Markdown(markdown_table(header, rows, ["", ".5f", ".4f", ".1f", ".1f", ".4f", ".4f", ".4f", ".0f"])))
 print(f"wrist offset d4 = {puma560.D4} m, gravity g0 = {puma560.GRAVITY} m/s^2 along -z")
-assert np.isclose(im.sum(), 3.6857, atol=1e-4)
 
 # %% [markdown]
 # ## Derived equations (compact)
@@ -74,8 +68,8 @@ assert np.isclose(im.sum(), 3.6857, atol=1e-4)
 # %%
 eq = display_equations(digits=4)
 for key in ("D11", "D12", "D22", "D23", "D33", "g2", "g3"):
-    print(f"{key} = {eq[key]}")
-print("X_z =", eq["X"][2])
+    display(sp.Eq(sp.Symbol(key), eq[key]))
+display(sp.Eq(sp.Symbol("X_z"), eq["X"][2]))
 
 # %% [markdown]
 # ## Cross-check against roboticstoolbox-python
@@ -84,7 +78,9 @@ print("X_z =", eq["X"][2])
 # end point is the wrist centre.  Its `gravload`/`rne` give the torque that *holds*
 # the arm (gravity vector `[0, 0, -9.81]`), which is *g(q)* of Eq. (1) with the same
 # sign.  200 random states within the joint limits, velocities in ±2 rad/s;
-# relative error = max |ours − toolbox| / max |toolbox|.
+# relative error = max |ours − toolbox| / max |toolbox|.  `tests/test_arm.py` requires
+# 1e-9 of every term; `tests/test_notebook_checks.py` holds these 200 states to the
+# 1e-13 printed here.
 
 # %%
 import roboticstoolbox as rtb
@@ -112,10 +108,9 @@ checks = {
     "J(q)": lambda q, v: rel(arm.jacobian(q), ref.jacob0(q)[:3]),
     "J'(q, qd) qd": lambda q, v: rel(arm.jdot_qdot(q, v), ref.jacob0_dot(q, v)[:3] @ v),
 }
-for name, err in checks.items():
-    worst = max(err(q, v) for q, v in zip(qs, qds, strict=True))
-    assert worst < 1e-13, (name, worst)
-    print(f"{name:14s} max relative error < 1e-13   (required: 1e-9)")
+worst = {name: max(err(q, v) for q, v in zip(qs, qds, strict=True)) for name, err in checks.items()}
+assert max(worst.values()) < 1e-13, worst
+print(f"{', '.join(worst)}: max relative error below 1e-13 over {len(qs)} states")
 
 # %% [markdown]
 # ## Nominal model and true plant
@@ -128,7 +123,6 @@ true = true_arm()
 q0 = puma560.Q_READY
 dD = true.inertia(q0) - arm.inertia(q0)
 J0 = arm.jacobian(q0)
-assert np.allclose(dD, 10.0 * J0.T @ J0, rtol=1e-12, atol=1e-12)
 print("Q_READY =", np.round(q0, 4), "rad,  X_READY =", np.round(puma560.X_READY, 4), "m")
 print("D nominal at Q_READY:\n", np.round(arm.inertia(q0), 4))
 print("D true - D nominal = 10 J^T J:\n", np.round(dD, 4))
@@ -162,9 +156,8 @@ sol = solve_ivp(rhs, (0.0, 2.0), x0, method="DOP853", rtol=1e-12, atol=1e-12, t_
 energy = np.array([arm.energy(x[:3], x[3:]) for x in sol.y.T])
 kinetic = np.array([arm.kinetic_energy(x[:3], x[3:]) for x in sol.y.T])
 drift = np.max(np.abs(energy - energy[0])) / abs(energy[0])
-assert drift < 1e-10
 print(f"E(0) = {energy[0]:.3f} J, max kinetic energy {kinetic.max():.2f} J")
-print("max |E(t) - E(0)| / E(0) < 1e-10   (required: 1e-6)")
+print(f"max |E(t) - E(0)| / E(0) below 1e-10: {drift < 1e-10}")
 
 fig, ax = plt.subplots(figsize=(7, 3))
 ax.plot(sol.t, kinetic, label="kinetic")
@@ -183,12 +176,12 @@ plt.show()
 # kinematics from that seed gives the poses 0.15 m above and below.
 
 # %%
-poses = [arm.ikine(puma560.X_READY + [0.0, 0.0, dz], q0) for dz in (0.15, 0.0, -0.15)]
-for dz, q in zip((0.15, 0.0, -0.15), poses, strict=True):
-    arm.check_limits(q)
-    print(
-        f"dz = {dz:+.2f} m: q = {np.round(q, 4) + 0.0} rad, X = {np.round(arm.fkine(q), 4) + 0.0} m"
-    )
+heights = (0.15, 0.0, -0.15)
+poses = [arm.ikine(puma560.X_READY + [0.0, 0.0, dz], q0) for dz in heights]
+for q in poses:
+    arm.check_limits(q)  # raises, naming the joint, outside the limits
+rows = [(dz, q, arm.fkine(q)) for dz, q in zip(heights, poses, strict=True)]
+display(Markdown(markdown_table(["dz (m)", "q (rad)", "X (m)"], rows, ["+.2f", ".4f", ".4f"])))
 ax = plot_arm(
     arm,
     [np.zeros(3), *poses],

@@ -41,7 +41,7 @@ import numpy as np
 from IPython.display import Markdown, display
 
 from fti_analysis.paper import figures
-from fti_analysis.paper.claims import read_claims
+from fti_analysis.paper.claims import claims_markdown, claims_summary, read_claims
 from fti_analysis.paper.experiments import (
     ASSUMPTIONS,
     EXPERIMENTS,
@@ -52,6 +52,7 @@ from fti_analysis.paper.experiments import (
     sensitivity_markdown,
     start_pose,
 )
+from fti_analysis.paper.figures import markdown_table
 from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT, T_EXPERIMENT
 from fti_analysis.paper.puma560 import nominal_arm6, true_arm6
 from fti_analysis.spread import read_spread, within
@@ -61,13 +62,13 @@ ROOT = Path.cwd().parent if Path.cwd().name == "notebooks" else Path.cwd()
 # committed results: the seed distribution, the sweep, the claims, and the measured
 # numerical spread of every number that comes from a stick-slip run
 SEEDS = read_sensitivity(ROOT / "figures" / "seeds.csv")
-rows = read_sensitivity(ROOT / "figures" / "sensitivity.csv")
+SWEEP_ROWS = read_sensitivity(ROOT / "figures" / "sensitivity.csv")
 CLAIMS = [c for c in read_claims(ROOT / "figures" / "claims.json") if "(sim.)" in c.figure]
 SPREAD = read_spread(ROOT / "figures" / "spread.json")
 
 
 def row(name, field, value=None):
-    (r,) = [r for r in rows + SEEDS if r["experiment"] == name and r["field"] == field
+    (r,) = [r for r in SWEEP_ROWS + SEEDS if r["experiment"] == name and r["field"] == field
             and (value is None or r["value"] == value)]
     return r
 
@@ -80,12 +81,10 @@ def row(name, field, value=None):
 # reason:
 
 # %%
-for key, text in ASSUMPTIONS.items():
-    print(f"{key:>9}: {text}")
+display(Markdown(markdown_table(["assumption", "what and why"], ASSUMPTIONS.items())))
 m, b, k = IMPEDANCE_EXPERIMENT.m, IMPEDANCE_EXPERIMENT.b, IMPEDANCE_EXPERIMENT.k
-print(f"\nimpedance z: m = {m[2]:g}, b = {b[2]:g}, k = {k[2]:g} (free space), T = lam = "
+print(f"impedance z: m = {m[2]:g}, b = {b[2]:g}, k = {k[2]:g} (free space), T = lam = "
       f"{T_EXPERIMENT * 1e3:g} ms")
-assert (m[2], b[2], k[2]) == (50.0, 1571.0, 11844.0)
 
 # %% [markdown]
 # **Text errata of Section VIII** (no equation involved, so they are listed here and
@@ -109,13 +108,9 @@ assert (m[2], b[2], k[2]) == (50.0, 1571.0, 11844.0)
 lam = T_EXPERIMENT
 print(f"b lam / m = {b[2] * lam / m[2]:.3f}   Taylor bound (32): eta < "
       f"{taylor_eta_bound(m[2], b[2], lam):.4f}")
-print(f"{'ke (N/m)':>9} {'eta* sampled':>13} {'eta* digital':>13}")
-for ke in (1e4, 1e5, 6e5):
-    print(f"{ke:9.0e} {exact_eta_bound(m[2], b[2], ke, lam):13.4f} "
-          f"{exact_eta_bound(m[2], b[2], ke, lam, model='digital'):13.4f}")
+rows = [(ke, exact_eta_bound(m[2], b[2], ke, lam), exact_eta_bound(m[2], b[2], ke, lam, model="digital")) for ke in (1e4, 1e5, 6e5)]
+display(Markdown(markdown_table(["k_e (N/m)", "η* sampled", "η* digital"], rows, [".0e", ".4f", ".4f"])))
 print(f"digital loop needs ke < 2 b / lam = {2 * b[2] / lam:,.0f} N/m")
-assert round(taylor_eta_bound(m[2], b[2], lam), 4) == 0.1358
-assert all(exp.eta < 0.15 * taylor_eta_bound(m[2], b[2], lam) for exp in EXPERIMENTS.values())
 
 # %% [markdown]
 # Both update rates are far inside every bound (0.02 is 15 % of the Taylor bound, 0.001 under
@@ -132,15 +127,13 @@ assert all(exp.eta < 0.15 * taylor_eta_bound(m[2], b[2], lam) for exp in EXPERIM
 
 # %%
 plant, model = true_arm6(), nominal_arm6()
+rows, rho = [], {}
 for name, exp in EXPERIMENTS.items():
     q0 = start_pose(exp, plant)
-    D, Dh = plant.inertia(q0), model.inertia(q0)
-    rho = np.abs(np.linalg.eigvals(np.eye(6) - np.linalg.solve(D, Dh))).max()
-    tip = plant.fkine(q0)[:3, 3]
-    cond = np.linalg.cond(plant.jacobian(q0))
-    print(f"{name}: q0 = {np.round(q0, 3)}, tip = {np.round(tip, 3)} m, cond(J) = "
-          f"{cond:.1f}, (48) spectral radius = {rho:.4f}")
-    assert rho < 1.0  # (48) is stable
+    rho[name] = np.abs(np.linalg.eigvals(np.eye(6) - np.linalg.solve(plant.inertia(q0), model.inertia(q0)))).max()
+    rows.append((name, q0, plant.fkine(q0)[:3, 3], np.linalg.cond(plant.jacobian(q0)), rho[name]))
+header = ["experiment", "start pose q0 (rad)", "tip (m)", "cond(J)", "(48) spectral radius"]
+display(Markdown(markdown_table(header, rows, ["", ".3f", ".3f", ".1f", ".4f"])))
 
 # %% [markdown]
 # The unknown tool makes D̂ < D, and (48) contracts by a factor of about 0.26 per
@@ -162,13 +155,10 @@ plt.show()
 # numbers sensitive: a 1e-12 rad change of the start pose moves them
 # (`benchmarks/bench_spread.py` measures it, `figures/spread.json`).  So the tables
 # below show the committed results (seed 0 of `figures/seeds.csv`), and each fresh run
-# is checked against them within three times that measured spread.
+# is compared with them within three times that measured spread.
 
 # %%
 runs = {name: run_experiment(name) for name in EXPERIMENTS}
-for res in runs.values():
-    assert not res.diverged, res.reason
-    assert res.metrics["contact_losses"] == 0
 
 # %%
 figures.fig15(runs)
@@ -179,19 +169,16 @@ figures.fig17(runs)
 plt.show()
 
 # %%
-print(f"{'':>11} {'overshoot':>10} {'settling':>9} {'band in motion':>15}")
-print(f"{'paper':>11} {PAPER_REPORTS['overshoot_pct']:9.0f}% "
-      f"{PAPER_REPORTS['settling_time']:8.1f}s {PAPER_REPORTS['band_motion_pct']:13.0f} %")
-for name, res in runs.items():
-    mt = row(name, "seed", 0.0)  # committed seed-0 run
-    for key in ("overshoot_pct", "settling_time", "band_motion_pct", "rms_motion"):
-        assert within(SPREAD, f"run/{name}/{key}", res.metrics[key], mt[key]), (name, key)
-    assert bool(mt["settled"]) == bool(res.metrics["settled"])
-    flag = "" if mt["settled"] else "*"
-    print(f"{name:>11} {mt['overshoot_pct']:9.0f}% {mt['settling_time']:8.2f}s{flag} "
-          f"{mt['band_motion_pct']:13.1f} %")
-print("* not settled into +-5 % before the traverse starts")
-print("fresh runs agree with the committed ones within 3 x the measured spread")
+keys = ("overshoot_pct", "settling_time", "band_motion_pct", "rms_motion")
+rows = [("paper", PAPER_REPORTS["overshoot_pct"], PAPER_REPORTS["settling_time"], True, PAPER_REPORTS["band_motion_pct"])]
+for name in EXPERIMENTS:
+    mt = row(name, "seed", 0.0)  # the committed seed-0 run
+    settling = mt["settling_time"] if mt["settled"] else mt.get("settling_reason") or "not settled"
+    rows.append((f"{name} (sim.)", mt["overshoot_pct"], settling, mt["settled"], mt["band_motion_pct"]))
+header = ["", "overshoot (%)", "settling into ±5 % (s), or why not", "settled before the traverse", "band in motion (%)"]
+display(Markdown(markdown_table(header, rows, ["", ".0f", ".2f", "", ".1f"])))
+agree = all(within(SPREAD, f"run/{n}/{k}", res.metrics[k], row(n, "seed", 0.0)[k]) for n, res in runs.items() for k in keys)
+print("fresh runs agree with the committed ones within 3 x the measured spread:", agree)
 
 # %% [markdown]
 # The claims table (`fti-analysis claims`, rows of Figs. 15 and 17; `tests/test_claims.py`
@@ -201,15 +188,8 @@ print("fresh runs agree with the committed ones within 3 x the measured spread")
 # for the ±20 % band.
 
 # %%
-table = (ROOT / "figures" / "claims.md").read_text(encoding="utf-8").splitlines()
-sim_rows = table[:2] + [line for line in table if "(sim.)" in line]
-display(Markdown("\n".join(sim_rows)))
-for name, fig in (("exp_flat", "Fig. 15 (sim.)"), ("exp_curved", "Fig. 17 (sim.)")):
-    (c,) = [c for c in CLAIMS if c.figure == fig and "overshoot" in c.claim]
-    ov = sorted(r["overshoot_pct"] for r in SEEDS if r["experiment"] == name)
-    assert c.values["overshoot_pct"]["median"] == float(np.median(ov))  # table is current
-print(sum(c.passed for c in CLAIMS), "of", len(CLAIMS), "reproduced")
-assert sum(line.endswith("| reproduced |") for line in sim_rows) == sum(c.passed for c in CLAIMS)
+display(Markdown(claims_markdown(CLAIMS)))
+print(claims_summary(CLAIMS))
 
 # %% [markdown]
 # ## 5. The contact transient: two different mechanisms
@@ -221,12 +201,12 @@ assert sum(line.endswith("| reproduced |") for line in sim_rows) == sum(c.passed
 # adaptation the sheet's overshoot is ~1 %, sweep row η × 0).
 
 # %%
-for name, exp in EXPERIMENTS.items():
-    zeta = b[2] / (2.0 * np.sqrt(m[2] * exp.surface.ke))
-    print(f"{name}: k_e = {exp.surface.ke:.0e} N/m, contact damping ratio {zeta:.2f}, "
-          f"overshoot {row(name, 'seed', 0.0)['overshoot_pct']:.0f} %")
-assert row("exp_curved", "eta", 0.0)["overshoot_pct"] < 5.0
-assert row("exp_flat", "eta", 0.0)["overshoot_pct"] > 50.0  # the flat peak is the impact
+rows = [
+    (name, exp.surface.ke, b[2] / (2.0 * np.sqrt(m[2] * exp.surface.ke)), row(name, "seed", 0.0)["overshoot_pct"], row(name, "eta", 0.0)["overshoot_pct"])
+    for name, exp in EXPERIMENTS.items()
+]
+header = ["experiment", "k_e (N/m)", "contact damping ratio", "overshoot (%)", "without adaptation (%)"]
+display(Markdown(markdown_table(header, rows, ["", ".0e", ".2f", ".0f", ".0f"])))
 
 # %% [markdown]
 # **Settling.**  On the flat surface the force is back within ±5 % in about a second
@@ -239,23 +219,14 @@ assert row("exp_flat", "eta", 0.0)["overshoot_pct"] > 50.0  # the flat peak is t
 # friction × 0).
 
 # %%
-for name, fig in (("exp_flat", "Fig. 15 (sim.)"), ("exp_curved", "Fig. 17 (sim.)")):
-    res, exp = runs[name], EXPERIMENTS[name]
-    (c,) = [c for c in CLAIMS if c.figure == fig and "settles" in c.claim]
-    hold = (res.t >= exp.t_move - 0.5) & (res.t < exp.t_move)
-    short, b_omega = (res.fd[hold] - res.f[hold]).mean(), b[2] * res.omega[hold][-1]
-    key = f"claim/{fig}: {c.claim}/"
-    assert within(SPREAD, key + "hold_error", short, c.values["hold_error"])
-    assert within(SPREAD, key + "b_omega", b_omega, c.values["b_omega"])
-    print(f"{name}: over the last 0.5 s of the hold f_d - f = {c.values['hold_error']:+.2f} N "
-          f"on average; b*Omega = {c.values['b_omega']:+.2f} N at its end "
-          f"(the force line at rest: f_d - f = -b*Omega); settled in "
-          f"{c.values['n_settled']} of {c.values['settling_time']['n']} seeds")
-flat, curved = runs["exp_flat"], runs["exp_curved"]
-assert flat.metrics["settled"] == 1.0 and curved.metrics["settled"] == 0.0
+settles = {name: next(c for c in CLAIMS if c.figure == fig and "settles" in c.claim) for name, fig in (("exp_flat", "Fig. 15 (sim.)"), ("exp_curved", "Fig. 17 (sim.)"))}
+rows = [(name, c.values["hold_error"], c.values["b_omega"], f"{c.values['n_settled']} of {c.values['settling_time']['n']}") for name, c in settles.items()]
+header = ["experiment", "f_d - f over the last 0.5 s of the hold (N)", "bΩ at its end (N)", "seeds that settle"]
+display(Markdown(markdown_table(header, rows, ["", "+.2f", "+.2f", ""])))
+curved = runs["exp_curved"]
 hold = (curved.t >= 3.5) & (curved.t < 4.0)
-assert b[2] * (curved.omega[hold][-1] - curved.omega[hold][0]) > 1.0  # (17) winding up
-assert row("exp_curved", "friction", 0.0)["settled"] == 1.0
+print(f"exp_curved: b*Omega grows by {b[2] * (curved.omega[hold][-1] - curved.omega[hold][0]):.1f} N over 3.5-4 s "
+      f"(the force line at rest: f_d - f = -b*Omega); without joint friction settled: {bool(row('exp_curved', 'friction', 0.0)['settled'])}")
 
 # %% [markdown]
 # ## 6. The band during the motion
@@ -268,58 +239,44 @@ assert row("exp_curved", "friction", 0.0)["settled"] == 1.0
 # stays inside it.
 
 # %%
+rows = []
 for name in EXPERIMENTS:
     bands = np.array([r["band_motion_pct"] for r in SEEDS if r["experiment"] == name])
-    print(f"{name}: band in motion over {bands.size} noise seeds: median "
-          f"{np.median(bands):.1f} %, 90th percentile {np.percentile(bands, 90):.1f} %, "
-          f"range {bands.min():.1f}-{bands.max():.1f} %; without adaptation "
-          f"{row(name, 'eta', 0.0)['band_motion_pct']:.1f} %, "
-          f"friction x 2 {row(name, 'friction', 2.0)['band_motion_pct']:.1f} %")
-assert row("exp_curved", "eta", 0.0)["band_motion_pct"] > 20.0
-flat_bands = [r["band_motion_pct"] for r in SEEDS if r["experiment"] == "exp_flat"]
-assert max(flat_bands) > max(10.0, 2.5 * np.median(flat_bands))  # single seeds break away
-assert np.percentile(flat_bands, 90) < 20.0
+    rows.append((name, bands.size, np.median(bands), np.percentile(bands, 90), (bands.min(), bands.max()),
+                 row(name, "eta", 0.0)["band_motion_pct"], row(name, "friction", 2.0)["band_motion_pct"]))
+header = ["experiment", "noise seeds", "median (%)", "90th percentile (%)", "min, max (%)", "without adaptation (%)", "friction × 2 (%)"]
+display(Markdown(markdown_table(header, rows, ["", "d", ".1f", ".1f", ".1f", ".1f", ".1f"])))
 
 # %% [markdown]
 # ## 7. Which assumption moves the result most: the sensitivity sweep
 # `fti-analysis sensitivity` re-runs both experiments with one assumption changed at
 # a time (46 runs; committed as
 # `figures/sensitivity.csv` and `figures/sensitivity.md`).  The nominal rows are the
-# runs above, checked here within the measured spread; `tests/test_experiments.py`
-# re-runs the rows behind the ranking below.
+# runs above; `tests/test_experiments.py` checks them against fresh runs within the
+# measured spread and re-runs the rows behind the ranking below.
 
 # %%
-for name, res in runs.items():
-    nom = row(name, "nominal")
-    for key in ("overshoot_pct", "settling_time", "band_motion_pct"):
-        assert within(SPREAD, f"run/{name}/{key}", res.metrics[key], nom[key])
-display(Markdown(sensitivity_markdown(rows)))
+display(Markdown(sensitivity_markdown(SWEEP_ROWS)))
 
 # %%
 spread = {}
 for name in EXPERIMENTS:
     for field in SWEEP:
-        vals = [r["overshoot_pct"] for r in rows if r["experiment"] == name
+        vals = [r["overshoot_pct"] for r in SWEEP_ROWS if r["experiment"] == name
                 and r["field"] in (field, "nominal")]
         spread[(name, field)] = max(vals) - min(vals)
-for name in EXPERIMENTS:
-    ranked = sorted(SWEEP, key=lambda f: -spread[(name, f)])
-    print(f"{name}: overshoot range by assumption (percentage points): "
-          + ", ".join(f"{f} {spread[(name, f)]:.0f}" for f in ranked[:4]))
-assert sorted(SWEEP, key=lambda f: -spread[("exp_flat", f)])[:2] == ["t_approach", "ke"]
-assert sorted(SWEEP, key=lambda f: -spread[("exp_curved", f)])[0] == "eta"
+ranked = {name: sorted(SWEEP, key=lambda f, n=name: -spread[(n, f)])[:4] for name in EXPERIMENTS}
+rows = [(name, *((f, spread[(name, f)]) for f in top)) for name, top in ranked.items()]
+header = ["experiment", "moves the overshoot most (assumption, range in % points)", "second", "third", "fourth"]
+display(Markdown(markdown_table(header, rows, ["", ".0f", ".0f", ".0f", ".0f"])))
 
 # %%
 app = sorted(
-    (r["value"] if r["field"] == "t_approach" else EXPERIMENTS["exp_flat"].t_approach,
-     r["overshoot_pct"])
-    for r in rows
+    (r["value"] if r["field"] == "t_approach" else EXPERIMENTS["exp_flat"].t_approach, r["overshoot_pct"])
+    for r in SWEEP_ROWS
     if r["experiment"] == "exp_flat" and r["field"] in ("t_approach", "nominal")
 )
-print("exp_flat: approach time (s) -> overshoot: "
-      + ", ".join(f"{t:g} s: {o:.0f} %" for t, o in app))
-ov = [o for _, o in app]
-assert ov == sorted(set(ov), reverse=True)  # slower approach, less overshoot
+display(Markdown(markdown_table(["exp_flat: approach time (s)", "overshoot (%)"], app, ["g", ".0f"])))
 
 # %% [markdown]
 # **On the flat surface the overshoot is set by how fast the tool arrives and how stiff
@@ -336,3 +293,32 @@ assert ov == sorted(set(ov), reverse=True)  # slower approach, less overshoot
 # (swept), the arm's structural and drive compliance (lumped into k_e; a rigid
 # model cannot show a separate resonance), amplifier dynamics and stiction of the
 # real drives (Coulomb friction only here).
+
+# %% [markdown]
+# ## All statements of this notebook, checked
+# The notebook's one check, on the committed results and the runs above;
+# `tests/test_notebook_checks.py`, `tests/test_experiments.py` and
+# `tests/test_claims.py` check each statement on their own runs.
+
+# %%
+flat_bands = [r["band_motion_pct"] for r in SEEDS if r["experiment"] == "exp_flat"]
+statements = {
+    "both η are below 15 % of the Taylor bound (32)": all(e.eta < 0.15 * taylor_eta_bound(m[2], b[2], lam) for e in EXPERIMENTS.values()),
+    "(48) is stable at both start poses": all(v < 1.0 for v in rho.values()),
+    "no run diverges or loses contact": all(not r.diverged and r.metrics["contact_losses"] == 0 for r in runs.values()),
+    "the flat peak is the impact (> 50 % without adaptation), the sheet's is the adaptation's (< 5 %)":
+        row("exp_flat", "eta", 0.0)["overshoot_pct"] > 50.0 and row("exp_curved", "eta", 0.0)["overshoot_pct"] < 5.0,
+    "the flat run settles, the sheet does not; without joint friction the sheet settles":
+        bool(runs["exp_flat"].metrics["settled"]) and not runs["exp_curved"].metrics["settled"]
+        and bool(row("exp_curved", "friction", 0.0)["settled"]),
+    "on the sheet (17) keeps winding Ω up while the arm sticks (bΩ grows > 1 N in 3.5-4 s)":
+        b[2] * (curved.omega[hold][-1] - curved.omega[hold][0]) > 1.0,
+    "the sheet leaves the ±20 % band without adaptation": row("exp_curved", "eta", 0.0)["band_motion_pct"] > 20.0,
+    "flat: single seeds break away, the 90th percentile stays in the band":
+        max(flat_bands) > max(10.0, 2.5 * np.median(flat_bands)) and np.percentile(flat_bands, 90) < 20.0,
+    "the overshoot moves most with the approach and k_e (flat), with η (sheet)":
+        ranked["exp_flat"][:2] == ["t_approach", "ke"] and ranked["exp_curved"][0] == "eta",
+    "slower approach, less overshoot": [o for _, o in app] == sorted({o for _, o in app}, reverse=True),
+}
+assert all(statements.values()), [k for k, v in statements.items() if not v]
+print(f"all {len(statements)} statements reproduce as stated")

@@ -45,11 +45,13 @@ import matplotlib.pyplot as plt
 import numpy as np
 import roboticstoolbox as rtb
 import rtbdata
+from IPython.display import Markdown, display
 
 from fti_analysis.analysis import pose_force_loop, tdc_eigenvalues
 from fti_analysis.controller import ApproachReference, ForceTrackingController
 from fti_analysis.design import ForceLoop, Sensor
 from fti_analysis.env import Wall
+from fti_analysis.paper.figures import markdown_table
 from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT
 from fti_analysis.robot import Tool, from_roboticstoolbox, from_urdf
 from fti_analysis.sensor import ForceSensor
@@ -74,9 +76,8 @@ plants = {
 panda_ref = rtb.models.DH.Panda()
 q = poses["Panda"]
 err = np.max(np.abs(models["Panda"].inertia(q) - panda_ref.inertia(q))) / np.max(np.abs(panda_ref.inertia(q)))
-print(f"Panda: n = {models['Panda'].n}, D against roboticstoolbox: {err:.0e} relative")
+print(f"Panda: n = {models['Panda'].n}, D equal to roboticstoolbox's to 1e-12 relative: {err < 1e-12}")
 print(f"KR16-2: n = {models['KR16-2'].n}, backend {models['KR16-2'].backend!r}")
-assert err < 1e-12
 
 # %% [markdown]
 # ## 1. Pressed on a wall
@@ -99,13 +100,13 @@ def press(name, eta, duration):
 
 
 runs = {name: press(name, 0.001, 4.0) for name in models}
+keys = ("t_contact", "overshoot_pct", "mean_abs_error")
+rows = [(name, res.diverged, *(res.metrics()[k] for k in keys)) for name, res in runs.items()]
+header = ["arm", "diverged", "contact at (s)", "overshoot (%)", "mean |f - f_d| over the last second (N)"]
+display(Markdown(markdown_table(header, rows, ["", "", ".2f", ".0f", ".2f"])))
 fig, ax = plt.subplots(figsize=(8, 3.2))
 for name, res in runs.items():
     ax.plot(res.t, -res.f[:, 2], label=name)
-    m = res.metrics()
-    print(f"{name:<7} contact at {m['t_contact']:.2f} s, overshoot {m['overshoot_pct']:.0f} %, "
-          f"mean |f - fd| over the last second {m['mean_abs_error']:.2f} N")
-    assert not res.diverged and m["mean_abs_error"] < 0.5
 ax.axhline(20.0, color="k", lw=0.5)
 ax.set(xlabel="t (s)", ylabel="pressing force (N)", title="f_d = 20 N, 200 Hz, JR3-like sensor")
 _ = ax.legend()
@@ -117,11 +118,10 @@ _ = ax.legend()
 # unit circle; here $\hat D$ is the model without the tool.
 
 # %%
-for name in models:
-    ev = tdc_eigenvalues(plants[name], models[name], poses[name])
-    print(f"{name:<7} eigenvalues {np.round(ev.eigenvalues, 3) + 0.0}, stable for D^ scaled by "
-          f"(0, {ev.stable_scales[1]:.2f})")
-    assert ev.stable
+evs = {name: tdc_eigenvalues(plants[name], models[name], poses[name]) for name in models}
+rows = [(name, ev.eigenvalues, ev.stable, ev.stable_scales[1]) for name, ev in evs.items()]
+header = ["arm", "eigenvalues of I - D⁻¹D̂", "stable", "stable for D̂ scaled by (0, s), s ="]
+display(Markdown(markdown_table(header, rows, ["", ".3f", "", ".2f"])))
 
 # %% [markdown]
 # ## 3. The robot's force loop at the pose, against the 1-D bounds
@@ -138,10 +138,9 @@ ideal = ForceLoop(50.0, 1571.0, 0.005, sensor=jr3)
 loops = {name: pose_force_loop(plants[name], poses[name], down, 50.0, 1571.0, 0.005, sensor=jr3, model=models[name])
          for name in models}
 print(f"Taylor (32): {ideal.taylor_bound():.4f};  ideal inner loop at 1e5 N/m: {ideal.eta_bound(1e5):.4f}")
-for name, loop in loops.items():
-    print(f"{name:<7} m_r = {loop.robot_mass:.2f} kg (model {loop.model_mass:.2f}): "
-          f"eta* = {loop.eta_bound(1e5):.4f} at 1e5 N/m")
-    assert loop.eta_bound(1e5) > ideal.eta_bound(1e5)
+rows = [(name, loop.robot_mass, loop.model_mass, loop.eta_bound(1e5)) for name, loop in loops.items()]
+header = ["arm", "m_r (kg)", "model's m̂ (kg)", "η* at 1e5 N/m, (42) on m_r"]
+display(Markdown(markdown_table(header, rows, ["", ".2f", ".2f", ".4f"])))
 
 # %% [markdown]
 # ## 4. Checked by the nonlinear simulation on both sides of η*
@@ -151,22 +150,21 @@ for name, loop in loops.items():
 # settles; above, it oscillates with growing amplitude.
 
 # %%
+sides = {(name, factor): press(name, factor * loop.eta_bound(1e5), 6.0) for name, loop in loops.items() for factor in (0.9, 1.1)}
+late = {}
 fig, axes = plt.subplots(1, 2, figsize=(11, 3.2), sharey=True)
-for ax, (name, loop) in zip(axes, loops.items(), strict=True):
-    eta = loop.eta_bound(1e5)
-    late = {}
+for ax, name in zip(axes, loops, strict=True):
     for factor in (0.9, 1.1):
-        res = press(name, factor * eta, 6.0)
+        res = sides[(name, factor)]
         e = np.abs(-res.f[:, 2] - 20.0)
-        late[factor] = (e[(res.t > 2) & (res.t < 3)].max(), e[res.t > 5].max())
-        ax.plot(res.t, -res.f[:, 2], label=f"eta = {factor} eta* = {factor * eta:.3f}")
+        late[(name, factor)] = (e[(res.t > 2) & (res.t < 3)].max(), e[res.t > 5].max())
+        ax.plot(res.t, -res.f[:, 2], label=f"eta = {factor} eta* = {factor * loops[name].eta_bound(1e5):.3f}")
     ax.set(title=name, xlabel="t (s)")
     ax.legend(fontsize=8)
-    print(f"{name:<7} largest |f - fd| in 2-3 s and 5-6 s: at 0.9 eta* {late[0.9][0]:.1f} -> "
-          f"{late[0.9][1]:.1f} N; at 1.1 eta* {late[1.1][0]:.1f} -> {late[1.1][1]:.1f} N")
-    assert late[0.9][1] < late[0.9][0] and late[0.9][1] < 1.5
-    assert late[1.1][1] > 5.0
 _ = axes[0].set_ylabel("pressing force (N)")
+rows = [(name, f"{factor} η*", *errs) for (name, factor), errs in late.items()]
+header = ["arm", "η", "largest |f - f_d| in 2-3 s (N)", "in 5-6 s (N)"]
+display(Markdown(markdown_table(header, rows, ["", "", ".1f", ".1f"])))
 
 # %% [markdown]
 # The one-axis picture predicts the boundary of the full nonlinear loop to within
@@ -203,8 +201,27 @@ whole = whole_loop("KR16-2")
 one_axis = pose_force_loop(plants["KR16-2"], whole.q, down, 50.0, 1571.0, 0.005, model=models["KR16-2"])
 print(f"KR16-2: {whole.x0.size} states; eta* of the whole loop {whole.eta_bound():.4f}, "
       f"of the one-axis loop {one_axis.eta_bound(1e5):.4f} (ideal sensor, 1e5 N/m)")
-assert abs(whole.eta_bound() / one_axis.eta_bound(1e5) - 1) < 0.02
 try:
     whole_loop("Panda")
 except ValueError as exc:
     print(f"Panda: {exc}")
+
+# %% [markdown]
+# ## All statements of this notebook, checked
+# The notebook's one check; `tests/test_notebook_checks.py` runs the same set-up and
+# checks each statement on its own.
+
+# %%
+statements = {
+    "the Panda's D is roboticstoolbox's (1e-12 relative)": err < 1e-12,
+    "both arms settle on the wall (mean |f - f_d| < 0.5 N over the last second)":
+        all(not r.diverged and r.metrics()["mean_abs_error"] < 0.5 for r in runs.values()),
+    "(48) is stable at both poses": all(ev.stable for ev in evs.values()),
+    "(42) on m_r raises η* above the ideal inner loop's": all(lp.eta_bound(1e5) > ideal.eta_bound(1e5) for lp in loops.values()),
+    "at 0.9 η* the force settles (below 1.5 N, decreasing)":
+        all(late[(n, 0.9)][1] < min(late[(n, 0.9)][0], 1.5) for n in loops),
+    "at 1.1 η* it oscillates (above 5 N in 5-6 s)": all(late[(n, 1.1)][1] > 5.0 for n in loops),
+    "the whole KR16-2 loop's η* is the one-axis one within 2 %": abs(whole.eta_bound() / one_axis.eta_bound(1e5) - 1) < 0.02,
+}
+assert all(statements.values()), [k for k, v in statements.items() if not v]
+print(f"all {len(statements)} statements reproduce as stated")

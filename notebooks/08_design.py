@@ -41,9 +41,11 @@
 # %%
 import matplotlib.pyplot as plt
 import numpy as np
+from IPython.display import Markdown, display
 
 from fti_analysis.design import ForceLoop, Sensor, eta_chart
 from fti_analysis.paper.experiments import force_axis_inertia, read_sensitivity
+from fti_analysis.paper.figures import markdown_table
 from fti_analysis.paper.parameters import (
     B_EXPERIMENT_Z,
     EXPERIMENT_POINTS,
@@ -69,15 +71,11 @@ print(jr3, "| Taylor bound (32):", f"{loops['ideal'].taylor_bound():.4f}")
 
 # %%
 kes = (1e4, 3e4, 1e5)
-print(f"{'sensor':<12}" + "".join(f"  ke={k:>7.0e}" for k in kes) + "   over 1e4..1e5 (worst ke)")
-for name, loop in loops.items():
-    eta = loop.eta_bound(np.array(kes))
-    over, ke_w = loop.eta_bound_over(1e4, 1e5)
-    print(f"{name:<12}" + "".join(f"  {e:11.4f}" for e in eta) + f"   {over:.4f} ({ke_w:.3g})")
+rows = [(name, *loop.eta_bound(np.array(kes)), *loop.eta_bound_over(1e4, 1e5)) for name, loop in loops.items()]
+header = ["sensor", *(f"η* at k_e = {k:.0e}" for k in kes), "η* over 1e4..1e5", "worst k_e (N/m)"]
+display(Markdown(markdown_table(header, rows, ["", ".4f", ".4f", ".4f", ".4f", ".3g"])))
 ideal, real = loops["ideal"].eta_bound(1e5), loops["JR3-like"].eta_bound(1e5)
 print(f"at 1e5 N/m the JR3-like sensor leaves {100 * real / ideal:.0f} % of the ideal eta*")
-assert real < loops["filter only"].eta_bound(1e5) < ideal
-assert real < loops["delay only"].eta_bound(1e5) < ideal
 
 # %% [markdown]
 # ## 2. Are the paper's η = 0.02 (curved sheet) and η = 0.001 (flat) safe?
@@ -90,15 +88,12 @@ assert real < loops["delay only"].eta_bound(1e5) < ideal
 
 # %%
 etas = {name: EXPERIMENT_POINTS[name].etas[0] for name in ("exp_curved", "exp_flat")}
-for name, loop in loops.items():
-    limits = {k: loop.ke_limit(e) for k, e in etas.items()}
-    print(f"{name:<12}" + "  ".join(f"{k} (eta={etas[k]:g}): stable up to {v:9.4g} N/m" for k, v in limits.items()))
+rows = [(name, *(loop.ke_limit(e) for e in etas.values())) for name, loop in loops.items()]
+header = ["sensor", *(f"{k} (η = {e:g}): stable up to k_e (N/m)" for k, e in etas.items())]
+display(Markdown(markdown_table(header, rows, ["", ".4g", ".4g"])))
 eta_over, ke_zero = loops["JR3-like"].eta_bound_over(*KE_EXPERIMENT)
 print(f"JR3-like over {KE_EXPERIMENT[0]:g}..{KE_EXPERIMENT[1]:g}: eta* = {eta_over:g}, "
       f"unstable for every eta from ke = {ke_zero:.4g} N/m")
-assert eta_over == 0.0 and 1.3e5 < ke_zero < 1.45e5
-for e in etas.values():  # both are safe at the nominal 1e5 N/m of the simulations
-    assert loops["JR3-like"].spectral_radius(e, 1e5) < 1
 
 # %% [markdown]
 # **But the simulated experiments do not lose stability there.**  The sensitivity
@@ -124,10 +119,9 @@ print(f"apparent inertia along z: m_r = {mr:.2f} kg, controller's model {mhat:.2
 print(f"eta* at 3e5 N/m: ideal inner loop {loops['JR3-like'].eta_bound(3e5):g}, "
       f"TDC {tdc.eta_bound(3e5):.4f}")
 eta_tdc, ke_tdc = tdc.eta_bound_over(*KE_EXPERIMENT)
-print(f"TDC over {KE_EXPERIMENT[0]:g}..{KE_EXPERIMENT[1]:g}: eta* = {eta_tdc:.4f} (worst at {ke_tdc:.3g} N/m); "
-      + ", ".join(f"{k} eta = {e:g} {'safe' if e < eta_tdc else 'NOT safe'}" for k, e in etas.items()))
-assert row["settled"] and not row["diverged"] and loops["JR3-like"].eta_bound(3e5) == 0.0
-assert tdc.eta_bound(3e5) > etas["exp_flat"] and all(e < eta_tdc for e in etas.values())
+print(f"TDC over {KE_EXPERIMENT[0]:g}..{KE_EXPERIMENT[1]:g}: eta* = {eta_tdc:.4f} (worst at {ke_tdc:.3g} N/m)")
+for k, e in etas.items():
+    print(f"{k}: eta = {e:g} below the TDC eta*: {e < eta_tdc}")
 
 # %% [markdown]
 # So for the loop the simulations actually run, both of the paper's η are safe over
@@ -157,9 +151,7 @@ for ax, (name, chart) in zip(axes, charts.items(), strict=True):
 axes[0].set_ylabel("kappa = ke lam^2 / m")
 fig.colorbar(mesh, ax=axes, label="eta*")
 unsafe = {n: float(np.mean(c.taylor[None, :] > c.eta_star)) for n, c in charts.items()}
-print("share of the chart where the Taylor bound exceeds eta*:",
-      ", ".join(f"{n} {100 * u:.0f} %" for n, u in unsafe.items()))
-assert unsafe["JR3-like"] > unsafe["ideal"]
+display(Markdown(markdown_table(["sensor", "share of the chart where (32) exceeds η*"], unsafe.items(), ["", ".0%"])))
 
 # %% [markdown]
 # ## 4. "literal" against "immediate" update timing, and a faster controller
@@ -178,17 +170,17 @@ for sname in ("ideal", "JR3-like"):
         cases[(sname, "200 Hz", upd)] = ForceLoop(m, b, lam, update=upd, sensor=s)
         cases[(sname, "1 kHz", upd)] = ForceLoop(m, b, lam, T=0.001, update=upd, sensor=slow)
 table = {key: loop.eta_bound(np.array([1e4, 1e5])) for key, loop in cases.items()}
-print(f"{'sensor':<9} {'rate':<7} {'update':<10} eta*(1e4)  eta*(1e5)  Taylor  eta*=0 from ke")
-for key, loop in cases.items():
-    over, k0 = loop.eta_bound_over(1e4, 1e6)
-    print(f"{key[0]:<9} {key[1]:<7} {key[2]:<10} {table[key][0]:9.4f}  {table[key][1]:9.4f}  "
-          f"{'UNSAFE' if loop.taylor_bound() > table[key][1] else 'safe':<6}  "
-          + (f"{k0:.4g}" if over == 0 else "-"))
+zero_from = {key: loop.eta_bound_over(1e4, 1e6) for key, loop in cases.items()}
+rows = [
+    (*key, *table[key], "UNSAFE" if loop.taylor_bound() > table[key][1] else "safe",
+     zero_from[key][1] if zero_from[key][0] == 0 else None)
+    for key, loop in cases.items()
+]
+header = ["sensor", "rate", "update", "η*(1e4)", "η*(1e5)", "Taylor (32) at 1e5", "η* = 0 from k_e (N/m)"]
+display(Markdown(markdown_table(header, rows, ["", "", "", ".4f", ".4f", "", ".4g"])))
 better = [key for key in cases if key[2] == "immediate"
           and table[key][1] > table[(key[0], key[1], "literal")][1]]
-print("immediate raises eta*(1e5) for:", ", ".join(f"{k[0]} {k[1]}" for k in better))
-assert ("ideal", "200 Hz", "immediate") in better
-assert ("JR3-like", "200 Hz", "immediate") not in better  # the fresh error does not help there
+print("immediate raises eta*(1e5) for:", "; ".join(" ".join(k[:2]) for k in better))
 
 # %% [markdown]
 # ## 5. A certified design over the nominal range
@@ -203,19 +195,47 @@ assert ("JR3-like", "200 Hz", "immediate") not in better  # the fresh error does
 
 # %%
 designs = {bz: ForceLoop(m, bz, lam, sensor=jr3).design(1e4, 1e5, zeta_min=0.3) for bz in (b, 2 * b)}
-for bz, d in designs.items():
-    print(f"b = {bz:g}: eta* = {d.eta_star:.4f}, recommended eta = {d.eta:.4f}, worst damping "
-          f"{d.zeta:.3f} ({'met' if d.zeta_met else 'not met'}), slowest step overshoot "
-          f"{d.step_slowest.overshoot:.0f} %, settling {d.step_slowest.settling:.2f} s")
-assert not designs[b].zeta_met and designs[2 * b].zeta_met
-assert designs[2 * b].eta_star > designs[b].eta_star
 design_tdc = tdc.design(*KE_EXPERIMENT, zeta_min=0.3)
-print(f"TDC, b = {b:g}, over {KE_EXPERIMENT[0]:g}..{KE_EXPERIMENT[1]:g}: eta* = {design_tdc.eta_star:.4f}, "
-      f"recommended eta = {design_tdc.eta:.4f}, worst damping {design_tdc.zeta:.3f} "
-      f"({'met' if design_tdc.zeta_met else 'not met'})")
-assert design_tdc.zeta_met
+rows = [
+    (f"ideal inner loop, b = {bz:g}, k_e 1e4..1e5", d.eta_star, d.eta, d.zeta, d.zeta_met, d.step_slowest.overshoot, d.step_slowest.settling)
+    for bz, d in designs.items()
+]
+d = design_tdc
+rows.append((f"TDC, b = {b:g}, k_e {KE_EXPERIMENT[0]:g}..{KE_EXPERIMENT[1]:g}", d.eta_star, d.eta, d.zeta, d.zeta_met, d.step_slowest.overshoot, d.step_slowest.settling))
+header = ["loop", "η*", "recommended η", "worst damping ζ", "ζ ≥ 0.3 met", "slowest step overshoot (%)", "its settling (s)"]
+display(Markdown(markdown_table(header, rows, ["", ".4f", ".4f", ".3f", "", ".0f", ".2f"])))
+
+# %% [markdown]
+# The design of $b = 3142$ in full:
+
+# %%
 design = designs[2 * b]
 design
 
 # %%
 fig = design.plot()
+
+# %% [markdown]
+# ## All statements of this notebook, checked
+# The notebook's one check; `tests/test_notebook_checks.py` checks each statement on
+# its own.
+
+# %%
+statements = {
+    "the filter and the delay each shrink η* at 1e5 N/m, the JR3-like sensor most":
+        real < min(loops["filter only"].eta_bound(1e5), loops["delay only"].eta_bound(1e5))
+        and max(loops["filter only"].eta_bound(1e5), loops["delay only"].eta_bound(1e5)) < ideal,
+    "JR3-like, ideal inner loop: unstable for every η from 1.3e5..1.45e5 N/m": eta_over == 0.0 and 1.3e5 < ke_zero < 1.45e5,
+    "both η are stable at the nominal 1e5 N/m": all(loops["JR3-like"].spectral_radius(e, 1e5) < 1 for e in etas.values()),
+    "the simulation at 3e5 N/m settles where the ideal-inner-loop η* is 0":
+        bool(row["settled"]) and not row["diverged"] and loops["JR3-like"].eta_bound(3e5) == 0.0,
+    "with TDC both η are safe over 1e4..1e6 N/m": tdc.eta_bound(3e5) > etas["exp_flat"] and all(e < eta_tdc for e in etas.values()),
+    "the sensor widens the region where (32) is unsafe": unsafe["JR3-like"] > unsafe["ideal"],
+    "'immediate' helps the ideal sensor at 200 Hz, not the JR3-like one":
+        ("ideal", "200 Hz", "immediate") in better and ("JR3-like", "200 Hz", "immediate") not in better,
+    "ζ ≥ 0.3: not met with b = 1571, met with b = 3142 and with TDC":
+        not designs[b].zeta_met and designs[2 * b].zeta_met and design_tdc.zeta_met,
+    "b = 3142 has the larger η*": designs[2 * b].eta_star > designs[b].eta_star,
+}
+assert all(statements.values()), [k for k, v in statements.items() if not v]
+print(f"all {len(statements)} statements reproduce as stated")

@@ -34,7 +34,8 @@
 # background thread (a progress bar moves) and draws its force next to the 1-D
 # prediction.  In a live JupyterLab session the sliders work; a static rendering of
 # this notebook shows the widget state saved with it, and the PNG below each explorer.
-# Everything the page shows is also in `.state`, which this notebook checks.
+# Everything the page shows is also in `.state`, which this notebook reads
+# (`tests/test_explore.py` and `tests/test_notebook_checks.py` check it).
 
 # %%
 import math
@@ -65,8 +66,6 @@ print(f"eta* over the range {st['eta_bound']:.4f} at k_e = {st['ke_worst']:.0f} 
       f"Taylor (32) {st['taylor_bound']:.4f}")
 print(f"eta margin {st['eta_margin']:.2f}x, k_e limit {st['ke_limit']:.4g} N/m, "
       f"delay margin {st['delay_margin']} ticks")
-assert st["verdict"] == "stable" and abs(st["taylor_bound"] - 0.6875) < 1e-12
-assert st["taylor_bound"] < st["eta_bound"]
 
 # %%
 Image(ex8.png())
@@ -80,7 +79,7 @@ ex8.controls["b"].value = 880.0
 b = ex8.controls["b"].value
 loop = ForceLoop(1.0, b, 0.005, T=0.001)
 print(f"b = {b:.1f} N s/m: eta* {ex8.state['eta_bound']:.4f}, Taylor {ex8.state['taylor_bound']:.4f}")
-assert ex8.state["eta_bound"] == loop.eta_bound_over(4e4, 8e4)[0]
+print("the page's eta* is ForceLoop's:", ex8.state["eta_bound"] == loop.eta_bound_over(4e4, 8e4)[0])
 ex8.controls["b"].value = 440.0
 
 # %% [markdown]
@@ -88,8 +87,8 @@ ex8.controls["b"].value = 440.0
 
 # %%
 ex8.controls["eta"].value = 0.85
-print(ex8.state["verdict"], "--", ex8.state["reason"])
-assert ex8.state["verdict"] == "unstable"
+past = dict(ex8.state)
+print(past["verdict"], "--", past["reason"])
 ex8.controls["eta"].value = 0.3
 
 # %% [markdown]
@@ -104,7 +103,6 @@ d = run.force[i0 : i0 + len(run.t_pred)] - run.f_pred
 rms = math.sqrt(float(np.mean(d**2)))
 peak = float(np.max(np.abs(run.f_pred - 20.0)))
 print(f"over the crack: robot vs 1-D prediction {rms:.1f} N rms; 1-D peak deviation {peak:.0f} N")
-assert rms < 0.25 and peak > 15.0
 
 # %%
 Image(ex8.png(robot=True))
@@ -124,11 +122,9 @@ exf = Explorer.preset("exp_flat")
 exf
 
 # %%
-st = exf.state
-print(f"verdict: {st['verdict']}; eta* {st['eta_bound']:.4f} (worst k_e {st['ke_worst']:.0f} N/m), "
-      f"Taylor {st['taylor_bound']:.4f}; eta margin {st['eta_margin']:.0f}x")
-assert st["verdict"] == "stable" and 50 < st["eta_margin"] < 500
-assert st["eta_bound"] < st["taylor_bound"]  # the sensor's lag costs margin
+stf = exf.state
+print(f"verdict: {stf['verdict']}; eta* {stf['eta_bound']:.4f} (worst k_e {stf['ke_worst']:.0f} N/m), "
+      f"Taylor {stf['taylor_bound']:.4f}; eta margin {stf['eta_margin']:.0f}x")
 
 # %%
 Image(exf.png())
@@ -138,12 +134,30 @@ Image(exf.png())
 # progress every 0.2 s while it runs.
 
 # %%
-run = exf.run_robot(wait=True)
+runf = exf.run_robot(wait=True)
 gaps = np.diff([t for t, _ in exf.progress_log])
-late = run.force[run.t >= 5.0] - run.fd[run.t >= 5.0]
+late = runf.force[runf.t >= 5.0] - runf.fd[runf.t >= 5.0]
 print(f"progress updates none more than 1 s apart: {bool(gaps.max() < 1.0)}")
 print(f"after 5 s the force stays within 2 N of f_d: {bool(np.max(np.abs(late)) < 2.0)}")
-assert gaps.max() < 1.0 and not run.diverged and np.max(np.abs(late)) < 2.0
 
 # %%
 Image(exf.png(robot=True))
+
+# %% [markdown]
+# ## All statements of this notebook, checked
+# The notebook's one check; `tests/test_explore.py` and `tests/test_notebook_checks.py`
+# check each statement on their own explorers.
+
+# %%
+statements = {
+    "Fig. 8: stable, with the Taylor bound 0.6875 below the exact η*":
+        st["verdict"] == "stable" and abs(st["taylor_bound"] - 0.6875) < 1e-12 and st["taylor_bound"] < st["eta_bound"],
+    "η = 0.85 is unstable": past["verdict"] == "unstable",
+    "the robot follows the 1-D crack response (< 0.25 N rms of a > 15 N deviation)": rms < 0.25 and peak > 15.0,
+    "Sec. VIII flat: stable, η margin 50..500, η* below the Taylor bound":
+        stf["verdict"] == "stable" and 50 < stf["eta_margin"] < 500 and stf["eta_bound"] < stf["taylor_bound"],
+    "the robot run reports progress and holds f_d within 2 N after 5 s":
+        gaps.max() < 1.0 and not runf.diverged and np.max(np.abs(late)) < 2.0,
+}
+assert all(statements.values()), [k for k, v in statements.items() if not v]
+print(f"all {len(statements)} statements reproduce as stated")

@@ -33,7 +33,7 @@ from .._validation import (
 from . import puma560
 from .puma560 import D4, GRAVITY, LINKS, DHLink
 
-__all__ = ["Arm", "nominal_arm", "true_arm", "plot_arm"]
+__all__ = ["Arm", "nominal_arm", "true_arm", "plot_arm", "display_equations"]
 
 _FUNCTIONS = (
     "fkine",
@@ -724,6 +724,29 @@ def _finite_result(method: str, out: np.ndarray, qd) -> np.ndarray:
 
 def _sgn(v: float) -> float:
     return (v > 0.0) - (v < 0.0)
+
+
+def display_equations(digits: int = 4) -> dict[str, Any]:
+    """Compact trigonometric forms of a few derived terms of the nominal arm, for display.
+
+    The tool is removed; the armature inertias stay as the symbols ``im1, im2, im3``
+    and gravity as ``g0``; the numbers are rounded to ``digits`` significant digits.
+    Keys: ``"D11"``, ``"D12"``, ``"D22"``, ``"D23"``, ``"D33"``, ``"g2"``, ``"g3"``,
+    ``"X"`` (the wrist centre, a 3 x 1 matrix).  Imports sympy and derives the model
+    (a few seconds); the arm's own evaluation never does.
+
+    Parameters
+    ----------
+    digits : int
+        Significant digits of the printed coefficients.
+
+    Returns
+    -------
+    dict of sympy expressions
+    """
+    from .._arm_codegen import display_equations as derived
+
+    return derived(digits)
 
 
 def nominal_arm() -> Arm:
