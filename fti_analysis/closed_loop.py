@@ -155,12 +155,24 @@ class ScaledInertiaModel:
         self.scale = positive_float("scale", scale)
 
     def terms(self, q: ArrayLike, qd: ArrayLike):
-        """``(s D, h, J, J' q')`` of the wrapped arm."""
+        """``(s D, h, J, J' q')`` of the wrapped arm.
+
+        Parameters
+        ----------
+        q, qd : array_like, shape (3,)
+            Joint angles (rad) and rates (rad/s).
+        """
         D, h, J, jdq = self.arm.terms(q, qd)
         return self.scale * D, h, J, jdq
 
     def fkine(self, q: ArrayLike) -> np.ndarray:
-        """Wrist-centre position of the wrapped arm."""
+        """Wrist-centre position of the wrapped arm.
+
+        Parameters
+        ----------
+        q : array_like, shape (3,)
+            Joint angles (rad).
+        """
         return self.arm.fkine(q)
 
     @property
@@ -550,18 +562,36 @@ class LoopLinearization:
     dA0: np.ndarray
 
     def monodromy(self, eta: float | None = None) -> np.ndarray:
-        """The one-λ state matrix A1^(n-1) A0(η) for any η (default the point's)."""
+        """The one-λ state matrix A1^(n-1) A0(η) for any η (default the point's).
+
+        Parameters
+        ----------
+        eta : float, optional
+            Update rate η of (17), >= 0; default the operating point's.
+        """
         eta = self.point.eta if eta is None else nonnegative_float("eta", eta)
         P = np.linalg.matrix_power(self.A1, self.point.n_lam - 1)
         return P @ (self.A0 + eta * self.dA0)
 
     def poles(self, eta: float | None = None) -> np.ndarray:
-        """Eigenvalues of :meth:`monodromy`, sorted by decreasing modulus."""
+        """Eigenvalues of :meth:`monodromy`, sorted by decreasing modulus.
+
+        Parameters
+        ----------
+        eta : float, optional
+            Update rate η of (17), >= 0; default the operating point's.
+        """
         z = np.linalg.eigvals(self.monodromy(eta))
         return z[np.argsort(-np.abs(z), kind="stable")]
 
     def spectral_radius(self, eta: float | None = None) -> float:
-        """Largest pole modulus per λ (< 1: the loop is asymptotically stable)."""
+        """Largest pole modulus per λ (< 1: the loop is asymptotically stable).
+
+        Parameters
+        ----------
+        eta : float, optional
+            Update rate η of (17), >= 0; default the operating point's.
+        """
         return float(np.max(np.abs(self.poles(eta))))
 
     def default_perturbation(self) -> np.ndarray:

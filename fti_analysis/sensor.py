@@ -200,6 +200,15 @@ class SensorState:
     Made by :meth:`ForceSensor.start`.  :meth:`advance` and :meth:`read` do not
     validate their inputs (they run in the simulator's inner loop).
 
+    Parameters
+    ----------
+    sensor : ForceSensor
+        The parameters.
+    f0 : tuple of 3 float
+        The force (N) at the start: the filter's state and the delay line's contents.
+    T : float
+        Control period (s).
+
     Attributes
     ----------
     sensor : ForceSensor
@@ -254,6 +263,13 @@ class SensorState:
 
         Exact first-order update ``y += (1 - exp(-h / tau)) (f - y)``; with no filter
         ``y = f``.  Call it at every integration substep, before :meth:`read`.
+
+        Parameters
+        ----------
+        f : tuple of 3 float
+            The true force (N).
+        h : float
+            The substep length (s).
         """
         if h != self._h_last:
             self._h_last = h

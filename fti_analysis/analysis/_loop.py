@@ -64,6 +64,16 @@ MAX_N_SUB = 1000
 def loop_state_names(n: int) -> tuple[str, ...]:
     """Names of the ``4 n + 2`` loop states, in order.
 
+    Parameters
+    ----------
+    n : int
+        Number of joints.
+
+    Returns
+    -------
+    tuple of str
+        ``q``, ``qd``, ``tau_prev``, ``qd_prev`` per joint, then ``omega``, ``err_prev``.
+
     Examples
     --------
     >>> loop_state_names(1)
@@ -214,22 +224,50 @@ class RobotLoop:
     eta: float
 
     def monodromy(self, eta: float | None = None) -> np.ndarray:
-        """The loop over one adaptation period, ``A_1^(n_lam - 1) (A_0 + eta dA_0)``."""
+        """The loop over one adaptation period, ``A_1^(n_lam - 1) (A_0 + eta dA_0)``.
+
+        Parameters
+        ----------
+        eta : float, optional
+            Update rate, >= 0; default the controller's (:attr:`eta`).
+        """
         eta = self.eta if eta is None else nonnegative_float("eta", eta)
         P = np.linalg.matrix_power(self.A1, self.n_lam - 1)
         return P @ (self.A0 + eta * self.dA0)
 
     def poles(self, eta: float | None = None) -> np.ndarray:
-        """Eigenvalues of the monodromy (per lambda), by decreasing modulus."""
+        """Eigenvalues of the monodromy (per lambda), by decreasing modulus.
+
+        Parameters
+        ----------
+        eta : float, optional
+            Update rate, >= 0; default the controller's (:attr:`eta`).
+        """
         z = np.linalg.eigvals(self.monodromy(eta))
         return z[np.argsort(-np.abs(z), kind="stable")]
 
     def spectral_radius(self, eta: float | None = None) -> float:
-        """Largest pole modulus; < 1: the loop is stable at ``eta``."""
+        """Largest pole modulus; < 1: the loop is stable at ``eta``.
+
+        Parameters
+        ----------
+        eta : float, optional
+            Update rate, >= 0; default the controller's (:attr:`eta`).
+        """
         return float(np.max(np.abs(self.poles(eta))))
 
     def eta_bound(self, eta_max: float = 2.0, num: int = 400, rtol: float = 1e-6) -> float:
-        """The robot loop's eta*: stable for all 0 < eta < eta* (:func:`eta_bound_scan`)."""
+        """The robot loop's eta*: stable for all 0 < eta < eta* (:func:`eta_bound_scan`).
+
+        Parameters
+        ----------
+        eta_max : float, optional
+            Upper end of the scan, finite and > 0.
+        num : int, optional
+            Uniform scan points, >= 2.
+        rtol : float, optional
+            Relative resolution of eta*, in (0, 1).
+        """
         return eta_bound_scan(self.spectral_radius, eta_max, num, rtol)
 
 

@@ -160,6 +160,29 @@ def pose_force_loop(
     ``m``, ``b`` are the target impedance of (41) along it, ``lam``, ``T``,
     ``update``, ``sensor`` as in :class:`fti_analysis.design.ForceLoop`.
 
+    Parameters
+    ----------
+    plant : arm
+        The true arm: ``inertia(q)`` and ``jacobian(q)`` (6 x n, rows [v; ω]).
+    q : array_like, shape (n,)
+        Joint angles (rad).
+    direction : array_like, shape (3,)
+        Unit vector of the force axis in the base frame.
+    m : float
+        Target inertia of (41) along ``direction`` (kg), > 0.
+    b : float
+        Target damping of (41) along ``direction`` (N s/m), > 0.
+    lam : float
+        Adaptation period λ of (17) (s), > 0.
+    T : float, optional
+        Controller period (s), with λ/T an integer; default λ.
+    update : {"literal", "immediate"}, optional
+        When the error enters Ω (:class:`fti_analysis.design.ForceLoop`).
+    sensor : fti_analysis.design.Sensor, optional
+        The force measurement; default ideal.
+    model : arm, optional
+        The controller's model (default: the plant itself, m^ = m_r).
+
     Returns
     -------
     fti_analysis.design.ForceLoop

@@ -396,7 +396,20 @@ class ForceTrackingController:
         err_prev: float,
         k: int,
     ) -> None:
-        """Set the memory that :meth:`state` returns (for a loop map; no checks)."""
+        """Set the memory that :meth:`state` returns (for a loop map; no checks).
+
+        Parameters
+        ----------
+        tau_prev, qd_prev : sequence of float
+            The time-delay memory of (42): the previous torque (N m) and joint rates
+            (rad/s), n floats each.
+        omega : float
+            Ω of the adaptive law (17).
+        err_prev : float
+            The force error of the previous sample (N), used by (17).
+        k : int
+            The sample count (adaptation at ``k % n_lam == 0``).
+        """
         self._tau_prev = [float(v) for v in tau_prev]
         self._qd_prev = [float(v) for v in qd_prev]
         self.omega = float(omega)

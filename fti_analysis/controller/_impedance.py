@@ -23,6 +23,17 @@ class ImpedanceGains:
     The impedance of the Sec. VII simulations; with it
     :class:`fti_analysis.controller.ForceTrackingController` runs the position task.
 
+    Parameters
+    ----------
+    b : tuple of 3 float
+        Diagonal of B (N s/m), >= 0; ``b[0]``, the force axis's, > 0.
+    k : tuple of 3 float
+        Diagonal of K in free space (N/m), >= 0.
+    k_contact : tuple of 3 float
+        Diagonal of K in contact (N/m), >= 0.
+    m : tuple of 3 float, optional
+        Diagonal of M (kg), > 0; default (1, 1, 1).
+
     Examples
     --------
     >>> g = ImpedanceGains(b=(440, 40, 440), k=(300, 100, 300), k_contact=(0, 100, 100))

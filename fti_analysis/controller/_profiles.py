@@ -18,7 +18,13 @@ __all__ = ["ConstantForce", "BurrForceStep"]
 
 @dataclass
 class ConstantForce:
-    """Constant desired force f_d (N) (Sec. VII-D: 20 N)."""
+    """Constant desired force f_d (N) (Sec. VII-D: 20 N).
+
+    Parameters
+    ----------
+    fd : float, optional
+        The desired force (N), >= 0; default 20.
+    """
 
     fd: float = 20.0
 
@@ -41,6 +47,17 @@ class BurrForceStep:
     f0); a burr pushes the tool back, and once x has retreated by more than ``drop``
     from that record the burr is declared detected and f_d becomes ``f1`` for the
     rest of the run.
+
+    Parameters
+    ----------
+    f0, f1 : float, optional
+        Desired force before and after the detection (N), >= 0; default 20 and 40.
+    drop : float, optional
+        Retreat of the tool that declares the burr (m), > 0; default 0.002.
+    t_arm : float, optional
+        Time from which detection is armed (s), >= 0; default 1.
+    t_detected : float or None, optional
+        Time of the detection (s), set by the profile; None (default) until then.
 
     Examples
     --------

@@ -245,6 +245,21 @@ class TravelReference:
     z ramps at constant speed ``v`` after a parabolic blend of ``t_blend`` seconds
     (so that the reference acceleration stays bounded).
 
+    Parameters
+    ----------
+    xe_est : float
+        The estimated wall position x_e' held along x (m).
+    y : float
+        The fixed y (m).
+    z0 : float
+        z before the travel (m).
+    v : float, optional
+        Travel speed along z (m/s); default 0 (no travel).
+    t_start : float, optional
+        Start of the travel (s); default 0.
+    t_blend : float, optional
+        Duration of the parabolic blend (s), > 0; default 0.2.
+
     Examples
     --------
     >>> ref = TravelReference(xe_est=0.53, y=0.1, z0=0.0, v=0.05, t_start=1.0, t_blend=0.2)
@@ -269,7 +284,13 @@ class TravelReference:
         return np.array(Xr), np.array(Xrd), np.array(Xrdd)
 
     def floats(self, t: float) -> tuple[tuple, tuple, tuple]:
-        """Like calling the reference, as tuples of floats (for the controller's hot loop)."""
+        """Like calling the reference, as tuples of floats (for the controller's hot loop).
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+        """
         s = t - self.t_start
         if s <= 0.0:
             z, zd, zdd = self.z0, 0.0, 0.0
@@ -281,5 +302,11 @@ class TravelReference:
         return (self.xe_est, self.y, z), (0.0, 0.0, zd), (0.0, 0.0, zdd)
 
     def z_at(self, t: float) -> float:
-        """Reference travel coordinate z(t) (m)."""
+        """Reference travel coordinate z(t) (m).
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+        """
         return float(self(t)[0][2])

@@ -305,7 +305,13 @@ class ForceLoop:
         return self._st.n
 
     def kappa(self, ke: ArrayLike) -> float | np.ndarray:
-        """κ = k_e λ²/m, the stiffness group per adaptation period."""
+        """κ = k_e λ²/m, the stiffness group per adaptation period.
+
+        Parameters
+        ----------
+        ke : float or array_like
+            Environment stiffness k_e (N/m), > 0.
+        """
         return scalar_or_array(self._ke(ke) * self.lam**2 / self.m)
 
     def taylor_bound(self) -> float:
@@ -388,6 +394,13 @@ class ForceLoop:
     def spectral_radius(self, eta: ArrayLike, ke: ArrayLike) -> float | np.ndarray:
         """Largest |z| of :meth:`poles` (< 1: asymptotically stable).
 
+        Parameters
+        ----------
+        eta : float or array_like
+            Update rate η of (17), >= 0.
+        ke : float or array_like
+            Environment stiffness k_e (N/m), > 0; broadcast against ``eta``.
+
         Examples
         --------
         >>> loop = ForceLoop(50.0, 1571.0, 0.005)
@@ -401,6 +414,13 @@ class ForceLoop:
 
         Poles on the positive real axis, and z = 0 (delay states), have ζ = 1; a
         pole z = -r rings sample to sample and has ζ = -ln r/√(ln² r + π²).
+
+        Parameters
+        ----------
+        eta : float or array_like
+            Update rate η of (17), >= 0.
+        ke : float or array_like
+            Environment stiffness k_e (N/m), > 0; broadcast against ``eta``.
 
         Examples
         --------
@@ -503,6 +523,13 @@ class ForceLoop:
         already unstable at ``ke_start``, and ``inf`` if it stays stable up to the
         top of :data:`GROUP_RANGE`.
 
+        Parameters
+        ----------
+        eta : float
+            Update rate η of (17), > 0.
+        ke_start : float, optional
+            Stiffness the search starts from (N/m), > 0; default κ = 1e-4.
+
         Examples
         --------
         >>> round(ForceLoop(50.0, 1571.0, 0.005).ke_limit(0.02))
@@ -544,6 +571,16 @@ class ForceLoop:
         The largest j such that the loop is stable with the sensor's delay plus 0,
         1, ..., j ticks; -1 if it is unstable already; ``max_extra`` if it is still
         stable with that many (the search stops there).
+
+        Parameters
+        ----------
+        eta : float
+            Update rate η of (17), >= 0.
+        ke : float
+            Environment stiffness k_e (N/m), > 0.
+        max_extra : int, optional
+            Most extra ticks tried, >= 0; default 64 (at most
+            :data:`MAX_DELAY_SAMPLES` with the sensor's own delay).
 
         Examples
         --------
@@ -697,6 +734,18 @@ class ForceLoop:
 
     def design(self, ke_min: float, ke_max: float, zeta_min: float = 0.3):
         """A certified η/b design over a stiffness range: see :class:`Design`.
+
+        Parameters
+        ----------
+        ke_min, ke_max : float
+            The stiffness interval k_e (N/m), 0 < ke_min <= ke_max.
+        zeta_min : float, optional
+            The damping ratio every pole should keep over the interval, in (0, 1);
+            default 0.3.
+
+        Returns
+        -------
+        Design
 
         Examples
         --------

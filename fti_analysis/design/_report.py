@@ -214,7 +214,14 @@ class Design:
     def plot(self, fig=None):
         """Decay rate and damping over η (left) and the two force steps (right).
 
-        Returns the matplotlib Figure.
+        Parameters
+        ----------
+        fig : matplotlib.figure.Figure, optional
+            The figure to draw in; default a new 10 x 3.8 in figure.
+
+        Returns
+        -------
+        matplotlib.figure.Figure
         """
         import matplotlib.pyplot as plt
 

@@ -82,6 +82,11 @@ class Sensor:
         Noise and quantisation do not enter the linear analysis; an infinite cut-off
         becomes ``None``.
 
+        Parameters
+        ----------
+        sensor : fti_analysis.sensor.ForceSensor
+            The simulation's sensor.
+
         Examples
         --------
         >>> from fti_analysis.sensor import ForceSensor

@@ -34,7 +34,15 @@ class Environment(Protocol):
     """What the simulator needs of an environment: the force the robot exerts on it."""
 
     def force(self, t: float, p: ArrayLike, v: ArrayLike) -> np.ndarray:
-        """Force (N) the robot exerts on the environment at TCP position ``p``, velocity ``v``."""
+        """Force (N) the robot exerts on the environment at TCP position ``p``, velocity ``v``.
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+        p, v : array_like, shape (3,)
+            TCP position (m) and velocity (m/s) in the base frame.
+        """
         ...  # pragma: no cover
 
 
@@ -186,7 +194,15 @@ class SurfaceEnvironment:
             raise TypeError(f"surface must be a FlatSurface or CurvedSheet, got {self.surface!r}")
 
     def force(self, t: float, p: ArrayLike, v: ArrayLike) -> np.ndarray:
-        """Force (N) the robot exerts on the surface (see :meth:`FlatSurface.force`)."""
+        """Force (N) the robot exerts on the surface (see :meth:`FlatSurface.force`).
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+        p, v : array_like, shape (3,)
+            TCP position (m) and velocity (m/s) in the base frame.
+        """
         if not math.isfinite(float(t)):
             raise ValueError(f"t must be finite, got {t!r}")
         return self.surface.force(p, v)

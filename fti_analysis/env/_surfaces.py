@@ -149,6 +149,11 @@ class FlatSurface:
     def height(self, x: ArrayLike, y: ArrayLike = 0.0) -> float | np.ndarray:
         """Surface height ``z0`` above the point ``(x, y)`` (m), broadcast to their shape.
 
+        Parameters
+        ----------
+        x, y : float or array_like
+            Position in the base frame (m).
+
         Examples
         --------
         >>> FlatSurface(z0=0.1, ke=1e4).height([0.0, 0.5])
@@ -159,6 +164,11 @@ class FlatSurface:
 
     def normal(self, x: ArrayLike = 0.0, y: ArrayLike = 0.0) -> np.ndarray:
         """Outward unit normal ``(0, 0, 1)`` (toward the robot) at ``(x, y)``.
+
+        Parameters
+        ----------
+        x, y : float or array_like
+            Position in the base frame (m).
 
         Examples
         --------
@@ -171,6 +181,11 @@ class FlatSurface:
 
     def depth(self, p: ArrayLike) -> float:
         """Penetration ``z0 - p_z`` of the point ``p`` (m): > 0 inside, <= 0 outside.
+
+        Parameters
+        ----------
+        p : array_like, shape (3,)
+            The point (m), base frame.
 
         Raises
         ------
@@ -249,7 +264,13 @@ class FlatSurface:
         return force_mu
 
     def profile(self, x: ArrayLike) -> float | np.ndarray:
-        """Surface height along x (the surface does not depend on y), for drawing."""
+        """Surface height along x (the surface does not depend on y), for drawing.
+
+        Parameters
+        ----------
+        x : float or array_like
+            Position along x in the base frame (m).
+        """
         return self.height(x, 0.0)
 
     def describe(self) -> str:
@@ -338,6 +359,13 @@ class CurvedSheet:
     def height(self, x: ArrayLike, y: ArrayLike = 0.0) -> float | np.ndarray:
         """Height ``z_crest - radius + sqrt(radius**2 - (x - x_crest)**2)`` of the sheet (m).
 
+        Parameters
+        ----------
+        x : float or array_like
+            Position along x in the base frame (m).
+        y : float or array_like, optional
+            Position along y (m), on which the sheet does not depend; default 0.
+
         Raises
         ------
         ValueError
@@ -348,6 +376,13 @@ class CurvedSheet:
 
     def normal(self, x: ArrayLike, y: ArrayLike = 0.0) -> np.ndarray:
         """Outward unit normal ``(dx, 0, sqrt(r**2 - dx**2)) / r`` of the sheet above ``x``.
+
+        Parameters
+        ----------
+        x : float or array_like
+            Position along x in the base frame (m).
+        y : float or array_like, optional
+            Position along y (m), on which the sheet does not depend; default 0.
 
         Returns
         -------
@@ -374,6 +409,11 @@ class CurvedSheet:
 
     def depth(self, p: ArrayLike) -> float:
         """Penetration ``radius - |p - axis|`` of the point ``p`` (m): > 0 inside.
+
+        Parameters
+        ----------
+        p : array_like, shape (3,)
+            The point (m), base frame.
 
         Raises
         ------
@@ -464,6 +504,11 @@ class CurvedSheet:
 
     def profile(self, x: ArrayLike) -> float | np.ndarray:
         """Sheet height along x (the sheet does not depend on y), for drawing.
+
+        Parameters
+        ----------
+        x : float or array_like
+            Position along x in the base frame (m).
 
         Raises
         ------

@@ -274,6 +274,13 @@ class Explorer:
         ``"fig8"``: Sec. VII-C, Fig. 8 (the crack, (51), η = 0.3, 1 kHz, λ = 5 ms) on
         the three-link arm.  ``"exp_flat"``: Sec. VIII's flat-surface experiment
         (the z axis, 200 Hz, the JR3-like sensor) on the six-axis PUMA 560.
+
+        Parameters
+        ----------
+        name : {"fig8", "exp_flat"}
+            The design (:data:`PRESETS`).
+        **kwargs
+            Passed on to :class:`Explorer`, over the preset's own options.
         """
         from ._presets import preset
 
@@ -386,6 +393,11 @@ class Explorer:
         time; when the run ends its force is drawn next to the 1-D prediction and
         ``state["robot"]`` holds the :class:`RobotRun`.  With ``wait=True`` the call
         returns the run when it is done (scripts and tests).
+
+        Parameters
+        ----------
+        wait : bool, optional
+            Whether to wait for the run and return it; default False (return at once).
         """
         if self.task is None:
             self._robot_status.value = "no robot task: pass task= to the Explorer"
@@ -460,7 +472,13 @@ class Explorer:
     # ------------------------------------------------------------------ display
     def png(self, robot: bool = False) -> bytes:
         """The PNG the page shows now: the 1-D views, or (``robot=True``) the last
-        robot run (empty bytes before the first)."""
+        robot run (empty bytes before the first).
+
+        Parameters
+        ----------
+        robot : bool, optional
+            Whether to return the robot run's image instead of the 1-D views.
+        """
         return bytes(self._robot_image.value if robot else self._image.value)
 
     def _repr_mimebundle_(self, **kwargs):

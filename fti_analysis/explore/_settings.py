@@ -122,5 +122,11 @@ class LoopSettings:
         )
 
     def replace(self, **changes) -> LoopSettings:
-        """A copy with some fields changed (checked again)."""
+        """A copy with some fields changed (checked again).
+
+        Parameters
+        ----------
+        **changes
+            Field name -> new value.
+        """
         return replace(self, **changes)

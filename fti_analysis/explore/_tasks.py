@@ -72,6 +72,19 @@ class RobotTask:
     duration: float = 0.0
 
     def run(self, settings: LoopSettings, progress=None) -> RobotRun:  # pragma: no cover
+        """Simulate the robot with the settings (each subclass defines it).
+
+        Parameters
+        ----------
+        settings : LoopSettings
+            The loop to run (impedance, rates, update timing, sensor, η, f_d).
+        progress : callable, optional
+            ``progress(t, duration)``, called every control period.
+
+        Returns
+        -------
+        RobotRun
+        """
         raise NotImplementedError
 
 
@@ -158,6 +171,14 @@ class ArmTask(RobotTask):
         """A Sec. VIII experiment on the general stack (its arm, surface, sensor, pose).
 
         ``duration`` shortens the run (default the experiment's 20 s).
+
+        Parameters
+        ----------
+        name : str, optional
+            A flat-surface experiment of :func:`fti_analysis.paper.experiments.experiment`;
+            default ``"exp_flat"``.
+        duration : float, optional
+            Run length (s), > 0; default the experiment's.
         """
         from ..env import Wall
         from ..paper import experiments as ex
@@ -185,7 +206,19 @@ class ArmTask(RobotTask):
         )
 
     def run(self, settings: LoopSettings, progress=None) -> RobotRun:
-        """Simulate with the settings; ``progress(t, duration)`` every control period."""
+        """Simulate with the settings; ``progress(t, duration)`` every control period.
+
+        Parameters
+        ----------
+        settings : LoopSettings
+            The loop to run (impedance, rates, update timing, sensor, η, f_d).
+        progress : callable, optional
+            ``progress(t, duration)``, called every control period.
+
+        Returns
+        -------
+        RobotRun
+        """
         from ..controller import ForceTrackingController
         from ..sim import simulate
 
@@ -284,7 +317,19 @@ class ScenarioTask(RobotTask):
         self.schedule = scenarios.stiffness_schedule(self.scenario)
 
     def run(self, settings: LoopSettings, progress=None) -> RobotRun:
-        """Simulate with the settings; ``progress(t, duration)`` every control period."""
+        """Simulate with the settings; ``progress(t, duration)`` every control period.
+
+        Parameters
+        ----------
+        settings : LoopSettings
+            The loop to run (impedance, rates, update timing, sensor, η, f_d).
+        progress : callable, optional
+            ``progress(t, duration)``, called every control period.
+
+        Returns
+        -------
+        RobotRun
+        """
         from ..paper import scenarios
 
         s = _check_settings(settings)

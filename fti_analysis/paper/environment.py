@@ -88,7 +88,13 @@ class Wall:
         object.__setattr__(self, "length", positive_float("length", self.length))
 
     def xe(self, z: float) -> float:
-        """Surface position along x at travel coordinate ``z`` (m)."""
+        """Surface position along x at travel coordinate ``z`` (m).
+
+        Parameters
+        ----------
+        z : float
+            Travel coordinate (m).
+        """
         if self.shape == "flat":
             return self.x0
         s = (z - self.z0) / self.length
@@ -99,7 +105,13 @@ class Wall:
         return self.x0 + sign * self.depth * tri
 
     def slope(self, z: float) -> float:
-        """``d xe / d z`` at ``z`` (one-sided at the corners of the triangle)."""
+        """``d xe / d z`` at ``z`` (one-sided at the corners of the triangle).
+
+        Parameters
+        ----------
+        z : float
+            Travel coordinate (m).
+        """
         if self.shape == "flat":
             return 0.0
         s = (z - self.z0) / self.length
@@ -111,7 +123,13 @@ class Wall:
         return sign * self.depth / self.length * (1.0 if s < 1.0 else -1.0)
 
     def xe_array(self, z: np.ndarray) -> np.ndarray:
-        """Vectorised :meth:`xe` for plotting and metrics."""
+        """Vectorised :meth:`xe` for plotting and metrics.
+
+        Parameters
+        ----------
+        z : numpy.ndarray
+            Travel coordinates (m), any shape.
+        """
         return np.array([self.xe(float(zi)) for zi in np.ravel(z)]).reshape(np.shape(z))
 
 
@@ -276,6 +294,13 @@ class Environment:
     velocity ``v`` does not enter: the paper's walls are pure springs), so that the
     general simulator (:func:`fti_analysis.sim.simulate`) runs the Sec. VII walls as it
     runs any other environment.
+
+    Parameters
+    ----------
+    wall : Wall
+        The wall's shape along the travel.
+    stiffness : StepStiffness or SineStiffness
+        Its stiffness schedule ke(t).
 
     Examples
     --------

@@ -186,7 +186,15 @@ class Scenario:
             raise ValueError(f"inner must be 'tdc' or 'ct', got {self.inner!r}")
 
     def wall(self, x0: float, z_start: float) -> Wall:
-        """The wall for a start position ``(x0 - GAP, ., z_start)``."""
+        """The wall for a start position ``(x0 - GAP, ., z_start)``.
+
+        Parameters
+        ----------
+        x0 : float
+            The flat part of the wall along x (m), :data:`GAP` beyond the start.
+        z_start : float
+            The start's travel coordinate z (m).
+        """
         z_feat = _z_ref(self.t_feature, z_start)
         length = V_TRAVEL * self.feature_time
         if self.shape == "flat":
@@ -227,6 +235,10 @@ class ScenarioResult:
         The parameters of the run (scenario name, periods, gains, ...).
     diverged : bool
         True when the run stopped early; ``t_diverged`` and ``reason`` say when/why.
+    t_diverged : float or None
+        When the run diverged (s); None if it did not.
+    reason : str or None
+        Why the run diverged; None if it did not.
     metrics : dict
         Filled by :func:`run` (see :func:`fti_analysis.sim.window_metrics`).
     """
@@ -502,6 +514,16 @@ def scenario(name: str) -> Scenario:
 
 def stiffness_schedule(name_or_scenario: str | Scenario):
     """The environment stiffness k_e(t) of a scenario: its equation's schedule.
+
+    Parameters
+    ----------
+    name_or_scenario : str or Scenario
+        The scenario or its name.
+
+    Returns
+    -------
+    StepStiffness or SineStiffness
+        Callable, ``ke(t)`` (N/m).
 
     Examples
     --------

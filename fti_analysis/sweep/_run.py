@@ -238,13 +238,24 @@ class SweepResult:
     store: Path | None
 
     def count(self, status: str) -> int:
-        """How many rows have ``status``."""
+        """How many rows have ``status``.
+
+        Parameters
+        ----------
+        status : str
+            One of :data:`STATUSES`.
+        """
         if status not in STATUSES:
             raise ValueError(f"status must be one of {STATUSES}, got {status!r}")
         return sum(r["status"] == status for r in self.rows)
 
     def column(self, name: str) -> np.ndarray:
         """One column as floats (NaN where a row lacks it).
+
+        Parameters
+        ----------
+        name : str
+            The column.
 
         Raises
         ------

@@ -163,6 +163,11 @@ class SweepStore:
         A row with a column the header lacks rewrites the file with the longer header,
         atomically (a temporary file renamed over it); otherwise the rows are appended.
         A cut-short last line left by a killed writer is removed first.
+
+        Parameters
+        ----------
+        rows : iterable of mapping
+            The finished rows, each with the :data:`RESERVED` columns.
         """
         rows = [dict(r) for r in rows]
         if not rows:

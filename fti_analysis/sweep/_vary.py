@@ -70,6 +70,13 @@ class Distribution:
         """``n`` draws from ``rng`` (numpy's own generators: the same numbers on every
         machine for one seed).
 
+        Parameters
+        ----------
+        rng : numpy.random.Generator
+            The generator.
+        n : int
+            Number of draws.
+
         Raises
         ------
         ValueError
