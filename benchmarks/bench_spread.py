@@ -72,18 +72,14 @@ def sensitive_numbers(perturb, sweep: str) -> dict[str, float]:
         run_experiment,
         variant,
     )
-    from fti_analysis.paper.scenarios import run
+    from fti_analysis.paper.runs import run
     from fti_analysis.spread import flatten
 
     out: dict[str, float] = {}
     R: dict = {}
     dq3, dq6 = _perturbation(perturb, 3), _perturbation(perturb, 6)
-    for name in CLAIM_RUNS:
+    for name in CLAIM_RUNS:  # the Sec. VII runs, Fig. 4's constant-stiffness variant among them
         R[name] = run(name, q0_perturbation=dq3)
-    f4 = R["fig3_eta0.05"]
-    R["fig3_eta0.05@ke40000"] = run(
-        "fig3_eta0.05", T=f4.params["T"], stiffness="40000", q0_perturbation=dq3
-    )
     for name in ("exp_flat", "exp_curved"):
         for k in SEEDS:
             key = name if k == 0 else seed_key(name, k)
