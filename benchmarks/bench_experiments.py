@@ -52,8 +52,8 @@ def main() -> None:
         late = res.t >= 4.0
         print(
             f"  {n:>5} {wall:7.1f} {m['overshoot_pct']:12.2f} "
-            f"{np.mean(res.f_true[hold]):11.3f} "
-            f"{np.max(np.abs(res.f_true[late] - res.fd[late])):14.2f}"
+            f"{np.mean(res.f_press[hold]):11.3f} "
+            f"{np.max(np.abs(res.f_press[late] - res.fd[late])):14.2f}"
         )
 
 

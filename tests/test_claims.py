@@ -112,7 +112,7 @@ def test_fig6_overshoot_claim_does_not_reproduce_and_the_reason_holds(shared):
 def test_fig7_deviation_matches_b_times_wall_speed_independently(shared):
     res = shared[1]["fig7"]
     w = (res.t >= 3.6) & (res.t < 4.4)  # inside the descending flank
-    err = (res.fd - res.fe)[w]
+    err = (res.fd - res.f_press)[w]
     assert err.mean() == pytest.approx(440 * 0.02, rel=0.05)
 
 
@@ -170,7 +170,7 @@ def test_position_tracking_gap_is_the_penetration_fd_over_ke_independently(share
     # x - xe = fd/ke = 0.5 mm (Eq. (15) at steady state), well inside the 1 mm threshold.
     res = shared[1]["fig8"]
     w = (res.t >= 2.0) & (res.t < 2.9)
-    assert (res.X[w, 0] - res.xe[w]).mean() == pytest.approx(20.0 / 40_000.0, rel=0.02)
+    assert (res.x[w, 0] - res.xe[w]).mean() == pytest.approx(20.0 / 40_000.0, rel=0.02)
 
 
 def test_fig4_constant_stiffness_twin_really_differs_but_by_less_than_1n(shared):

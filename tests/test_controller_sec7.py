@@ -141,8 +141,8 @@ def test_controller_step_is_the_composition_of_the_laws(inner):
     # first adaptation instant uses the error before the first sample (0): Omega = 0
     expected = _expected_torque(inner, q, qd, fe, 0.0, tau_prev, qd_prev, t, c.reference)
     assert np.allclose(tau, expected, rtol=1e-10, atol=1e-9)
-    assert c.contact and c.fd == 20.0 and c.f == fe
-    assert np.allclose(c.Xd, nominal_arm().jacobian(q) @ qd, rtol=1e-12)
+    assert c.contact and c.fd == 20.0 and c.f_press_meas == fe
+    assert np.allclose(c.xd, nominal_arm().jacobian(q) @ qd, rtol=1e-12)
 
 
 def test_adaptation_runs_every_lam_with_the_previous_samples_error():

@@ -112,7 +112,7 @@ def test_contact_law_is_the_1d_force_line_of_eq41_in_u_equals_minus_z(t):
     assert ctrl.reference.floats(0.75)[1][2] != 0.0
     qd = (0.0, 0.0, -0.01, 0.0, 0.0, 0.0)  # J = I: tip moving down at 1 cm/s
     tau = ctrl.step(t, (0.0,) * 6, qd, (0.0, 0.0, -12.0))  # pressing with 12 N
-    assert ctrl.contact and ctrl.f == 12.0
+    assert ctrl.contact and ctrl.f_press_meas == 12.0
     # the one-dimensional law in u = -z with x_e' fixed: u' = +0.01, fe = 12, K -> 0
     # V_u = (fd - fe + b (-u' + Omega)) / m, written out
     vu = (20.0 - 12.0 + 1571.0 * (-0.01 + 0.002)) / 50.0
@@ -207,7 +207,7 @@ def test_step_matches_the_numpy_form_of_the_law_on_a_coupled_model():
     vel = J @ qd
     Xr, Xrd, Xrdd = ctrl.reference.floats(2.0)
     V = np.array(Xrdd[:3]) + (b[:3] * (np.array(Xrd[:3]) - vel[:3])
-                              + k[:3] * (np.array(Xr) - np.array(ctrl.X))) / m[:3]  # fmt: skip
+                              + k[:3] * (np.array(Xr) - np.array(ctrl.x))) / m[:3]  # fmt: skip
     V[2] = -(20.0 - 25.0 + b[2] * (vel[2] + 0.0)) / m[2]
     eo = orientation_error(np.eye(3), R)
     V = np.concatenate([V, (k[3:] * eo - b[3:] * vel[3:]) / m[3:]])

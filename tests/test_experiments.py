@@ -50,17 +50,17 @@ def test_experiment_runs_to_the_end_without_losing_contact(runs, name):
     assert m["contact_losses"] == 0
     # the measured force never leaves (0, 100) N after contact: no bouncing, no blow-up
     after = res.t >= m["t_contact"] + 0.05
-    assert res.f_true[after].min() > 0.0 and res.f_true[after].max() < 100.0
+    assert res.f_press[after].min() > 0.0 and res.f_press[after].max() < 100.0
 
 
 @pytest.mark.parametrize("name", list(EXPERIMENTS))
 def test_position_and_orientation_are_held_while_pressing_and_sliding(runs, name):
     res = runs[name]
     # x follows the 25 cm traverse, y and the orientation stay put (thresholds: 2 mm, 5 mrad)
-    assert np.max(np.abs(res.X[:, 0] - res.Xr[:, 0])) < 2e-3
-    assert np.max(np.abs(res.X[:, 1] - res.Xr[:, 1])) < 2e-3
+    assert np.max(np.abs(res.x[:, 0] - res.x_ref[:, 0])) < 2e-3
+    assert np.max(np.abs(res.x[:, 1] - res.x_ref[:, 1])) < 2e-3
     assert np.max(np.abs(res.eo)) < 5e-3
-    assert res.X[-1, 0] == pytest.approx(EXPERIMENTS[name].x0 + 0.25, abs=1e-3)
+    assert res.x[-1, 0] == pytest.approx(EXPERIMENTS[name].x0 + 0.25, abs=1e-3)
 
 
 def test_without_adaptation_the_sheet_error_is_b_times_the_surface_speed(runs):
@@ -70,7 +70,7 @@ def test_without_adaptation_the_sheet_error_is_b_times_the_surface_speed(runs):
     w = (res.t > exp.t_move + 2.0) & (res.t < exp.t_end - 2.0)
     zs_dot = np.gradient(res.z_surface, res.t)
     predicted = B_Z * zs_dot[w]
-    measured = res.f_true[w] - res.fd[w]
+    measured = res.f_press[w] - res.fd[w]
     assert np.max(np.abs(predicted)) > 2.0  # a real effect, several newtons
     assert np.max(np.abs(measured - predicted)) < 0.15 * np.max(np.abs(predicted))
 
@@ -91,7 +91,7 @@ def test_flat_band_excursion_is_the_break_away_at_the_traverse_start(runs):
     early_late = {}
     for key in ("exp_flat", seed_key("exp_flat", 1), seed_key("exp_flat", 2)):
         res = runs[key]
-        dev = 100.0 * np.abs(res.f - res.fd) / 20.0
+        dev = 100.0 * np.abs(res.f_press_meas - res.fd) / 20.0
         late = (res.t >= exp.t_move + 1.5) & (res.t <= exp.t_end)
         assert dev[late].max() < 5.0
         early = (res.t >= exp.t_move) & (res.t < exp.t_move + 1.5)
@@ -124,7 +124,7 @@ def test_substeps_do_not_move_the_impact_metrics():
         out[n] = (experiment_metrics(res, 3.0, 3.0), res)
     assert abs(out[8][0]["overshoot_pct"] - out[16][0]["overshoot_pct"]) < 2.0
     w = out[8][1].t > 2.5
-    assert abs(np.mean(out[8][1].f_true[w]) - np.mean(out[16][1].f_true[w])) < 0.3
+    assert abs(np.mean(out[8][1].f_press[w]) - np.mean(out[16][1].f_press[w])) < 0.3
 
 
 def test_same_scenario_same_numbers():
@@ -133,8 +133,8 @@ def test_same_scenario_same_numbers():
     for _ in range(2):
         runs.append(simulate_experiment(exp, 1.5))
     a, b = runs
-    assert np.array_equal(a.f, b.f) and np.array_equal(a.q, b.q)
-    assert np.std(a.f[: int(0.5 / 0.005)]) > 0.05  # the noise is there, and seeded
+    assert np.array_equal(a.f_press_meas, b.f_press_meas) and np.array_equal(a.q, b.q)
+    assert np.std(a.f_press_meas[: int(0.5 / 0.005)]) > 0.05  # the noise is there, and seeded
 
 
 def test_bad_scenarios_are_named():
@@ -175,7 +175,7 @@ def test_figures_15_and_17_plot_the_simulated_sensor_reading(runs):
         ax = fig.axes[0]
         assert "simulation" in ax.get_title()
         (line,) = [ln for ln in ax.get_lines() if "measured" in ln.get_label()]
-        assert np.array_equal(line.get_ydata(), -runs[name].f)  # the paper's sign: f_z
+        assert np.array_equal(line.get_ydata(), -runs[name].f_press_meas)  # the paper's sign: f_z
         assert ax.get_xlim() == (0.0, runs[name].t[-1])
         plt.close(fig)
 

@@ -201,7 +201,7 @@ def test_robot_button_runs_fig8_in_a_thread_equal_to_the_scenario_and_to_the_1d_
     thread.join()
     run = exp.state["robot"]
     ref = scenarios.run("fig8", eta=exp.controls["eta"].value)
-    np.testing.assert_array_equal(run.force, ref.fe)
+    np.testing.assert_array_equal(run.force, ref.f_press)
     assert exp.progress_log[-1][1] == 1.0
     fr = [p for _, p in exp.progress_log]
     assert fr == sorted(fr)

@@ -54,7 +54,7 @@ def test_force_figure_draws_each_run_and_its_impact_peak(results, name):
     assert np.array_equal(data.get("desired force").y, first.fd)
     for key, label in runs:
         res, curve = results[key], data.get(label)
-        assert np.array_equal(curve.x, res.t) and np.array_equal(curve.y, res.fe)
+        assert np.array_equal(curve.x, res.t) and np.array_equal(curve.y, res.f_press)
         # the peak drawn within 0.5 s of contact is the simulator's overshoot metric
         tc = res.metrics["t_contact"]
         w = (curve.x >= tc) & (curve.x < tc + 0.5)
@@ -89,7 +89,7 @@ def test_position_figure_draws_robot_wall_and_estimate(results, name):
         "estimated position $x_e'$",
     ]
     x, xe = data.series[0].y, data.series[1].y
-    assert np.array_equal(x, res.X[:, 0]) and np.array_equal(xe, res.xe)
+    assert np.array_equal(x, res.x[:, 0]) and np.array_equal(xe, res.xe)
     assert np.array_equal(data.series[2].y, res.xe_est)
     # the gap drawn from 0.5 s after contact is the position-tracking claim's <= 1 mm
     w = data.series[0].x >= res.metrics["t_contact"] + 0.5
@@ -106,7 +106,7 @@ def test_experiment_figure_draws_the_sensor_force_band_and_traverse(results, nam
     assert band.x.tolist() == [exp.t_move, exp.t_end]
     assert band.y.tolist() == [[-24.0, -24.0], [-16.0, -16.0]]  # f_d = -20 N +- 20 %
     fz = data.get("measured force f_z (simulated)")
-    assert np.array_equal(fz.y, -res.f)
+    assert np.array_equal(fz.y, -res.f_press_meas)
     # the drawn impact peak is the overshoot metric of Sec. VIII
     tc = res.metrics["t_contact"]
     w = (fz.x >= tc) & (fz.x <= tc + 1.0)
@@ -275,12 +275,13 @@ def test_experiment_figure_zooms_on_the_contact_transient_and_its_peak(experimen
     # the peak of the Sec. VIII overshoot metric: f_z = -f_d (1 + overshoot) within 1 s
     peak = -20.0 * (1.0 + res.metrics["overshoot_pct"] / 100.0)
     w = (res.t >= tc) & (res.t <= tc + 1.0)
-    t_peak = float(res.t[w][np.argmin(-res.f[w])])
-    assert float(np.min(-res.f[w])) == pytest.approx(peak)
+    t_peak = float(res.t[w][np.argmin(-res.f_press_meas[w])])
+    assert float(np.min(-res.f_press_meas[w])) == pytest.approx(peak)
     assert _inset_problems(sub, tc, t_settle, t_peak, peak) == []
     # the inset draws the run's own samples, and is narrow enough to be a zoom
     (main, fd) = [ln for ln in sub.get_lines()]
-    assert np.array_equal(main.get_ydata(), -res.f) and np.array_equal(fd.get_ydata(), -res.fd)
+    assert np.array_equal(main.get_ydata(), -res.f_press_meas)
+    assert np.array_equal(fd.get_ydata(), -res.fd)
     assert sub.get_xlim()[1] - sub.get_xlim()[0] < 0.3 * exp.duration
     # neither the legend nor the inset covers a sample of the main axes' curves
     assert _covered(ax.get_legend().get_window_extent(), [ax]) == 0

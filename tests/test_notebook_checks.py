@@ -220,7 +220,7 @@ def test_06_hold_error_and_b_omega_of_fresh_runs_agree_with_the_committed_claims
         res, exp = experiment_runs[name], EXPERIMENTS[name]
         (c,) = [c for c in claims if c.figure == fig and "settles" in c.claim]
         hold = (res.t >= exp.t_move - 0.5) & (res.t < exp.t_move)
-        short, b_omega = (res.fd[hold] - res.f[hold]).mean(), b * res.omega[hold][-1]
+        short, b_omega = (res.fd[hold] - res.f_press_meas[hold]).mean(), b * res.omega[hold][-1]
         key = f"claim/{fig}: {c.claim}/"
         assert within(spread, key + "hold_error", short, c.values["hold_error"]), name
         assert within(spread, key + "b_omega", b_omega, c.values["b_omega"]), name

@@ -304,7 +304,7 @@ def test_readme_simulation_numbers_are_computed():
 
     text = " ".join(DOCS.split())
     # RK4 substeps: the largest change of the force over the crack scenario, 1 -> 4 substeps
-    dfe = np.max(np.abs(run("fig8").fe - run("fig8", n_sub=4).fe))
+    dfe = np.max(np.abs(run("fig8").f_press - run("fig8", n_sub=4).f_press))
     assert f"1 → 4 substeps changes the force by ≤ {np.ceil(dfe * 100) / 100:.2f} N" in text
     b = scenario("fig3_eta0.2").gains.b[0]
     assert f"the discrete pole 1 − bT/m = {1 - b * 0.005:g} for b = {b:g}".replace("-", "−") in text

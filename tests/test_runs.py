@@ -34,7 +34,7 @@ def test_the_disk_cache_round_trips_a_result_and_keys_it_by_the_code(tmp_path, m
     assert "fig8" not in cache and len(cache) == 0
     cache["fig8"] = res
     back = runs.RunCache(tmp_path)["fig8"]
-    assert np.array_equal(back.fe, res.fe)
+    assert np.array_equal(back.f_press, res.f_press)
     np.testing.assert_equal(back.metrics, res.metrics)  # (NaN where undefined)
     assert not list(tmp_path.glob("*.tmp"))  # written atomically
     monkeypatch.setattr(runs, "code_digest", lambda: "f" * 64)  # another package version

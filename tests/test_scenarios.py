@@ -50,7 +50,7 @@ def test_crack_flanks_move_the_wall_at_0_02_m_per_s_as_the_papers_8_8_n_assumes(
 def test_halving_the_controller_period_changes_the_force_by_under_0_2_n_rms():
     a = run("fig8", duration=5.0)
     b = run("fig8", duration=5.0, T=0.0005)
-    assert np.sqrt(np.mean((a.fe - b.fe[::2]) ** 2)) < 0.2
+    assert np.sqrt(np.mean((a.f_press - b.f_press[::2]) ** 2)) < 0.2
     assert b.metrics["rms_flank1"] == pytest.approx(a.metrics["rms_flank1"], rel=0.05)
 
 
@@ -64,7 +64,7 @@ def test_whole_controller_at_200_hz_behaves_as_the_digital_model_predicts(name):
     if predicted == "unstable":
         assert res.diverged, f"digital model: unstable for b = {b}, the run did not diverge"
     else:
-        assert not res.diverged and abs(res.fe[-1] - 20.0) < 1.0
+        assert not res.diverged and abs(res.f_press[-1] - 20.0) < 1.0
 
 
 def test_at_200_hz_the_nominal_model_tdc_does_not_diverge_where_the_digital_model_does():
@@ -108,6 +108,6 @@ def test_run_reports_progress_every_period_and_the_result_is_unchanged():
     res = run("fig8", duration=0.2, progress=lambda t, d: seen.append(t))
     ref = run("fig8", duration=0.2)
     assert len(seen) == len(res.t) == 201 and seen[-1] == pytest.approx(0.2)
-    np.testing.assert_array_equal(res.fe, ref.fe)
+    np.testing.assert_array_equal(res.f_press, ref.f_press)
     with pytest.raises(TypeError, match="progress"):
         run("fig8", duration=0.2, progress="bar")

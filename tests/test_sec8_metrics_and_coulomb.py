@@ -58,10 +58,11 @@ def test_sticking_joints_stop_at_the_end_of_the_substep():
 def _fake(t, f, contact):
     n = len(t)
     z3, z6 = np.zeros((n, 3)), np.zeros((n, 6))
-    F = np.zeros((n, 3))
-    F[:, 2] = -f
+    fz = np.zeros((n, 3))
+    fz[:, 2] = -f
     return ExperimentResult(
-        t=t, q=z6, qd=z6, tau=z6, X=z3, Xr=z3, eo=z3, F=F, F_meas=F, f=f, f_true=f,
+        t=t, q=z6, qd=z6, tau=z6, x=z3, x_ref=z3, eo=z3, f=fz, f_meas=fz, f_press=f,
+        f_press_meas=f,
         fd=np.full(n, 20.0), omega=np.zeros(n), contact=contact, z_surface=np.zeros(n), params={},
     )  # fmt: skip
 

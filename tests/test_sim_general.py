@@ -15,7 +15,6 @@
 from __future__ import annotations
 
 import math
-import types
 
 import numpy as np
 import pytest
@@ -62,12 +61,10 @@ def test_general_stack_repeats_run_experiment_exp_flat_and_its_metrics():
     plant, ctrl, q0 = _general(exp)
     # the bare FlatSurface is accepted too (wrapped in SurfaceEnvironment)
     res = simulate(plant, ctrl, exp.surface, q0, exp.duration, sensor=exp.sensor)
-    np.testing.assert_array_equal(res.f, ref.F)
+    np.testing.assert_array_equal(res.f, ref.f)
     np.testing.assert_array_equal(res.tau, ref.tau)
-    view = types.SimpleNamespace(
-        t=res.t, f=res.f_press_meas, fd=res.fd, contact=res.contact, diverged=False
-    )
-    assert experiment_metrics(view, exp.t_move, exp.t_end) == ref.metrics
+    # one set of names: the Sec. VIII metrics read a general run as they read the view
+    assert experiment_metrics(res, exp.t_move, exp.t_end) == ref.metrics
     # plain-float arithmetic throughout: the same numbers on every machine
     assert round(ref.metrics["overshoot_pct"], 2) == 82.76
 
@@ -231,7 +228,7 @@ def test_record_keeps_what_the_caller_asks_and_the_experiment_result_needs_it():
     # the experiments record (X_r, e_o): X_r is the reference, e_o the controller's
     full = ex.simulate_experiment(exp, 0.2)
     ref = [ctrl.reference.floats(t)[0] for t in full.t]
-    np.testing.assert_array_equal(full.Xr, np.array(ref))
+    np.testing.assert_array_equal(full.x_ref, np.array(ref))
     from fti_analysis.controller import orientation_error
 
     kin = ctrl.model.unchecked_functions()[1]

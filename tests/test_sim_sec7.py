@@ -140,8 +140,8 @@ def test_rk4_substeps_converge_on_the_puma_crack_scenario():
     a = run("fig8", duration=4.0)
     b = run("fig8", duration=4.0, n_sub=4)
     # one RK4 step per 1-ms period vs four: force traces agree within 0.2 N everywhere
-    assert np.max(np.abs(a.fe - b.fe)) < 0.2
-    assert np.sqrt(np.mean((a.fe - b.fe) ** 2)) < 0.02
+    assert np.max(np.abs(a.f_press - b.f_press)) < 0.2
+    assert np.sqrt(np.mean((a.f_press - b.f_press) ** 2)) < 0.02
 
 
 def test_divergence_stops_the_run_and_reports_when_and_why():

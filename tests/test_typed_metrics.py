@@ -58,7 +58,7 @@ def test_sheet_that_never_settles_has_no_settling_time_but_a_reason(nominal):
     assert m["settling_reason"] == SETTLING_REASONS["outside"]
     # the trace agrees: the measured force is off the band at the traverse start
     tc = m["t_contact"]
-    _, last_outside = _walk_back(res.t, res.f, res.fd, tc, exp.t_move, BAND)
+    _, last_outside = _walk_back(res.t, res.f_press_meas, res.fd, tc, exp.t_move, BAND)
     assert last_outside
 
 
@@ -68,7 +68,7 @@ def test_flat_run_settles_at_the_time_read_off_its_force_trace(nominal):
     assert type(m["settled"]) is bool and m["settled"] is True
     assert type(m["settling_time"]) is float and m["settling_reason"] is None
     tc = float(res.t[np.argmax(res.contact)])
-    ts, last_outside = _walk_back(res.t, res.f, res.fd, tc, exp.t_move, BAND)
+    ts, last_outside = _walk_back(res.t, res.f_press_meas, res.fd, tc, exp.t_move, BAND)
     assert not last_outside and tc + ts <= exp.t_move - HOLD
     assert m["settling_time"] == pytest.approx(ts, abs=1e-12)
     assert 0.5 < m["settling_time"] < 2.5  # the 20 committed seeds: 0.80-2.35 s
@@ -106,13 +106,13 @@ def test_window_metrics_types_a_run_that_settles_and_one_that_ends_outside():
     t = np.round(np.arange(0, 3.0001, 0.005), 10)
     fe = np.where(t >= 1.0, 20.0, 0.0)
     fe[(t >= 1.0) & (t < 1.4)] = 26.0  # 6 N off (the band is 2 N) until 1.4 s
-    run = SimpleNamespace(t=t, fd=np.full(t.size, 20.0), fe=fe, contact=fe > 1.0,
+    run = SimpleNamespace(t=t, fd=np.full(t.size, 20.0), f_press=fe, contact=fe > 1.0,
                           diverged=False)  # fmt: skip
     m = window_metrics(run)
     # the last sample outside is at 1.395 s: 0.395 s after contact
     assert m["settled"] is True and m["settling_reason"] is None
     assert type(m["settling_time"]) is float and m["settling_time"] == pytest.approx(0.395)
-    run.fe = np.where(t >= 2.5, 17.0, fe)
+    run.f_press = np.where(t >= 2.5, 17.0, fe)
     m = window_metrics(run)
     assert m["settled"] is False and m["settling_time"] is None
     assert m["settling_reason"] == "outside the band at the end of the run"

@@ -253,9 +253,9 @@ class ForceTrackingController:
         if self.fd_profile is not None:
             self.fd_profile.reset()
         self.fd = 0.0
-        self.f = 0.0
+        self.f_press_meas = 0.0
         self.contact = False
-        self.X = self.Xd = (0.0, 0.0, 0.0)
+        self.x = self.xd = (0.0, 0.0, 0.0)
         self.eo = (0.0, 0.0, 0.0)
 
     def step(
@@ -304,9 +304,9 @@ class ForceTrackingController:
         self._tau_prev = tau
         self._qd_prev = qd_a
         self.k += 1
-        self.fd, self.f, self.contact = fd, f, contact
-        self.X = tuple(p)
-        self.Xd = tuple(vel[:3])
+        self.fd, self.f_press_meas, self.contact = fd, f, contact
+        self.x = tuple(p)
+        self.xd = tuple(vel[:3])
         self.eo = tuple(eo)
         if not math.isfinite(math.fsum(tau)):
             raise FloatingPointError(f"controller torque is not finite at t = {t:.4f} s")

@@ -357,12 +357,12 @@ class ScenarioTask(RobotTask):
             t_pred, f_pred = sc.t_feature + crack.t, s.fd + crack.force_error
             label = f"1-D loop: crack response at k_e = {ke:.4g} N/m"
         else:
-            t_pred, f_pred = _step_prediction(s, res.t, res.contact, res.fe)
+            t_pred, f_pred = _step_prediction(s, res.t, res.contact, res.f_press)
             label = "1-D loop: f_d x step response from first contact"
         return RobotRun(
             name=self.name,
             t=res.t,
-            force=res.fe,
+            force=res.f_press,
             fd=res.fd,
             t_pred=t_pred,
             f_pred=f_pred,

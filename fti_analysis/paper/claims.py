@@ -156,7 +156,7 @@ def rms_window(res: ScenarioResult, t0: float, t1: float = math.inf) -> float:
     1.0
     """
     w = (res.t >= t0) & (res.t < t1)
-    e = res.fd[w] - res.fe[w]
+    e = res.fd[w] - res.f_press[w]
     return float(np.sqrt(np.mean(e**2))) if e.size else math.nan
 
 
@@ -187,7 +187,7 @@ def osc_window(res: ScenarioResult, t0: float, t1: float) -> float:
     1.0
     """
     w = (res.t >= t0) & (res.t < t1)
-    e = res.fd[w] - res.fe[w]
+    e = res.fd[w] - res.f_press[w]
     return float(0.5 * (e.max() - e.min())) if e.size else math.nan
 
 
@@ -225,7 +225,7 @@ def rings(res: ScenarioResult, band: float = 1.0, span: float = 0.5) -> int:
     tc = res.t[idx[0]]
     w = (res.t >= tc) & (res.t < tc + span)
     side, n = 0, 0
-    for v in (res.fd[w] - res.fe[w]).tolist():
+    for v in (res.fd[w] - res.f_press[w]).tolist():
         if v > band:
             n += side < 0
             side = 1
@@ -266,7 +266,7 @@ def wall_gap(res: ScenarioResult, settle: float = 0.5) -> tuple[float, bool]:
     (0.002, True)
     """
     w = res.t >= _tc(res) + settle
-    return float(np.max(np.abs(res.X[w, 0] - res.xe[w]))), bool(np.all(res.contact[w]))
+    return float(np.max(np.abs(res.x[w, 0] - res.xe[w]))), bool(np.all(res.contact[w]))
 
 
 def _position_claim(figure: str, claim: str, res: ScenarioResult, variation: float) -> Claim:
@@ -422,7 +422,7 @@ def evaluate_claims(
     f4 = f3["0.05"]
     key = "fig3_eta0.05@ke40000"
     w = f4.t >= _tc(f4) + 0.5
-    dke = float(np.max(np.abs(f4.fe[w] - R[key].fe[w])))
+    dke = float(np.max(np.abs(f4.f_press[w] - R[key].f_press[w])))
     out.append(
         _claim(
             "Fig. 4",
@@ -639,7 +639,7 @@ def evaluate_claims(
     f13 = R["fig13"]
     td = f13.params.get("t_burr_detected")
     w = (f13.t >= 5.0) & (f13.t < 6.0 + 1e-9)
-    late = float(np.mean(np.abs(f13.fe[w] - 40.0)))
+    late = float(np.mean(np.abs(f13.f_press[w] - 40.0)))
     out.append(
         _claim(
             "Fig. 13",
@@ -741,7 +741,7 @@ def experiment_claims(results: dict, seeds: list[dict]) -> list[Claim]:
             )
         )
         hold = (res.t >= res.params["t_move"] - 0.5) & (res.t < res.params["t_move"])
-        gap_hold = float(np.mean(res.fd[hold] - res.f[hold]))
+        gap_hold = float(np.mean(res.fd[hold] - res.f_press_meas[hold]))
         b_omega = float(res.params["b"] * res.omega[hold][-1])
         # quasi-static force line (41) at rest: f = f_d + b Omega, i.e. f_d - f = -b Omega;
         # a residual means the arm is not free to move there: the joints' friction holds it

@@ -132,16 +132,17 @@ class ExperimentResult:
         Sample times (s).
     q, qd, tau : numpy.ndarray, shape (N, 6)
         Joint angles (rad), velocities (rad/s), torque held over the next period (N m).
-    X, Xr : numpy.ndarray, shape (N, 3)
-        Probe-tip position and its reference (m), base frame (``Xr[:, 2]`` is the
-        estimated surface height z_e').
+    x, x_ref : numpy.ndarray, shape (N, 3)
+        Probe-tip position and its reference X_r (m), base frame (``x_ref[:, 2]`` is
+        the estimated surface height z_e').
     eo : numpy.ndarray, shape (N, 3)
         Orientation error of the controller (rad, small-angle), base frame.
-    F, F_meas : numpy.ndarray, shape (N, 3)
+    f, f_meas : numpy.ndarray, shape (N, 3)
         True force the tip exerts on the surface and the sensor's reading (N).
-    f, f_true : numpy.ndarray, shape (N,)
-        Measured and true pressing force ``-F_z`` (N): the paper's force axis with
-        its sign flipped (the paper plots f_z = -f).
+    f_press, f_press_meas : numpy.ndarray, shape (N,)
+        True and measured pressing force ``-f_z`` (N), the names of
+        :class:`~fti_analysis.sim.SimulationResult`: the paper's force axis with its
+        sign flipped (the paper plots f_z = -f_press_meas).
     fd : numpy.ndarray, shape (N,)
         Desired pressing force (N).
     omega : numpy.ndarray, shape (N,)
@@ -162,13 +163,13 @@ class ExperimentResult:
     q: np.ndarray
     qd: np.ndarray
     tau: np.ndarray
-    X: np.ndarray
-    Xr: np.ndarray
+    x: np.ndarray
+    x_ref: np.ndarray
     eo: np.ndarray
-    F: np.ndarray
-    F_meas: np.ndarray
     f: np.ndarray
-    f_true: np.ndarray
+    f_meas: np.ndarray
+    f_press: np.ndarray
+    f_press_meas: np.ndarray
     fd: np.ndarray
     omega: np.ndarray
     contact: np.ndarray
@@ -540,7 +541,7 @@ def experiment_result(sim, surface) -> ExperimentResult:
 
     ``sim`` must have recorded X_r and e_o (``record=`` of
     :func:`fti_analysis.sim.simulate`, as :func:`run_experiment` does); the pressing
-    forces are -F_z, the surface height is taken under the tip.
+    forces are -f_z, the surface height is taken under the tip.
 
     Parameters
     ----------
@@ -556,20 +557,20 @@ def experiment_result(sim, surface) -> ExperimentResult:
     extra = sim.extra
     if extra is None or extra.shape[1] != 6:
         raise ValueError("sim must have recorded (X_r, e_o): 6 columns of extra")
-    X = np.array(sim.x)
-    z_surface = np.array([surface.height(x, y) for x, y in X[:, :2].tolist()], dtype=float)
+    x = np.array(sim.x)
+    z_surface = np.array([surface.height(px, py) for px, py in x[:, :2].tolist()], dtype=float)
     return ExperimentResult(
         t=np.array(sim.t),
         q=np.array(sim.q),
         qd=np.array(sim.qd),
         tau=np.array(sim.tau),
-        X=X,
-        Xr=np.array(extra[:, :3]),
+        x=x,
+        x_ref=np.array(extra[:, :3]),
         eo=np.array(extra[:, 3:]),
-        F=np.array(sim.f),
-        F_meas=np.array(sim.f_meas),
-        f=-sim.f_meas[:, 2],
-        f_true=-sim.f[:, 2],
+        f=np.array(sim.f),
+        f_meas=np.array(sim.f_meas),
+        f_press=-sim.f[:, 2],
+        f_press_meas=-sim.f_meas[:, 2],
         fd=np.array(sim.fd),
         omega=np.array(sim.omega),
         contact=np.array(sim.contact),
@@ -1030,11 +1031,12 @@ def experiment_metrics(
     peak_window: float = 1.0,
     hold_in_band: float = 0.5,
 ) -> dict[str, float | bool | str | None]:
-    """The numbers Sec. VIII reports, measured on a run's sensor reading ``f``.
+    """The numbers Sec. VIII reports, measured on a run's sensor reading ``f_press_meas``.
 
     Parameters
     ----------
-    res : ExperimentResult
+    res : ExperimentResult or fti_analysis.sim.SimulationResult
+        The run: its ``t``, ``f_press_meas``, ``fd``, ``contact`` and ``diverged``.
     t_move, t_end : float
         Start and end of the traverse (s).
     band : float
@@ -1079,7 +1081,7 @@ def experiment_metrics(
     if t_end < t_move:
         raise ValueError(f"t_end must not be before t_move, got t_move={t_move!r}, t_end={t_end!r}")
     out: dict[str, float | bool | str | None] = {}
-    t, f, fd = res.t, res.f, res.fd
+    t, f, fd = res.t, res.f_press_meas, res.fd
     idx = np.nonzero(res.contact)[0]
     nan = math.nan
     if idx.size == 0:

@@ -346,7 +346,9 @@ def _force_data(
     name: str, title: str, runs: list[tuple[ScenarioResult, str]], ylim=(0.0, 50.0)
 ) -> FigureData:
     """Contact force f_e of each run and the desired force of the first."""
-    series = [Series(label, res.t, res.fe, _STYLES[i % 4]) for i, (res, label) in enumerate(runs)]
+    series = [
+        Series(label, res.t, res.f_press, _STYLES[i % 4]) for i, (res, label) in enumerate(runs)
+    ]
     res0 = runs[0][0]
     series.append(Series("desired force", res0.t, res0.fd, "k:"))
     return FigureData(
@@ -357,7 +359,7 @@ def _force_data(
 def _position_data(name: str, title: str, res: ScenarioResult) -> FigureData:
     """Robot position x, the true wall x_e and the controller's estimate x_e'."""
     series = (
-        Series("robot position x", res.t, res.X[:, 0], "-"),
+        Series("robot position x", res.t, res.x[:, 0], "-"),
         Series("environment position $x_e$", res.t, res.xe, "--"),
         Series("estimated position $x_e'$", res.t, res.xe_est, ":"),
     )
@@ -711,10 +713,10 @@ def _experiment_data(name: str, title: str, res) -> FigureData:
     band = np.array([[1.2 * fd] * 2, [0.8 * fd] * 2])
     series = (
         Series("+-20 %", np.array([t_move, t_end]), band, "band"),
-        Series("measured force f_z (simulated)", res.t, -res.f, "-"),
+        Series("measured force f_z (simulated)", res.t, -res.f_press_meas, "-"),
         Series("desired force", res.t, -res.fd, "k:"),
     )
-    ylim = (min(-70.0, 1.1 * float(np.min(-res.f))), 10.0)
+    ylim = (min(-70.0, 1.1 * float(np.min(-res.f_press_meas))), 10.0)
     return FigureData(
         name,
         title,
@@ -724,7 +726,7 @@ def _experiment_data(name: str, title: str, res) -> FigureData:
         (0.0, float(res.t[-1])),
         ylim,
         spans=(("traverse, 25 cm along x", t_move, t_end),),
-        inset=contact_window(res.t, -res.f, res.metrics, t_move),
+        inset=contact_window(res.t, -res.f_press_meas, res.metrics, t_move),
     )
 
 

@@ -219,14 +219,15 @@ class ScenarioResult:
         Sample times (s).
     q, qd : numpy.ndarray, shape (N, 3)
         Joint angles (rad) and velocities (rad/s).
-    X, Xd : numpy.ndarray, shape (N, 3)
+    x, xd : numpy.ndarray, shape (N, 3)
         Tool position (m) and velocity (m/s) in the base frame.
-    fe, fd : numpy.ndarray, shape (N,)
-        Measured and desired contact force along x (N).
+    f_press, fd : numpy.ndarray, shape (N,)
+        True and desired contact force along x (N), the paper's f_e and f_d (the
+        Sec. VII runs have an ideal sensor: the controller reads ``f_press``).
     omega : numpy.ndarray, shape (N,)
         Adaptive term Omega of Eqs. (16)/(17) (m/s).
     contact : numpy.ndarray of bool, shape (N,)
-        Contact flag (fe > 0) at each sample.
+        Contact flag (f_press > 0) at each sample.
     tau : numpy.ndarray, shape (N, 3)
         Joint torque applied over the period starting at each sample (N m).
     xe, xe_est : numpy.ndarray, shape (N,)
@@ -246,9 +247,9 @@ class ScenarioResult:
     t: np.ndarray
     q: np.ndarray
     qd: np.ndarray
-    X: np.ndarray
-    Xd: np.ndarray
-    fe: np.ndarray
+    x: np.ndarray
+    xd: np.ndarray
+    f_press: np.ndarray
     fd: np.ndarray
     omega: np.ndarray
     contact: np.ndarray
@@ -269,7 +270,7 @@ def scenario_result(sim: SimulationResult, wall: Wall, xe_est: float) -> Scenari
     ----------
     sim : fti_analysis.sim.SimulationResult
         A run of a three-joint arm pressing along x that recorded the controller's
-        tool velocity (``record=`` returning ``controller.Xd``, as :func:`run` does).
+        tool velocity (``record=`` returning ``controller.xd``, as :func:`run` does).
     wall : fti_analysis.paper.environment.Wall
         The wall of the run (its ``xe(z)`` is evaluated at the tool's z).
     xe_est : float
@@ -286,22 +287,22 @@ def scenario_result(sim: SimulationResult, wall: Wall, xe_est: float) -> Scenari
         another direction than x.
     """
     if sim.extra is None or sim.extra.shape[1] != 3:
-        raise ValueError("sim must have recorded the tool velocity Xd: 3 columns of extra")
+        raise ValueError("sim must have recorded the tool velocity xd: 3 columns of extra")
     if tuple(sim.direction) != (1.0, 0.0, 0.0):
         raise ValueError(f"sim must press along x, got direction {sim.direction!r}")
-    X = np.array(sim.x)
+    x = np.array(sim.x)
     return ScenarioResult(
         t=np.array(sim.t),
         q=np.array(sim.q),
         qd=np.array(sim.qd),
-        X=X,
-        Xd=np.array(sim.extra),
-        fe=np.array(sim.f[:, 0]),
+        x=x,
+        xd=np.array(sim.extra),
+        f_press=np.array(sim.f[:, 0]),
         fd=np.array(sim.fd),
         omega=np.array(sim.omega),
         contact=np.array(sim.contact),
         tau=np.array(sim.tau),
-        xe=np.array([wall.xe(z) for z in X[:, 2].tolist()]).reshape(-1),
+        xe=np.array([wall.xe(z) for z in x[:, 2].tolist()]).reshape(-1),
         xe_est=np.full(len(sim.t), float(xe_est)),
         params=dict(sim.params),
         diverged=sim.diverged,
@@ -311,7 +312,7 @@ def scenario_result(sim: SimulationResult, wall: Wall, xe_est: float) -> Scenari
 
 
 def _tool_velocity(t: float, controller: ForceTrackingController) -> tuple:
-    return controller.Xd
+    return controller.xd
 
 
 def _z_ref(t: float, z_start: float) -> float:

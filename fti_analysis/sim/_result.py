@@ -330,8 +330,9 @@ def window_metrics(
     Parameters
     ----------
     res
-        A result with the arrays ``t``, ``fd``, ``fe`` (the pressing force), ``contact``
-        and ``diverged``/``t_diverged``, e.g. :class:`fti_analysis.paper.scenarios.ScenarioResult`.
+        A result with the arrays ``t``, ``fd``, ``f_press`` (the true pressing force, the
+        paper's f_e), ``contact`` and ``diverged``/``t_diverged``, e.g. a
+        :class:`SimulationResult` or :class:`fti_analysis.paper.scenarios.ScenarioResult`.
     settle : float
         Time after first contact after which the error counts as steady (s).
     band : float
@@ -355,7 +356,7 @@ def window_metrics(
         window metrics.  NaN where undefined (no contact).
     """
     out: dict[str, float | bool | str | None] = {}
-    t, err = res.t, res.fd - res.fe
+    t, err = res.t, res.fd - res.f_press
     idx = np.nonzero(res.contact)[0]
     if idx.size == 0:
         out.update(
@@ -372,7 +373,7 @@ def window_metrics(
         tc = float(t[idx[0]])
         out["t_contact"] = tc
         w = (t >= tc) & (t < tc + 0.5)
-        out["overshoot"] = float(np.max(res.fe[w] - res.fd[w]))
+        out["overshoot"] = float(np.max(res.f_press[w] - res.fd[w]))
         outside = np.nonzero((t >= tc) & (np.abs(err) > band))[0]
         if outside.size and outside[-1] == t.size - 1:
             out.update(
