@@ -96,40 +96,22 @@ autosummary.WELL_KNOWN_ABBREVIATIONS = (
 #: The public modules of the API reference, in the order of the reference's index.
 API_MODULES: tuple[str, ...] = (
     "fti_analysis",
-    "fti_analysis.robot",
-    "fti_analysis.controller",
-    "fti_analysis.env",
-    "fti_analysis.sensor",
-    "fti_analysis.sim",
-    "fti_analysis.analysis",
-    "fti_analysis.design",
-    "fti_analysis.sweep",
-    "fti_analysis.explore",
-    "fti_analysis.derivation",
-    "fti_analysis.routh",
-    "fti_analysis.errata",
-    "fti_analysis.stability",
-    "fti_analysis.closed_loop",
-    "fti_analysis.spread",
-    "fti_analysis.paper",
+    *(f"fti_analysis.{name}" for name in fti_analysis.MODULES if name != "cli"),
     *(f"fti_analysis.paper.{name}" for name in paper.MODULES),
 )
 
 
 def _check_api_index() -> None:
-    """The reference's index (``api/index.rst``) lists exactly :data:`API_MODULES`, and
-    those are every public module of the package (the CLI is documented by its help)."""
+    """The reference's index (``api/index.rst``) lists exactly :data:`API_MODULES`, the
+    package's public modules (``fti_analysis.MODULES`` and ``paper.MODULES``; the CLI is
+    documented by its help), in that order."""
     text = (DOCS / "api" / "index.rst").read_text(encoding="utf-8")
     listed = tuple(line.strip() for line in text.splitlines() if line.startswith("   fti_"))
-    public = {"fti_analysis", "fti_analysis.paper"}
-    public |= {f"fti_analysis.{m}" for m in fti_analysis.MODULES if m != "cli"}
-    public |= {f"fti_analysis.paper.{m}" for m in paper.MODULES}
-    if listed != API_MODULES or set(API_MODULES) != public:
+    if listed != API_MODULES:
         raise RuntimeError(
-            "docs/api/index.rst, API_MODULES and the package's public modules disagree: "
+            "docs/api/index.rst and the package's public modules disagree: "
             f"missing from the index {sorted(set(API_MODULES) - set(listed))}, "
-            f"not public {sorted(set(API_MODULES) - public)}, "
-            f"not documented {sorted(public - set(API_MODULES))}"
+            f"not public {sorted(set(listed) - set(API_MODULES))}, or not in order"
         )
 
 

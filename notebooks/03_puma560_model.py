@@ -38,7 +38,13 @@ import sympy as sp
 from IPython.display import Markdown, display
 
 from fti_analysis.paper import puma560
-from fti_analysis.paper.arm import display_equations, nominal_arm, plot_arm, true_arm
+from fti_analysis.paper.arm import (
+    display_equations,
+    nominal_arm,
+    plot_arm,
+    toolbox_errors,
+    true_arm,
+)
 from fti_analysis.paper.figures import markdown_table
 
 print(puma560.SOURCE)
@@ -77,40 +83,18 @@ display(sp.Eq(sp.Symbol("X_z"), eq["X"][2]))
 # `Puma560().links[:3]` with friction removed and the tool transform `Tz(d4)`, so its
 # end point is the wrist centre.  Its `gravload`/`rne` give the torque that *holds*
 # the arm (gravity vector `[0, 0, -9.81]`), which is *g(q)* of Eq. (1) with the same
-# sign.  200 random states within the joint limits, velocities in ±2 rad/s;
+# sign (`fti_analysis.paper.arm.toolbox_errors`).  200 random states within the joint
+# limits, velocities in ±2 rad/s;
 # relative error = max |ours − toolbox| / max |toolbox|.  `tests/test_arm.py` requires
 # 1e-9 of every term; `tests/test_notebook_checks.py` holds these 200 states to the
 # 1e-13 printed here.
 
 # %%
-import roboticstoolbox as rtb
-from spatialmath import SE3
-
-puma = rtb.models.DH.Puma560()
-ref = rtb.DHRobot(puma.links[:3], tool=SE3.Tz(puma.links[3].d)).nofriction(True, True)
 arm = nominal_arm()
-rng = np.random.default_rng(20260412)
-lim = puma560.qlim()
-qs = rng.uniform(lim[:, 0], lim[:, 1], size=(200, 3))
-qds = rng.uniform(-2.0, 2.0, size=(200, 3))
 zero = np.zeros(3)
-
-
-def rel(a, b):
-    return np.max(np.abs(a - b)) / np.max(np.abs(b))
-
-
-checks = {
-    "D(q)": lambda q, v: rel(arm.inertia(q), ref.inertia(q)),
-    "C(q, qd) qd": lambda q, v: rel(arm.coriolis(q, v), ref.rne(q, v, zero, gravity=zero)),
-    "g(q)": lambda q, v: rel(arm.gravity(q), ref.gravload(q)),
-    "X(q)": lambda q, v: rel(arm.fkine(q), ref.fkine(q).t),
-    "J(q)": lambda q, v: rel(arm.jacobian(q), ref.jacob0(q)[:3]),
-    "J'(q, qd) qd": lambda q, v: rel(arm.jdot_qdot(q, v), ref.jacob0_dot(q, v)[:3] @ v),
-}
-worst = {name: max(err(q, v) for q, v in zip(qs, qds, strict=True)) for name, err in checks.items()}
-assert max(worst.values()) < 1e-13, worst
-print(f"{', '.join(worst)}: max relative error below 1e-13 over {len(qs)} states")
+worst = toolbox_errors(n_states=200, seed=20260412)
+print(f"{', '.join(worst)}: max relative error below 1e-13 over 200 states:",
+      max(worst.values()) < 1e-13)
 
 # %% [markdown]
 # ## Nominal model and true plant

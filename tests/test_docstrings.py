@@ -39,21 +39,7 @@ from fti_analysis import paper
 #: The public subpackages and modules whose ``__all__`` is the public surface (the
 #: top-level package itself contributes its headline names, all re-exports of these).
 PUBLIC_MODULES: tuple[str, ...] = (
-    "fti_analysis.robot",
-    "fti_analysis.controller",
-    "fti_analysis.env",
-    "fti_analysis.sim",
-    "fti_analysis.analysis",
-    "fti_analysis.design",
-    "fti_analysis.sweep",
-    "fti_analysis.explore",
-    "fti_analysis.derivation",
-    "fti_analysis.routh",
-    "fti_analysis.errata",
-    "fti_analysis.stability",
-    "fti_analysis.closed_loop",
-    "fti_analysis.sensor",
-    "fti_analysis.spread",
+    *(f"fti_analysis.{name}" for name in fti_analysis.MODULES if name not in ("cli", "paper")),
     *(f"fti_analysis.paper.{name}" for name in paper.MODULES),
 )
 

@@ -62,35 +62,11 @@ def test_03_reflected_armature_inertias_sum_to_3_6857():
 
 
 def test_03_arm_equals_roboticstoolbox_to_1e_13_on_the_notebooks_200_states():
-    import roboticstoolbox as rtb
-    from spatialmath import SE3
+    from fti_analysis.paper.arm import toolbox_errors
 
-    from fti_analysis.paper import puma560
-    from fti_analysis.paper.arm import nominal_arm
-
-    puma = rtb.models.DH.Puma560()
-    ref = rtb.DHRobot(puma.links[:3], tool=SE3.Tz(puma.links[3].d)).nofriction(True, True)
-    arm = nominal_arm()
-    rng = np.random.default_rng(20260412)
-    lim = puma560.qlim()
-    qs = rng.uniform(lim[:, 0], lim[:, 1], size=(200, 3))
-    qds = rng.uniform(-2.0, 2.0, size=(200, 3))
-    zero = np.zeros(3)
-
-    def rel(a, b):
-        return np.max(np.abs(a - b)) / np.max(np.abs(b))
-
-    checks = {
-        "D(q)": lambda q, v: rel(arm.inertia(q), ref.inertia(q)),
-        "C(q, qd) qd": lambda q, v: rel(arm.coriolis(q, v), ref.rne(q, v, zero, gravity=zero)),
-        "g(q)": lambda q, v: rel(arm.gravity(q), ref.gravload(q)),
-        "X(q)": lambda q, v: rel(arm.fkine(q), ref.fkine(q).t),
-        "J(q)": lambda q, v: rel(arm.jacobian(q), ref.jacob0(q)[:3]),
-        "J'(q, qd) qd": lambda q, v: rel(arm.jdot_qdot(q, v), ref.jacob0_dot(q, v)[:3] @ v),
-    }
-    for name, err in checks.items():
-        worst = max(err(q, v) for q, v in zip(qs, qds, strict=True))
-        assert worst < 1e-13, (name, worst)
+    worst = toolbox_errors(n_states=200, seed=20260412)
+    assert list(worst) == ["D(q)", "C(q, qd) qd", "g(q)", "X(q)", "J(q)", "J'(q, qd) qd"]
+    assert max(worst.values()) < 1e-13, worst
 
 
 def test_03_tool_adds_exactly_mt_jt_j_to_the_inertia_at_q_ready():

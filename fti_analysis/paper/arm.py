@@ -24,6 +24,7 @@ from numpy.typing import ArrayLike
 from .._generated import puma560_arm3 as _cached
 from .._smalllinalg import solve3
 from .._validation import (
+    as_count,
     as_finite,
     check_joint_limits,
     finite_float,
@@ -33,7 +34,14 @@ from .._validation import (
 from . import puma560
 from .puma560 import D4, GRAVITY, LINKS, DHLink
 
-__all__ = ["Arm", "nominal_arm", "true_arm", "plot_arm", "display_equations"]
+__all__ = [
+    "Arm",
+    "nominal_arm",
+    "true_arm",
+    "plot_arm",
+    "display_equations",
+    "toolbox_errors",
+]
 
 _FUNCTIONS = (
     "fkine",
@@ -747,6 +755,65 @@ def display_equations(digits: int = 4) -> dict[str, Any]:
     from .._arm_codegen import display_equations as derived
 
     return derived(digits)
+
+
+def toolbox_errors(n_states: int = 200, seed: int = 20260412) -> dict[str, float]:
+    """The nominal arm against roboticstoolbox-python, term by term, at random states.
+
+    The reference is an independent implementation: a three-link ``DHRobot`` of
+    ``Puma560().links[:3]`` with friction removed and the tool transform ``Tz(d4)``, so
+    that its end point is the wrist centre.  Its ``gravload``/``rne`` give the torque
+    that *holds* the arm, which is g(q) of Eq. (1) with the same sign.  The states are
+    drawn by ``numpy.random.default_rng(seed)``: joint angles uniform within the joint
+    limits, velocities uniform in +-2 rad/s.
+
+    Parameters
+    ----------
+    n_states : int
+        How many random states, >= 1.
+    seed : int
+        The generator's seed.
+
+    Returns
+    -------
+    dict of str to float
+        For D(q), C(q, qd) qd, g(q), X(q), J(q) and J'(q, qd) qd: the largest relative
+        error over the states, max |ours - toolbox| / max |toolbox| at each state.
+
+    Raises
+    ------
+    ImportError
+        Without roboticstoolbox-python (the ``lab`` and ``dev`` extras).
+    ValueError
+        For ``n_states`` < 1.
+    """
+    n_states = as_count("n_states", n_states, minimum=1)
+    import roboticstoolbox as rtb
+    from spatialmath import SE3
+
+    puma = rtb.models.DH.Puma560()
+    ref = rtb.DHRobot(puma.links[:3], tool=SE3.Tz(puma.links[3].d)).nofriction(True, True)
+    arm = nominal_arm()
+    rng = np.random.default_rng(seed)
+    lim = puma560.qlim()
+    qs = rng.uniform(lim[:, 0], lim[:, 1], size=(n_states, 3))
+    qds = rng.uniform(-2.0, 2.0, size=(n_states, 3))
+    zero = np.zeros(3)
+
+    def rel(a, b):
+        return float(np.max(np.abs(a - b)) / np.max(np.abs(b)))
+
+    checks = {
+        "D(q)": lambda q, v: rel(arm.inertia(q), ref.inertia(q)),
+        "C(q, qd) qd": lambda q, v: rel(arm.coriolis(q, v), ref.rne(q, v, zero, gravity=zero)),
+        "g(q)": lambda q, v: rel(arm.gravity(q), ref.gravload(q)),
+        "X(q)": lambda q, v: rel(arm.fkine(q), ref.fkine(q).t),
+        "J(q)": lambda q, v: rel(arm.jacobian(q), ref.jacob0(q)[:3]),
+        "J'(q, qd) qd": lambda q, v: rel(arm.jdot_qdot(q, v), ref.jacob0_dot(q, v)[:3] @ v),
+    }
+    return {
+        name: max(err(q, v) for q, v in zip(qs, qds, strict=True)) for name, err in checks.items()
+    }
 
 
 def nominal_arm() -> Arm:
