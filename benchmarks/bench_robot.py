@@ -11,18 +11,26 @@
 * 6 dof: the KUKA KR16-2 URDF of rtb-data (``from_urdf``) against pinocchio; the PUMA
   560 ``SerialArm`` against roboticstoolbox's ``inertia`` + ``rne`` (+ ``jacob0``).
 
-Run: ``python benchmarks/bench_robot.py`` (best of several repeats,
-``time.perf_counter``); the output is committed in ``benchmarks/results/bench_robot.txt``.
-That output is the run of the redesign (commit 08778e2), when the PUMA 560 section also
-timed the previous design, ``arm6.Arm6`` (the same arithmetic), side by side: its
-``Arm6`` rows are that record.  ``Arm6`` has been removed since (the PUMA 560 is now
-``puma560.true_arm6()``, a ``SerialArm``), so a rerun prints every row but those.
+The pinocchio-backed arm's ``kin`` right after ``terms`` at the same state (what a
+controller step or an RK4 stage does, and what the ``terms + kin`` rows time) reuses
+what ``terms`` left in pinocchio's data (:mod:`fti_analysis.robot._pinocchio`); its
+``terms`` alone and ``kin`` alone (no ``terms`` before it) are timed as well.
+
+Run: ``python benchmarks/bench_robot.py``; the output is committed in
+``benchmarks/results/bench_robot.txt``.  The rows of each 7-/6-dof section are timed
+interleaved, round after round, in blocks of about 0.5 ms each (``time.perf_counter``),
+and each row is its best block: on a shared machine the load drifts by up to 2x;
+timing the rows one after the other put different loads under the two sides of a
+ratio, and blocks of a fixed count of calls (long for the slow rows) are cut by the
+scheduler more often on the slow side (measured: backend / pinocchio 3.7 with blocks
+of 2000 calls against 2.8 with blocks of 0.5 ms, in the same minutes).
 """
 
 from __future__ import annotations
 
 import platform
 import tempfile
+import time
 from pathlib import Path
 
 import numpy as np
@@ -31,6 +39,28 @@ from _timing import best
 
 def _us(t: float) -> str:
     return f"{t * 1e6:9.2f} us"
+
+
+def _block(fn, number: int) -> float:
+    t0 = time.perf_counter()
+    for _ in range(number):
+        fn()
+    return (time.perf_counter() - t0) / number
+
+
+def _interleaved(fns: dict, rounds: int = 200, block: float = 5e-4) -> dict:
+    """Best time per call of each function, timed round after round side by side.
+
+    Each block of calls lasts about ``block`` seconds whatever the function: blocks of
+    a fixed count would make the slower function's blocks longer, and so likelier to
+    be cut by the scheduler on a loaded machine, which biases the ratios.
+    """
+    number = {key: max(20, int(block / _block(fn, 200))) for key, fn in fns.items()}
+    out = dict.fromkeys(fns, float("inf"))
+    for _ in range(rounds):
+        for key, fn in fns.items():
+            out[key] = min(out[key], _block(fn, number[key]))
+    return out
 
 
 def _pin_calls(pin, model, tip: str):
@@ -82,19 +112,23 @@ def _section(title: str, arm, q, qd, pin, model, tip, rows: list) -> dict:
     )
     pterms, pkin = pin_arm.unchecked_functions()
     qt, vt = tuple(q.tolist()), tuple(qd.tolist())
+    qt2 = tuple((q + 0.01).tolist())
     minimal, full, as_tuples = _pin_calls(pin, model, tip)
-    t = {
-        "terms": best(lambda: terms(qt, vt), 20000, 7),
-        "kin": best(lambda: kin(qt, vt), 20000, 7),
-        "ours": best(lambda: (terms(qt, vt), kin(qt, vt)), 10000, 7),
-        "ours_np": best(
-            lambda: (terms(tuple(q.tolist()), tuple(qd.tolist())), kin(qt, vt)), 10000, 7
-        ),
-        "pin_min": best(lambda: minimal(q, qd), 20000, 7),
-        "pin_full": best(lambda: full(q, qd), 10000, 7),
-        "pin_tup": best(lambda: as_tuples(q, qd), 10000, 7),
-        "backend": best(lambda: (pterms(qt, vt), pkin(qt, vt)), 10000, 7),
-    }
+    t = _interleaved(
+        {
+            "terms": lambda: terms(qt, vt),
+            "kin": lambda: kin(qt, vt),
+            "ours": lambda: (terms(qt, vt), kin(qt, vt)),
+            "ours_np": lambda: (terms(tuple(q.tolist()), tuple(qd.tolist())), kin(qt, vt)),
+            "pin_min": lambda: minimal(q, qd),
+            "pin_full": lambda: full(q, qd),
+            "pin_tup": lambda: as_tuples(q, qd),
+            "backend": lambda: (pterms(qt, vt), pkin(qt, vt)),
+            "be_terms": lambda: pterms(qt, vt),
+            # at another state than the terms before it: evaluated afresh
+            "be_kin": lambda: pkin(qt2, vt),
+        }
+    )
     print(f"\n{title}")
     print(f"  ours: unchecked terms (D, h)                         {_us(t['terms'])}")
     print(f"  ours: unchecked kin (p, R, J, J'q')                  {_us(t['kin'])}")
@@ -104,6 +138,8 @@ def _section(title: str, arm, q, qd, pin, model, tip, rows: list) -> dict:
     print(f"  pinocchio + frame J + classical frame acceleration   {_us(t['pin_full'])}")
     print(f"  pinocchio full, results as tuples (a pin-backed arm) {_us(t['pin_tup'])}")
     print(f"  SerialArm(backend='pinocchio') terms + kin           {_us(t['backend'])}")
+    print(f"  SerialArm(backend='pinocchio') terms alone           {_us(t['be_terms'])}")
+    print(f"  SerialArm(backend='pinocchio') kin alone (afresh)    {_us(t['be_kin'])}")
     r_min, r_full = t["ours"] / t["pin_min"], t["ours"] / t["pin_full"]
     r_tup = t["ours"] / t["pin_tup"]
     print(f"  ratio ours terms+kin / pinocchio rnea+crba+jacobians {r_min:9.2f}")

@@ -457,29 +457,51 @@ def test_readme_robot_benchmark_numbers_are_the_committed_benchmark_output():
         return line.split()[-2] if line.split()[-1] == "us" else line.split()[-1]
 
     puma = "PUMA 560 (6 dof"
-    assert (
-        f"`terms` took {value('SerialArm unchecked terms', puma)} µs against `Arm6`'s "
-        f"{value('Arm6 unchecked terms', puma)} µs "
-        f"(ratio {value('ratio SerialArm / Arm6 terms', puma)})"
-    ) in flat
-    assert f"`inertia` + `rne` {value('ratio roboticstoolbox inertia+rne', puma)}× slower" in flat
+    toolbox = value("ratio roboticstoolbox inertia+rne", puma)
+    assert f"`inertia` + `rne` is {toolbox}× slower" in flat
     panda = "Panda DH (7 dof"
     assert (
         f"take {value('ours: terms + kin', panda)} µs generated and "
         f"{value('SerialArm(backend=', panda)} µs with the pinocchio backend, against "
         f"{value('pinocchio rnea + crba', panda)} µs"
     ) in flat
+    backend = float(value("ratio backend=", panda))
+    verdict = "met" if backend <= 3.0 else "missed"
     assert (
         f"{value('ratio ours terms+kin / pinocchio rnea', panda)}× and "
-        f"{value('ratio backend=', panda)}×, so the goal of 3× is missed"
+        f"{value('ratio backend=', panda)}×, so the goal of 3× is {verdict} with the pinocchio"
     ) in flat
-    assert "generated code: MISSED" in out
+    assert f"backend='pinocchio': {verdict}" in out and "generated code: MISSED" in out
+    for arm, label in (("Panda URDF (7 dof", "Panda URDF"), ("KR16-2 URDF (6 dof", "KR16-2")):
+        assert f"{value('ratio backend=', arm)}× for the {label}" in flat, label
     backend_full = float(value("SerialArm(backend=", panda)) / float(
         value("pinocchio + frame J", panda)
     )
     assert (
         f"{value('ratio ours terms+kin / pinocchio full', panda)}× and {backend_full:.2f}×"
     ) in flat
+
+
+def test_guide_arm_benchmark_numbers_are_the_committed_benchmark_output():
+    out = (ROOT / "benchmarks" / "results" / "bench_arm.txt").read_text(encoding="utf-8")
+    flat = _page("paper")
+
+    def num(pattern: str) -> str:
+        return re.search(pattern, out)[1]
+
+    terms = num(r"terms \(D, h, J, J'q'\) +([0-9.]+) us")
+    checked = num(r"our terms \(checked, nominal arm\) +([0-9.]+) us")
+    toolbox = num(r"roboticstoolbox inertia \+ rne +([0-9.]+) us")
+    ratio = num(r"ratio toolbox / our terms +([0-9.]+)")
+    pair = num(r"ratio toolbox / our unchecked pair +([0-9.]+)")
+    verdict = "met" if "inertia + rne >= 8 x our terms: met" in out else "missed"
+    assert f"`terms` (D, h, J, J̇q̇) {terms} µs a call on the true plant" in flat
+    assert f"{checked} µs checked, against {toolbox} µs for the toolbox's `inertia` + `rne`" in flat
+    assert f"{ratio}×, so the goal of 8× is {verdict}" in flat
+    assert f"the unchecked pair the simulator calls is {pair}× faster" in flat
+    cold = num(r"code generation .*? ([0-9.]+) s")
+    warm = num(r"nominal_arm\(\) +([0-9.]+) s")
+    assert f"code generation {cold} s" in flat and f"`nominal_arm()` {warm} s" in flat
 
 
 def test_readme_your_robot_table_is_computed():
@@ -596,8 +618,10 @@ def test_readme_simulation_benchmark_numbers_are_the_committed_benchmark_output(
     ratio = re.search(r"-> ([0-9]+) x faster", out)[1]
     old_new = re.search(r"ratio new/old ([0-9.]+)", out)[1]
     assert f"adaptation {one} s (target ≤ 1 s); all figures {every} s (≤ 60 s)" in flat
-    assert f"needs ≈ {rtb_rate} s per simulated second" in flat
+    assert f"needs ≈ {rtb_rate} s per simulated second here in steady state" in flat
     assert f"≈ {ratio}× slower" in flat
+    verdict = "met" if int(ratio) >= 3000 else "missed"
+    assert f"the goal of 3000× is {verdict}" in flat and f"fdyn: {verdict.upper()}" in out
     assert f"new / old {old_new} in that run" in flat
 
 

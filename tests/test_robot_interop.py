@@ -395,6 +395,65 @@ def test_puma_dh_arm_matches_pinocchio_on_its_urdf(tmp_path):
     _check_against_pinocchio(arm, pin.buildModelFromUrdf(str(path)), "tcp", seed=13)
 
 
+def _backend_pair(which: str) -> tuple[SerialArm, SerialArm]:
+    if which == "panda":
+        arm = from_roboticstoolbox(rtb.models.DH.Panda())
+        return arm, arm.replace(backend="pinocchio")
+    tool = Tool(2.0, (0.01, 0.0, 0.05), (0.0, 0.02, 0.15))
+    arm = from_urdf(KR16, "tool0", tool=tool, armature=np.linspace(0.1, 0.6, 6),
+                    gravity=(0.5, -1.0, -9.7), backend="codegen")  # fmt: skip
+    return arm, arm.replace(backend="pinocchio")
+
+
+@pytest.mark.parametrize("reuse", [True, False])
+@pytest.mark.parametrize("which", ["panda", "kr16"])
+def test_pinocchio_backend_equals_generated_kernels_whether_kin_reuses_terms_or_not(
+    which, reuse, monkeypatch
+):
+    """The pinocchio ``kin`` right after ``terms`` at the same state reuses what terms
+    left in pinocchio's data; kin alone, at another state than the last terms, after
+    ``rne`` (which overwrites that data) or on a list changed in place must not.  Each
+    gives the generated kernels' D, h, p, R, J and J'q' to 1e-9 relative; so does the
+    fallback of a pinocchio without the WORLD crba (forwardKinematics after terms)."""
+    if not reuse:
+        monkeypatch.delattr(pin, "Convention")
+    gen, pin_arm = _backend_pair(which)
+    if not reuse:
+        assert pin_arm._f["reuse"] == "forwardKinematics"
+    elif int(pin.__version__.split(".")[0]) >= 3:  # the construction's probe took it
+        assert pin_arm._f["reuse"] == "terms"
+    tg, kg = gen.unchecked_functions()
+    tp, kp = pin_arm.unchecked_functions()
+    rne = pin_arm._f["rne"]
+    names = ("D", "h", "p", "R", "J", "jdqd")
+    errors = dict.fromkeys(names, 0.0)
+
+    def check(got, q, qd, part=slice(None)):
+        ref = (tg(q, qd) + kg(q, qd))[part]
+        for name, a, b in zip(names[part], got, ref, strict=True):
+            errors[name] = max(errors[name], _rel(a, b))
+
+    states = list(_states(gen.n, seed=21, count=6))
+    for (q, qd, qdd), (q2, qd2, _) in zip(states, states[1:] + states[:1], strict=True):
+        qt, vt = tuple(q.tolist()), tuple(qd.tolist())
+        q2t, v2t = tuple(q2.tolist()), tuple(qd2.tolist())
+        check(tp(qt, vt) + kp(qt, vt), qt, vt)  # kin after terms, the same tuples
+        tp(qt, vt)
+        check(kp(list(qt), list(vt)), qt, vt, slice(2, None))  # equal values as lists
+        tp(q2t, v2t)
+        check(kp(qt, vt), qt, vt, slice(2, None))  # kin at another state than terms
+        check(kp(qt, vt), qt, vt, slice(2, None))  # kin alone, twice
+        tp(qt, vt)
+        rne(qt, vt, tuple(qdd.tolist()), 1.0)  # overwrites v, a_gf (q'' != 0)
+        check(kp(qt, vt), qt, vt, slice(2, None))
+        ql, vl = list(qt), list(vt)
+        tp(ql, vl)
+        ql[0] += 0.3
+        vl[-1] -= 0.7
+        check(kp(ql, vl), tuple(ql), tuple(vl), slice(2, None))  # changed in place
+    assert max(errors.values()) < RTOL, errors
+
+
 # --- URDF errors ----------------------------------------------------------------------------------
 def test_unknown_tip_names_it_and_lists_the_links():
     with pytest.raises(

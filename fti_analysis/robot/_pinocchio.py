@@ -9,6 +9,17 @@ link, a ``tcp`` operational frame, gravity) and returns closures with the contra
 pinocchio's ``crba`` and ``rnea`` add it (probed once: pin 4 does), else it is added
 here.  The closures share one
 ``pinocchio.Data``: not for concurrent use from several threads.
+
+``kin`` right after ``terms`` at the same state (a controller step, an RK4 stage: the
+states are compared by value, so a list changed in place is evaluated afresh) reuses
+what ``terms`` left in that data: ``crba`` in the WORLD convention (pin >= 3) leaves
+the joint placements and Jacobians, ``nonLinearEffects`` (``rnea`` at q'' = 0) the
+velocities and the accelerations with gravity, from which the classical frame
+acceleration J'q' follows with gravity added back; no ``forwardKinematics`` or
+``computeJointJacobians`` pass.  Where this pinocchio lacks that convention, or a
+probe at construction finds that the reuse does not give the fresh evaluation's
+numbers (to 1e-12), ``kin`` after ``terms`` runs ``forwardKinematics`` on the arrays
+``terms`` converted.  Measured in ``benchmarks/bench_robot.py``.
 """
 
 from __future__ import annotations
@@ -82,50 +93,128 @@ def pinocchio_functions(chain: _Chain) -> dict[str, Callable[..., tuple]]:
     step = n + 1
     lwa = pin.ReferenceFrame.LOCAL_WORLD_ALIGNED
     rnea, crba, gravity = pin.rnea, pin.crba, pin.computeGeneralizedGravity
+    nle = pin.nonLinearEffects  # rnea(q, q', 0), one array less to convert
+    fk, joint_jacobians = pin.forwardKinematics, pin.computeJointJacobians
+    frame_jacobian = pin.getFrameJacobian
+    frame_acceleration = pin.getFrameClassicalAcceleration
+    array, copyto = np.array, np.copyto
     full_crba = int(pin.__version__.split(".")[0]) >= 3  # pin 2 filled the upper triangle
+    fix_crba = not full_crba or own is not None
     flange = pin.SE3(np.array(chain.flange[0]), np.array(chain.flange[1]))
+    # crba in the WORLD convention (pin >= 3) also leaves the joint placements and
+    # Jacobians in data.oMi and data.J, the same operations as computeJointJacobians
+    convention = getattr(pin, "Convention", None)
+    world = None if convention is None else convention.WORLD
+    # references into data (valid while the closures hold data): the TCP placement
+    # that getFrameJacobian writes, the tip joint's spatial acceleration and that with
+    # gravity, a_gf = a - g, which rnea and nonLinearEffects leave
+    tip = model.frames[fid].parentJoint
+    oMf = data.oMf[fid]
+    a_tip, a_gf_tip = data.a[tip].vector, data.a_gf[tip].vector
+    g0, g1, g2 = model.gravity.linear.tolist()
+    # the state of the last terms call, (q, qd) as tuples (None once data holds
+    # another) and as arrays
+    last = None
+    qa = va = zero
 
     def terms(q, qd):
-        qa = np.asarray(q, dtype=float)
-        h = rnea(model, data, qa, np.asarray(qd, dtype=float), zero)
-        M = crba(model, data, qa)
-        if not full_crba:
-            M = np.triu(M) + np.triu(M, 1).T
-        if own is not None:
-            M.flat[::step] += own
+        nonlocal last, qa, va
+        key = (tuple(q), tuple(qd))
+        qa, va = array(key[0], float), array(key[1], float)
+        h = nle(model, data, qa, va)
+        M = crba(model, data, qa) if world is None else crba(model, data, qa, world)
+        if fix_crba:
+            if not full_crba:
+                M = np.triu(M) + np.triu(M, 1).T
+            if own is not None:
+                M.flat[::step] += own
+        last = key
         return tuple(M.ravel().tolist()), tuple(h.tolist())
 
+    def kin_fresh(q, qd):
+        nonlocal last
+        last = None
+        fk(model, data, array(q, float), array(qd, float), zero)
+        joint_jacobians(model, data)  # on the placements just computed
+        J = frame_jacobian(model, data, fid, lwa)  # also sets data.oMf[fid]
+        return J, frame_acceleration(model, data, fid, lwa).vector.tolist()
+
+    def kin_fk(q, qd):
+        # kin after terms where the reuse below is not available: the placements and
+        # accelerations again, from the arrays terms converted
+        if last is not None and last == (tuple(q), tuple(qd)):
+            fk(model, data, qa, va, zero)
+            joint_jacobians(model, data)
+            J = frame_jacobian(model, data, fid, lwa)
+            a = frame_acceleration(model, data, fid, lwa).vector.tolist()
+        else:
+            J, a = kin_fresh(q, qd)
+        H = oMf.homogeneous.ravel().tolist()
+        return (
+            (H[3], H[7], H[11]),
+            (H[0], H[1], H[2], H[4], H[5], H[6], H[8], H[9], H[10]),
+            tuple(J.ravel().tolist()),
+            tuple(a),
+        )
+
+    def kin(q, qd):
+        if last is not None and last == (tuple(q), tuple(qd)):
+            # kin after terms at the same state (a controller step, an RK4 stage):
+            # terms left v, a_gf (nonLinearEffects), oMi and J (crba, WORLD) of this
+            # state.  The frame's classical acceleration is linear in the joint's
+            # spatial acceleration, and gravity (g, 0) is uniform, so that of
+            # a_gf = a - g is J'q' less (g, 0): a_gf goes in data.a, g is added back
+            copyto(a_tip, a_gf_tip)
+            J = frame_jacobian(model, data, fid, lwa)  # also sets data.oMf[fid]
+            c = frame_acceleration(model, data, fid, lwa).vector.tolist()
+            a = (c[0] + g0, c[1] + g1, c[2] + g2, c[3], c[4], c[5])
+        else:
+            J, c = kin_fresh(q, qd)
+            a = tuple(c)
+        H = oMf.homogeneous.ravel().tolist()
+        return (
+            (H[3], H[7], H[11]),
+            (H[0], H[1], H[2], H[4], H[5], H[6], H[8], H[9], H[10]),
+            tuple(J.ravel().tolist()),
+            a,
+        )
+
+    # the reuse where this pinocchio has the WORLD crba and the references above alias
+    # data: checked once, against the fresh evaluation
+    reuse = world is not None
+    if reuse:
+        probe = tuple(np.linspace(-0.7, 0.9, n).tolist()), tuple(np.linspace(0.8, -0.6, n).tolist())
+        terms(*probe)
+        reused = np.concatenate(kin(*probe))
+        last = None
+        fresh = np.concatenate(kin(*probe))
+        reuse = np.allclose(reused, fresh, rtol=1e-12, atol=1e-12 * (1.0 + np.abs(fresh).max()))
+    if not reuse:
+        kin = kin_fk
+
     def rne(q, qd, qdd, gs):
-        qa, a = np.asarray(q, dtype=float), np.asarray(qdd, dtype=float)
-        tau = rnea(model, data, qa, np.asarray(qd, dtype=float), a)
+        nonlocal last
+        last = None
+        qa_, a = np.asarray(q, dtype=float), np.asarray(qdd, dtype=float)
+        tau = rnea(model, data, qa_, np.asarray(qd, dtype=float), a)
         if own is not None:
             tau += own * a
         if gs != 1.0:
-            tau -= (1.0 - gs) * gravity(model, data, qa)
+            tau -= (1.0 - gs) * gravity(model, data, qa_)
         return tuple(tau.tolist())
 
-    def kin(q, qd):
-        qa = np.asarray(q, dtype=float)
-        pin.forwardKinematics(model, data, qa, np.asarray(qd, dtype=float), zero)
-        pin.computeJointJacobians(model, data)  # on the placements just computed
-        T = pin.updateFramePlacement(model, data, fid)
-        J = pin.getFrameJacobian(model, data, fid, lwa)
-        a = pin.getFrameClassicalAcceleration(model, data, fid, lwa).vector
-        return (
-            tuple(T.translation.tolist()),
-            tuple(T.rotation.ravel().tolist()),
-            tuple(J.ravel().tolist()),
-            tuple(a.tolist()),
-        )
-
     def origins(q):
-        pin.forwardKinematics(model, data, np.asarray(q, dtype=float))
+        nonlocal last
+        last = None
+        fk(model, data, np.asarray(q, dtype=float))
         T = pin.updateFramePlacement(model, data, fid)
         out = [data.oMi[j].translation for j in range(1, n + 1)]
         out += [(data.oMi[n] * flange).translation, T.translation]
         return tuple(np.concatenate(out).tolist())
 
     def potential(q):
+        nonlocal last
+        last = None
         return (float(pin.computePotentialEnergy(model, data, np.asarray(q, dtype=float))),)
 
     return {
@@ -135,4 +224,6 @@ def pinocchio_functions(chain: _Chain) -> dict[str, Callable[..., tuple]]:
         "origins": origins,
         "potential": potential,
         "source": "# evaluated by pinocchio (backend='pinocchio'): no generated source\n",
+        # how kin after terms at the same state gets its data (see the module's notes)
+        "reuse": "terms" if reuse else "forwardKinematics",
     }  # type: ignore[dict-item]

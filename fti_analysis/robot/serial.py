@@ -225,6 +225,15 @@ class SerialArm:
         armature, gravity, base, name or backend), e.g. the plant with a tool that the
         controller's model lacks.
 
+        Parameters
+        ----------
+        **changes
+            Constructor argument name -> new value.
+
+        Returns
+        -------
+        SerialArm
+
         Examples
         --------
         >>> from fti_analysis.paper.puma560 import LINKS6

@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from .._smalllinalg import matvec, solve
+from .._smalllinalg import solve
 from ._period import period_function
 
 __all__ = ["plant_friction", "coulomb_torque", "Plant"]
@@ -101,38 +101,67 @@ def coulomb_torque(
     >>> coulomb_torque([1.0], [0.5], [0.0], (2.0,), (2.0,), 1e-3)  # too weak to break away
     [0.5]
     """
+    # the operations of A (r - f) and A r row by row, summed left to right from 0.0
+    # (not sum(): Python 3.12 compensates float sums, and the result must not depend
+    # on the Python version); a row only where it is needed (one call per RK4 substep
+    # that has a joint at rest or reversing: plain loops, no comprehensions)
     n = len(qd)
-    f = [cp[i] if qd[i] > 0.0 else (-cn[i] if qd[i] < 0.0 else 0.0) for i in range(n)]
-    a = matvec(A, [r[i] - f[i] for i in range(n)], n)
-    S = [
-        i
-        for i in range(n)
-        if (cp[i] != 0.0 or cn[i] != 0.0) and (qd[i] == 0.0 or (qd[i] + hs * a[i]) * qd[i] <= 0.0)
-    ]
+    f = []
+    x = []
+    for i in range(n):
+        v = qd[i]
+        c = cp[i] if v > 0.0 else (-cn[i] if v < 0.0 else 0.0)
+        f.append(c)
+        x.append(r[i] - c)
+    S = []
+    for i in range(n):
+        if cp[i] != 0.0 or cn[i] != 0.0:
+            v = qd[i]
+            if v != 0.0:
+                row = i * n
+                a = 0.0
+                for k in range(n):
+                    a += A[row + k] * x[k]
+                if not (v + hs * a) * v <= 0.0:
+                    continue
+            S.append(i)
     if not S:
         return f
-    Ar = matvec(A, r, n)
+    Ar: dict = {}
     while S:
         # choose f_S so that q''_S = -q'_S / hs: the joints in S stop at the substep end
-        N = [j for j in range(n) if j not in S]
         rhs = []
+        M = []
         for i in S:
-            # summed left to right from 0.0 (not sum(): Python 3.12 compensates float
-            # sums, and the result must not depend on the Python version)
+            row = i * n
+            ar = Ar.get(i)
+            if ar is None:
+                ar = 0.0
+                for k in range(n):
+                    ar += A[row + k] * r[k]
+                Ar[i] = ar
             acc = 0.0
-            for j in N:
-                acc += A[i * n + j] * f[j]
-            rhs.append(Ar[i] + qd[i] / hs - acc)
+            for j in range(n):
+                if j not in S:
+                    acc += A[row + j] * f[j]
+            rhs.append(ar + qd[i] / hs - acc)
+            for j in S:
+                M.append(A[row + j])
         ns = len(S)
-        fS = solver([A[i * n + j] for i in S for j in S], rhs, ns)
-        over = [k for k in range(ns) if fS[k] > cp[S[k]] or fS[k] < -cn[S[k]]]
-        if not over:
-            for k, i in enumerate(S):
-                f[i] = fS[k]
+        fS = solver(M, rhs, ns)
+        # those that need more than the Coulomb level slip with it, the rest again
+        keep = []
+        for k in range(ns):
+            i, fk = S[k], fS[k]
+            if fk > cp[i] or fk < -cn[i]:
+                f[i] = cp[i] if fk > 0.0 else -cn[i]
+            else:
+                keep.append(i)
+        if len(keep) == ns:
+            for k in range(ns):
+                f[S[k]] = fS[k]
             break
-        for k in over:
-            f[S[k]] = cp[S[k]] if fS[k] > 0.0 else -cn[S[k]]
-        S = [S[k] for k in range(ns) if k not in over]
+        S = keep
     return f
 
 
@@ -193,7 +222,15 @@ class Plant:
         return p, v, J
 
     def force(self, t: float, q, qd) -> tuple[tuple, tuple]:
-        """(F, p): the force the TCP exerts on the environment, and the TCP position."""
+        """(F, p): the force the TCP exerts on the environment, and the TCP position.
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+        q, qd : sequence of float
+            Joint angles (rad) and rates (rad/s), n each.
+        """
         p, v, _ = self._tip(q, qd)
         F = self.contact(t, p, v)
         return (float(F[0]), float(F[1]), float(F[2])), tuple(p)
@@ -206,5 +243,20 @@ class Plant:
         (:mod:`fti_analysis.sim._period`): per substep, the stick/slip friction from
         the state at its start, then the four stages, each with the environment's
         force; a sensor is advanced with the stage-weighted mean force.
+
+        Parameters
+        ----------
+        t : float
+            Start of the period (s).
+        q, qd : sequence of float
+            Joint angles (rad) and rates (rad/s) at ``t``, n each.
+        tau : sequence of float
+            The joint torque held over the period (N m), n floats.
+        T : float
+            The control period (s).
+        n_sub : int
+            Runge-Kutta substeps per period.
+        sensor : fti_analysis.sensor.SensorState or None
+            The running sensor, advanced at every substep; None for an ideal one.
         """
         return self._period(t, q, qd, tau, T, n_sub, sensor)
