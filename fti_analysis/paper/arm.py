@@ -76,8 +76,21 @@ def _functions(links: tuple[DHLink, ...], d4: float) -> dict[str, Callable[..., 
 
 def _vec3(name: str, value: ArrayLike) -> tuple[float, float, float]:
     """A finite 3-vector as a tuple of floats, or ValueError/TypeError naming ``name``
-    (the shared validator: complex, bool and string entries are TypeErrors)."""
-    arr = as_finite(name, value)
+    (the shared validator: complex, bool and string entries are TypeErrors).
+
+    The common inputs of the hot calls, a float64 array of shape (3,) or a list/tuple of
+    three Python floats, are checked directly (finite, or the shared validator's error);
+    anything else goes through the shared validator.
+    """
+    if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (3,):
+        x, y, z = value.tolist()
+    elif type(value) in (list, tuple) and len(value) == 3 and all(type(v) is float for v in value):
+        x, y, z = value
+    else:
+        x = y = z = None
+    if x is not None and math.isfinite(x) and math.isfinite(y) and math.isfinite(z):
+        return x, y, z
+    arr = as_finite(name, value)  # raises for a non-finite entry, naming ``name``
     if arr.shape != (3,):
         raise ValueError(f"{name} must be a 3-vector (shape (3,)), got shape {arr.shape}")
     x, y, z = arr.tolist()
