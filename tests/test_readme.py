@@ -69,6 +69,34 @@ def test_readme_glossary_names_units_and_which_m_and_period():
     assert "controller period" in rows["T"][3] and "adaptation period" in rows["λ"][3]
 
 
+def _readme_command(start: str) -> list[str]:
+    """The arguments of the README's inline shell command that starts with ``start``."""
+    m = re.search(r"`fti-analysis (" + re.escape(start) + r"[^`]*)`", README)
+    assert m, start
+    return m[1].split()
+
+
+def test_readme_shell_commands_print_the_numbers_it_quotes(capsys):
+    from fti_analysis.cli import main
+
+    # the quick start's bounds command: the exact eta* of the block above it (0.0395)
+    assert main(_readme_command("bounds --m 50 --b 1571")) == 0
+    out = capsys.readouterr().out
+    assert "eta* = 0.0395" in out and "# 0.0395: exact at k_e = 1e5 N/m" in README
+    # "design your own loop": the shell form of the ForceLoop.design block
+    assert main(_readme_command("design --m 50 --b 3142")) == 0
+    out = " ".join(capsys.readouterr().out.split())
+    assert "exact eta* over the range 0.1364" in out and "Taylor bound (32) 0.2391" in out
+    assert "recommended eta 0.007841" in out and "worst damping 0.429 (required 0.3: met)" in out
+    assert "round(eta_star, 4) == 0.1364" in README and "round(design.eta, 4) == 0.0078" in README
+    # the command-line block's comment on the m = 5 loop at 500 Hz
+    argv = "bounds --m 5 --b 800 --lam 0.002 --ke 2e5".split()
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    assert "eta < 0.2424" in out and "eta* = 0.2288" in out and "NOT safe" in out
+    assert "# Taylor 0.2424 beside the exact 0.2288 at 500 Hz: a warning" in README
+
+
 def test_readme_claims_summary_is_the_committed_claims():
     from fti_analysis.paper.claims import claims_summary, read_claims
 
