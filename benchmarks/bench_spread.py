@@ -105,9 +105,10 @@ def sensitive_numbers(perturb, sweep: str) -> dict[str, float]:
 def _numbers(metrics):
     """A run's metrics as floats: flags as 0/1, an undefined number (None, e.g. the
     settling time of a run that did not settle) as NaN, so that a variant where it is
-    defined and one where it is not spread infinitely; strings (a reason) left out."""
+    defined and one where it is not spread infinitely; the reasons (``*_reason``, a
+    string or None) left out."""
     for metric, value in metrics.items():
-        if not isinstance(value, str):
+        if not metric.endswith("_reason") and not isinstance(value, str):
             yield metric, math.nan if value is None else float(value)
 
 
