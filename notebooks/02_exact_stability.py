@@ -44,9 +44,11 @@
 # %%
 import matplotlib.pyplot as plt
 import numpy as np
+from IPython.display import Markdown, display
 
 from fti_analysis.paper.figures import (
     eta_bound_curves_figure,
+    markdown_table,
     quasipolynomial_roots_figure,
     root_locus_figure,
     stability_chart_figure,
@@ -77,37 +79,31 @@ print(f"oscillatory threshold: zeta < {ZETA_OSCILLATORY}")
 # range $10^4$–$10^6$ N/m are shown separately (`parameters.KE_EXPERIMENT`).
 
 # %%
-sim_rows = []
-print(f"{'design':<11} {'b':>5} {'Taylor':>7} {'eta* sampled':>13} {'eta* digital':>13}")
+bounds = {}  # design -> (Taylor (32), eta* sampled, eta* digital), the worst over the schedule
 for p in DESIGN_POINTS.values():
     kes = np.linspace(*p.ke, 11)
-    es = exact_eta_bound(p.m, p.b, kes, p.lam)
-    ed = exact_eta_bound(p.m, p.b, kes, p.lam, model="digital")
-    sim_rows.append((p, float(es.min()), float(ed.min())))
-    above = es.min() / taylor_eta_bound(p.m, p.b, p.lam) - 1
-    print(
-        f"{p.name:<11} {p.b:5.0f} {taylor_eta_bound(p.m, p.b, p.lam):7.4f} "
-        f"{es.min():13.4f} {ed.min():13.4f}   sampled {100 * above:+.1f} % vs Taylor"
+    bounds[p.name] = (
+        taylor_eta_bound(p.m, p.b, p.lam),
+        float(exact_eta_bound(p.m, p.b, kes, p.lam).min()),
+        float(exact_eta_bound(p.m, p.b, kes, p.lam, model="digital").min()),
     )
+rows = [(n, DESIGN_POINTS[n].b, *v, 100 * (v[1] / v[0] - 1)) for n, v in bounds.items()]
+header = ["design", "b", "Taylor (32)", "η* sampled", "η* digital", "sampled vs Taylor (%)"]
+display(Markdown(markdown_table(header, rows, ["", ".0f", ".4f", ".4f", ".4f", "+.1f"])))
 
 # %%
-print(f"{'design':<11} {'eta':>5}  {'paper':<12} {'sampled':<12} {'digital':<12}")
-for p, _, _ in sim_rows:
+verdicts = {}  # (design, eta) -> (paper, sampled, digital)
+for p in DESIGN_POINTS.values():
     kes = np.linspace(*p.ke, 11)
     for eta in p.etas or (0.0,):
-        paper = p.paper_verdict.get(eta, "chattering" if p.name == "fig10_b200" else "-")
-        vs = stability_verdict(eta, p.m, p.b, kes, p.lam)
-        vd = stability_verdict(eta, p.m, p.b, kes, p.lam, model="digital")
-        print(f"{p.name:<11} {eta:5.2f}  {paper:<12} {vs:<12} {vd:<12}")
-
-# %%
-eta_s = {p.name: es for p, es, _ in sim_rows}
-eta_d = {p.name: ed for p, _, ed in sim_rows}
-# the exact sampled bound is above the Taylor bound at every simulated design point
-assert all(eta_s[p.name] > taylor_eta_bound(p.m, p.b, p.lam) for p in DESIGN_POINTS.values())
-# digital at 200 Hz: unstable for every eta with b = 600, 440 (b*lam/m > 2), marginal at b = 400
-assert eta_d["fig3"] == eta_d["fig8"] == eta_d["fig11_12"] == 0.0
-assert stability_verdict(0.8, 1.0, 400.0, np.linspace(35e3, 45e3, 11), 0.005) == "unstable"
+        verdicts[(p.name, eta)] = (
+            p.paper_verdict.get(eta, "chattering" if p.name == "fig10_b200" else "-"),
+            stability_verdict(eta, p.m, p.b, kes, p.lam),
+            stability_verdict(eta, p.m, p.b, kes, p.lam, model="digital"),
+        )
+rows = [(*key, *v) for key, v in verdicts.items()]
+header = ["design", "η", "paper", "sampled", "digital"]
+display(Markdown(markdown_table(header, rows, ["", ".2f", "", "", ""])))
 
 # %% [markdown]
 # **Reading.** In the *sampled* model the exact bound is 5–15 % *above* the Taylor
@@ -129,28 +125,30 @@ assert stability_verdict(0.8, 1.0, 400.0, np.linspace(35e3, 45e3, 11), 0.005) ==
 # ### Section VIII experiments (assumed stiffness)
 
 # %%
-print(
-    f"{'exp':<11} {'ke':>9} {'Taylor':>7} {'eta* samp':>10} {'eta* dig':>9}  {'eta':>6} {'sampled':<12} {'digital':<12}"
-)
+experiments = {}  # (experiment, ke) -> (Taylor, eta* sampled, eta* digital, eta, verdicts)
 for p in EXPERIMENT_POINTS.values():
+    eta = p.etas[0]
     for ke in (1e4, 1e5, 1e6):
-        es = exact_eta_bound(p.m, p.b, ke, p.lam)
-        ed = exact_eta_bound(p.m, p.b, ke, p.lam, model="digital")
-        eta = p.etas[0]
-        vs = stability_verdict(eta, p.m, p.b, ke, p.lam)
-        vd = stability_verdict(eta, p.m, p.b, ke, p.lam, model="digital")
-        print(
-            f"{p.name:<11} {ke:9.0e} {taylor_eta_bound(p.m, p.b, p.lam):7.4f} {es:10.4f} {ed:9.4f}  {eta:6.3f} {vs:<12} {vd:<12}"
+        experiments[(p.name, ke)] = (
+            taylor_eta_bound(p.m, p.b, p.lam),
+            float(exact_eta_bound(p.m, p.b, ke, p.lam)),
+            float(exact_eta_bound(p.m, p.b, ke, p.lam, model="digital")),
+            eta,
+            stability_verdict(eta, p.m, p.b, ke, p.lam),
+            stability_verdict(eta, p.m, p.b, ke, p.lam, model="digital"),
         )
+rows = [(*key, *v) for key, v in experiments.items()]
+header = ["experiment", "k_e (N/m)", "Taylor (32)", "η* sampled", "η* digital", "η", "sampled", "digital"]
+display(Markdown(markdown_table(header, rows, ["", ".0e", ".4f", ".4f", ".4f", ".3f", "", ""])))
 ke_crit = 2 * 1571.0 / 0.005
+edge = [float(exact_eta_bound(50.0, 1571.0, f * ke_crit, 0.005, model="digital")) for f in (0.99, 1.01)]
 print(f"digital model needs ke*lam < 2b: ke < {ke_crit:,.0f} N/m at 200 Hz")
-assert exact_eta_bound(50.0, 1571.0, 0.99 * ke_crit, 0.005, model="digital") > 0
-assert exact_eta_bound(50.0, 1571.0, 1.01 * ke_crit, 0.005, model="digital") == 0.0
+print(f"eta* digital at 0.99 and 1.01 times that: {edge[0]:.4f}, {edge[1]:.4f}")
 
 # %% [markdown]
-# The experiments' rates $\eta = 0.001$ and $0.02$ are far inside every bound
-# ($\eta^* \ge 0.136$); what limits the 200 Hz digital loop there is the stiffness:
-# at $\eta \to 0$, $D(0) = 1 - \beta + \kappa/2$ must stay below 1, i.e.
+# The experiments' rates $\eta = 0.001$ and $0.02$ are far inside every bound up to
+# $10^5$ N/m ($\eta^* \ge 0.126$); what limits the 200 Hz digital loop is the
+# stiffness: at $\eta \to 0$, $D(0) = 1 - \beta + \kappa/2$ must stay below 1, i.e.
 # $k_e\lambda < 2b$, $k_e < 628\,400$ N/m.  A stiffer contact would make the loop
 # ring at the Nyquist frequency regardless of $\eta$.  At the high-stiffness end the
 # impedance itself is lightly damped ($b/(2\sqrt{k_e m}) = 0.11$ at $10^6$ N/m),
@@ -167,20 +165,16 @@ assert exact_eta_bound(50.0, 1571.0, 1.01 * ke_crit, 0.005, model="digital") == 
 # listed (its stable periods start at the value shown and extend beyond 100 ms).
 
 # %%
-print(f"{'design':<11} {'eta':>5}  {'digital: stable T (ms)':<24} {'sampled: T_min (ms)':>19}")
-periods = {}
+periods = {}  # (design, eta) -> (digital: stable T from, to; sampled: T_min), in s
 for p in list(DESIGN_POINTS.values()) + list(EXPERIMENT_POINTS.values()):
     kes = np.linspace(*p.ke, 11) if p.name.startswith("fig") else np.geomspace(*p.ke, 21)
     for eta in p.etas:
-        dig = stable_periods(eta, p.m, p.b, kes, model="digital")
+        ((lo, hi),) = stable_periods(eta, p.m, p.b, kes, model="digital").intervals
         smp = stable_periods(eta, p.m, p.b, kes, model="sampled")
-        ((lo, hi),) = dig.intervals
-        periods[(p.name, eta)] = (lo, hi)
-        print(
-            f"{p.name:<11} {eta:5.3f}  {lo * 1e3:8.4f} < T < {hi * 1e3:7.4f}   {smp.intervals[0][0] * 1e3:14.4f}"
-        )
-assert abs(periods[("fig3", 0.2)][1] - 2 * 1.0 / 600.0) < 1e-9  # T < 2m/b
-assert abs(periods[("fig8", 0.3)][1] - 2 * 1.0 / 440.0) < 1e-9
+        periods[(p.name, eta)] = (lo, hi, smp.intervals[0][0])
+rows = [(*key, *(1e3 * t for t in v)) for key, v in periods.items()]
+header = ["design", "η", "digital: stable from T (ms)", "to T (ms)", "sampled: T_min (ms)"]
+display(Markdown(markdown_table(header, rows, ["", ".3f", ".4f", ".4f", ".4f"])))
 
 # %% [markdown]
 # For the simulations the binding limit is $T < 2m/b$: 3.33 ms (b = 600, Fig. 3),
@@ -213,17 +207,12 @@ plt.show()
 # the Taylor bound is simply wrong.
 
 # %%
-for mdl, ch in charts.items():
-    ratio = ch.eta_star / ch.taylor[None, :]
-    print(
-        f"{mdl:<8} eta*/Taylor: min {ratio.min():.3f}, max {ratio.max():.3f}, "
-        f"share of chart below Taylor {np.mean(ratio < 1):.3f}"
-    )
-ratio_s = charts["sampled"].eta_star / charts["sampled"].taylor[None, :]
-assert ratio_s.min() >= 1.0 - 1e-9  # sampled: Taylor bound safe on the whole chart
+ratios = {mdl: ch.eta_star / ch.taylor[None, :] for mdl, ch in charts.items()}
+rows = [(mdl, r.min(), r.max(), np.mean(r < 1)) for mdl, r in ratios.items()]
+header = ["model", "η*/Taylor: min", "max", "share of the chart below Taylor"]
+display(Markdown(markdown_table(header, rows, ["", ".3f", ".3f", ".3f"])))
 ch_d = charts["digital"]
-bad = (ch_d.beta[None, :] >= 2) | (ch_d.kappa[:, None] >= 2 * ch_d.beta[None, :])
-assert np.all(ch_d.eta_star[bad] == 0.0)  # digital: unstable for all eta there
+collapsed = (ch_d.beta[None, :] >= 2) | (ch_d.kappa[:, None] >= 2 * ch_d.beta[None, :])
 
 # %% [markdown]
 # ## 4. Root locus in $\eta$ of the z-domain poles, Fig. 3 parameters
@@ -236,10 +225,10 @@ p = DESIGN_POINTS["fig3"]
 ke3 = 40_000.0
 root_locus_figure(p.m, p.b, ke3, p.lam, etas=(0.05, 0.2, 0.75))
 plt.show()
-print(f"sampled: rho at eta = 0.75 is {spectral_radius(0.75, p.m, p.b, ke3, p.lam):.4f}")
-print(
-    f"digital: rho at eta = 0 is {spectral_radius(0.0, p.m, p.b, ke3, p.lam, 'digital'):.4f} (pole near 1 - b*lam/m = -2)"
-)
+eta3 = float(exact_eta_bound(p.m, p.b, ke3, p.lam))
+rho3 = {mdl: spectral_radius(e, p.m, p.b, ke3, p.lam, mdl) for mdl, e in (("sampled", 0.75), ("digital", 0.0))}
+print(f"sampled: eta* = {eta3:.3f}, rho at eta = 0.75 is {rho3['sampled']:.4f}")
+print(f"digital: rho at eta = 0 is {rho3['digital']:.4f} (pole near 1 - b*lam/m = -2)")
 
 # %% [markdown]
 # In the sampled model the $\Omega$ pole leaves $z = 1$ inward ($z \approx 1 - \eta$),
@@ -255,49 +244,52 @@ print(
 # principle (count = roots found), in a strip proven to contain every root.
 
 # %%
-for eta in p.etas:
-    qp = quasipolynomial_roots(eta, p.m, p.b, ke3, p.lam)
-    assert qp.count == qp.roots.size and qp.max_residual < 1e-12
-    low = qp.roots[np.abs(qp.roots.imag) < np.pi / p.lam]
-    print(
-        f"eta = {eta:4.2f}: {qp.count} roots, strip Re s in [{qp.strip[0]:.0f}, {qp.strip[1]:.0f}] 1/s"
+qps = {eta: quasipolynomial_roots(eta, p.m, p.b, ke3, p.lam) for eta in p.etas}
+rows = [
+    (
+        eta, qp.count, qp.roots.size, qp.strip[0], qp.strip[1],
+        np.sort_complex(qp.roots[np.abs(qp.roots.imag) < np.pi / p.lam]),
+        qp.rightmost.real, qp.rightmost.imag / (2 * np.pi),
     )
-    print(
-        "   low-frequency roots (1/s):",
-        ", ".join(f"{r.real:.2f}{r.imag:+.2f}j" for r in np.sort_complex(low)),
+    for eta, qp in qps.items()
+]  # fmt: skip
+header = ["η", "roots counted", "found", "strip: Re s from (1/s)", "to (1/s)",
+          "low-frequency roots (1/s)", "rightmost Re s (1/s)", "its frequency (Hz)"]  # fmt: skip
+display(Markdown(markdown_table(header, rows, [".2f", "d", "d", ".0f", ".0f", ".2f", ".4f", ".1f"])))
+
+# %% [markdown]
+# The chain of roots near $s = j2\pi n/\lambda$, against the first-order estimate
+# `chain_root_estimate` ($k_e\eta(\omega^2 - \kappa)/\ldots$):
+
+# %%
+chain = {
+    (eta, n): (
+        qp.roots[np.argmin(np.abs(qp.roots - 2j * np.pi * n / p.lam))].real,
+        complex(chain_root_estimate(n, eta, p.m, p.b, ke3, p.lam)).real,
     )
-    print(
-        f"   rightmost: {qp.rightmost.real:.4f} {qp.rightmost.imag:+.2f}j 1/s "
-        f"({qp.rightmost.imag / (2 * np.pi):.1f} Hz)"
-    )
-    for n in (1, 2, 5, 10):
-        got = qp.roots[np.argmin(np.abs(qp.roots - 2j * np.pi * n / p.lam))]
-        est = complex(chain_root_estimate(n, eta, p.m, p.b, ke3, p.lam))
-        print(
-            f"   chain n = {n:2d}: Re s = {got.real:.5f}  (estimate k_e*eta*(w^2-kappa)/...: {est.real:.5f})"
-        )
-    assert qp.rightmost.real > 0
+    for eta, qp in qps.items()
+    for n in (1, 2, 5, 10)
+}
+rows = [(*key, *v) for key, v in chain.items()]
+header = ["η", "n", "Re s of the root (1/s)", "estimate (1/s)"]
+display(Markdown(markdown_table(header, rows, [".2f", "d", ".5f", ".5f"])))
 
 # %% [markdown]
 # The same for every design point and rate of the paper (simulations at the middle
 # of their stiffness schedule, experiments at an assumed $k_e = 10^5$ N/m):
 
 # %%
-print(
-    f"{'design':<11} {'eta':>6} {'ke':>8}  {'rightmost root of (28) (1/s)':<30} {'(28) stable':<11}"
-)
+every = {}  # (design, eta, ke) -> roots of (28)
 for q in list(DESIGN_POINTS.values()) + list(EXPERIMENT_POINTS.values()):
     kq = float(np.mean(q.ke)) if q.name.startswith("fig") else 1e5
     for eta in q.etas or (0.0,):
-        r = quasipolynomial_roots(eta, q.m, q.b, kq, q.lam)
-        assert r.count == r.roots.size
-        assert (r.rightmost.real > 0) == (eta > 0)
-        print(
-            f"{q.name:<11} {eta:6.3f} {kq:8.0f}  {r.rightmost.real:9.4f} {r.rightmost.imag:+12.2f}j      {str(r.stable):<11}"
-        )
+        every[(q.name, eta, kq)] = quasipolynomial_roots(eta, q.m, q.b, kq, q.lam)
+rows = [(*key, r.rightmost.real, r.rightmost.imag, r.stable) for key, r in every.items()]
+header = ["design", "η", "k_e (N/m)", "rightmost root of (28): Re s (1/s)", "Im s (1/s)", "(28) stable"]
+display(Markdown(markdown_table(header, rows, ["", ".3f", ".0f", ".4f", ".2f", ""])))
 
 # %%
-qp = quasipolynomial_roots(0.2, p.m, p.b, ke3, p.lam)
+qp = qps[0.2]
 quasipolynomial_roots_figure(qp, title=r"roots of (28), Fig. 3, $\eta$ = 0.2")
 plt.show()
 
@@ -335,3 +327,39 @@ plt.show()
 #   gains at $k_e = 10^5$ N/m.
 # * **(28) as a delay equation**: unstable for every $\eta > 0$; (32) and (33) cannot
 #   rest on it.
+
+# %% [markdown]
+# ## All statements of this notebook, checked
+# The notebook's one check; `tests/test_notebook_checks.py` (and `tests/test_stability.py`)
+# check each statement on its own.
+
+# %%
+sim_fig = [k for k in periods if k[0].startswith("fig")]
+statements = {
+    "sampled: η* is 5–15 % above the Taylor bound at every simulated design point":
+        all(0.05 < s / t - 1 < 0.15 for t, s, _ in bounds.values()),
+    "sampled verdicts are the paper's, except Fig. 11's η = 0.8 (unstable) and Fig. 10":
+        all(v[1] == v[0] for k, v in verdicts.items() if k[0] != "fig10_b200" and k != ("fig11_12", 0.8))
+        and verdicts[("fig11_12", 0.8)][1] == "unstable",
+    "digital at 200 Hz: η* = 0 and unstable for b = 600, 440, 400":
+        all(bounds[n][2] == 0.0 for n in ("fig3", "fig8", "fig11_12"))
+        and all(v[2] == "unstable" for k, v in verdicts.items() if k[0] != "fig10_b200"),
+    "the experiments' η are far inside every bound up to 1e5 N/m (η* ≥ 0.126)":
+        all(min(v[:3]) >= 0.126 and v[3] < 0.2 * min(v[:3]) for k, v in experiments.items() if k[1] <= 1e5),
+    "digital: stable at η → 0 only for ke λ < 2b": edge[0] > 0 and edge[1] == 0.0,
+    "digital: the simulations' largest stable period is 2m/b":
+        all(abs(periods[k][1] - 2 * DESIGN_POINTS[k[0]].m / DESIGN_POINTS[k[0]].b) < 1e-9 for k in sim_fig),
+    "chart: the Taylor bound is below the sampled η* everywhere": ratios["sampled"].min() >= 1.0 - 1e-9,
+    "chart: the digital η* is below the Taylor bound on 60 % of the chart":
+        abs(np.mean(ratios["digital"] < 1) - 0.60) < 0.005,
+    "chart: the digital η* is 0 where β ≥ 2 or κ ≥ 2β": bool(np.all(ch_d.eta_star[collapsed] == 0.0)),
+    "Fig. 3 at 40 000 N/m: η* = 0.793, η = 0.75 inside, digital outside at η = 0":
+        round(eta3, 3) == 0.793 and rho3["sampled"] < 1 < rho3["digital"],
+    "(28): every Fig. 3 root certified (residual < 1e-12), the rightmost in the right half-plane":
+        all(q.count == q.roots.size and q.max_residual < 1e-12 and q.rightmost.real > 0 for q in qps.values()),
+    "(28): the chain's n = 1 root at η = 0.2 has Re s = 0.84 1/s": round(chain[(0.2, 1)][0], 2) == 0.84,
+    "(28) is unstable exactly when η > 0, at every point of the paper":
+        all(r.count == r.roots.size and (r.rightmost.real > 0) == (k[1] > 0) for k, r in every.items()),
+}
+assert all(statements.values()), [k for k, v in statements.items() if not v]
+print(f"all {len(statements)} statements reproduce as stated")

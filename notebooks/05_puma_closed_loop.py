@@ -40,10 +40,18 @@
 # %%
 import matplotlib.pyplot as plt
 import numpy as np
+from IPython.display import Markdown, display
+from scipy.optimize import brentq
 
 from fti_analysis import closed_loop as cl
 from fti_analysis import stability as st
-from fti_analysis.paper.figures import eta_bound_rate_figure, loop_poles_figure, validation_figure
+from fti_analysis.paper.figures import (
+    eta_bound_rate_figure,
+    loop_poles_figure,
+    markdown_table,
+    validation_figure,
+)
+from fti_analysis.paper.parameters import DESIGN_POINTS
 
 POINTS = {  # operating point -> stiffnesses of its schedule (N/m)
     "fig3_eta0.2": (35_000.0, 45_000.0),  # Fig. 3: b = 600, ke from (50)
@@ -66,17 +74,19 @@ print(
 z = lin8.poles()
 print("poles per lambda, |z|:", np.round(np.abs(z), 4))
 print("visible in the force error:", np.round(lin8.force_poles(), 3))
-print(f"spectral radius at eta = 0.3: {lin8.spectral_radius():.5f}")
-assert lin8.spectral_radius() < 1
+rho8 = lin8.spectral_radius()
+z_axis = np.exp(-op8.k[2] / op8.b[2] * op8.lam)  # the z position axis in contact
+print(f"spectral radius at eta = 0.3: {rho8:.5f}; exp(-k_z lam / b_z) = {z_axis:.5f}")
 
 # %% [markdown]
 # The largest pole, 0.99886, is not the force loop: it is the $z$ position axis in
 # contact ($b_z = 440$, $k_z = 100$: $s = -k/b = -0.227$ s$^{-1}$,
-# $e^{s\lambda} = 0.99887$), which the force error hardly sees.  The force loop's poles
+# $e^{s\lambda} = 0.99886$), which the force error hardly sees.  The force loop's poles
 # are the pair near $0.81 \pm 0.30j$ (the 1-D "sampled" model has $0.82 \pm 0.30j$).
 
 # %%
 z1 = st.closed_loop_poles(0.3, 1.0, 440.0, 40_000.0, 0.005)
+pair_gap = max(np.min(np.abs(lin8.force_poles() - zp)) for zp in z1[np.abs(z1.imag) > 0])
 loop_poles_figure(
     lin8,
     etas=(0.3, 0.78, 0.9),
@@ -94,7 +104,7 @@ plt.show()
 # continuous impedance, Ω held; "digital": the law (41) held over λ as well).
 
 # %%
-rows = []
+bound_rows = []
 for name, kes in POINTS.items():
     op = cl.operating_point(name)
     b = op.b[0]
@@ -103,7 +113,7 @@ for name, kes in POINTS.items():
             label: cl.closed_loop_eta_bound(cl.linearize(cl.replace_point(op, ke=ke, T=T)))
             for label, T in PERIODS.items()
         }
-        rows.append(
+        bound_rows.append(
             dict(
                 point=name,
                 b=b,
@@ -114,26 +124,20 @@ for name, kes in POINTS.items():
                 digital=float(st.exact_eta_bound(1.0, b, ke, op.lam, model="digital")),
             )
         )
-head = f"{'point':>13} {'b':>4} {'ke':>6} | {'200 Hz':>7} {'1 kHz':>7} {'10 kHz':>7} | {'Taylor':>7} {'sampled':>7} {'digital':>7}"
-print(head)
-for r in rows:
-    print(
-        f"{r['point']:>13} {r['b']:4.0f} {r['ke']:6.0f} | {r['200 Hz']:7.3f} {r['1 kHz']:7.3f} "
-        f"{r['10 kHz']:7.3f} | {r['taylor']:7.4f} {r['sampled']:7.4f} {r['digital']:7.4f}"
-    )
-fast_vs_sampled = [r["10 kHz"] / r["sampled"] - 1 for r in rows]
-fast_vs_taylor = [r["10 kHz"] / r["taylor"] - 1 for r in rows]
-khz_vs_sampled = [r["1 kHz"] / r["sampled"] - 1 for r in rows]
-print(
-    f"10 kHz vs sampled: {100 * min(fast_vs_sampled):.1f} % to {100 * max(fast_vs_sampled):.1f} %"
-)
-print(f"10 kHz vs Taylor:  {100 * min(fast_vs_taylor):.1f} % to {100 * max(fast_vs_taylor):.1f} %")
-print(f"1 kHz vs sampled:  {100 * min(khz_vs_sampled):.1f} % to {100 * max(khz_vs_sampled):.1f} %")
-for r in rows:
-    # fast sampling: the robot loop follows the 1-D sampled model (within 1.5 %)
-    assert abs(r["10 kHz"] / r["sampled"] - 1) < 0.015
-    # at 200 Hz the 1-D digital model says "never stable" (b lam / m > 2), the robot loop does not
-    assert r["digital"] == 0.0 and r["200 Hz"] > 0.4
+header = ["point", "b", "k_e (N/m)", "η* 200 Hz", "η* 1 kHz", "η* 10 kHz",
+          "Taylor (32)", "1-D sampled", "1-D digital"]  # fmt: skip
+formats = ["", ".0f", ".0f", ".3f", ".3f", ".3f", ".4f", ".4f", ".4f"]
+display(Markdown(markdown_table(header, [r.values() for r in bound_rows], formats)))
+above = {  # robot-loop eta* relative to a reference, over the six rows
+    (robot, ref): [r[robot] / r[ref] - 1 for r in bound_rows]
+    for robot, ref in (("10 kHz", "sampled"), ("10 kHz", "taylor"), ("1 kHz", "sampled"))
+}
+display(Markdown(markdown_table(
+    ["robot loop", "relative to", "from (%)", "to (%)"],
+    [(robot, {"sampled": "1-D sampled", "taylor": "Taylor (32)"}[ref], 100 * min(v), 100 * max(v))
+     for (robot, ref), v in above.items()],
+    ["", "", ".1f", ".1f"],
+)))  # fmt: skip
 
 # %% [markdown]
 # **Which bound the robot loop follows.**
@@ -163,12 +167,8 @@ for r in rows:
 # worst stiffness of each schedule.
 
 # %%
-from fti_analysis.paper.parameters import DESIGN_POINTS  # noqa: E402
-
 ORDER = ("stable", "oscillatory", "unstable")
-print(
-    f"{'point':>13} {'eta':>5} | {'paper':>11} | {'200 Hz':>11} {'1 kHz':>11} | {'1-D sampled':>11}"
-)
+verdicts = {}  # (point, eta) -> (paper, robot at 200 Hz, robot at 1 kHz, 1-D sampled)
 for name, dp in (("fig3_eta0.2", "fig3"), ("fig8", "fig8"), ("fig12_eta0.2", "fig11_12")):
     d = DESIGN_POINTS[dp]
     lins = {
@@ -181,11 +181,10 @@ for name, dp in (("fig3_eta0.2", "fig3"), ("fig8", "fig8"), ("fig12_eta0.2", "fi
             for T, ls in lins.items()
         }
         ref = st.stability_verdict(eta, d.m, d.b, list(POINTS[name]), d.lam)
-        print(
-            f"{name:>13} {eta:5.2f} | {d.paper_verdict[eta]:>11} | {robot[0.005]:>11} "
-            f"{robot[0.001]:>11} | {ref:>11}"
-        )
-        assert robot[0.001] == ref
+        verdicts[(name, eta)] = (d.paper_verdict[eta], robot[0.005], robot[0.001], ref)
+header = ["point", "η", "paper", "robot 200 Hz", "robot 1 kHz", "1-D sampled"]
+rows = [(*key, *v) for key, v in verdicts.items()]
+display(Markdown(markdown_table(header, rows, ["", ".2f", "", "", "", ""])))
 
 # %% [markdown]
 # At 1 kHz the robot loop classifies every η the paper used exactly as the 1-D sampled
@@ -203,16 +202,13 @@ Ts = [0.005 / n for n in (1, 2, 3, 4, 5, 10, 20, 50)]
 sweeps, refs = {}, {}
 for name, kes in POINTS.items():
     op = cl.operating_point(name, ke=kes[0])
-    sw = cl.closed_loop_sweep(op, "T", Ts, eta_bound=True)
-    ref = st.exact_eta_bound(1.0, op.b[0], kes[0], op.lam)
     label = f"{name}, ke = {kes[0]:.0f}"
-    sweeps[label], refs[label] = sw, ref
-    print(
-        name,
-        "eta* vs 1/T (Hz):",
-        {round(1 / T): round(float(e), 3) for T, e in zip(Ts, sw.eta_star, strict=True)},
-    )
-    assert abs(sw.eta_star[-1] / ref - 1) < 0.015
+    sweeps[label] = cl.closed_loop_sweep(op, "T", Ts, eta_bound=True)
+    refs[label] = st.exact_eta_bound(1.0, op.b[0], kes[0], op.lam)
+header = ["1/T (Hz)", *(f"η* {label}" for label in sweeps)]
+rows = [(1 / T, *(sw.eta_star[i] for sw in sweeps.values())) for i, T in enumerate(Ts)]
+rows.append(("1-D sampled", *refs.values()))
+display(Markdown(markdown_table(header, rows, [".0f", ".3f", ".3f", ".3f"])))
 eta_bound_rate_figure(Ts, sweeps, refs)
 plt.show()
 
@@ -221,21 +217,27 @@ plt.show()
 
 # %%
 kes = [1e4, 2e4, 4e4, 8e4, 1.6e5, 3.2e5]
-for T in (0.001, 0.005):
-    sw = cl.closed_loop_sweep(cl.operating_point("fig8", T=T), "ke", kes, eta_bound=True)
-    print(f"Fig. 8, T = {T * 1e3:g} ms: eta* =", np.round(sw.eta_star, 3))
-print(
-    "1-D sampled:           eta* =",
-    np.round([float(st.exact_eta_bound(1, 440, k, 0.005)) for k in kes], 3),
-)
+by_ke = {
+    f"robot, T = {T * 1e3:g} ms": cl.closed_loop_sweep(
+        cl.operating_point("fig8", T=T), "ke", kes, eta_bound=True
+    ).eta_star
+    for T in (0.001, 0.005)
+}
+by_ke["1-D sampled"] = [float(st.exact_eta_bound(1, 440, k, 0.005)) for k in kes]
+header = ["Fig. 8 point, k_e (N/m)", *(f"η* {k}" for k in by_ke)]
+rows = zip(kes, *by_ke.values(), strict=True)
+display(Markdown(markdown_table(header, rows, [".3g", ".3f", ".3f", ".3f"])))
 
 # %%
 bs = [100.0, 200.0, 400.0, 600.0, 800.0, 1000.0]
-sw = cl.closed_loop_sweep(cl.operating_point("fig8"), "b", bs, eta_bound=True)
-print("b             :", bs)
-print("robot, 1 kHz  :", np.round(sw.eta_star, 3))
-print("1-D sampled   :", np.round([float(st.exact_eta_bound(1, b, 4e4, 0.005)) for b in bs], 3))
-print("Taylor (32)   :", np.round([float(st.taylor_eta_bound(1, b, 0.005)) for b in bs], 3))
+by_b = {
+    "robot, 1 kHz": cl.closed_loop_sweep(cl.operating_point("fig8"), "b", bs, eta_bound=True).eta_star,
+    "1-D sampled": [float(st.exact_eta_bound(1, b, 4e4, 0.005)) for b in bs],
+    "Taylor (32)": [float(st.taylor_eta_bound(1, b, 0.005)) for b in bs],
+}
+header = ["b (k_e = 40 000 N/m)", *(f"η* {k}" if k != "Taylor (32)" else k for k in by_b)]
+rows = zip(bs, *by_b.values(), strict=True)
+display(Markdown(markdown_table(header, rows, [".0f", ".3f", ".3f", ".3f"])))
 
 # %% [markdown]
 # At 1 kHz the bound grows with $k_e$ like the sampled model's; at 200 Hz it falls with
@@ -253,36 +255,38 @@ print("Taylor (32)   :", np.round([float(st.taylor_eta_bound(1, b, 0.005)) for b
 # $0 < s < 2/\mu_{\max}$.
 
 # %%
-for name in POINTS:
-    op = cl.operating_point(name)
-    ev = cl.tdc_eigenvalues(op.q)
-    print(
-        f"{name:>13}: eig(I - D^-1 D^) = {np.round(ev.eigenvalues, 4)}, "
-        f"(48) stable for 0 < s < {ev.stable_scales[1]:.4f}"
-    )
-    assert ev.stable and np.all(ev.eigenvalues > 0)
-# the three points share the pose (same wall, same fd / ke); across the travel range:
+tdc = {name: cl.tdc_eigenvalues(cl.operating_point(name).q) for name in POINTS}
+header = ["point", "eig(I - D⁻¹D̂)", "(48) stable for 0 < s <"]
+rows = [(name, ev.eigenvalues, ev.stable_scales[1]) for name, ev in tdc.items()]
+display(Markdown(markdown_table(header, rows, ["", ".4f", ".4f"])))
+
+# %% [markdown]
+# The three points share the pose (same wall, same $f_d/k_e$); across the travel range:
+
+# %%
 arm = op8.plant
-for dz in (-0.3, -0.2, -0.1, 0.0, 0.1):
-    q = arm.ikine(arm.fkine(op8.q) + np.array([0.0, 0.0, dz]), op8.q)
-    ev = cl.tdc_eigenvalues(q)
-    print(
-        f"z {dz:+.1f} m: eig = {np.round(ev.eigenvalues, 4)}, stable for s < {ev.stable_scales[1]:.4f}"
-    )
-    assert ev.stable
+travel = {
+    dz: cl.tdc_eigenvalues(arm.ikine(arm.fkine(op8.q) + np.array([0.0, 0.0, dz]), op8.q))
+    for dz in (-0.3, -0.2, -0.1, 0.0, 0.1)
+}
+header = ["wrist centre moved along z (m)", "eig(I - D⁻¹D̂)", "(48) stable for 0 < s <"]
+rows = [(dz, ev.eigenvalues, ev.stable_scales[1]) for dz, ev in travel.items()]
+display(Markdown(markdown_table(header, rows, ["+.1f", ".4f", ".4f"])))
 
 # %%
 scales = [0.25, 0.5, 0.75, 1.0, 1.5, 2.0, 2.25, 2.5, 2.75]
 s48 = cl.tdc_eigenvalues(op8.q).stable_scales[1]
-for T in (0.001, 0.005):
-    sw = cl.closed_loop_sweep(cl.operating_point("fig8", T=T), "dhat_scale", scales, eta_bound=True)
-    print(f"T = {T * 1e3:g} ms, D^ = s D_nominal, s = {scales}")
-    print("   eta*          :", np.round(sw.eta_star, 3))
-    print("   rho at eta=0.3:", np.round(sw.rho, 4))
-print(f"(48) alone allows s < {s48:.4f}")
+by_s = {
+    T: cl.closed_loop_sweep(cl.operating_point("fig8", T=T), "dhat_scale", scales, eta_bound=True)
+    for T in (0.001, 0.005)
+}
+header = ["D̂ = s D_nominal, s", *(f"{c}, T = {T * 1e3:g} ms" for T in by_s for c in ("η*", "ρ at η = 0.3"))]
+rows = [(s, *(v for sw in by_s.values() for v in (sw.eta_star[i], sw.rho[i]))) for i, s in enumerate(scales)]
+display(Markdown(markdown_table(header, rows, [".2f", ".3f", ".4f", ".3f", ".4f"])))
 grid = np.linspace(2.25, 2.5, 11)
-sw = cl.closed_loop_sweep(cl.operating_point("fig8", T=0.001), "dhat_scale", grid)
-print(f"T = 1 ms: first unstable s on the grid (eta = 0.3): {grid[np.argmax(sw.rho >= 1)]:.3f}")
+s_first = grid[np.argmax(cl.closed_loop_sweep(cl.operating_point("fig8", T=0.001), "dhat_scale", grid).rho >= 1)]
+print(f"(48) alone allows s < {s48:.4f}")
+print(f"T = 1 ms: first unstable s on the grid (eta = 0.3): {s_first:.3f}")
 
 # %% [markdown]
 # At 200 Hz the stable window in $s$ (η = 0.3, $k_e = 40\,000$ N/m): its two ends, where
@@ -291,8 +295,6 @@ print(f"T = 1 ms: first unstable s on the grid (eta = 0.3): {grid[np.argmax(sw.r
 # unstable).
 
 # %%
-from scipy.optimize import brentq  # noqa: E402
-
 op200 = cl.operating_point("fig8", T=0.005)
 
 
@@ -303,7 +305,6 @@ def rho_minus_1(s):
 s_lo = brentq(rho_minus_1, 0.25, 0.5, xtol=1e-3)
 s_hi = brentq(rho_minus_1, 1.0, 1.5, xtol=1e-3)
 print(f"T = 5 ms, eta = 0.3: stable for {s_lo:.2f} < s < {s_hi:.2f}")
-assert 0.3 < s_lo < 0.5 and 1.25 < s_hi < 1.35
 
 # %% [markdown]
 # (48) is necessary, not sufficient: at 1 kHz the whole loop loses stability near
@@ -333,25 +334,22 @@ CASES = [
     ("fig8", {"dhat_scale": 2.0}),
     ("fig8", {"b": 100.0}),
 ]
-print(
-    f"{'case':>30} {'eta':>6} | {'rho':>7} {'rho_f':>7} {'sim':>7} {'|diff| %':>8} | predicted  simulated"
-)
-examples = {}
+examples = {}  # (case, fraction of eta*) -> validation
 for name, kw in CASES:
     op = cl.operating_point(name, **kw)
     lin = cl.linearize(op)
     eta_star = cl.closed_loop_eta_bound(lin)
     label = name + "".join(f" {k}={v:g}" for k, v in kw.items())
     for f in (0.9, 1.1):
-        v = cl.validate(op, f * eta_star, lin=lin, skip=0.3 if op.T == op.lam else 0.2)
-        examples[(label, f)] = v
-        verdict = lambda s: "stable" if s else "unstable"  # noqa: E731
-        print(
-            f"{label:>30} {v.eta:6.3f} | {v.rho:7.4f} {v.rho_force:7.4f} {v.rho_measured:7.4f} "
-            f"{abs(100 * v.rel_diff):8.3f} | {verdict(v.predicted_stable):>9}  {verdict(v.simulated_stable):>9}"
-        )
-        assert abs(v.rel_diff) < 0.05  # the stated tolerance, 5 % (found: ~1e-5)
-        assert v.predicted_stable == v.simulated_stable == (f < 1)
+        examples[(label, f)] = cl.validate(op, f * eta_star, lin=lin, skip=0.3 if op.T == op.lam else 0.2)
+VERDICT = {True: "stable", False: "unstable"}
+header = ["case", "η", "ρ", "ρ_f", "simulated", "|diff| (%)", "predicted", "simulated verdict"]
+rows = [
+    (label, v.eta, v.rho, v.rho_force, v.rho_measured, abs(100 * v.rel_diff),
+     VERDICT[v.predicted_stable], VERDICT[v.simulated_stable])
+    for (label, _), v in examples.items()
+]  # fmt: skip
+display(Markdown(markdown_table(header, rows, ["", ".3f", ".4f", ".4f", ".4f", ".3f", "", ""])))
 
 # %%
 validation_figure(
@@ -366,20 +364,73 @@ plt.show()
 # ### With the Coulomb friction
 
 # %%
+coulomb = {}  # (point, fraction of eta*) -> validation with the Coulomb term
 for name in POINTS:
     op = cl.operating_point(name)
     lin = cl.linearize(op)
     eta_star = cl.closed_loop_eta_bound(lin)
     for f in (0.9, 1.1):
-        v = cl.validate(op, f * eta_star, lin=lin, coulomb=True, dx=2e-5, duration=2.0)
-        print(
-            f"{name:>13} eta = {v.eta:.3f}: predicted {'stable' if v.predicted_stable else 'unstable':>8}, "
-            f"contact kept {v.contact_kept}, final |fd - fe| <= {v.final_amplitude:.2f} N"
-        )
-        assert v.predicted_stable == v.simulated_stable == (f < 1)
+        coulomb[(name, f)] = cl.validate(op, f * eta_star, lin=lin, coulomb=True, dx=2e-5, duration=2.0)
+header = ["point", "η", "predicted", "simulated", "contact kept", "final |f_d - f_e| ≤ (N)"]
+rows = [
+    (name, v.eta, VERDICT[v.predicted_stable], VERDICT[v.simulated_stable], v.contact_kept, v.final_amplitude)
+    for (name, _), v in coulomb.items()
+]
+display(Markdown(markdown_table(header, rows, ["", ".3f", "", "", "", ".2f"])))
 
 # %% [markdown]
 # With the Coulomb term the verdict still matches: below the bound the error stays
 # bounded (the joints stick, or a small stick–slip oscillation of a few newtons remains,
 # since the time-delay memory integrates against the stiction); above it the oscillation
 # grows until the tool leaves the wall.
+
+# %% [markdown]
+# ## All statements of this notebook, checked
+# The notebook's one check; `tests/test_notebook_checks.py` (and `tests/test_closed_loop.py`)
+# check each statement on its own.
+
+# %%
+stiff8 = next(r for r in bound_rows if r["point"] == "fig8" and r["ke"] == 80_000.0)
+eig = np.concatenate([ev.eigenvalues for ev in tdc.values()])
+statements = {
+    "Fig. 8 point, η = 0.3: stable, its largest pole the z axis exp(-k_z λ / b_z)":
+        rho8 < 1 and abs(rho8 - z_axis) < 1e-5,
+    "the force pair is within 0.02 of the 1-D sampled model's 0.82 ± 0.30j": pair_gap < 0.02,
+    "10 kHz: η* within 1 % of the 1-D sampled one at every point":
+        max(abs(x) for x in above[("10 kHz", "sampled")]) < 0.01,
+    "10 kHz: η* 6–16 % above the Taylor bound":
+        0.055 < min(above[("10 kHz", "taylor")]) and max(above[("10 kHz", "taylor")]) < 0.165,
+    "1 kHz: η* 4–7 % above the 1-D sampled one":
+        0.035 < min(above[("1 kHz", "sampled")]) and max(above[("1 kHz", "sampled")]) < 0.075,
+    "200 Hz: the 1-D digital model is never stable, the robot loop is, η* > 0.4":
+        all(r["digital"] == 0.0 and r["200 Hz"] > 0.4 for r in bound_rows),
+    "200 Hz, Fig. 8 at 80 000 N/m: η* = 0.45, below the Taylor bound":
+        round(stiff8["200 Hz"], 2) == 0.45 and stiff8["200 Hz"] < stiff8["taylor"],
+    "1 kHz: the robot loop's verdicts are the 1-D sampled model's": all(v[2] == v[3] for v in verdicts.values()),
+    "1 kHz: the verdicts are the paper's but for Fig. 11's η = 0.8, unstable":
+        all((v[2] == v[0]) == (k != ("fig12_eta0.2", 0.8)) for k, v in verdicts.items())
+        and verdicts[("fig12_eta0.2", 0.8)][2] == "unstable",
+    "200 Hz: Fig. 8's η = 0.3 is oscillatory": verdicts[("fig8", 0.3)][1] == "oscillatory",
+    "T = 0.1 ms: η* within 1.5 % of the 1-D sampled one":
+        all(abs(sw.eta_star[-1] / refs[k] - 1) < 0.015 for k, sw in sweeps.items()),
+    "k_e: η* grows with it at 1 kHz and falls with it at 200 Hz":
+        bool(np.all(np.diff(by_ke["robot, T = 1 ms"]) > 0) and np.all(np.diff(by_ke["robot, T = 5 ms"]) <= 0)),
+    "b = 100: the robot loop's η* = 0.254 is below the Taylor bound 0.333":
+        round(by_b["robot, 1 kHz"][0], 3) == 0.254 < round(by_b["Taylor (32)"][0], 3) == 0.333,
+    "(48): eigenvalues between 0.28 and 0.76 at the points, stable along the travel":
+        all(ev.stable for ev in (*tdc.values(), *travel.values()))
+        and (round(eig.min(), 2), round(eig.max(), 2)) == (0.28, 0.76),
+    "1 kHz: the whole loop is unstable from s = 2.3, before (48)'s 2.77":
+        round(s_first, 3) == 2.3 and round(s48, 2) == 2.77,
+    "200 Hz: stable for 0.36 < s < 1.33":
+        0.3 < s_lo < 0.5 and 1.25 < s_hi < 1.35 and (round(s_lo, 2), round(s_hi, 2)) == (0.36, 1.33),
+    "simulator: the rate within 5 %, the verdict as predicted on both sides of η*":
+        all(abs(v.rel_diff) < 0.05 and v.predicted_stable == v.simulated_stable == (f < 1)
+            for (_, f), v in examples.items()),
+    "with Coulomb friction: the verdict as predicted, below η* a few newtons, above it no contact":
+        all(v.predicted_stable == v.simulated_stable == (f < 1)
+            and (v.final_amplitude < 0.25 * op8.fd if f < 1 else not v.contact_kept)
+            for (_, f), v in coulomb.items()),
+}  # fmt: skip
+assert all(statements.values()), [k for k, v in statements.items() if not v]
+print(f"all {len(statements)} statements reproduce as stated")

@@ -1,6 +1,6 @@
 """The numbers the notebooks state, checked on the same library computations.
 
-The notebooks (01, 03, 04, 06-09) read as narratives: each ends with one cell that
+The notebooks (01-09) read as narratives: each ends with one cell that
 checks its statements together.  Here each statement is a test of its own, with the
 notebook's thresholds, on the same calls with the same arguments.  Where an existing
 test already asserts the same number with the same or a stricter threshold it is not
@@ -518,3 +518,299 @@ def test_09_flat_preset_eta_star_below_taylor_and_its_robot_run_holds_fd(monkeyp
     late = run.force[run.t >= 5.0] - run.fd[run.t >= 5.0]
     assert len(gaps) > 10 and gaps.max() < 1.0, gaps.max()
     assert not run.diverged and np.max(np.abs(late)) < 2.0
+
+
+# --- 02: exact stability of the adaptive law (the digital model's limit k_e lam < 2b at
+# M = 50, B_z = 1571, 200 Hz: tests/test_stability.py::
+# test_digital_eta0_stability_needs_ke_lam_below_two_b; Fig. 3's verdicts per stiffness,
+# the experiments' rates inside both bounds: tests/test_stability.py) -------------------
+def _schedule(p):
+    return np.linspace(*p.ke, 11)
+
+
+def test_02_exact_sampled_bound_is_5_to_15_percent_above_taylor_at_every_design_point():
+    from fti_analysis.paper.parameters import DESIGN_POINTS
+    from fti_analysis.stability import exact_eta_bound, taylor_eta_bound
+
+    for name, p in DESIGN_POINTS.items():
+        es = float(exact_eta_bound(p.m, p.b, _schedule(p), p.lam).min())
+        taylor = taylor_eta_bound(p.m, p.b, p.lam)
+        assert es > taylor, name
+        assert 0.05 < es / taylor - 1 < 0.15, (name, es / taylor - 1)
+
+
+def test_02_digital_bound_is_zero_over_the_schedules_of_b_600_440_and_400():
+    from fti_analysis.paper.parameters import DESIGN_POINTS
+    from fti_analysis.stability import exact_eta_bound, stability_verdict
+
+    for name in ("fig3", "fig8", "fig11_12"):
+        p = DESIGN_POINTS[name]
+        ed = exact_eta_bound(p.m, p.b, _schedule(p), p.lam, model="digital")
+        assert np.all(ed == 0.0), name
+        for eta in p.etas:
+            assert stability_verdict(eta, p.m, p.b, _schedule(p), p.lam, model="digital") == (
+                "unstable"
+            ), (name, eta)
+
+
+def test_02_sampled_verdicts_are_the_papers_except_fig11_eta_0_8_unstable():
+    from fti_analysis.paper.parameters import DESIGN_POINTS
+    from fti_analysis.stability import stability_verdict
+
+    # the notebook's former assert, with its literal arguments
+    assert stability_verdict(0.8, 1.0, 400.0, np.linspace(35e3, 45e3, 11), 0.005) == "unstable"
+    for name in ("fig3", "fig8", "fig11_12"):
+        p = DESIGN_POINTS[name]
+        for eta in p.etas:
+            got = stability_verdict(eta, p.m, p.b, _schedule(p), p.lam)
+            want = "unstable" if (name, eta) == ("fig11_12", 0.8) else p.paper_verdict[eta]
+            assert got == want, (name, eta, got)
+
+
+def test_02_largest_stable_digital_period_of_every_simulated_design_is_2m_over_b_to_1e_9():
+    from fti_analysis.paper.parameters import DESIGN_POINTS
+    from fti_analysis.stability import stable_periods
+
+    seen = set()
+    for name, p in DESIGN_POINTS.items():
+        for eta in p.etas:
+            ((_lo, hi),) = stable_periods(eta, p.m, p.b, _schedule(p), model="digital").intervals
+            assert abs(hi - 2 * p.m / p.b) < 1e-9, (name, eta, hi)
+            seen.add((name, eta))
+    assert {("fig3", 0.2), ("fig8", 0.3)} <= seen  # the notebook's former asserts
+
+
+def test_02_chart_taylor_safe_for_sampled_digital_zero_where_beta_ge_2_or_kappa_ge_2beta():
+    from fti_analysis.stability import stability_chart
+
+    beta, kappa = np.geomspace(0.02, 4.0, 200), np.geomspace(1e-3, 4.0, 200)
+    ch_s = stability_chart(beta, kappa, "sampled")
+    assert (ch_s.eta_star / ch_s.taylor[None, :]).min() >= 1.0 - 1e-9
+    ch_d = stability_chart(beta, kappa, "digital")
+    collapsed = (ch_d.beta[None, :] >= 2) | (ch_d.kappa[:, None] >= 2 * ch_d.beta[None, :])
+    assert collapsed.any() and np.all(ch_d.eta_star[collapsed] == 0.0)
+    below = float(np.mean(ch_d.eta_star / ch_d.taylor[None, :] < 1))
+    assert abs(below - 0.60) < 0.005, below  # "below it on 60 % of the chart"
+
+
+def test_02_fig3_at_40000_eta_star_0_793_with_eta_0_75_inside_and_digital_outside_at_0():
+    from fti_analysis.paper.parameters import DESIGN_POINTS
+    from fti_analysis.stability import exact_eta_bound, spectral_radius
+
+    p = DESIGN_POINTS["fig3"]
+    assert abs(exact_eta_bound(p.m, p.b, 40_000.0, p.lam) - 0.793) < 5e-4
+    assert spectral_radius(0.75, p.m, p.b, 40_000.0, p.lam, "sampled") < 1
+    assert spectral_radius(0.0, p.m, p.b, 40_000.0, p.lam, "digital") > 1
+
+
+def test_02_quasipolynomial_roots_of_fig3_certified_with_the_rightmost_in_the_rhp():
+    from fti_analysis.paper.parameters import DESIGN_POINTS
+    from fti_analysis.stability import quasipolynomial_roots
+
+    p = DESIGN_POINTS["fig3"]
+    for eta in p.etas:
+        qp = quasipolynomial_roots(eta, p.m, p.b, 40_000.0, p.lam)
+        assert qp.count == qp.roots.size and qp.max_residual < 1e-12, eta
+        assert qp.rightmost.real > 0, eta
+        if eta == 0.2:  # "0.84 1/s for n = 1, eta = 0.2"
+            n1 = qp.roots[np.argmin(np.abs(qp.roots - 2j * np.pi / p.lam))]
+            assert abs(n1.real - 0.84) < 0.005
+
+
+def test_02_quasipolynomial_28_is_unstable_exactly_when_eta_is_positive_at_every_paper_point():
+    from fti_analysis.paper.parameters import DESIGN_POINTS, EXPERIMENT_POINTS
+    from fti_analysis.stability import quasipolynomial_roots
+
+    points = list(DESIGN_POINTS.values()) + list(EXPERIMENT_POINTS.values())
+    n = 0
+    for q in points:
+        kq = float(np.mean(q.ke)) if q.name.startswith("fig") else 1e5
+        for eta in q.etas or (0.0,):
+            r = quasipolynomial_roots(eta, q.m, q.b, kq, q.lam)
+            assert r.count == r.roots.size, (q.name, eta)
+            assert (r.rightmost.real > 0) == (eta > 0), (q.name, eta)
+            n += 1
+    assert n == 10
+
+
+# --- 05: the whole PUMA-model force loop (the simulator's rate and verdict on both sides
+# of the bound, the same seven cases with 1e-3 for the notebook's 5 %:
+# tests/test_closed_loop.py::test_simulated_rate_and_verdict_match_on_both_sides_of_the_bound;
+# the Coulomb verdict at the Fig. 8 point: ::test_verdict_with_coulomb_friction; the
+# 200-Hz window to 2 decimals: ::test_200_hz_window_of_the_dhat_scale) -----------------
+POINTS_05 = {
+    "fig3_eta0.2": (35_000.0, 45_000.0),
+    "fig8": (40_000.0, 80_000.0),
+    "fig12_eta0.2": (35_000.0, 45_000.0),
+}
+
+
+def test_05_fig8_point_is_stable_at_eta_0_3_and_its_largest_pole_is_the_z_axis():
+    from fti_analysis import closed_loop as cl
+    from fti_analysis import stability as st
+
+    op8 = cl.operating_point("fig8")
+    lin8 = cl.linearize(op8)
+    rho = lin8.spectral_radius()
+    assert rho < 1
+    assert abs(rho - np.exp(-op8.k[2] / op8.b[2] * op8.lam)) < 1e-5
+    z1 = st.closed_loop_poles(0.3, 1.0, 440.0, 40_000.0, 0.005)
+    pair = z1[np.abs(z1.imag) > 0]
+    assert pair.size == 2
+    assert max(np.min(np.abs(lin8.force_poles() - zp)) for zp in pair) < 0.02
+
+
+@pytest.fixture(scope="module")
+def bounds_05():
+    from fti_analysis import closed_loop as cl
+    from fti_analysis import stability as st
+
+    rows = []
+    for name, kes in POINTS_05.items():
+        op = cl.operating_point(name)
+        b = op.b[0]
+        for ke in kes:
+            robot = {
+                T: cl.closed_loop_eta_bound(cl.linearize(cl.replace_point(op, ke=ke, T=T)))
+                for T in (0.005, 0.001, 0.0001)
+            }
+            rows.append(
+                dict(
+                    point=name, ke=ke, robot=robot,
+                    taylor=float(st.taylor_eta_bound(1.0, b, op.lam)),
+                    sampled=float(st.exact_eta_bound(1.0, b, ke, op.lam, model="sampled")),
+                    digital=float(st.exact_eta_bound(1.0, b, ke, op.lam, model="digital")),
+                )
+            )  # fmt: skip
+    return rows
+
+
+def test_05_at_10_khz_eta_star_is_within_1_percent_of_sampled_and_6_to_16_above_taylor(bounds_05):
+    assert len(bounds_05) == 6
+    for r in bounds_05:
+        fast = r["robot"][0.0001]
+        # the notebook's former assert: 1.5 %; its text: "within 1 %"
+        assert abs(fast / r["sampled"] - 1) < 0.01, r
+        assert 0.055 < fast / r["taylor"] - 1 < 0.165, r
+        assert 0.035 < r["robot"][0.001] / r["sampled"] - 1 < 0.075, r  # 1 kHz: 4-7 %
+
+
+def test_05_at_200_hz_the_digital_model_is_never_stable_and_the_robot_loop_is(bounds_05):
+    for r in bounds_05:
+        assert r["digital"] == 0.0 and r["robot"][0.005] > 0.4, r
+    (stiff,) = [r for r in bounds_05 if r["point"] == "fig8" and r["ke"] == 80_000.0]
+    assert abs(stiff["robot"][0.005] - 0.45) < 0.005 and stiff["robot"][0.005] < stiff["taylor"]
+
+
+def test_05_robot_loop_verdicts_at_1_khz_over_each_schedule_equal_the_sampled_models():
+    from fti_analysis import closed_loop as cl
+    from fti_analysis import stability as st
+    from fti_analysis.paper.parameters import DESIGN_POINTS
+
+    order = ("stable", "oscillatory", "unstable")
+    got = {}
+    for name, dp in (("fig3_eta0.2", "fig3"), ("fig8", "fig8"), ("fig12_eta0.2", "fig11_12")):
+        d = DESIGN_POINTS[dp]
+        lins = {
+            T: [cl.linearize(cl.operating_point(name, T=T, ke=k)) for k in POINTS_05[name]]
+            for T in (0.005, 0.001)
+        }
+        for eta in d.etas:
+            robot = {
+                T: max((cl.loop_verdict(lin, eta) for lin in ls), key=order.index)
+                for T, ls in lins.items()
+            }
+            ref = st.stability_verdict(eta, d.m, d.b, list(POINTS_05[name]), d.lam)
+            assert robot[0.001] == ref, (name, eta)
+            assert (robot[0.001] == d.paper_verdict[eta]) == ((name, eta) != ("fig12_eta0.2", 0.8))
+            got[(name, eta)] = robot
+    assert got[("fig12_eta0.2", 0.8)][0.001] == "unstable"
+    assert got[("fig8", 0.3)][0.005] == "oscillatory"
+
+
+def test_05_eta_star_at_t_0_1_ms_is_within_1_5_percent_of_the_sampled_model():
+    from fti_analysis import closed_loop as cl
+    from fti_analysis import stability as st
+
+    Ts = [0.005 / n for n in (1, 2, 3, 4, 5, 10, 20, 50)]
+    for name, kes in POINTS_05.items():
+        op = cl.operating_point(name, ke=kes[0])
+        sw = cl.closed_loop_sweep(op, "T", Ts, eta_bound=True)
+        ref = st.exact_eta_bound(1.0, op.b[0], kes[0], op.lam)
+        assert abs(sw.eta_star[-1] / ref - 1) < 0.015, name
+
+
+def test_05_eta_star_grows_with_ke_at_1_khz_and_falls_at_200_hz_and_b_100_is_below_taylor():
+    from fti_analysis import closed_loop as cl
+    from fti_analysis import stability as st
+
+    kes = [1e4, 2e4, 4e4, 8e4, 1.6e5, 3.2e5]
+    by_T = {
+        T: cl.closed_loop_sweep(cl.operating_point("fig8", T=T), "ke", kes, eta_bound=True)
+        for T in (0.001, 0.005)
+    }
+    assert np.all(np.diff(by_T[0.001].eta_star) > 0)
+    assert np.all(np.diff(by_T[0.005].eta_star) <= 0)
+    bs = [100.0, 200.0, 400.0, 600.0, 800.0, 1000.0]
+    sw = cl.closed_loop_sweep(cl.operating_point("fig8"), "b", bs, eta_bound=True)
+    assert abs(sw.eta_star[0] - 0.254) < 5e-4
+    assert sw.eta_star[0] < st.taylor_eta_bound(1, 100.0, 0.005)
+
+
+def test_05_time_delay_loop_48_is_stable_at_the_three_points_and_along_the_travel():
+    from fti_analysis import closed_loop as cl
+
+    eig = []
+    for name in POINTS_05:
+        ev = cl.tdc_eigenvalues(cl.operating_point(name).q)
+        assert ev.stable and np.all(ev.eigenvalues > 0), name
+        eig.extend(ev.eigenvalues)
+    assert (round(min(eig), 2), round(max(eig), 2)) == (0.28, 0.76)
+    op8 = cl.operating_point("fig8")
+    arm = op8.plant
+    for dz in (-0.3, -0.2, -0.1, 0.0, 0.1):
+        q = arm.ikine(arm.fkine(op8.q) + np.array([0.0, 0.0, dz]), op8.q)
+        assert cl.tdc_eigenvalues(q).stable, dz
+
+
+def test_05_at_1_khz_the_loop_is_unstable_from_dhat_scale_2_3_before_the_48_limit_2_77():
+    from fti_analysis import closed_loop as cl
+
+    op8 = cl.operating_point("fig8")
+    s48 = cl.tdc_eigenvalues(op8.q).stable_scales[1]
+    grid = np.linspace(2.25, 2.5, 11)
+    sw = cl.closed_loop_sweep(cl.operating_point("fig8", T=0.001), "dhat_scale", grid)
+    assert sw.rho[0] < 1 and np.any(sw.rho >= 1)
+    s_first = grid[np.argmax(sw.rho >= 1)]
+    assert abs(s_first - 2.3) < 1e-9 and abs(s48 - 2.77) < 0.005
+
+
+def test_05_brent_finds_the_200_hz_dhat_window_ends_inside_0_3_0_5_and_1_25_1_35():
+    from scipy.optimize import brentq
+
+    from fti_analysis import closed_loop as cl
+
+    op200 = cl.operating_point("fig8", T=0.005)
+
+    def rho_minus_1(s):
+        return cl.closed_loop_sweep(op200, "dhat_scale", [s]).rho[0] - 1.0
+
+    s_lo = brentq(rho_minus_1, 0.25, 0.5, xtol=1e-3)
+    s_hi = brentq(rho_minus_1, 1.0, 1.5, xtol=1e-3)
+    assert 0.3 < s_lo < 0.5 and 1.25 < s_hi < 1.35, (s_lo, s_hi)
+
+
+@pytest.mark.parametrize("name", ["fig3_eta0.2", "fig12_eta0.2"])
+def test_05_verdict_with_coulomb_friction_at_the_fig3_and_fig12_points(name):
+    from fti_analysis import closed_loop as cl
+
+    op = cl.operating_point(name)
+    lin = cl.linearize(op)
+    eta_star = cl.closed_loop_eta_bound(lin)
+    for f in (0.9, 1.1):
+        v = cl.validate(op, f * eta_star, lin=lin, coulomb=True, dx=2e-5, duration=2.0)
+        assert v.predicted_stable == v.simulated_stable == (f < 1), f
+        if f < 1:
+            assert v.final_amplitude < 0.25 * op.fd
+        else:
+            assert not v.contact_kept
