@@ -649,7 +649,8 @@ def test_readme_simulation_benchmark_numbers_are_the_committed_benchmark_output(
     assert f"needs ≈ {rtb_rate} s per simulated second here in steady state" in flat
     assert f"≈ {ratio}× slower" in flat
     verdict = "met" if int(ratio) >= 3000 else "missed"
-    assert f"the goal of 3000× is {verdict}" in flat and f"fdyn: {verdict.upper()}" in out
+    goal_line = "fdyn: met" if verdict == "met" else "fdyn: MISSED"
+    assert f"the goal of 3000× is {verdict}" in flat and goal_line in out
     assert f"new / old {old_new} in that run" in flat
 
 

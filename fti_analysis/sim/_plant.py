@@ -235,7 +235,27 @@ class Plant:
         F = self.contact(t, p, v)
         return (float(F[0]), float(F[1]), float(F[2])), tuple(p)
 
-    def period(self, t, q, qd, tau, T, n_sub, sensor):
+    def sample(self, t: float, q, qd) -> tuple[tuple, tuple, tuple]:
+        """(F, p, start): :meth:`force`, and what :meth:`period` from the same state reuses.
+
+        ``start`` is ``(F, J)``, the force and the Jacobian at ``(t, q, q')``: the
+        first RK4 stage of the period from this sample needs the same values (the
+        environment's force is a function of ``(t, p, v)``), and takes them instead of
+        evaluating the kinematics and the environment once more.
+
+        Parameters
+        ----------
+        t : float
+            Time (s).
+        q, qd : sequence of float
+            Joint angles (rad) and rates (rad/s), n each.
+        """
+        p, v, J = self._tip(q, qd)
+        F = self.contact(t, p, v)
+        F = (float(F[0]), float(F[1]), float(F[2]))
+        return F, tuple(p), (F, J)
+
+    def period(self, t, q, qd, tau, T, n_sub, sensor, start=None):
         """One control period from ``t`` with the torque held: RK4, ``n_sub`` substeps.
 
         ``q``, ``qd``, ``tau``: sequences of n floats; returns ``(q, qd)`` as lists.
@@ -258,5 +278,8 @@ class Plant:
             Runge-Kutta substeps per period.
         sensor : fti_analysis.sensor.SensorState or None
             The running sensor, advanced at every substep; None for an ideal one.
+        start : tuple, optional
+            The ``start`` of :meth:`sample` at ``(t, q, qd)`` (the same values), for the
+            first stage; default None: evaluated afresh.
         """
-        return self._period(t, q, qd, tau, T, n_sub, sensor)
+        return self._period(t, q, qd, tau, T, n_sub, sensor, start)

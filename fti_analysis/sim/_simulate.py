@@ -210,7 +210,7 @@ def simulate(
     isfinite = math.isfinite
     for k in range(steps):
         t = k * T
-        F, p = rhs.force(t, q, qd)
+        F, p, start = rhs.sample(t, q, qd)
         Fm = F if state is None else state.read()
         if not (all(map(isfinite, q)) and all(map(isfinite, qd))):
             reason = "state is not finite (NaN or infinity)"
@@ -251,7 +251,7 @@ def simulate(
             progress(t, duration)
         if k < steps - 1:
             try:
-                q, qd = rhs.period(t, q, qd, tau, T, n_sub, state)
+                q, qd = rhs.period(t, q, qd, tau, T, n_sub, state, start)
             except (ValueError, ZeroDivisionError, OverflowError) as exc:
                 # the inertia is no longer positive definite (a non-finite state within
                 # the period): stop at the next sample and say why
