@@ -128,3 +128,46 @@ def test_metrics_reject_bad_windows():
     res.fd[:] = 0.0
     with pytest.raises(ValueError, match="desired force"):
         experiment_metrics(res, 1.0, 2.0)
+
+
+def test_written_out_three_joint_stick_slip_agrees_with_the_general_solver():
+    """The generated period for three joints writes out the 3 x 3 inverse and the whole
+    stick/slip solve (one branch per set of sticking joints); the general period
+    (Cholesky, ``coulomb_torque``) is the reference.  On 2000 random periods of the true
+    three-link arm on a wall, half the joints at rest and the torques near gravity, so
+    that the sticking sets occur: the same state to rounding (1e-12) in at least 99.5 %
+    of them.  The rest (4 of these 2000) choose another sticking set, and did so before
+    the solve was written out (the commit before it gives the same 4): a joint's torque
+    lands on its Coulomb level, where the two algebras round to either side."""
+    from fti_analysis.env import fast_force
+    from fti_analysis.paper.arm import true_arm
+    from fti_analysis.paper.environment import KE_CRACK, Environment, Wall
+    from fti_analysis.paper.puma560 import Q_READY
+    from fti_analysis.sim._period import period_function
+    from fti_analysis.sim._plant import plant_friction
+
+    arm = true_arm()
+    x0 = float(arm.fkine(Q_READY)[0])
+    contact = fast_force(Environment(Wall(x0=x0 + 0.001), KE_CRACK))
+    terms, kin = arm.unchecked_functions()
+    cp, cn, v = plant_friction(arm, 3)
+    make = {
+        closed: period_function(terms, kin, contact, 3, v, cp, cn, closed=closed,
+                                coulomb=True, needs_velocity=False)
+        for closed in (True, False)
+    }  # fmt: skip
+    rng = np.random.default_rng(11)
+    agree = stopped = 0
+    for _ in range(2000):
+        q = (np.array(Q_READY) + rng.normal(0, 0.05, 3)).tolist()
+        qd = rng.normal(0, 10.0 ** rng.integers(-6, 0), 3)
+        qd[rng.random(3) < 0.5] = 0.0
+        qd = qd.tolist()
+        tau = (arm.gravity(q) + rng.normal(0, 10.0 ** rng.integers(-1, 2), 3)).tolist()
+        n_sub = int(rng.integers(1, 4))
+        got = np.concatenate(make[True](0.0, q, qd, tau, 0.001, n_sub, None))
+        ref = np.concatenate(make[False](0.0, q, qd, tau, 0.001, n_sub, None))
+        agree += bool(np.max(np.abs(got - ref)) <= 1e-12)
+        stopped += sum(w == 0.0 for w in qd)  # at rest: in the sticking set at the start
+    assert agree >= 0.995 * 2000, agree
+    assert stopped > 2500  # the sticking branches were exercised
