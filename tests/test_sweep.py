@@ -204,7 +204,11 @@ def test_failed_rows_are_kept_and_retried_only_when_asked(tmp_path):
 
 
 _CHILD = """
+import signal
 import sys
+# Ctrl-C as in a terminal, even when this test runs in a background job (which starts
+# its children with SIGINT ignored, and Python then keeps it ignored)
+signal.signal(signal.SIGINT, signal.default_int_handler)
 from fti_analysis.paper.runs import run
 from fti_analysis.sweep import run_sweep
 ps = [{{"name": "fig8", "eta": e}} for e in {etas!r}]
