@@ -49,6 +49,7 @@ Public API: :func:`operating_point`, :func:`linearize`, :func:`closed_loop_eta_b
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from functools import lru_cache
 from typing import TYPE_CHECKING
@@ -83,6 +84,7 @@ __all__ = [
     "loop_map",
     "closed_loop_eta_bound",
     "loop_verdict",
+    "worst_verdict",
     "tdc_eigenvalues",
     "TdcEigenvalues",
     "closed_loop_sweep",
@@ -802,6 +804,36 @@ def loop_verdict(
     if np.max(np.abs(z)) >= 1.0:
         return "unstable"
     return "oscillatory" if _min_damping(lin.force_poles(eta)) < zmin else "stable"
+
+
+def worst_verdict(lins: Sequence[LoopLinearization], eta: float | None = None) -> str:
+    """The worst :func:`loop_verdict` over several linearizations of one design.
+
+    A stiffness schedule, e.g. (51)'s 40 000 - 80 000 N/m, is judged by its worst
+    stiffness: "unstable" before "oscillatory" before "stable".
+
+    Parameters
+    ----------
+    lins : sequence of LoopLinearization
+        The design at each stiffness (or any other parameter) of interest, >= 1.
+    eta : float, optional
+        Update rate (default each point's).
+
+    Returns
+    -------
+    str
+
+    Examples
+    --------
+    >>> lins = [linearize(operating_point("fig8", ke=k)) for k in (40_000.0, 80_000.0)]
+    >>> worst_verdict(lins, 0.3)
+    'stable'
+    """
+    lins = list(lins)
+    if not lins:
+        raise ValueError("lins must hold at least one linearization, got none")
+    order = ("stable", "oscillatory", "unstable")
+    return max((loop_verdict(lin, eta) for lin in lins), key=order.index)
 
 
 def tdc_eigenvalues(

@@ -167,7 +167,6 @@ display(Markdown(markdown_table(
 # worst stiffness of each schedule.
 
 # %%
-ORDER = ("stable", "oscillatory", "unstable")
 verdicts = {}  # (point, eta) -> (paper, robot at 200 Hz, robot at 1 kHz, 1-D sampled)
 for name, dp in (("fig3_eta0.2", "fig3"), ("fig8", "fig8"), ("fig12_eta0.2", "fig11_12")):
     d = DESIGN_POINTS[dp]
@@ -176,10 +175,7 @@ for name, dp in (("fig3_eta0.2", "fig3"), ("fig8", "fig8"), ("fig12_eta0.2", "fi
         for T in (0.005, 0.001)
     }
     for eta in d.etas:
-        robot = {
-            T: max((cl.loop_verdict(lin, eta) for lin in ls), key=ORDER.index)
-            for T, ls in lins.items()
-        }
+        robot = {T: cl.worst_verdict(ls, eta) for T, ls in lins.items()}
         ref = st.stability_verdict(eta, d.m, d.b, list(POINTS[name]), d.lam)
         verdicts[(name, eta)] = (d.paper_verdict[eta], robot[0.005], robot[0.001], ref)
 header = ["point", "η", "paper", "robot 200 Hz", "robot 1 kHz", "1-D sampled"]

@@ -707,7 +707,6 @@ def test_05_robot_loop_verdicts_at_1_khz_over_each_schedule_equal_the_sampled_mo
     from fti_analysis import stability as st
     from fti_analysis.paper.parameters import DESIGN_POINTS
 
-    order = ("stable", "oscillatory", "unstable")
     got = {}
     for name, dp in (("fig3_eta0.2", "fig3"), ("fig8", "fig8"), ("fig12_eta0.2", "fig11_12")):
         d = DESIGN_POINTS[dp]
@@ -716,10 +715,7 @@ def test_05_robot_loop_verdicts_at_1_khz_over_each_schedule_equal_the_sampled_mo
             for T in (0.005, 0.001)
         }
         for eta in d.etas:
-            robot = {
-                T: max((cl.loop_verdict(lin, eta) for lin in ls), key=order.index)
-                for T, ls in lins.items()
-            }
+            robot = {T: cl.worst_verdict(ls, eta) for T, ls in lins.items()}
             ref = st.stability_verdict(eta, d.m, d.b, list(POINTS_05[name]), d.lam)
             assert robot[0.001] == ref, (name, eta)
             assert (robot[0.001] == d.paper_verdict[eta]) == ((name, eta) != ("fig12_eta0.2", 0.8))

@@ -811,18 +811,7 @@ def seed_distribution(
     return _sweep_rows(params, client, workers, store, progress)
 
 
-_COLUMNS = (
-    "experiment",
-    "field",
-    "value",
-    "overshoot_pct",
-    "settling_time",
-    "settled",
-    "settling_reason",
-    "band_motion_pct",
-    "rms_motion",
-    "diverged",
-)
+_COLUMNS = ("experiment", "field", "value", *ROW_METRICS, "diverged")
 
 
 def write_sensitivity(rows: list[dict], path: str | Path) -> None:

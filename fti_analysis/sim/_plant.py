@@ -231,9 +231,8 @@ class Plant:
         q, qd : sequence of float
             Joint angles (rad) and rates (rad/s), n each.
         """
-        p, v, _ = self._tip(q, qd)
-        F = self.contact(t, p, v)
-        return (float(F[0]), float(F[1]), float(F[2])), tuple(p)
+        F, p, _ = self.sample(t, q, qd)
+        return F, p
 
     def sample(self, t: float, q, qd) -> tuple[tuple, tuple, tuple]:
         """(F, p, start): :meth:`force`, and what :meth:`period` from the same state reuses.
