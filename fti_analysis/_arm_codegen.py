@@ -28,6 +28,7 @@ code for non-default link parameters at run time (:func:`compile_functions`).
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Sequence
 from functools import lru_cache
 from pathlib import Path
@@ -304,13 +305,66 @@ def _emit(
             body.append(f"    s{i + 1} = sin(q{i + 1})")
         if sym.c[i] in used:
             body.append(f"    c{i + 1} = cos(q{i + 1})")
-    for lhs, rhs in reps:
-        body.append(f"    {lhs} = {_PRINTER.doprint(rhs)}")
-    for (var, _), rhs in zip(stage1, reduced, strict=True):
-        body.append(f"    {var} = {_PRINTER.doprint(rhs)}")
-    out = ", ".join(_PRINTER.doprint(e) for e in outputs)
-    body.append(f"    return ({out},)")
+    assignments = [(str(lhs), _PRINTER.doprint(rhs)) for lhs, rhs in reps]
+    assignments += [
+        (var, _PRINTER.doprint(rhs)) for (var, _), rhs in zip(stage1, reduced, strict=True)
+    ]
+    trig = {f"{f}(q{i + 1})": f"{f[0]}{i + 1}" for i in range(N) for f in ("sin", "cos")}
+    defined = {rhs: name for rhs, name in trig.items() if f"    {name} = {rhs}" in body}
+    lines, outs = _without_aliases(assignments, [_PRINTER.doprint(e) for e in outputs], defined)
+    body += [f"    {lhs} = {rhs}" for lhs, rhs in lines]
+    body.append(f"    return ({', '.join(outs)},)")
     return "\n".join(body) + "\n"
+
+
+_NAME = re.compile(r"\b[A-Za-z_][A-Za-z0-9_]*\b")
+
+
+def _atom(text: str) -> bool:
+    """A bare name or a float literal: nothing to compute."""
+    try:
+        float(text)
+    except ValueError:
+        return bool(_NAME.fullmatch(text))
+    return True
+
+
+def _without_aliases(
+    assignments: list[tuple[str, str]], outputs: list[str], defined: dict[str, str]
+) -> tuple[list[tuple[str, str]], list[str]]:
+    """The assignments and outputs with no work done twice, evaluating the same numbers.
+
+    Text-level, so that every remaining expression is evaluated exactly as printed
+    (the same operations in the same order, hence the same bits):
+
+    - an assignment of a bare name (``dl12 = x11``) or of a right-hand side computed
+      before (``x0 = sin(q3)`` after ``s3 = sin(q3)``) is dropped and its name replaced
+      by the earlier one in what follows;
+    - an output printed the same as another (``D[1, 0]`` and ``D[0, 1]`` once the
+      aliases of the symmetric link terms are gone) is computed once, as ``r<k>``.
+    """
+    rename: dict[str, str] = {}
+
+    def sub(text: str) -> str:
+        return _NAME.sub(lambda m: rename.get(m.group(0), m.group(0)), text)
+
+    lines: list[tuple[str, str]] = []
+    for lhs, rhs in assignments:
+        rhs = sub(rhs)
+        if _NAME.fullmatch(rhs):
+            rename[lhs] = rhs
+        elif rhs in defined:
+            rename[lhs] = defined[rhs]
+        else:
+            defined[rhs] = lhs
+            lines.append((lhs, rhs))
+    outs = [sub(o) for o in outputs]
+    repeated = [o for i, o in enumerate(outs) if o in outs[:i] and not _atom(o)]
+    shared: dict[str, str] = {}
+    for o in dict.fromkeys(repeated):
+        shared[o] = f"r{len(shared) + 1}"
+        lines.append((shared[o], o))
+    return lines, [shared.get(o, o) for o in outs]
 
 
 def _named(prefix: str, mat: sp.Matrix) -> tuple[list[tuple[str, sp.Expr]], sp.Matrix]:
@@ -319,6 +373,8 @@ def _named(prefix: str, mat: sp.Matrix) -> tuple[list[tuple[str, sp.Expr]], sp.M
     syms = sp.zeros(*mat.shape)
     for i in range(mat.shape[0]):
         for j in range(mat.shape[1]):
+            if mat[i, j] == 0:  # an identically zero entry stays 0: no products of it
+                continue
             v = f"{prefix}{i + 1}{j + 1}" if mat.shape[1] > 1 else f"{prefix}{i + 1}"
             pairs.append((v, mat[i, j]))
             syms[i, j] = sp.Symbol(v, real=True)
@@ -363,6 +419,7 @@ def generate_source(links: Sequence[DHLink] = LINKS, d4: float = D4) -> str:
     gl, Gl = _named("gl", m["g"])
     j, Jm = _named("j", m["J"])
     jd, Jd = _named("jd", m["Jdqd"])
+    xw, Xw = _named("xw", m["X"])
     ztool = sp.Matrix(Jt[2, :]).T
     D = Dl + mt * Jt.T * Jt
     H = Hl + mt * Jt.T * (Jtdqd + sp.Matrix([0, 0, g0]))
@@ -407,6 +464,21 @@ def generate_source(links: Sequence[DHLink] = LINKS, d4: float = D4) -> str:
             dl + hl + j + jd,
             list(D_w) + list(H_w) + list(Jm) + list(Jd),
             "terms for a tool at the wrist centre (24).",
+        ),
+        # terms and the wrist centre together: a simulator's RK4 stage in one call
+        (
+            "terms_fkine",
+            True,
+            dl + hl + j + jd + jt + jtd + xw,
+            list(D) + list(H) + list(Jm) + list(Jd) + list(Xw),
+            "terms (24) and the wrist-centre position X (3) in one call (27).",
+        ),
+        (
+            "terms_fkine_at_wrist",
+            True,
+            dl + hl + j + jd + xw,
+            list(D_w) + list(H_w) + list(Jm) + list(Jd) + list(Xw),
+            "terms_at_wrist (24) and the wrist-centre position X (3) in one call (27).",
         ),
     ]
     parts = [_HEADER.format(digest=parameter_digest(links, d4), sympy_version=sp.__version__)]

@@ -90,6 +90,52 @@ def test_regenerated_code_equals_the_committed_module():
             assert fresh[name](*args) == getattr(cached, name)(*args)
 
 
+def test_generated_functions_compute_nothing_twice():
+    # the alias pass of the generator: no right-hand side evaluated twice in a function
+    # (``x0 = sin(q3)`` after ``s3 = sin(q3)``), no copies of a bare name (``dl12 = x11``),
+    # no identically zero entry (``j31 = 0.0``) multiplied out, and the symmetric entries
+    # of D computed once; in the old generated code each of these occurred
+    import ast
+    import inspect
+
+    tree = ast.parse(inspect.getsource(cached))
+    functions = [node for node in tree.body if isinstance(node, ast.FunctionDef)]
+    assert len(functions) == 17
+    for fn in functions:
+        rhs = [
+            ast.unparse(node.value)
+            for node in fn.body
+            if isinstance(node, ast.Assign) and isinstance(node.targets[0], ast.Name)
+        ]
+        assert len(rhs) == len(set(rhs)), fn.name
+        assert not [r for r in rhs if r.isidentifier() or r == "0.0"], fn.name
+        (ret,) = [node for node in fn.body if isinstance(node, ast.Return)]
+        atoms = ast.Name | ast.Constant
+        work = [ast.unparse(e) for e in ret.value.elts if not isinstance(e, atoms)]
+        assert len(work) == len(set(work)), fn.name
+
+
+@pytest.mark.parametrize("offset", [None, (0.05, -0.02, 0.5)], ids=["wrist", "offset"])
+def test_the_simulators_kernel_gives_terms_and_fkine_bit_for_bit(offset):
+    # unchecked_functions evaluates D, h, J, J'q' and the wrist centre in one kernel
+    # (terms_fkine): the same floats as the checked terms() and fkine(), and D exactly
+    # symmetric
+    from fti_analysis.paper.arm import true_arm
+
+    arm = true_arm(tool_offset=offset)
+    terms, kin = arm.unchecked_functions()
+    rng = np.random.default_rng(11)
+    for _ in range(300):
+        q, qd = rng.uniform(-3.0, 3.0, 3), rng.uniform(-4.0, 4.0, 3)
+        D, h, J, jdqd = arm.terms(q, qd)
+        Du, hu = terms(q.tolist(), qd.tolist())
+        p, _, Ju, jdu = kin(q.tolist(), qd.tolist())
+        assert list(Du) == D.ravel().tolist() and list(hu) == h.tolist()
+        assert list(Ju) == J.ravel().tolist() and list(jdu) == jdqd.tolist()
+        assert list(p) == arm.fkine(q).tolist()
+        assert np.array_equal(D, D.T)
+
+
 def test_other_link_parameters_are_derived_at_run_time():
     # the toolbox's link 3 carrying 10 kg at the wrist centre, as data: equals true_arm's D
     from fti_analysis.paper.arm import Arm, true_arm

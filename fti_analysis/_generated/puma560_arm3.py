@@ -58,10 +58,8 @@ def jacobian(q, p):
     o4 = c1*x9 + (0.15005)*s1
     o5 = s1*x6
     o6 = s1*x7
-    o7 = 0.0
-    o8 = x9
     o9 = c2*x1 + x8
-    return (o1, o2, o3, o4, o5, o6, o7, o8, o9,)
+    return (o1, o2, o3, o4, o5, o6, 0.0, x9, o9,)
 
 
 def jdot_qdot(q, qd, p):
@@ -115,8 +113,7 @@ def inertia(q, p):
     c2 = cos(q2)
     s3 = sin(q3)
     c3 = cos(q3)
-    x0 = sin(q3)
-    x1 = (0.1450848)*x0
+    x1 = (0.1450848)*s3
     x2 = 2.0*q2
     x3 = (0.0551544)*cos(q2 + q3)
     x4 = -x3 - 0.609401856*sin(q2) - 0.023751*cos(q2)
@@ -134,13 +131,7 @@ def inertia(q, p):
     x16 = s2*x12
     x17 = c2*x10 + x16
     dl11 = im1 - x1 - 0.0070992*sin(x2) - 0.1450848*sin(q3 + x2) + (0.684398576)*cos(x2) - 0.03851*cos(2.0*q3 + x2) + 2.245930794
-    dl12 = x4
-    dl13 = x5
-    dl21 = x4
-    dl22 = im2 - 0.2901696*x0 + 1.624569952
-    dl23 = x6
-    dl31 = x5
-    dl32 = x6
+    dl22 = im2 - 0.2901696*s3 + 1.624569952
     dl33 = im3 + 0.10952
     jt11 = c1*x7 + s1*(c2*x11 + s2*x8)
     jt12 = c1*x14
@@ -148,10 +139,11 @@ def inertia(q, p):
     jt21 = c1*x17 + s1*x7
     jt22 = s1*x14
     jt23 = s1*x15
-    jt31 = 0.0
-    jt32 = x17
     jt33 = c2*x9 + x16
-    return (dl11 + jt11*jt11*mt + jt21*jt21*mt + jt31*jt31*mt, dl12 + jt11*jt12*mt + jt21*jt22*mt + jt31*jt32*mt, dl13 + jt11*jt13*mt + jt21*jt23*mt + jt31*jt33*mt, dl21 + jt11*jt12*mt + jt21*jt22*mt + jt31*jt32*mt, dl22 + jt12*jt12*mt + jt22*jt22*mt + jt32*jt32*mt, dl23 + jt12*jt13*mt + jt22*jt23*mt + jt32*jt33*mt, dl31 + jt11*jt13*mt + jt21*jt23*mt + jt31*jt33*mt, dl32 + jt12*jt13*mt + jt22*jt23*mt + jt32*jt33*mt, dl33 + jt13*jt13*mt + jt23*jt23*mt + jt33*jt33*mt,)
+    r1 = x4 + jt11*jt12*mt + jt21*jt22*mt
+    r2 = x5 + jt11*jt13*mt + jt21*jt23*mt
+    r3 = x6 + jt12*jt13*mt + jt22*jt23*mt + x17*jt33*mt
+    return (dl11 + jt11*jt11*mt + jt21*jt21*mt, r1, r2, r1, dl22 + jt12*jt12*mt + jt22*jt22*mt + x17*x17*mt, r3, r2, r3, dl33 + jt13*jt13*mt + jt23*jt23*mt + jt33*jt33*mt,)
 
 
 def coriolis(q, qd, p):
@@ -170,8 +162,7 @@ def coriolis(q, qd, p):
     x2 = qd3*qd3
     x3 = (0.0551544)*x0
     x4 = qd2*qd2
-    x5 = cos(q3)
-    x6 = (0.1450848)*x5
+    x6 = (0.1450848)*c3
     x7 = 2.0*q2
     x8 = cos(q3 + x7)
     x9 = (0.1450848)*x8
@@ -214,21 +205,18 @@ def coriolis(q, qd, p):
     x46 = -c2*x42
     x47 = s2*x41 + x46
     cq1 = (0.1103088)*x0*x1 + x12*(-x11 - x6 - x9) + x15*(-x11 - 1.368797152*x13 - 0.0141984*x14 - 0.2901696*x8) + x2*x3 + x4*(x3 + (0.023751)*sin(q2) - 0.609401856*cos(q2))
-    cq2 = -0.2901696*x1*x5 + x16*((0.684398576)*x13 + (0.0070992)*x14 + x17 + x9) - x2*x6
-    cq3 = x16*(x17 + (0.0725424)*x5 + (0.0725424)*x8) + x4*x6
-    jt11 = x30
+    cq2 = -0.2901696*x1*c3 + x16*((0.684398576)*x13 + (0.0070992)*x14 + x17 + x9) - x2*x6
+    cq3 = x16*(x17 + (0.0725424)*c3 + (0.0725424)*x8) + x4*x6
     jt12 = c1*x33
     jt13 = c1*x35
     jt21 = c1*x37 + s1*x19
     jt22 = s1*x33
     jt23 = s1*x35
-    jt31 = 0.0
-    jt32 = x37
     jt33 = c2*x25 + x36
     jtd1 = c1*x38 + c1*x43 + s1*x12*(s2*x40 + x44) + s1*x15*(s2*x45 + x44) + x16*(s1*x18 + x39) + x39*x4
     jtd2 = c1*x12*x47 + c1*x15*(-s2*x45 + x46) + s1*x38 + s1*x43 + x16*x30 + x29*x4
     jtd3 = x1*x47 + x2*x35 + x33*x4
-    return (cq1 + jt11*jtd1*mt + jt21*jtd2*mt + jt31*jtd3*mt, cq2 + jt12*jtd1*mt + jt22*jtd2*mt + jt32*jtd3*mt, cq3 + jt13*jtd1*mt + jt23*jtd2*mt + jt33*jtd3*mt,)
+    return (cq1 + x30*jtd1*mt + jt21*jtd2*mt, cq2 + jt12*jtd1*mt + jt22*jtd2*mt + x37*jtd3*mt, cq3 + jt13*jtd1*mt + jt23*jtd2*mt + jt33*jtd3*mt,)
 
 
 def coriolis_matrix(q, qd, p):
@@ -242,17 +230,16 @@ def coriolis_matrix(q, qd, p):
     c2 = cos(q2)
     s3 = sin(q3)
     c3 = cos(q3)
-    x0 = cos(q3)
     x1 = 2.0*q2
     x2 = cos(q3 + x1)
     x3 = -0.03851*sin(2.0*q3 + x1)
-    x4 = (0.0725424)*x0 + (0.0725424)*x2 + x3
+    x4 = (0.0725424)*c3 + (0.0725424)*x2 + x3
     x5 = -x4
     x6 = (0.1450848)*x2 + x3 + (0.684398576)*sin(x1) + (0.0070992)*cos(x1)
     x7 = -x6
     x8 = (0.0551544)*sin(q2 + q3)
     x9 = qd3*x8
-    x10 = (0.1450848)*x0
+    x10 = (0.1450848)*c3
     x11 = qd3*x10
     x12 = qd2*x10
     x13 = ty - 0.15005
@@ -291,16 +278,9 @@ def coriolis_matrix(q, qd, p):
     cl22 = -x11
     cl23 = -x11 - x12
     cl31 = qd1*x4
-    cl32 = x12
-    cl33 = 0.0
-    jt11 = x22
-    jt12 = x26
-    jt13 = x29
     jt21 = c1*x31 + s1*x14
     jt22 = s1*x25
     jt23 = s1*x28
-    jt31 = 0.0
-    jt32 = x31
     jt33 = c2*x17 + x30
     jtm11 = qd1*(s1*x13 + x35) + qd2*x34 + qd3*x33
     jtm12 = qd1*x34 + qd2*x35 + x38
@@ -308,10 +288,9 @@ def coriolis_matrix(q, qd, p):
     jtm21 = qd1*x22 + qd2*x26 + qd3*x29
     jtm22 = qd1*x26 + qd2*x21 + x40
     jtm23 = qd1*x29 + qd2*x39 + x40
-    jtm31 = 0.0
     jtm32 = qd2*x25 + x41
     jtm33 = qd2*x28 + x41
-    return (cl11 + jt11*jtm11*mt + jt21*jtm21*mt + jt31*jtm31*mt, cl12 + jt11*jtm12*mt + jt21*jtm22*mt + jt31*jtm32*mt, cl13 + jt11*jtm13*mt + jt21*jtm23*mt + jt31*jtm33*mt, cl21 + jt12*jtm11*mt + jt22*jtm21*mt + jt32*jtm31*mt, cl22 + jt12*jtm12*mt + jt22*jtm22*mt + jt32*jtm32*mt, cl23 + jt12*jtm13*mt + jt22*jtm23*mt + jt32*jtm33*mt, cl31 + jt13*jtm11*mt + jt23*jtm21*mt + jt33*jtm31*mt, cl32 + jt13*jtm12*mt + jt23*jtm22*mt + jt33*jtm32*mt, cl33 + jt13*jtm13*mt + jt23*jtm23*mt + jt33*jtm33*mt,)
+    return (cl11 + x22*jtm11*mt + jt21*jtm21*mt, cl12 + x22*jtm12*mt + jt21*jtm22*mt, cl13 + x22*jtm13*mt + jt21*jtm23*mt, cl21 + x26*jtm11*mt + jt22*jtm21*mt, cl22 + x26*jtm12*mt + jt22*jtm22*mt + x31*jtm32*mt, cl23 + x26*jtm13*mt + jt22*jtm23*mt + x31*jtm33*mt, cl31 + x29*jtm11*mt + jt23*jtm21*mt, x12 + x29*jtm12*mt + jt23*jtm22*mt + jt33*jtm32*mt, x29*jtm13*mt + jt23*jtm23*mt + jt33*jtm33*mt,)
 
 
 def gravity(q, p):
@@ -336,7 +315,6 @@ def gravity(q, p):
     x9 = -s2*x3 + x7
     x10 = s2*x6
     x11 = c2*x4 + x10
-    gl1 = 0.0
     gl2 = -0.1044*g0*sin(q2) + (3.25584)*g0*cos(q2) - x0
     gl3 = -x0
     jt11 = c1*x1 + s1*(c2*x5 + s2*x2)
@@ -345,10 +323,8 @@ def gravity(q, p):
     jt21 = c1*x11 + s1*x1
     jt22 = s1*x8
     jt23 = s1*x9
-    jt31 = 0.0
-    jt32 = x11
     jt33 = c2*x3 + x10
-    return (g0*jt31*mt + gl1, g0*jt32*mt + gl2, g0*jt33*mt + gl3,)
+    return (0.0, g0*x11*mt + gl2, g0*jt33*mt + gl3,)
 
 
 def h(q, qd, p):
@@ -367,10 +343,7 @@ def h(q, qd, p):
     x2 = qd3*qd3
     x3 = (0.0551544)*x0
     x4 = qd2*qd2
-    x5 = sin(q2)
-    x6 = cos(q2)
-    x7 = cos(q3)
-    x8 = (0.1450848)*x7
+    x8 = (0.1450848)*c3
     x9 = 2.0*q2
     x10 = cos(q3 + x9)
     x11 = (0.1450848)*x10
@@ -413,22 +386,19 @@ def h(q, qd, p):
     x48 = x43 + 0.8636
     x49 = -c2*x45
     x50 = s2*x44 + x49
-    hl1 = (0.1103088)*x0*x1 + x14*(-x11 - x13 - x8) + x17*(-0.2901696*x10 - x13 - 1.368797152*x15 - 0.0141984*x16) + x2*x3 + x4*(x3 + (0.023751)*x5 - 0.609401856*x6)
-    hl2 = -0.1044*g0*x5 + (3.25584)*g0*x6 - 0.2901696*x1*x7 - x18 + x19*(x11 + (0.684398576)*x15 + (0.0070992)*x16 + x20) - x2*x8
-    hl3 = -x18 + x19*((0.0725424)*x10 + x20 + (0.0725424)*x7) + x4*x8
-    jt11 = x33
+    hl1 = (0.1103088)*x0*x1 + x14*(-x11 - x13 - x8) + x17*(-0.2901696*x10 - x13 - 1.368797152*x15 - 0.0141984*x16) + x2*x3 + x4*(x3 + (0.023751)*s2 - 0.609401856*c2)
+    hl2 = -0.1044*g0*s2 + (3.25584)*g0*c2 - 0.2901696*x1*c3 - x18 + x19*(x11 + (0.684398576)*x15 + (0.0070992)*x16 + x20) - x2*x8
+    hl3 = -x18 + x19*((0.0725424)*x10 + x20 + (0.0725424)*c3) + x4*x8
     jt12 = c1*x36
     jt13 = c1*x38
     jt21 = c1*x40 + s1*x22
     jt22 = s1*x36
     jt23 = s1*x38
-    jt31 = 0.0
-    jt32 = x40
     jt33 = c2*x28 + x39
     jtd1 = c1*x41 + c1*x46 + s1*x14*(s2*x43 + x47) + s1*x17*(s2*x48 + x47) + x19*(s1*x21 + x42) + x4*x42
     jtd2 = c1*x14*x50 + c1*x17*(-s2*x48 + x49) + s1*x41 + s1*x46 + x19*x33 + x32*x4
     jtd3 = x1*x50 + x2*x38 + x36*x4
-    return (hl1 + jt11*jtd1*mt + jt21*jtd2*mt + jt31*mt*(g0 + jtd3), hl2 + jt12*jtd1*mt + jt22*jtd2*mt + jt32*mt*(g0 + jtd3), hl3 + jt13*jtd1*mt + jt23*jtd2*mt + jt33*mt*(g0 + jtd3),)
+    return (hl1 + x33*jtd1*mt + jt21*jtd2*mt, hl2 + jt12*jtd1*mt + jt22*jtd2*mt + x40*mt*(g0 + jtd3), hl3 + jt13*jtd1*mt + jt23*jtd2*mt + jt33*mt*(g0 + jtd3),)
 
 
 def energy(q, qd, p):
@@ -442,8 +412,7 @@ def energy(q, qd, p):
     c2 = cos(q2)
     s3 = sin(q3)
     c3 = cos(q3)
-    x0 = sin(q3)
-    x1 = (0.1450848)*x0
+    x1 = (0.1450848)*s3
     x2 = 2.0*q2
     x3 = (0.0551544)*cos(q2 + q3)
     x4 = -x3 - 0.609401856*sin(q2) - 0.023751*cos(q2)
@@ -464,28 +433,18 @@ def energy(q, qd, p):
     x19 = c1*x18 + s1*x8
     x20 = (0.336)*g0
     dl11 = im1 - x1 - 0.0070992*sin(x2) - 0.1450848*sin(q3 + x2) + (0.684398576)*cos(x2) - 0.03851*cos(2.0*q3 + x2) + 2.245930794
-    dl12 = x4
-    dl13 = x5
-    dl21 = x4
-    dl22 = im2 - 0.2901696*x0 + 1.624569952
-    dl23 = x6
-    dl31 = x5
-    dl32 = x6
+    dl22 = im2 - 0.2901696*s3 + 1.624569952
     dl33 = im3 + 0.10952
     jt11 = c1*x8 + s1*(c2*x12 + s2*x9)
     jt12 = c1*x15
     jt13 = c1*x16
-    jt21 = x19
     jt22 = s1*x15
     jt23 = s1*x16
-    jt31 = 0.0
-    jt32 = x18
     jt33 = c2*x10 + x17
     vl1 = c2*(c3*x20 + (0.1044)*g0) + (14.914625999999998)*g0 + s2*((3.25584)*g0 - s3*x20)
-    xt1 = x19
     xt2 = c1*x7 + s1*x18
     xt3 = c2*x9 + s2*x11 + 0.6718299999999999
-    return ((0.5)*qd1*(qd1*(dl11 + jt11*jt11*mt + jt21*jt21*mt + jt31*jt31*mt) + qd2*(dl21 + jt11*jt12*mt + jt21*jt22*mt + jt31*jt32*mt) + qd3*(dl31 + jt11*jt13*mt + jt21*jt23*mt + jt31*jt33*mt)) + (0.5)*qd2*(qd1*(dl12 + jt11*jt12*mt + jt21*jt22*mt + jt31*jt32*mt) + qd2*(dl22 + jt12*jt12*mt + jt22*jt22*mt + jt32*jt32*mt) + qd3*(dl32 + jt12*jt13*mt + jt22*jt23*mt + jt32*jt33*mt)) + (0.5)*qd3*(qd1*(dl13 + jt11*jt13*mt + jt21*jt23*mt + jt31*jt33*mt) + qd2*(dl23 + jt12*jt13*mt + jt22*jt23*mt + jt32*jt33*mt) + qd3*(dl33 + jt13*jt13*mt + jt23*jt23*mt + jt33*jt33*mt)), g0*mt*xt3 + vl1,)
+    return ((0.5)*qd1*(qd1*(dl11 + jt11*jt11*mt + x19*x19*mt) + qd2*(x4 + jt11*jt12*mt + x19*jt22*mt) + qd3*(x5 + jt11*jt13*mt + x19*jt23*mt)) + (0.5)*qd2*(qd1*(x4 + jt11*jt12*mt + x19*jt22*mt) + qd2*(dl22 + jt12*jt12*mt + jt22*jt22*mt + x18*x18*mt) + qd3*(x6 + jt12*jt13*mt + jt22*jt23*mt + x18*jt33*mt)) + (0.5)*qd3*(qd1*(x5 + jt11*jt13*mt + x19*jt23*mt) + qd2*(x6 + jt12*jt13*mt + jt22*jt23*mt + x18*jt33*mt) + qd3*(dl33 + jt13*jt13*mt + jt23*jt23*mt + jt33*jt33*mt)), g0*mt*xt3 + vl1,)
 
 
 def tool_position(q, p):
@@ -535,10 +494,8 @@ def tool_jacobian(q, p):
     o4 = c1*x10 + s1*x0
     o5 = s1*x7
     o6 = s1*x8
-    o7 = 0.0
-    o8 = x10
     o9 = c2*x2 + x9
-    return (o1, o2, o3, o4, o5, o6, o7, o8, o9,)
+    return (o1, o2, o3, o4, o5, o6, 0.0, x10, o9,)
 
 
 def frames(q, p):
@@ -560,11 +517,6 @@ def frames(q, p):
     x6 = (0.4318)*c3 + x2
     x7 = -0.4318*s3 + x3
     x8 = c2*x7 - s2*x6
-    o1 = 0.0
-    o2 = 0.0
-    o3 = 0.0
-    o4 = 0.0
-    o5 = 0.0
     o6 = 0.6718299999999999
     o7 = c1*x0
     o8 = s1*x0
@@ -575,7 +527,7 @@ def frames(q, p):
     o13 = c1*x8 + x1
     o14 = s1*x8 - x5
     o15 = c2*x6 + s2*x7 + 0.6718299999999999
-    return (o1, o2, o3, o4, o5, o6, o7, o8, o9, o10, o11, o12, o13, o14, o15,)
+    return (0.0, 0.0, 0.0, 0.0, 0.0, o6, o7, o8, o9, o10, o11, o12, o13, o14, o15,)
 
 
 def terms(q, qd, p):
@@ -589,18 +541,15 @@ def terms(q, qd, p):
     c2 = cos(q2)
     s3 = sin(q3)
     c3 = cos(q3)
-    x0 = sin(q3)
-    x1 = (0.1450848)*x0
+    x1 = (0.1450848)*s3
     x2 = 2.0*q2
     x3 = sin(x2)
     x4 = cos(x2)
     x5 = q3 + x2
     x6 = 2.0*q3 + x2
-    x7 = sin(q2)
-    x8 = cos(q2)
     x9 = q2 + q3
     x10 = (0.0551544)*cos(x9)
-    x11 = -x10 - 0.609401856*x7 - 0.023751*x8
+    x11 = -x10 - 0.609401856*s2 - 0.023751*c2
     x12 = -x10
     x13 = 0.10952 - x1
     x14 = sin(x9)
@@ -608,8 +557,7 @@ def terms(q, qd, p):
     x16 = qd3*qd3
     x17 = (0.0551544)*x14
     x18 = qd2*qd2
-    x19 = cos(q3)
-    x20 = (0.1450848)*x19
+    x20 = (0.1450848)*c3
     x21 = cos(x5)
     x22 = (0.1450848)*x21
     x23 = sin(x6)
@@ -684,42 +632,33 @@ def terms(q, qd, p):
     x92 = -c2*x88
     x93 = s2*x87 + x92
     dl11 = im1 - x1 - 0.0070992*x3 + (0.684398576)*x4 - 0.1450848*sin(x5) - 0.03851*cos(x6) + 2.245930794
-    dl12 = x11
-    dl13 = x12
-    dl21 = x11
-    dl22 = im2 - 0.2901696*x0 + 1.624569952
-    dl23 = x13
-    dl31 = x12
-    dl32 = x13
+    dl22 = im2 - 0.2901696*s3 + 1.624569952
     dl33 = im3 + 0.10952
-    hl1 = (0.1103088)*x14*x15 + x16*x17 + x18*(x17 + (0.023751)*x7 - 0.609401856*x8) + x25*(-x20 - x22 - x24) + x26*(-0.2901696*x21 - x24 - 1.368797152*x3 - 0.0141984*x4)
-    hl2 = -0.1044*g0*x7 + (3.25584)*g0*x8 - 0.2901696*x15*x19 - x16*x20 - x27 + x28*(x22 + x29 + (0.684398576)*x3 + (0.0070992)*x4)
-    hl3 = x18*x20 - x27 + x28*((0.0725424)*x19 + (0.0725424)*x21 + x29)
-    j11 = x39
+    hl1 = (0.1103088)*x14*x15 + x16*x17 + x18*(x17 + (0.023751)*s2 - 0.609401856*c2) + x25*(-x20 - x22 - x24) + x26*(-0.2901696*x21 - x24 - 1.368797152*x3 - 0.0141984*x4)
+    hl2 = -0.1044*g0*s2 + (3.25584)*g0*c2 - 0.2901696*x15*c3 - x16*x20 - x27 + x28*(x22 + x29 + (0.684398576)*x3 + (0.0070992)*x4)
+    hl3 = x18*x20 - x27 + x28*((0.0725424)*c3 + (0.0725424)*x21 + x29)
     j12 = c1*x42
     j13 = c1*x44
     j21 = c1*x47 + x45
     j22 = s1*x42
     j23 = s1*x44
-    j31 = 0.0
-    j32 = x47
     j33 = c2*x34 + x46
     jd1 = c1*x53 + c1*x56 + x18*x59 + x28*(-x45 + x59) + x55*(s2*x49 + x54) + x58*(s2*x57 + x54)
     jd2 = s1*x53 + s1*x56 + x18*x38 + x28*x39 + x61*x62 + x63*(-s2*x57 + x60)
     jd3 = x15*x61 + x16*x44 + x18*x42
-    jt11 = x76
     jt12 = c1*x79
     jt13 = c1*x81
     jt21 = c1*x83 + s1*x65
     jt22 = s1*x79
     jt23 = s1*x81
-    jt31 = 0.0
-    jt32 = x83
     jt33 = c2*x71 + x82
     jtd1 = c1*x84 + c1*x89 + x18*x85 + x28*(s1*x64 + x85) + x55*(s2*x86 + x90) + x58*(s2*x91 + x90)
     jtd2 = s1*x84 + s1*x89 + x18*x75 + x28*x76 + x62*x93 + x63*(-s2*x91 + x92)
     jtd3 = x15*x93 + x16*x81 + x18*x79
-    return (dl11 + jt11*jt11*mt + jt21*jt21*mt + jt31*jt31*mt, dl12 + jt11*jt12*mt + jt21*jt22*mt + jt31*jt32*mt, dl13 + jt11*jt13*mt + jt21*jt23*mt + jt31*jt33*mt, dl21 + jt11*jt12*mt + jt21*jt22*mt + jt31*jt32*mt, dl22 + jt12*jt12*mt + jt22*jt22*mt + jt32*jt32*mt, dl23 + jt12*jt13*mt + jt22*jt23*mt + jt32*jt33*mt, dl31 + jt11*jt13*mt + jt21*jt23*mt + jt31*jt33*mt, dl32 + jt12*jt13*mt + jt22*jt23*mt + jt32*jt33*mt, dl33 + jt13*jt13*mt + jt23*jt23*mt + jt33*jt33*mt, hl1 + jt11*jtd1*mt + jt21*jtd2*mt + jt31*mt*(g0 + jtd3), hl2 + jt12*jtd1*mt + jt22*jtd2*mt + jt32*mt*(g0 + jtd3), hl3 + jt13*jtd1*mt + jt23*jtd2*mt + jt33*mt*(g0 + jtd3), j11, j12, j13, j21, j22, j23, j31, j32, j33, jd1, jd2, jd3,)
+    r1 = x11 + x76*jt12*mt + jt21*jt22*mt
+    r2 = x12 + x76*jt13*mt + jt21*jt23*mt
+    r3 = x13 + jt12*jt13*mt + jt22*jt23*mt + x83*jt33*mt
+    return (dl11 + x76*x76*mt + jt21*jt21*mt, r1, r2, r1, dl22 + jt12*jt12*mt + jt22*jt22*mt + x83*x83*mt, r3, r2, r3, dl33 + jt13*jt13*mt + jt23*jt23*mt + jt33*jt33*mt, hl1 + x76*jtd1*mt + jt21*jtd2*mt, hl2 + jt12*jtd1*mt + jt22*jtd2*mt + x83*mt*(g0 + jtd3), hl3 + jt13*jtd1*mt + jt23*jtd2*mt + jt33*mt*(g0 + jtd3), x39, j12, j13, j21, j22, j23, 0.0, x47, j33, jd1, jd2, jd3,)
 
 
 def h_at_wrist(q, qd, p):
@@ -738,10 +677,7 @@ def h_at_wrist(q, qd, p):
     x2 = qd3*qd3
     x3 = (0.0551544)*x0
     x4 = qd2*qd2
-    x5 = sin(q2)
-    x6 = cos(q2)
-    x7 = cos(q3)
-    x8 = (0.1450848)*x7
+    x8 = (0.1450848)*c3
     x9 = 2.0*q2
     x10 = cos(q3 + x9)
     x11 = (0.1450848)*x10
@@ -780,22 +716,19 @@ def h_at_wrist(q, qd, p):
     x44 = c1*x26
     x45 = -c2*x39
     x46 = s2*x38 + x45
-    hl1 = (0.1103088)*x0*x1 + x14*(-x11 - x13 - x8) + x17*(-0.2901696*x10 - x13 - 1.368797152*x15 - 0.0141984*x16) + x2*x3 + x4*(x3 + (0.023751)*x5 - 0.609401856*x6)
-    hl2 = -0.1044*g0*x5 + (3.25584)*g0*x6 - 0.2901696*x1*x7 - x18 + x19*(x11 + (0.684398576)*x15 + (0.0070992)*x16 + x20) - x2*x8
-    hl3 = -x18 + x19*((0.0725424)*x10 + x20 + (0.0725424)*x7) + x4*x8
-    j11 = x28
+    hl1 = (0.1103088)*x0*x1 + x14*(-x11 - x13 - x8) + x17*(-0.2901696*x10 - x13 - 1.368797152*x15 - 0.0141984*x16) + x2*x3 + x4*(x3 + (0.023751)*s2 - 0.609401856*c2)
+    hl2 = -0.1044*g0*s2 + (3.25584)*g0*c2 - 0.2901696*x1*c3 - x18 + x19*(x11 + (0.684398576)*x15 + (0.0070992)*x16 + x20) - x2*x8
+    hl3 = -x18 + x19*((0.0725424)*x10 + x20 + (0.0725424)*c3) + x4*x8
     j12 = c1*x31
     j13 = c1*x33
     j21 = c1*x36 + x34
     j22 = s1*x31
     j23 = s1*x33
-    j31 = 0.0
-    j32 = x36
     j33 = c2*x23 + x35
     jd1 = c1*x40 + c1*x42 + s1*x14*(s2*x37 + x41) + s1*x17*(s2*x43 + x41) + x19*(-x34 + x44) + x4*x44
     jd2 = c1*x14*x46 + c1*x17*(-s2*x43 + x45) + s1*x40 + s1*x42 + x19*x28 + x27*x4
     jd3 = x1*x46 + x2*x33 + x31*x4
-    return (hl1 + j11*jd1*mt + j21*jd2*mt + j31*mt*(g0 + jd3), hl2 + j12*jd1*mt + j22*jd2*mt + j32*mt*(g0 + jd3), hl3 + j13*jd1*mt + j23*jd2*mt + j33*mt*(g0 + jd3),)
+    return (hl1 + x28*jd1*mt + j21*jd2*mt, hl2 + j12*jd1*mt + j22*jd2*mt + x36*mt*(g0 + jd3), hl3 + j13*jd1*mt + j23*jd2*mt + j33*mt*(g0 + jd3),)
 
 
 def terms_at_wrist(q, qd, p):
@@ -809,18 +742,15 @@ def terms_at_wrist(q, qd, p):
     c2 = cos(q2)
     s3 = sin(q3)
     c3 = cos(q3)
-    x0 = sin(q3)
-    x1 = (0.1450848)*x0
+    x1 = (0.1450848)*s3
     x2 = 2.0*q2
     x3 = sin(x2)
     x4 = cos(x2)
     x5 = q3 + x2
     x6 = 2.0*q3 + x2
-    x7 = sin(q2)
-    x8 = cos(q2)
     x9 = q2 + q3
     x10 = (0.0551544)*cos(x9)
-    x11 = -x10 - 0.609401856*x7 - 0.023751*x8
+    x11 = -x10 - 0.609401856*s2 - 0.023751*c2
     x12 = -x10
     x13 = 0.10952 - x1
     x14 = sin(x9)
@@ -828,8 +758,7 @@ def terms_at_wrist(q, qd, p):
     x16 = qd3*qd3
     x17 = (0.0551544)*x14
     x18 = qd2*qd2
-    x19 = cos(q3)
-    x20 = (0.1450848)*x19
+    x20 = (0.1450848)*c3
     x21 = cos(x5)
     x22 = (0.1450848)*x21
     x23 = sin(x6)
@@ -866,27 +795,242 @@ def terms_at_wrist(q, qd, p):
     x54 = -c2*x48
     x55 = s2*x47 + x54
     dl11 = im1 - x1 - 0.0070992*x3 + (0.684398576)*x4 - 0.1450848*sin(x5) - 0.03851*cos(x6) + 2.245930794
-    dl12 = x11
-    dl13 = x12
-    dl21 = x11
-    dl22 = im2 - 0.2901696*x0 + 1.624569952
-    dl23 = x13
-    dl31 = x12
-    dl32 = x13
+    dl22 = im2 - 0.2901696*s3 + 1.624569952
     dl33 = im3 + 0.10952
-    hl1 = (0.1103088)*x14*x15 + x16*x17 + x18*(x17 + (0.023751)*x7 - 0.609401856*x8) + x25*(-x20 - x22 - x24) + x26*(-0.2901696*x21 - x24 - 1.368797152*x3 - 0.0141984*x4)
-    hl2 = -0.1044*g0*x7 + (3.25584)*g0*x8 - 0.2901696*x15*x19 - x16*x20 - x27 + x28*(x22 + x29 + (0.684398576)*x3 + (0.0070992)*x4)
-    hl3 = x18*x20 - x27 + x28*((0.0725424)*x19 + (0.0725424)*x21 + x29)
-    j11 = x37
+    hl1 = (0.1103088)*x14*x15 + x16*x17 + x18*(x17 + (0.023751)*s2 - 0.609401856*c2) + x25*(-x20 - x22 - x24) + x26*(-0.2901696*x21 - x24 - 1.368797152*x3 - 0.0141984*x4)
+    hl2 = -0.1044*g0*s2 + (3.25584)*g0*c2 - 0.2901696*x15*c3 - x16*x20 - x27 + x28*(x22 + x29 + (0.684398576)*x3 + (0.0070992)*x4)
+    hl3 = x18*x20 - x27 + x28*((0.0725424)*c3 + (0.0725424)*x21 + x29)
     j12 = c1*x40
     j13 = c1*x42
     j21 = c1*x45 + x43
     j22 = s1*x40
     j23 = s1*x42
-    j31 = 0.0
-    j32 = x45
     j33 = c2*x32 + x44
     jd1 = c1*x49 + c1*x51 + s1*x25*(s2*x46 + x50) + s1*x26*(s2*x52 + x50) + x18*x53 + x28*(-x43 + x53)
     jd2 = c1*x25*x55 + c1*x26*(-s2*x52 + x54) + s1*x49 + s1*x51 + x18*x36 + x28*x37
     jd3 = x15*x55 + x16*x42 + x18*x40
-    return (dl11 + j11*j11*mt + j21*j21*mt + j31*j31*mt, dl12 + j11*j12*mt + j21*j22*mt + j31*j32*mt, dl13 + j11*j13*mt + j21*j23*mt + j31*j33*mt, dl21 + j11*j12*mt + j21*j22*mt + j31*j32*mt, dl22 + j12*j12*mt + j22*j22*mt + j32*j32*mt, dl23 + j12*j13*mt + j22*j23*mt + j32*j33*mt, dl31 + j11*j13*mt + j21*j23*mt + j31*j33*mt, dl32 + j12*j13*mt + j22*j23*mt + j32*j33*mt, dl33 + j13*j13*mt + j23*j23*mt + j33*j33*mt, hl1 + j11*jd1*mt + j21*jd2*mt + j31*mt*(g0 + jd3), hl2 + j12*jd1*mt + j22*jd2*mt + j32*mt*(g0 + jd3), hl3 + j13*jd1*mt + j23*jd2*mt + j33*mt*(g0 + jd3), j11, j12, j13, j21, j22, j23, j31, j32, j33, jd1, jd2, jd3,)
+    r1 = x11 + x37*j12*mt + j21*j22*mt
+    r2 = x12 + x37*j13*mt + j21*j23*mt
+    r3 = x13 + j12*j13*mt + j22*j23*mt + x45*j33*mt
+    return (dl11 + x37*x37*mt + j21*j21*mt, r1, r2, r1, dl22 + j12*j12*mt + j22*j22*mt + x45*x45*mt, r3, r2, r3, dl33 + j13*j13*mt + j23*j23*mt + j33*j33*mt, hl1 + x37*jd1*mt + j21*jd2*mt, hl2 + j12*jd1*mt + j22*jd2*mt + x45*mt*(g0 + jd3), hl3 + j13*jd1*mt + j23*jd2*mt + j33*mt*(g0 + jd3), x37, j12, j13, j21, j22, j23, 0.0, x45, j33, jd1, jd2, jd3,)
+
+
+def terms_fkine(q, qd, p):
+    """terms (24) and the wrist-centre position X (3) in one call (27)."""
+    q1, q2, q3 = q
+    qd1, qd2, qd3 = qd
+    mt, tx, ty, tz, im1, im2, im3, g0 = p
+    s1 = sin(q1)
+    c1 = cos(q1)
+    s2 = sin(q2)
+    c2 = cos(q2)
+    s3 = sin(q3)
+    c3 = cos(q3)
+    x1 = (0.1450848)*s3
+    x2 = 2.0*q2
+    x3 = sin(x2)
+    x4 = cos(x2)
+    x5 = q3 + x2
+    x6 = 2.0*q3 + x2
+    x9 = q2 + q3
+    x10 = (0.0551544)*cos(x9)
+    x11 = -x10 - 0.609401856*s2 - 0.023751*c2
+    x12 = -x10
+    x13 = 0.10952 - x1
+    x14 = sin(x9)
+    x15 = qd2*qd3
+    x16 = qd3*qd3
+    x17 = (0.0551544)*x14
+    x18 = qd2*qd2
+    x20 = (0.1450848)*c3
+    x21 = cos(x5)
+    x22 = (0.1450848)*x21
+    x23 = sin(x6)
+    x24 = -0.07702*x23
+    x25 = qd1*qd3
+    x26 = qd1*qd2
+    x27 = (0.336)*g0*x14
+    x28 = qd1*qd1
+    x29 = -0.03851*x23
+    x30 = (0.15005)*c1
+    x31 = (0.0203)*s3
+    x32 = (0.4318)*c3 + x31
+    x33 = s2*x32
+    x34 = (0.0203)*c3
+    x35 = -0.4318*s3 + x34
+    x36 = x35 + 0.4318
+    x37 = -x36
+    x38 = c2*x37 + x33
+    x39 = s1*x38
+    x40 = x30 + x39
+    x41 = -x32
+    x42 = c2*x41
+    x43 = s2*x37 + x42
+    x44 = -x35
+    x45 = s2*x44 + x42
+    x46 = (0.15005)*s1
+    x47 = s2*x41
+    x48 = c2*x36 + x47
+    x49 = c1*x48 + x46
+    x50 = (0.0406)*c3
+    x51 = -0.8636*s3 + x50
+    x52 = -x51
+    x53 = (0.0406)*s3
+    x54 = (0.8636)*c3 + x53
+    x55 = x15*(c2*x52 + s2*x54)
+    x56 = c2*x54
+    x57 = s1*x25
+    x58 = x16*(c2*x44 + x33)
+    x59 = x51 + 0.8636
+    x60 = s1*x26
+    x61 = c1*x38
+    x62 = -c2*x54
+    x63 = s2*x52 + x62
+    x64 = c1*x25
+    x65 = c1*x26
+    x66 = ty - 0.15005
+    x67 = -x66
+    x68 = c3*tz
+    x69 = s3*tx
+    x70 = x31 + x68 + x69
+    x71 = s2*x70
+    x72 = c3*tx
+    x73 = -s3*tz + x34 + x72
+    x74 = x73 + 0.4318
+    x75 = -x74
+    x76 = c2*x75 + x71
+    x77 = s1*x76
+    x78 = c1*x67 + x77
+    x79 = -x70
+    x80 = c2*x79
+    x81 = s2*x75 + x80
+    x82 = -x73
+    x83 = s2*x82 + x80
+    x84 = s2*x79
+    x85 = c2*x74 + x84
+    x86 = x16*(c2*x82 + x71)
+    x87 = c1*x76
+    x88 = -2.0*s3*tz + x50 + 2.0*x72
+    x89 = -x88
+    x90 = x53 + 2.0*x68 + 2.0*x69
+    x91 = x15*(c2*x89 + s2*x90)
+    x92 = c2*x90
+    x93 = x88 + 0.8636
+    x94 = -c2*x90
+    x95 = s2*x89 + x94
+    dl11 = im1 - x1 - 0.0070992*x3 + (0.684398576)*x4 - 0.1450848*sin(x5) - 0.03851*cos(x6) + 2.245930794
+    dl22 = im2 - 0.2901696*s3 + 1.624569952
+    dl33 = im3 + 0.10952
+    hl1 = (0.1103088)*x14*x15 + x16*x17 + x18*(x17 + (0.023751)*s2 - 0.609401856*c2) + x25*(-x20 - x22 - x24) + x26*(-0.2901696*x21 - x24 - 1.368797152*x3 - 0.0141984*x4)
+    hl2 = -0.1044*g0*s2 + (3.25584)*g0*c2 - 0.2901696*x15*c3 - x16*x20 - x27 + x28*(x22 + x29 + (0.684398576)*x3 + (0.0070992)*x4)
+    hl3 = x18*x20 - x27 + x28*((0.0725424)*c3 + (0.0725424)*x21 + x29)
+    j12 = c1*x43
+    j13 = c1*x45
+    j22 = s1*x43
+    j23 = s1*x45
+    j33 = c2*x35 + x47
+    jd1 = c1*x55 + c1*x58 + x18*x61 + x28*(-x46 + x61) + x57*(s2*x51 + x56) + x60*(s2*x59 + x56)
+    jd2 = s1*x55 + s1*x58 + x18*x39 + x28*x40 + x63*x64 + x65*(-s2*x59 + x62)
+    jd3 = x15*x63 + x16*x45 + x18*x43
+    jt12 = c1*x81
+    jt13 = c1*x83
+    jt21 = c1*x85 + s1*x67
+    jt22 = s1*x81
+    jt23 = s1*x83
+    jt33 = c2*x73 + x84
+    jtd1 = c1*x86 + c1*x91 + x18*x87 + x28*(s1*x66 + x87) + x57*(s2*x88 + x92) + x60*(s2*x93 + x92)
+    jtd2 = s1*x86 + s1*x91 + x18*x77 + x28*x78 + x64*x95 + x65*(-s2*x93 + x94)
+    jtd3 = x15*x95 + x16*x83 + x18*x81
+    xw2 = s1*x48 - x30
+    xw3 = c2*x32 + s2*x36 + 0.6718299999999999
+    r1 = x11 + x78*jt12*mt + jt21*jt22*mt
+    r2 = x12 + x78*jt13*mt + jt21*jt23*mt
+    r3 = x13 + jt12*jt13*mt + jt22*jt23*mt + x85*jt33*mt
+    return (dl11 + x78*x78*mt + jt21*jt21*mt, r1, r2, r1, dl22 + jt12*jt12*mt + jt22*jt22*mt + x85*x85*mt, r3, r2, r3, dl33 + jt13*jt13*mt + jt23*jt23*mt + jt33*jt33*mt, hl1 + x78*jtd1*mt + jt21*jtd2*mt, hl2 + jt12*jtd1*mt + jt22*jtd2*mt + x85*mt*(g0 + jtd3), hl3 + jt13*jtd1*mt + jt23*jtd2*mt + jt33*mt*(g0 + jtd3), x40, j12, j13, x49, j22, j23, 0.0, x48, j33, jd1, jd2, jd3, x49, xw2, xw3,)
+
+
+def terms_fkine_at_wrist(q, qd, p):
+    """terms_at_wrist (24) and the wrist-centre position X (3) in one call (27)."""
+    q1, q2, q3 = q
+    qd1, qd2, qd3 = qd
+    mt, tx, ty, tz, im1, im2, im3, g0 = p
+    s1 = sin(q1)
+    c1 = cos(q1)
+    s2 = sin(q2)
+    c2 = cos(q2)
+    s3 = sin(q3)
+    c3 = cos(q3)
+    x1 = (0.1450848)*s3
+    x2 = 2.0*q2
+    x3 = sin(x2)
+    x4 = cos(x2)
+    x5 = q3 + x2
+    x6 = 2.0*q3 + x2
+    x9 = q2 + q3
+    x10 = (0.0551544)*cos(x9)
+    x11 = -x10 - 0.609401856*s2 - 0.023751*c2
+    x12 = -x10
+    x13 = 0.10952 - x1
+    x14 = sin(x9)
+    x15 = qd2*qd3
+    x16 = qd3*qd3
+    x17 = (0.0551544)*x14
+    x18 = qd2*qd2
+    x20 = (0.1450848)*c3
+    x21 = cos(x5)
+    x22 = (0.1450848)*x21
+    x23 = sin(x6)
+    x24 = -0.07702*x23
+    x25 = qd1*qd3
+    x26 = qd1*qd2
+    x27 = (0.336)*g0*x14
+    x28 = qd1*qd1
+    x29 = -0.03851*x23
+    x30 = (0.15005)*c1
+    x31 = (0.4318)*c3 + (0.0203)*s3
+    x32 = s2*x31
+    x33 = (0.0203)*c3 - 0.4318*s3
+    x34 = x33 + 0.4318
+    x35 = -x34
+    x36 = c2*x35 + x32
+    x37 = s1*x36
+    x38 = x30 + x37
+    x39 = -x31
+    x40 = c2*x39
+    x41 = s2*x35 + x40
+    x42 = -x33
+    x43 = s2*x42 + x40
+    x44 = (0.15005)*s1
+    x45 = s2*x39
+    x46 = c2*x34 + x45
+    x47 = c1*x46 + x44
+    x48 = (0.0406)*c3 - 0.8636*s3
+    x49 = -x48
+    x50 = (0.8636)*c3 + (0.0406)*s3
+    x51 = x15*(c2*x49 + s2*x50)
+    x52 = c2*x50
+    x53 = x16*(c2*x42 + x32)
+    x54 = x48 + 0.8636
+    x55 = c1*x36
+    x56 = -c2*x50
+    x57 = s2*x49 + x56
+    dl11 = im1 - x1 - 0.0070992*x3 + (0.684398576)*x4 - 0.1450848*sin(x5) - 0.03851*cos(x6) + 2.245930794
+    dl22 = im2 - 0.2901696*s3 + 1.624569952
+    dl33 = im3 + 0.10952
+    hl1 = (0.1103088)*x14*x15 + x16*x17 + x18*(x17 + (0.023751)*s2 - 0.609401856*c2) + x25*(-x20 - x22 - x24) + x26*(-0.2901696*x21 - x24 - 1.368797152*x3 - 0.0141984*x4)
+    hl2 = -0.1044*g0*s2 + (3.25584)*g0*c2 - 0.2901696*x15*c3 - x16*x20 - x27 + x28*(x22 + x29 + (0.684398576)*x3 + (0.0070992)*x4)
+    hl3 = x18*x20 - x27 + x28*((0.0725424)*c3 + (0.0725424)*x21 + x29)
+    j12 = c1*x41
+    j13 = c1*x43
+    j22 = s1*x41
+    j23 = s1*x43
+    j33 = c2*x33 + x45
+    jd1 = c1*x51 + c1*x53 + s1*x25*(s2*x48 + x52) + s1*x26*(s2*x54 + x52) + x18*x55 + x28*(-x44 + x55)
+    jd2 = c1*x25*x57 + c1*x26*(-s2*x54 + x56) + s1*x51 + s1*x53 + x18*x37 + x28*x38
+    jd3 = x15*x57 + x16*x43 + x18*x41
+    xw2 = s1*x46 - x30
+    xw3 = c2*x31 + s2*x34 + 0.6718299999999999
+    r1 = x11 + x38*j12*mt + x47*j22*mt
+    r2 = x12 + x38*j13*mt + x47*j23*mt
+    r3 = x13 + j12*j13*mt + j22*j23*mt + x46*j33*mt
+    return (dl11 + x38*x38*mt + x47*x47*mt, r1, r2, r1, dl22 + j12*j12*mt + j22*j22*mt + x46*x46*mt, r3, r2, r3, dl33 + j13*j13*mt + j23*j23*mt + j33*j33*mt, hl1 + x38*jd1*mt + x47*jd2*mt, hl2 + j12*jd1*mt + j22*jd2*mt + x46*mt*(g0 + jd3), hl3 + j13*jd1*mt + j23*jd2*mt + j33*mt*(g0 + jd3), x38, j12, j13, x47, j22, j23, 0.0, x46, j33, jd1, jd2, jd3, x47, xw2, xw3,)

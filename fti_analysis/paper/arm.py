@@ -59,6 +59,8 @@ _FUNCTIONS = (
     "terms",
     "h_at_wrist",
     "terms_at_wrist",
+    "terms_fkine",
+    "terms_fkine_at_wrist",
 )
 
 
@@ -74,6 +76,9 @@ def _functions(links: tuple[DHLink, ...], d4: float) -> dict[str, Callable[..., 
     return {name: namespace[name] for name in _FUNCTIONS}
 
 
+_FLOAT64 = np.dtype(np.float64)  # the native float64 descriptor (a singleton in numpy)
+
+
 def _vec3(name: str, value: ArrayLike) -> tuple[float, float, float]:
     """A finite 3-vector as a tuple of floats, or ValueError/TypeError naming ``name``
     (the shared validator: complex, bool and string entries are TypeErrors).
@@ -82,13 +87,15 @@ def _vec3(name: str, value: ArrayLike) -> tuple[float, float, float]:
     three Python floats, are checked directly (finite, or the shared validator's error);
     anything else goes through the shared validator.
     """
-    if type(value) is np.ndarray and value.dtype == np.float64 and value.shape == (3,):
+    if type(value) is np.ndarray and value.dtype is _FLOAT64 and value.shape == (3,):
         x, y, z = value.tolist()
     elif type(value) in (list, tuple) and len(value) == 3 and all(type(v) is float for v in value):
         x, y, z = value
     else:
         x = y = z = None
-    if x is not None and math.isfinite(x) and math.isfinite(y) and math.isfinite(z):
+    # one test for all three: a sum of finite floats is finite unless it overflows, and
+    # an overflowing (finite) input falls through to the validator, which returns it
+    if x is not None and math.isfinite(x + y + z):
         return x, y, z
     arr = as_finite(name, value)  # raises for a non-finite entry, naming ``name``
     if arr.shape != (3,):
@@ -182,7 +189,11 @@ class Arm:
         self._p = (self.tool_mass, *self.tool_offset.tolist(), *im.tolist(), self.g0)
         self._f = _functions(links, self.d4)
         if self.tool_offset.tolist() == [0.0, 0.0, self.d4]:  # J_t = J: cheaper code
-            self._f = self._f | {"terms": self._f["terms_at_wrist"], "h": self._f["h_at_wrist"]}
+            self._f = self._f | {
+                "terms": self._f["terms_at_wrist"],
+                "terms_fkine": self._f["terms_fkine_at_wrist"],
+                "h": self._f["h_at_wrist"],
+            }
         self._has_friction = self.coulomb != 0.0 or self.viscous != 0.0
 
     def __repr__(self) -> str:
@@ -478,8 +489,10 @@ class Arm:
         >>> bool(np.allclose(D, D.T)), bool(np.allclose(jdq, 0.0))
         (True, True)
         """
-        out = np.array(self._f["terms"](_vec3("q", q), _vec3("qd", qd), self._p))
-        return out[:9].reshape(3, 3), out[9:12], out[12:21].reshape(3, 3), out[21:]
+        # the 24 outputs as 8 rows of 3: D (rows 0-2), h (3), J (4-6), J' q' (7)
+        r = self._f["terms"](_vec3("q", q), _vec3("qd", qd), self._p)
+        out = np.fromiter(r, _FLOAT64, 24).reshape(8, 3)
+        return out[:3], out[3], out[4:7], out[7]
 
     def unchecked_functions(self) -> tuple[Callable[..., tuple], Callable[..., tuple]]:
         """``(terms, kin)`` on sequences of floats, without input checks, for hot loops.
@@ -502,8 +515,9 @@ class Arm:
 
         Notes
         -----
-        The generated kernel computes D, h, J and J' q' together; ``terms`` and ``kin``
-        called with the same ``(q, qd)`` values as the call before reuse its
+        The generated kernel computes D, h, J, J' q' and the wrist centre together (the
+        same numbers, bit for bit, as :meth:`terms` and :meth:`fkine`); ``terms`` and
+        ``kin`` called with the same ``(q, qd)`` values as the call before reuse its
         evaluation (the values are compared, so a sequence changed in place is
         evaluated afresh), and a controller step or an RK4 stage costs one kernel call.
 
@@ -516,7 +530,7 @@ class Arm:
         >>> len(D), len(h), len(p), R, len(J), [abs(v) for v in jdqd]
         (9, 3, 3, None, 9, [0.0, 0.0, 0.0])
         """
-        terms_raw, fkine_raw, p = self._f["terms"], self._f["fkine"], self._p
+        terms_raw, p = self._f["terms_fkine"], self._p  # D, h, J, J' q' and X (27)
         # the state and the evaluation of the last terms() call, compared by value
         a0 = a1 = a2 = b0 = b1 = b2 = math.nan
         last: tuple = ()
@@ -544,7 +558,7 @@ class Arm:
 
         def kin(q, qd) -> tuple:
             r = evaluate(q, qd)
-            return fkine_raw(q, p), None, r[12:21], r[21:24]
+            return r[24:27], None, r[12:21], r[21:24]
 
         return terms, kin
 
