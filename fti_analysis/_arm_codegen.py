@@ -15,7 +15,10 @@ is derived by Lagrange's method on the standard DH chain:
 
 Expressions are kept as polynomials in ``s_i = sin q_i`` and ``c_i = cos q_i`` (exact
 rational link parameters, so that exact zeros and cancellations happen), and emitted
-as plain Python with common-subexpression elimination (``sympy.cse``).  The tool mass
+as plain Python with common-subexpression elimination (``sympy.cse``), then with the
+work CSE leaves twice removed at the text level (a repeated right-hand side, a copy of a
+name, an identically zero entry multiplied out, a repeated output such as D's lower
+triangle), which keeps every remaining operation as printed.  The tool mass
 and location, the armature inertias and ``g0`` stay symbolic, so one generated module
 serves the nominal and the true plant; they are passed at call time as the tuple
 ``p = (m_t, tx, ty, tz, im1, im2, im3, g0)``.
@@ -401,7 +404,9 @@ def generate_source(links: Sequence[DHLink] = LINKS, d4: float = D4) -> str:
     str
         A module defining ``fkine``, ``jacobian``, ``jdot_qdot``, ``inertia``,
         ``coriolis``, ``coriolis_matrix``, ``gravity``, ``h``, ``energy``, ``tool_position``,
-        ``tool_jacobian``, ``frames`` and ``terms`` (D, h, J, J'q' together).
+        ``tool_jacobian``, ``frames``, ``terms`` (D, h, J, J'q' together), ``h_at_wrist``
+        and ``terms_at_wrist`` (the tool at the wrist centre), ``terms_fkine`` and
+        ``terms_fkine_at_wrist`` (the terms and the wrist centre X together).
     """
     m = derive(links, d4)
     sym = m["symbols"]
