@@ -1,7 +1,8 @@
 """Straight-line Python kernels for any serial chain of revolute joints (private).
 
-Generalised from the generator of :mod:`fti_analysis.arm6` (copied, not imported, so
-that the six-axis model of the paper stays as it was): the recursive Newton-Euler
+Generalised from the generator of the former six-axis PUMA module (``arm6``, now
+gone: the paper's six-axis arm is a :class:`~fti_analysis.robot.SerialArm` built by
+this code, :func:`fti_analysis.paper.puma560.true_arm6`): the recursive Newton-Euler
 algorithm (Luh, Walker & Paul 1980) for ``h = C q' + g`` and for inverse dynamics, the
 composite-rigid-body algorithm (Walker & Orin 1982) for ``D`` and a forward recursion
 in the base frame for the TCP pose, ``J`` and ``J' q'``, each written out once per arm
@@ -14,8 +15,8 @@ transform ``F_i = [R_i, p_i]`` from frame ``(i-1)'`` to joint ``i``'s frame at
 ``q_i = 0``, so that ``frame i' = frame (i-1)' F_i Rz(q_i)``:
 
 * standard DH: ``F_i = [Rx(alpha_{i-1}), (a_{i-1}, 0, d_{i-1})] Rz(offset_i)``, the link
-  data in DH frame ``i = frame i' [Rx(alpha_i), (a_i, 0, d_i)]`` (the form of
-  :mod:`fti_analysis.arm6`, whose arithmetic this keeps);
+  data in DH frame ``i = frame i' [Rx(alpha_i), (a_i, 0, d_i)]`` (the form of the
+  former ``arm6``, whose arithmetic this keeps, so that Sec. VIII's runs kept their bits);
 * modified DH: ``F_i = [Rx(alpha_{i-1}), (a_{i-1}, -sin(alpha_{i-1}) d_i,
   cos(alpha_{i-1}) d_i)] Rz(offset_i)`` and frame ``i'`` is Craig's frame ``i``;
 * a general joint (URDF): ``F_i = [A_{i-1}^T, 0] [R_origin, p_origin] [A_i, 0]``, with
@@ -45,7 +46,7 @@ _Vec3 = tuple[float, float, float]
 _EYE: _Rot = ((1.0, 0.0, 0.0), (0.0, 1.0, 0.0), (0.0, 0.0, 1.0))
 
 
-# --- expression building (verbatim from fti_analysis.arm6) -------------------------
+# --- expression building (as in the former arm6 module) ----------------------------
 class _Code:
     """Straight-line code under construction: ``let`` binds an expression to a name."""
 
@@ -282,7 +283,7 @@ class _Gen:
         txx, tyy, txy, txz, tyz = t
         R = self.k[i].R
         twist = _x_twist(R)
-        if twist is not None:  # a DH twist: the arithmetic of fti_analysis.arm6
+        if twist is not None:  # a DH twist: the arithmetic of the former arm6
             ca, sa = twist
             return self.code.vec(
                 (
