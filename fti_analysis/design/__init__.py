@@ -10,13 +10,18 @@ covers the loop as a user implements it:
 * a stiffness known only as an interval.
 
 :class:`ForceLoop` gives the poles, η* (per stiffness and certified over an
-interval), the stiffness limit, the delay margin and the step response;
+interval), the stiffness limit, the delay margin and the step response; on a wall
+that can only push, the approach and impact with contact loss and bouncing
+(:meth:`ForceLoop.approach_response`, :class:`ApproachResponse`,
+:class:`BounceCycle`) and the largest approach speed that keeps contact
+(:meth:`ForceLoop.approach_speed_limit`);
 :meth:`ForceLoop.design` returns a :class:`Design` report: the recommended η, or,
 where no η keeps the damping asked for, why not and what would (:class:`Remedy`).
 Throughout, ``m`` and ``b`` are the target impedance of (41) in the force direction,
 not the robot's mass.
 """
 
+from ._approach import OUTCOMES, ApproachResponse, BounceCycle, SpeedLimit
 from ._chart import MAX_CHART_POINTS, eta_chart
 from ._forceloop import (
     ACCURACY,
@@ -40,6 +45,10 @@ __all__ = [
     "eta_chart",
     "StepResponse",
     "CrackResponse",
+    "ApproachResponse",
+    "BounceCycle",
+    "SpeedLimit",
+    "OUTCOMES",
     "UPDATES",
     "MAX_DELAY_SAMPLES",
     "MAX_TICKS_PER_PERIOD",

@@ -12,11 +12,13 @@ from .._validation import (
     as_count,
     as_nonnegative,
     as_positive,
+    nonnegative_float,
     positive_float,
     samples_per_period,
     scalar_or_array,
 )
 from . import _loopmap
+from ._approach import ApproachResponse
 from ._sensor import MAX_DELAY_SAMPLES, Sensor
 
 __all__ = [
@@ -795,6 +797,199 @@ class ForceLoop:
             lost = float(t[off[0]]) if off.size else None
         peak = float(np.max(np.abs(err))) if diverged is None else math.inf
         return CrackResponse(t, err, depth_, k1 * self.T, peak, lost, diverged)
+
+    def approach_response(
+        self,
+        eta: float,
+        ke: float,
+        *,
+        speed: float,
+        fd: float | None = None,
+        duration: float | None = None,
+        contact_threshold: float = 1.0,
+        phase: float = 0.5,
+        return_speed: float | None = None,
+        cycle: bool = True,
+    ) -> ApproachResponse:
+        """The loop from the free approach through the impact, with contact loss, exactly.
+
+        The same controller, sensor, update timing and inner loop as the rest of
+        this class, on a wall that can only push: f_e = k_e max(p, 0), p the tip's
+        position from the wall.  Before the controller sees contact (the measured,
+        filtered and delayed force above ``contact_threshold``, as
+        :class:`~fti_analysis.controller.ForceTrackingController` decides it) it runs
+        the free-space impedance (13) with K = 0 along the axis, whose steady speed
+        toward the wall is ``speed``; in contact it runs (41) with (17).  Free space
+        and contact are two linear modes; the switches inside a tick are located
+        exactly (closed-form roots of the tip's motion, Newton-polished) and the
+        state there comes from each mode's matrix exponential: no fixed-step
+        integration.  The semantics, step by step, are in
+        :mod:`fti_analysis.design._approach`.  A response that bounces is searched
+        for the periodic orbit it approaches (:class:`BounceCycle`).
+
+        Parameters
+        ----------
+        eta : float
+            Update rate η of (17), >= 0.
+        ke : float
+            Wall stiffness (N/m), > 0.
+        speed : float
+            The tip's speed toward the wall before the impact (m/s), > 0: the
+            steady speed of the free-space law, whose reference then moves at
+            ``speed - fd/b``.
+        fd : float, optional
+            Desired force (N), > ``contact_threshold``; default 20 (the paper's).
+        duration : float, optional
+            Length (s) from the start; default: the impact plus long enough for the
+            contact loop's slowest pole to decay by 1e-4, and at least 1 s (2 s
+            where the contact loop is unstable).
+        contact_threshold : float, optional
+            Measured force (N), >= 0, above which the controller is in contact;
+            default 1 (the controller's default).
+        phase : float, optional
+            When the tip reaches the wall, as a fraction of the first adaptation
+            period, in [0, 1); default 0.5.
+        return_speed : float, optional
+            The free-space law's steady speed (m/s) once the controller has seen
+            contact (a speed toward the wall, >= 0; after a contact loss it brings
+            the tip back at it); default f_d/b, the reference holding beyond the
+            wall (K = 0 along the axis).
+        cycle : bool, optional
+            Search a bouncing response for its periodic orbit (default True).
+
+        Returns
+        -------
+        ApproachResponse
+
+        Examples
+        --------
+        >>> from fti_analysis.design import Sensor
+        >>> loop = ForceLoop(200.0, 6000.0, 0.002, sensor=Sensor(31.25, 1))
+        >>> r = loop.approach_response(0.00337, 2e5, speed=0.04)
+        >>> r.contact_losses, round(r.peak_force), r.outcome   # one bounce at the impact
+        (1, 188, 'settles')
+        >>> slow = loop.approach_response(0.00337, 2e5, speed=0.004)
+        >>> slow.outcome, slow.contact_losses
+        ('settles', 0)
+        """
+        from ._approach import response
+
+        eta_, ke_, fd_, thr, ph, ret = self._approach_args(
+            eta, ke, fd, contact_threshold, phase, return_speed
+        )
+        if np.ndim(speed):
+            raise TypeError(f"speed must be a number, got {speed!r}")
+        v = positive_float("speed", speed)
+        dur = None if duration is None else positive_float("duration", duration)
+        if not isinstance(cycle, bool):
+            raise TypeError(f"cycle must be True or False, got {cycle!r}")
+        return response(self, eta_, ke_, v, fd_, dur, thr, ph, ret, cycle)
+
+    def approach_speed_limit(
+        self,
+        eta: float,
+        ke_min: float,
+        ke_max: float,
+        *,
+        fd: float | None = None,
+        contact_threshold: float = 1.0,
+        phase: float = 0.5,
+        return_speed: float | None = None,
+        num: int = 9,
+        full_output: bool = False,
+    ):
+        """The largest approach speed with no contact loss over a stiffness range.
+
+        At each stiffness the margin g(v) (the lowest position of the tip after it
+        has stopped going in, over f_d/k_e: > 0 it stays on the wall, < 0 it leaves
+        it) of :meth:`approach_response` is bracketed from v = f_d/b by factors of 4
+        and its sign change refined by Brent's method to 1e-9 relative; the limit is
+        the bracket's safe end.  A run with no loss ends on a certificate rather than
+        a horizon: in contact the loop is linear, and its exact linear future (the
+        contact period map's powers, then a bound on the rest) is shown to stay on
+        the wall and above the contact threshold.  Over the range the per-stiffness
+        limit is scanned on ``num`` log-spaced stiffnesses and Brent's method refines
+        the least one in its two cells, as :meth:`eta_bound_over` does.
+
+        **What is checked**: after the refinement, eight speeds from 1/64 of the
+        limit up to it are run and must keep contact (a loss there restarts the
+        search below it); the limit itself keeps contact and a speed 1e-9 above it
+        loses it.  **Blind spots**: contact loss need not be monotone in speed, and
+        a loss window narrower than those eight speeds' spacing (a factor 1.7)
+        below the limit is not seen; nor is a minimum over stiffness between two
+        scan points that the refinement does not bracket; nor a graze between the
+        certificate's four samples per tick.  The impact's phase against the
+        controller's clock is fixed (``phase``); try a few where it matters.
+
+        Parameters
+        ----------
+        eta : float
+            Update rate η of (17), >= 0.
+        ke_min, ke_max : float
+            The stiffness interval (N/m), 0 < ke_min <= ke_max.
+        fd, contact_threshold, phase, return_speed
+            As :meth:`approach_response`.
+        num : int, optional
+            Scan points over the interval, >= 1 (default 9).
+        full_output : bool, optional
+            Return a :class:`SpeedLimit` (the speed, the stiffness where it is
+            reached, the reason and the scan) instead of the speed.
+
+        Returns
+        -------
+        float or SpeedLimit
+            The speed (m/s): 0.0 if the loop leaves the wall at every speed (its
+            contact loop is unstable at this η, or the set-point's own transient
+            leaves the wall), ``inf`` if no speed up to 100 m/s makes it leave.
+
+        Examples
+        --------
+        >>> from fti_analysis.design import Sensor
+        >>> loop = ForceLoop(200.0, 6000.0, 0.002, sensor=Sensor(31.25, 1))
+        >>> v = loop.approach_speed_limit(0.00337, 2e5, 2e5)
+        >>> round(v * 1e3, 2)          # mm/s
+        12.38
+        >>> loop.approach_response(0.00337, 2e5, speed=0.9 * v).contact_losses
+        0
+        >>> loop.approach_response(0.00337, 2e5, speed=1.1 * v).contact_losses
+        1
+        """
+        from ._approach import speed_limit_over
+
+        lo, hi = self._interval(ke_min, ke_max)
+        eta_, _, fd_, thr, ph, ret = self._approach_args(
+            eta, lo, fd, contact_threshold, phase, return_speed
+        )
+        n = as_count("num", num, minimum=1)
+        if n > 1000:
+            raise ValueError(f"num must be at most 1000, got {num!r}")
+        if not isinstance(full_output, bool):
+            raise TypeError(f"full_output must be True or False, got {full_output!r}")
+        out = speed_limit_over(self, eta_, lo, hi, fd_, thr, ph, ret, n)
+        return out if full_output else out.speed
+
+    def _approach_args(self, eta, ke, fd, contact_threshold, phase, return_speed):
+        for name, value in (("eta", eta), ("ke", ke), ("fd", fd), ("phase", phase),
+                            ("contact_threshold", contact_threshold),
+                            ("return_speed", return_speed)):  # fmt: skip
+            if np.ndim(value):
+                raise TypeError(f"{name} must be a number, got {value!r}")
+        eta_ = float(self._eta(eta))
+        ke_ = float(self._ke(ke))
+        thr = nonnegative_float("contact_threshold", contact_threshold)
+        fd_ = 20.0 if fd is None else positive_float("fd", fd)
+        if not fd_ > thr:
+            raise ValueError(
+                f"fd must exceed contact_threshold (the controller would never see the "
+                f"set-point as contact), got fd={fd!r}, contact_threshold={contact_threshold!r}"
+            )
+        ph = nonnegative_float("phase", phase)
+        if not ph < 1.0:
+            raise ValueError(f"phase must be in [0, 1), got {phase!r}")
+        ret = fd_ / self.b if return_speed is None else nonnegative_float(
+            "return_speed", return_speed
+        )
+        return eta_, ke_, fd_, thr, ph, ret
 
     def design(self, ke_min: float, ke_max: float, zeta_min: float = 0.3):
         """A certified η/b design over a stiffness range: see :class:`Design`.
