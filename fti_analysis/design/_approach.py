@@ -251,6 +251,13 @@ class HybridLoop:
         self._blk = [0, 1] + ([self.i_s] if self.i_s is not None else []) + [self.i_u]
         self.omega_r = math.sqrt(ke / self.mr) if self.tdc else None
 
+    def key(self) -> tuple:
+        """What the loop's maps depend on (for caches)."""
+        lp = self.loop
+        return (lp.m, lp.b, lp.lam, lp.T, lp.update, lp.sensor.cutoff_hz, self.d, lp.inner,
+                lp.robot_mass, lp.model_mass, self.eta, self.ke, self.fd, self.thr,
+                self.vr_after)  # fmt: skip
+
     # --------------------------------------------------------------- building blocks
     def reading_row(self, contact: bool) -> np.ndarray:
         r = np.zeros(self.n)
@@ -319,7 +326,12 @@ class HybridLoop:
 
     def flow(self, contact: bool, h: float) -> np.ndarray:
         """The full-state flow matrix over h in one mode."""
-        small = self._flow_T[contact] if h == self.T else self._flow_small(contact, h)
+        if h == self.T:
+            small = self._flow_T[contact]
+        elif h == 0.0:
+            return np.eye(self.n)
+        else:
+            small = self._flow_small(contact, h)
         out = np.eye(self.n)
         idx = self._blk
         out[np.ix_(idx, idx)] = small
@@ -511,13 +523,15 @@ def run(
     seen: bool = False,
     record: bool = True,
     stop_at_loss: bool = False,
+    first_loss: bool = False,
     jacobian: bool = False,
     certify=None,
 ):
     """Run the hybrid loop for ``ticks`` ticks from state ``x0`` at tick ``k0``.
 
     ``stop_at_loss``: stop when the tip, after leaving the wall, would come back
-    (``min_after`` is then the lowest p off the wall, < 0).  ``certify``: a callable
+    (``min_after`` is then the lowest p off the wall, < 0); ``first_loss``: stop
+    when it leaves.  ``certify``: a callable
     x -> None or the lowest p/p_eq of the future, tried at update instants in
     contact after the rebound; a value stops the run (the rest provably keeps
     contact).  ``jacobian``: also return d x_end / d x0.
@@ -660,6 +674,9 @@ def run(
                 rebound = True
                 min_after = min(min_after, 0.0)
                 off_min = 0.0
+                if first_loss:
+                    stop = "loss"
+                    break
         x = xc
         if stop == "loss":
             k_done = j + 1
@@ -717,6 +734,11 @@ CERT_DECAY = 0.5
 CERT_PERIODS = 20_000
 
 
+#: Certificates already built, by loop and operating point (a speed search and the
+#: refinement over stiffness ask for the same ones again).
+_CERTS: dict = {}
+
+
 def make_certificate(hl: HybridLoop):
     """A test x -> bool: from x (an update instant, in contact) the loop keeps contact.
 
@@ -734,6 +756,12 @@ def make_certificate(hl: HybridLoop):
     contact loop is not stable, or its equilibrium is not on the wall above the
     threshold.
     """
+    key = hl.key()
+    if key in _CERTS:
+        return _CERTS[key]
+    if len(_CERTS) > 256:
+        _CERTS.clear()
+    _CERTS[key] = None
     M, xeq = contact_period_map(hl)
     rho = float(np.max(np.abs(np.linalg.eigvals(M)))) if M.size else 0.0
     p_eq = float(xeq[0])
@@ -743,15 +771,22 @@ def make_certificate(hl: HybridLoop):
     dyn = hl.dyn
     sd = _scale(hl)[dyn]
     Ms = M * sd[None, :] / sd[:, None]  # D⁻¹ M D: the map of δ/sd
-    pows = [np.eye(dyn.size)]
+    # powers M^0 .. M^(J-1) by doubling the stack, J the first (>= 20) with
+    # |M^J|_F <= CERT_DECAY (the Frobenius norm bounds the 2-norm)
+    stack = np.eye(dyn.size)[None]  # M^0 .. M^(L-1)
     while True:
-        nxt = Ms @ pows[-1]
-        if len(pows) >= 20 and np.sqrt(np.sum(nxt * nxt)) <= CERT_DECAY:  # >= 2-norm
-            tail = nxt
-            break
-        if len(pows) >= CERT_PERIODS or not np.all(np.isfinite(nxt)):
+        nxt = stack @ Ms  # M^1 .. M^L
+        if not np.all(np.isfinite(nxt)):
             return None
-        pows.append(nxt)
+        norms = np.sqrt(np.sum(nxt * nxt, axis=(1, 2)))
+        idx = np.nonzero((norms <= CERT_DECAY) & (np.arange(1, stack.shape[0] + 1) >= 20))[0]
+        if idx.size:
+            J = int(idx[0]) + 1  # |M^J| small: follow M^0 .. M^(J-1)
+            pows, tail = stack[:J], nxt[J - 1]
+            break
+        if stack.shape[0] >= CERT_PERIODS:
+            return None
+        stack = np.concatenate([stack, stack @ nxt[-1]])  # M^L .. M^(2L-1)
     # the functionals over one period, on the period-start state (full coordinates)
     rows = []
     lims = []
@@ -770,7 +805,7 @@ def make_certificate(hl: HybridLoop):
             rows.append((hl.flow(True, fr * hl.T) @ Sc)[0] / p_eq)
         S = hl.flow(True, hl.T) @ Sc
     R = np.array(rows)[:, dyn] * sd[None, :]
-    Q = np.einsum("rk,jkl->jrl", R, np.array(pows))  # (J, rows, n)
+    Q = np.einsum("rk,jkl->jrl", R, pows)  # (J, rows, n)
     gamma = float(np.max(np.linalg.norm(Q, axis=2)))
     tail_n = float(np.linalg.norm(tail, 2))
     Qf = Q.reshape(-1, dyn.size)
@@ -787,6 +822,7 @@ def make_certificate(hl: HybridLoop):
             return None
         return 1.0 + min(float(np.min(fut[is_p])), -rest)
 
+    _CERTS[key] = certified
     return certified
 
 
@@ -1033,30 +1069,59 @@ class SpeedLimit:
 
 #: The speeds the limit search brackets in (m/s).
 SPEED_RANGE = (1e-7, 100.0)
-#: The limit is refined to this relative width.
-SPEED_RTOL = 1e-9
+#: The limit is refined to this relative width (finer is meaningless: the margin is
+#: a sawtooth in the speed at the 1 % level, see :func:`_refine`).
+SPEED_RTOL = 1e-4
+#: The bracket's cell is scanned upwards on this ratio for its first loss.
+SCAN_RATIO = 2.0 ** (1.0 / 16.0)
+#: After the refinement, this many speeds below the limit, halving, must keep contact.
+CHECK_SPEEDS = 4
 
 
 def _margin(hl: HybridLoop, speed: float, phase: float, lam: float, ticks: int, cert):
     """> 0: no contact loss at this speed (its lowest p after the rebound / p_eq);
-    < 0: a loss (the lowest p off the wall before the tip comes back, / p_eq).
+    -1: a loss (the run stops there).
 
     The second value says whether the no-loss answer is certified (the run ended
     on the Lyapunov certificate) rather than at the horizon."""
     x0 = hl.start_state(speed, phase, lam)
-    res = run(hl, x0, ticks, record=False, stop_at_loss=True, certify=cert)
+    res = run(hl, x0, ticks, record=False, stop_at_loss=True, first_loss=True, certify=cert)
     p_eq = hl.fd / hl.ke
     if res.diverged_at is not None:
         return -1.0, True
     if res.off:
-        return min(res.min_after, 0.0) / p_eq - 1e-300, True
+        return -1.0, True
     return res.min_after / p_eq, res.stop == "certified"
+
+
+def _refine(g, a: float, b: float) -> float:
+    """The first loss of [a, b] (g(a) > 0 safe, g(b) <= 0 a loss), from below.
+
+    The margin is not monotone in the speed: it is a sawtooth at the 1 % level
+    (where the impact and the dips after it fall against the controller's ticks),
+    with loss windows between safe speeds.  So the cell is scanned upwards on the
+    ratio :data:`SCAN_RATIO` to its first loss, and that step is bisected on the
+    sign to :data:`SPEED_RTOL`; returns the safe end.
+    """
+    v = a
+    while True:
+        nxt = min(v * SCAN_RATIO, b)
+        if nxt >= b or not g(nxt) > 0.0:
+            hi = nxt
+            break
+        v = nxt
+    lo = v
+    while hi - lo > SPEED_RTOL * hi:
+        mid = math.sqrt(lo * hi)
+        if g(mid) > 0.0:
+            lo = mid
+        else:
+            hi = mid
+    return lo
 
 
 def speed_limit_at(loop, eta, ke, fd, thr, phase, ret) -> tuple[float, str]:
     """The largest approach speed with no contact loss at one stiffness, and why."""
-    from scipy.optimize import brentq
-
     hl = HybridLoop(loop, eta, ke, fd, thr, ret)
     cert = make_certificate(hl)
     if cert is None:
@@ -1092,22 +1157,16 @@ def speed_limit_at(loop, eta, ke, fd, thr, phase, ret) -> tuple[float, str]:
             v_loss, v = v, max(v / 4.0, lo_v)
         bracket = (v, v_loss)
     for _ in range(4):
-        a, b_ = bracket
-        root = brentq(lambda s: g(math.exp(s)), math.log(a), math.log(b_), xtol=SPEED_RTOL,
-                      rtol=4 * np.finfo(float).eps)  # fmt: skip
-        vs = math.exp(root)
-        # the bracket's safe end, and a posteriori: no loss at 8 speeds down to vs/64
-        safe = a
-        for s in (root - SPEED_RTOL, root):
-            if g(math.exp(s)) > 0.0:
-                safe = max(safe, math.exp(s))
-        below = [vs * 64.0 ** (-i / 8.0) for i in range(8, 0, -1)]
+        safe = _refine(g, *bracket)
+        vs = safe
+        # a posteriori: no loss at CHECK_SPEEDS speeds, halving, below the limit
+        below = [vs * 2.0 ** (-i) for i in range(CHECK_SPEEDS, 0, -1)]
         lost = [w for w in below if not g(w) > 0.0]
         if not lost:
             certified = all(memo[w][1] for w in memo if memo[w][0] > 0.0 and w <= safe)
             why = (
-                f"no contact loss at or below {safe:.10g} m/s (8 speeds down to 1/64 of it "
-                f"tried), a loss just above, at ke={ke:g} N/m"
+                f"no contact loss at or below {safe:.10g} m/s ({CHECK_SPEEDS} speeds down to "
+                f"1/{2**CHECK_SPEEDS} of it tried), a loss just above, at ke={ke:g} N/m"
             )
             if not certified:
                 why += "; some no-loss runs ended at the horizon, not on the certificate"
@@ -1135,13 +1194,19 @@ def speed_limit_over(loop, eta, lo, hi, fd, thr, phase, ret, num) -> SpeedLimit:
     speeds = np.array([o[0] for o in out])
     i = int(np.argmin(speeds))
     best_v, best_k, why = float(speeds[i]), float(kes[i]), out[i][1]
+    def f(s: float) -> float:
+        return speed_limit_at(loop, eta, math.exp(s), fd, thr, phase, ret)[0]
+
     if 0.0 < best_v < math.inf and kes.size > 2:
         a = math.log(kes[max(i - 1, 0)])
         b_ = math.log(kes[min(i + 1, kes.size - 1)])
-
-        def f(s: float) -> float:
-            return speed_limit_at(loop, eta, math.exp(s), fd, thr, phase, ret)[0]
-
+        end = i in (0, kes.size - 1)
+        if end:
+            # at an end of the interval: the minimum is there unless the limit dips
+            # inside the end cell (then Brent in that cell)
+            inner = 0.5 * (a + b_)
+            if f(inner) >= best_v:
+                return SpeedLimit(best_v, best_k, why, speeds, kes)
         r = minimize_scalar(f, bounds=(a, b_), method="bounded", options={"xatol": 1e-3})
         if r.fun < best_v:
             best_k = float(math.exp(r.x))

@@ -900,26 +900,29 @@ class ForceLoop:
     ):
         """The largest approach speed with no contact loss over a stiffness range.
 
-        At each stiffness the margin g(v) (the lowest position of the tip after it
-        has stopped going in, over f_d/k_e: > 0 it stays on the wall, < 0 it leaves
-        it) of :meth:`approach_response` is bracketed from v = f_d/b by factors of 4
-        and its sign change refined by Brent's method to 1e-9 relative; the limit is
-        the bracket's safe end.  A run with no loss ends on a certificate rather than
-        a horizon: in contact the loop is linear, and its exact linear future (the
-        contact period map's powers, then a bound on the rest) is shown to stay on
-        the wall and above the contact threshold.  Over the range the per-stiffness
-        limit is scanned on ``num`` log-spaced stiffnesses and Brent's method refines
-        the least one in its two cells, as :meth:`eta_bound_over` does.
+        At each stiffness the margin of :meth:`approach_response` (the lowest
+        position of the tip after it has stopped going in: > 0 it stays on the wall)
+        is bracketed from v = f_d/b by factors of 4; the bracket's cell is scanned
+        upwards on the ratio 2^(1/16) to its first loss, and that step is bisected
+        to 1e-4 relative; the limit is the safe end.  A run with no loss ends on a
+        certificate rather than a horizon: in contact the loop is linear, and its
+        exact linear future (the contact period map's powers, then a bound on the
+        rest) is shown to stay on the wall and above the contact threshold.  Over
+        the range the per-stiffness limit is scanned on ``num`` log-spaced
+        stiffnesses and Brent's method refines the least one in its two cells (at an
+        end of the range, only if the limit dips inside the end cell).
 
-        **What is checked**: after the refinement, eight speeds from 1/64 of the
-        limit up to it are run and must keep contact (a loss there restarts the
-        search below it); the limit itself keeps contact and a speed 1e-9 above it
-        loses it.  **Blind spots**: contact loss need not be monotone in speed, and
-        a loss window narrower than those eight speeds' spacing (a factor 1.7)
-        below the limit is not seen; nor is a minimum over stiffness between two
-        scan points that the refinement does not bracket; nor a graze between the
-        certificate's four samples per tick.  The impact's phase against the
-        controller's clock is fixed (``phase``); try a few where it matters.
+        **What is checked**: the limit keeps contact and a speed 1e-4 above it
+        loses it; four speeds below it, halving, keep contact (a loss there restarts
+        the search below it).  **Blind spots**: contact loss is not monotone in the
+        speed.  The margin is a sawtooth at the 1 % level, where the impact and the
+        dips after it fall against the controller's ticks, with loss windows
+        between safe speeds; a window narrower than the scan's step (4.4 %) below
+        the first loss found is not seen, and finer than 1e-4 the limit means
+        nothing.  Nor is a minimum over stiffness between two scan points that the
+        refinement does not bracket seen, nor a graze between the certificate's
+        four samples per tick.  The impact's phase against the controller's clock
+        is fixed (``phase``); try a few where it matters.
 
         Parameters
         ----------
@@ -947,8 +950,8 @@ class ForceLoop:
         >>> from fti_analysis.design import Sensor
         >>> loop = ForceLoop(200.0, 6000.0, 0.002, sensor=Sensor(31.25, 1))
         >>> v = loop.approach_speed_limit(0.00337, 2e5, 2e5)
-        >>> round(v * 1e3, 2)          # mm/s
-        12.38
+        >>> round(v * 1e3, 1)          # mm/s
+        12.4
         >>> loop.approach_response(0.00337, 2e5, speed=0.9 * v).contact_losses
         0
         >>> loop.approach_response(0.00337, 2e5, speed=1.1 * v).contact_losses
@@ -991,8 +994,36 @@ class ForceLoop:
         )
         return eta_, ke_, fd_, thr, ph, ret
 
-    def design(self, ke_min: float, ke_max: float, zeta_min: float = 0.3):
+    def design(
+        self,
+        ke_min: float,
+        ke_max: float,
+        zeta_min: float = 0.3,
+        *,
+        approach_speed: float | None = None,
+        fd: float | None = None,
+        contact_threshold: float = 1.0,
+        b_range: tuple[float, float] | None = None,
+        m_range: tuple[float, float] | None = None,
+    ):
         """A certified η/b design over a stiffness range: see :class:`Design`.
+
+        With ``approach_speed`` the design also keeps contact through the impact:
+        the recommended η must have :meth:`approach_speed_limit` over the interval
+        above that speed.  The recommendation of the damping alone is tried first;
+        if its limit is too low, four more η spread over the damped range are, and
+        the fastest-decaying of those that keep contact is recommended.  If none
+        does, the design is infeasible and its remedies are the nearest change that
+        keeps contact, one at a time: a slower approach (the largest limit found), a
+        faster rate or a faster sensor (searched up to 16 times the present value,
+        to a factor 2^(1/8)).
+
+        With ``b_range`` (and optionally ``m_range``) the target impedance is
+        searched too, on a 7-point (and 5-point) log grid: the feasible design (ζ >=
+        ``zeta_min`` and, with ``approach_speed``, contact kept) with the fastest
+        worst-case decay is returned, its loop carrying the chosen m and b;
+        ``impedance_search`` lists every pair tried.  The grid is the blind spot: a
+        better impedance between its points is not seen.
 
         Parameters
         ----------
@@ -1001,6 +1032,12 @@ class ForceLoop:
         zeta_min : float, optional
             The damping ratio every pole should keep over the interval, in (0, 1);
             default 0.3.
+        approach_speed : float, optional
+            The speed (m/s) at which the tool meets the surface, > 0.
+        fd, contact_threshold : float, optional
+            As :meth:`approach_response` (20 N and 1 N by default).
+        b_range, m_range : (float, float), optional
+            Ranges of the target damping (N s/m) and inertia (kg) to search.
 
         Returns
         -------
@@ -1012,9 +1049,12 @@ class ForceLoop:
         >>> round(d.eta_star, 4), d.eta < d.eta_star
         (0.1267, True)
         """
-        from ._report import make_design
+        from ._report import make_design_full
 
-        return make_design(self, ke_min, ke_max, zeta_min)
+        return make_design_full(
+            self, ke_min, ke_max, zeta_min, approach_speed, fd, contact_threshold,
+            b_range, m_range,
+        )  # fmt: skip
 
 
 def _min_damping(z: np.ndarray) -> np.ndarray:

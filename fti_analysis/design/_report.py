@@ -46,6 +46,7 @@ _REMEDY_KINDS = {
     "b": ("a larger b", "N s/m"),
     "rate_hz": ("a faster rate", "Hz"),
     "cutoff_hz": ("a faster sensor", "Hz"),
+    "approach_speed": ("a slower approach", "m/s"),
 }
 
 
@@ -131,7 +132,11 @@ class Remedy:
         """
         if self.value is None:
             return None
+        if not 0.0 < self.value < math.inf:
+            return self.value
         step = 10.0 ** (math.floor(math.log10(self.value)) - 3)
+        if self.parameter == "approach_speed":  # an upper limit: rounded down
+            return float(f"{math.floor(self.value / step + 1e-9) * step:.4g}")
         return float(f"{math.ceil(self.value / step - 1e-9) * step:.4g}")
 
     def describe(self) -> str:
@@ -148,7 +153,12 @@ class Remedy:
         unit = _REMEDY_KINDS[self.parameter][1]
         if self.parameter == "cutoff_hz" and self.current is None:
             return "not applicable: the sensor has no filter"
-        name = {"b": "b", "rate_hz": "1/T", "cutoff_hz": "cut-off"}[self.parameter]
+        name = {"b": "b", "rate_hz": "1/T", "cutoff_hz": "cut-off",
+                "approach_speed": "approach speed"}[self.parameter]  # fmt: skip
+        if self.parameter == "approach_speed":
+            if self.value is None or self.value == 0.0:
+                return "none: contact is lost at every approach speed"
+            return f"{name} <= {self.rounded:.4g} {unit} (now {self.current:.4g})"
         if self.value is None:
             return f"none up to {name} = {self.search[1]:.4g} {unit}"
         text = f"{name} >= {self.rounded:.4g} {unit} (now {self.current:.4g})"
@@ -244,6 +254,19 @@ class Design:
     notes : tuple of str
         Remarks computed from the numbers (an infeasible damping and its remedies, a
         Taylor bound above η*).
+    approach_speed : float or None
+        The approach speed asked for (m/s), or None: the design then says nothing
+        about the contact transition.
+    approach_speed_limit : float or None
+        With ``approach_speed``: the largest approach speed with no contact loss
+        over the interval at the recommended η
+        (:meth:`ForceLoop.approach_speed_limit`, > ``approach_speed`` for a
+        feasible design); None otherwise.
+    approach_ke : float or None
+        The stiffness at which that limit is reached.
+    impedance_search : tuple of dict
+        With ``b_range`` (or ``m_range``): every (m, b) tried, with its design's
+        feasibility, worst decay rate and (where computed) approach speed limit.
     """
 
     loop: ForceLoop
@@ -269,6 +292,10 @@ class Design:
     reason: str | None = None
     remedies: tuple[Remedy, ...] = ()
     notes: tuple[str, ...] = ()
+    approach_speed: float | None = None
+    approach_speed_limit: float | None = None
+    approach_ke: float | None = None
+    impedance_search: tuple = ()
 
     @property
     def zeta_met(self) -> bool:
@@ -328,6 +355,13 @@ class Design:
             "reason": self.reason,
             "remedies": [r.as_dict() for r in self.remedies],
             "notes": list(self.notes),
+            "approach_speed": _num(self.approach_speed),
+            "approach_speed_limit": _num(self.approach_speed_limit),
+            "approach_ke": _num(self.approach_ke),
+            "impedance_search": [
+                {k: (_num(v) if isinstance(v, float) else v) for k, v in row.items()}
+                for row in self.impedance_search
+            ],
         }
 
     def rows(self) -> list[tuple[str, str]]:
@@ -361,7 +395,9 @@ class Design:
         if self.eta_star > 0.0:
             rows.append(("stable eta range", f"0 < eta < {self.eta_star:.4g}"))
         if self.eta is None:
-            if self.eta_star == 0.0:
+            if self.reason is not None and self.reason.startswith("no eta keeps contact"):
+                rows.append(("recommended eta", "none: " + self.reason))
+            elif self.eta_star == 0.0:
                 rows.append(("recommended eta", "none: unstable for every eta"))
             else:
                 rows.append(
@@ -373,6 +409,11 @@ class Design:
                 )
             rows += [(f"feasible with {r.label}", r.describe()) for r in self.remedies]
             return rows
+        if self.impedance_search:
+            rows.append(
+                ("impedance searched", f"{len(self.impedance_search)} (m, b) pairs: "
+                 f"m = {loop.m:.4g} kg, b = {loop.b:.4g} N s/m chosen")
+            )  # fmt: skip
         rows += [
             ("recommended eta", f"{self.eta:.4g}"),
             ("worst decay rate", f"{self.decay_rate:.4g} 1/s"),
@@ -387,6 +428,15 @@ class Design:
                 (
                     f"force step, {label} (ke = {ke:.4g})",
                     f"overshoot {s.overshoot:.3g} %, 2 % settling {s.settling:.4g} s",
+                )
+            )
+        if self.approach_speed_limit is not None:
+            rows.append(
+                (
+                    "approach speed limit",
+                    f"{1e3 * self.approach_speed_limit:.4g} mm/s without contact loss "
+                    f"(worst at ke = {self.approach_ke:.4g} N/m; asked "
+                    f"{1e3 * self.approach_speed:.4g} mm/s)",
                 )
             )
         return rows
@@ -744,3 +794,258 @@ def make_design(loop: ForceLoop, ke_min, ke_max, zeta_min) -> Design:
         step_slowest=loop.step_response(eta, ks), step_fastest=loop.step_response(eta, kf),
         eta_grid=etas, decay_grid=decay, zeta_grid=zeta, notes=tuple(notes),
     )  # fmt: skip
+
+
+# ---------------------------------------------------------------- approach and impedance
+#: Feasible update rates, besides the recommended one, whose approach speed limit is
+#: tried when the recommended one's is too low (spread over the feasible range).
+_APPROACH_ETAS = 4
+#: A faster rate or sensor for the approach is searched on value·2^k up to this
+#: factor, then its first good cell is bisected this many times (a factor 2^(1/8)).
+_APPROACH_SPAN = 16.0
+_APPROACH_BISECT = 3
+#: The impedance grid: b (and m) log-spaced over the ranges asked for.
+_B_SEARCH = 7
+_M_SEARCH = 5
+
+
+def _same(loop: ForceLoop, **change) -> ForceLoop:
+    args = {
+        "m": loop.m, "b": loop.b, "lam": loop.lam, "T": loop.T, "update": loop.update,
+        "sensor": loop.sensor, "inner": loop.inner,
+    }  # fmt: skip
+    if loop.inner != "ideal":
+        args |= {"robot_mass": loop.robot_mass, "model_mass": loop.model_mass}
+    return ForceLoop(**(args | change))
+
+
+def _at_eta(d: Design, eta: float) -> Design:
+    """The feasible design ``d`` with its recommendation moved to ``eta``."""
+    from dataclasses import replace
+
+    loop = d.loop
+    kes = _ke_grid(d.ke_min, d.ke_max, d.ke_worst)
+    dec, zet, rho = _worst(loop, np.array([eta]), kes)
+    ks, kf = float(kes[int(np.argmax(rho[0]))]), float(kes[int(np.argmin(rho[0]))])
+    return replace(
+        d, eta=float(eta), decay_rate=float(dec[0]), zeta=float(zet[0]),
+        b_range=_b_range(loop, eta, kes), ke_slowest=ks, ke_fastest=kf,
+        step_slowest=loop.step_response(eta, ks), step_fastest=loop.step_response(eta, kf),
+    )  # fmt: skip
+
+
+def _approach_ok(d: Design, v: float, fd: float, thr: float, spread: bool = True):
+    """(the design at the best η that keeps contact at v, or None; the limits tried).
+
+    ``spread`` False: the recommended η alone is tried."""
+    loop, lo, hi = d.loop, d.ke_min, d.ke_max
+    tried = []
+    lim = loop.approach_speed_limit(d.eta, lo, hi, fd=fd, contact_threshold=thr,
+                                    full_output=True)  # fmt: skip
+    tried.append((d.eta, lim))
+    if lim.speed > v:
+        return d, lim, tried
+    if not spread:
+        return None, None, tried
+    ok = d.zeta_grid >= d.zeta_min
+    etas, decay = d.eta_grid[ok], d.decay_grid[ok]
+    if etas.size == 0:
+        return None, None, tried
+    picks = np.unique(np.quantile(np.arange(etas.size), np.linspace(0, 1, _APPROACH_ETAS))
+                      .round().astype(int))  # fmt: skip
+    good = []
+    for i in picks:
+        lim_i = loop.approach_speed_limit(float(etas[i]), lo, hi, fd=fd, contact_threshold=thr,
+                                          full_output=True)  # fmt: skip
+        tried.append((float(etas[i]), lim_i))
+        if lim_i.speed > v:
+            good.append((float(decay[i]), float(etas[i]), lim_i))
+    if not good:
+        return None, None, tried
+    _, eta, lim_b = max(good, key=lambda g: g[0])
+    return _at_eta(d, eta), lim_b, tried
+
+
+def _approach_remedies(loop, lo, hi, zmin, v, fd, thr, best_limit) -> tuple[Remedy, ...]:
+    """A slower approach, a larger b, a faster rate, a faster sensor: each alone keeps contact.
+
+    The slower approach is the largest limit found; the others are searched on
+    value·2^k up to 16 times the present value (the design's recommended η alone
+    tried at each, its limit at the interval's two ends as the guide), the first
+    good cell bisected three times (to a factor 2^(1/8)); the value found is then
+    checked over the whole interval (and moved up by steps of 2^(1/16) if needed).
+    """
+    from ._approach import speed_limit_at
+
+    out = [Remedy("approach_speed", v, best_limit, (v, 0.0), 1e-9)]
+
+    def design_of(lp: ForceLoop):
+        try:
+            d = make_design(lp, lo, hi, zmin)
+        except ValueError:
+            return None
+        return d if d.feasible else None
+
+    def guide(lp: ForceLoop) -> bool:
+        # the limit at the interval's ends only (the worst stiffness is most often
+        # the stiffest); the value found is checked over the interval below
+        d = design_of(lp)
+        if d is None:
+            return False
+        return all(
+            speed_limit_at(lp, d.eta, k, fd, thr, 0.5, fd / lp.b)[0] > v for k in (hi, lo)
+        )
+
+    def good(lp: ForceLoop) -> bool:
+        d = design_of(lp)
+        return d is not None and _approach_ok(d, v, fd, thr, spread=False)[0] is not None
+
+    makers = {
+        "b": (loop.b, lambda b: _same(loop, b=b)),
+        "rate_hz": (1.0 / loop.T, lambda r: _same(loop, T=1.0 / r, lam=loop.N / r)),
+    }
+    if loop.sensor.cutoff_hz is not None:
+        delay = loop.sensor.delay_samples
+        makers["cutoff_hz"] = (
+            loop.sensor.cutoff_hz, lambda f: _same(loop, sensor=Sensor(f, delay))
+        )
+    for name, (now, make) in makers.items():
+        lo_x, x, value = now, now, None
+        while x < now * _APPROACH_SPAN:
+            x = 2.0 * x
+            try:
+                lp = make(x)
+            except ValueError:
+                break
+            if guide(lp):
+                hi_x = x
+                for _ in range(_APPROACH_BISECT):
+                    mid = math.sqrt(lo_x * hi_x)
+                    if guide(make(mid)):
+                        hi_x = mid
+                    else:
+                        lo_x = mid
+                # checked over the whole interval; a step of the last cell up if not
+                step = math.sqrt(hi_x / lo_x)
+                for _ in range(3):
+                    if good(make(hi_x)):
+                        value = hi_x
+                        break
+                    hi_x *= step
+                break
+            lo_x = x
+        tol = 2.0 ** (1.0 / 2**_APPROACH_BISECT) - 1.0
+        out.append(Remedy(name, now, value, (now, x), tol, None if value is None else make(value)))
+    if loop.sensor.cutoff_hz is None:
+        out.append(Remedy("cutoff_hz", None, None, (math.nan, math.nan), _REMEDY_TOL))
+    return tuple(out)
+
+
+def _with_approach(d: Design, v: float | None, fd: float, thr: float, remedies: bool = True):
+    from dataclasses import replace
+
+    if v is None:
+        return d
+    if not d.feasible:
+        return replace(d, approach_speed=v)
+    got, lim, tried = _approach_ok(d, v, fd, thr)
+    if got is not None:
+        return replace(got, approach_speed=v, approach_speed_limit=lim.speed,
+                       approach_ke=lim.ke)  # fmt: skip
+    best_eta, best = max(tried, key=lambda t: t[1].speed)
+    reason = (
+        f"no eta keeps contact at an approach speed of {1e3 * v:.4g} mm/s over "
+        f"{d.ke_min:g} .. {d.ke_max:g} N/m: the largest approach speed limit of the damped "
+        f"etas tried is {1e3 * best.speed:.4g} mm/s (eta = {best_eta:.4g}, worst at "
+        f"ke = {best.ke:.4g} N/m)"
+    )
+    notes = list(d.notes) + [reason]
+    rem = ()
+    if remedies:
+        rem = _approach_remedies(d.loop, d.ke_min, d.ke_max, d.zeta_min, v, fd, thr, best.speed)
+        notes.append(
+            "what would keep contact, one change at a time: "
+            + "; ".join(f"{r.label}, {r.describe()}" for r in rem)
+        )
+    return replace(
+        d, feasible=False, eta=None, decay_rate=math.nan, zeta=math.nan,
+        b_range=(math.nan, math.nan), ke_slowest=math.nan, ke_fastest=math.nan,
+        step_slowest=None, step_fastest=None, reason=reason, remedies=rem,
+        notes=tuple(notes), approach_speed=v, approach_speed_limit=best.speed,
+        approach_ke=best.ke,
+    )  # fmt: skip
+
+
+def _range(name: str, value, now: float) -> tuple[float, float] | None:
+    if value is None:
+        return None
+    try:
+        lo, hi = value
+    except (TypeError, ValueError):
+        raise TypeError(f"{name} must be a pair (lo, hi), got {value!r}") from None
+    lo, hi = positive_float(f"{name}[0]", lo), positive_float(f"{name}[1]", hi)
+    if lo > hi:
+        raise ValueError(f"{name} must have lo <= hi, got {value!r}")
+    return lo, hi
+
+
+def make_design_full(
+    loop: ForceLoop, ke_min, ke_max, zeta_min, approach_speed, fd, thr, b_range, m_range
+) -> Design:
+    """:func:`make_design`, with the approach and the impedance search when asked for."""
+    from dataclasses import replace
+
+    v = None
+    if approach_speed is not None:
+        if np.ndim(approach_speed):
+            raise TypeError(f"approach_speed must be a number, got {approach_speed!r}")
+        v = positive_float("approach_speed", approach_speed)
+    lo, hi = loop._interval(ke_min, ke_max)
+    _, _, fd_, thr_, _, _ = loop._approach_args(0.0, lo, fd, thr, 0.5, None)
+    br = _range("b_range", b_range, loop.b)
+    mr = _range("m_range", m_range, loop.m)
+    if br is None and mr is None:
+        return _with_approach(make_design(loop, lo, hi, zeta_min), v, fd_, thr_)
+    bs = np.geomspace(*br, _B_SEARCH) if br is not None else np.array([loop.b])
+    ms = np.geomspace(*mr, _M_SEARCH) if mr is not None else np.array([loop.m])
+    rows, cands = [], []
+    for m in ms:
+        for b in bs:
+            row = {"m": float(m), "b": float(b), "feasible": False, "decay_rate": math.nan,
+                   "eta": math.nan, "approach_speed_limit": math.nan}  # fmt: skip
+            try:
+                d = make_design(_same(loop, m=float(m), b=float(b)), lo, hi, zeta_min)
+            except ValueError as exc:
+                row["error"] = str(exc)
+                rows.append(row)
+                continue
+            row.update(feasible=d.feasible, decay_rate=d.decay_rate,
+                       eta=math.nan if d.eta is None else d.eta)  # fmt: skip
+            rows.append(row)
+            if d.feasible:
+                cands.append((d.decay_rate, len(rows) - 1, d))
+    cands.sort(key=lambda c: -c[0])
+    chosen = None
+    for _, i, d in cands:
+        got = _with_approach(d, v, fd_, thr_, remedies=False)
+        if v is not None:
+            rows[i]["approach_speed_limit"] = got.approach_speed_limit
+        if got.feasible:
+            chosen = got
+            break
+    search = tuple(rows)
+    if chosen is not None:
+        return replace(chosen, impedance_search=search)
+    # nothing feasible: the present loop's report, with the search and its remedies
+    base = make_design(loop, lo, hi, zeta_min)
+    span = (f"b in {br[0]:g} .. {br[1]:g} N s/m" if br else "") + (
+        (", " if br and mr else "") + (f"m in {mr[0]:g} .. {mr[1]:g} kg" if mr else "")
+    )
+    if not cands:
+        reason = f"no impedance of the grid ({span}) keeps every pole's damping >= {zeta_min:g}"
+        return replace(base, feasible=False, eta=None, reason=reason,
+                       notes=base.notes + (reason,), impedance_search=search)  # fmt: skip
+    best = max(cands, key=lambda c: c[0])[2]
+    out = _with_approach(best, v, fd_, thr_)
+    reason = f"over the impedance grid ({span}): " + (out.reason or "")
+    return replace(out, reason=reason, impedance_search=search)
