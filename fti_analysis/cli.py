@@ -31,21 +31,70 @@ __all__ = ["main", "build_parser"]
 _FIG3 = DESIGN_POINTS["fig3"]
 
 
-def _parse_ke(text: str) -> tuple[float, float]:
-    """``--ke``: one stiffness ``4e4`` or an interval ``1e4:1e6`` (N/m)."""
+def _parse_interval(text: str, option: str, single: bool = True) -> tuple[float, float]:
+    """``option``'s text: an interval ``LO:HI`` of positive numbers (or, with ``single``,
+    one value ``V``, the interval ``V:V``)."""
     parts = text.split(":")
-    if len(parts) not in (1, 2):
-        raise ValueError(f"--ke must be a value or LO:HI, got {text!r}")
+    if len(parts) not in ((1, 2) if single else (2,)):
+        raise ValueError(f"{option} must be {'a value or ' if single else ''}LO:HI, got {text!r}")
     try:
         vals = [float(p) for p in parts]
     except ValueError:
-        raise ValueError(f"--ke must be a number or LO:HI of numbers, got {text!r}") from None
+        what = "a number or LO:HI of numbers" if single else "LO:HI of numbers"
+        raise ValueError(f"{option} must be {what}, got {text!r}") from None
     lo, hi = vals[0], vals[-1]
     if not all(math.isfinite(v) and v > 0 for v in vals):
-        raise ValueError(f"--ke must be positive and finite, got {text!r}")
+        raise ValueError(f"{option} must be positive and finite, got {text!r}")
     if lo > hi:
-        raise ValueError(f"--ke: LO must not exceed HI, got {text!r}")
+        raise ValueError(f"{option}: LO must not exceed HI, got {text!r}")
     return lo, hi
+
+
+def _parse_ke(text: str) -> tuple[float, float]:
+    """``--ke``: one stiffness ``4e4`` or an interval ``1e4:1e6`` (N/m)."""
+    return _parse_interval(text, "--ke")
+
+
+def _one_blas_thread():
+    """A context with BLAS on one thread, where ``threadpoolctl`` is installed.
+
+    The approach computations (:meth:`~fti_analysis.design.ForceLoop.approach_response`
+    and what calls it) take thousands of matrix exponentials of matrices a few states
+    wide; OpenBLAS's threads only wait on each other there: on this project's loaded
+    2-core machine one thread was 4-28 times faster, with the same numbers.
+    """
+    import contextlib
+
+    try:
+        from threadpoolctl import threadpool_limits
+    except ImportError:  # pragma: no cover - a dev dependency
+        return contextlib.nullcontext()
+    return threadpool_limits(limits=1, user_api="blas")
+
+
+def _needs(args: argparse.Namespace, option: str) -> None:
+    """``--fd`` and ``--contact-threshold`` set the approach: an error without ``option``."""
+    given = [o for o, v in (("--fd", args.fd), ("--contact-threshold", args.contact_threshold))
+             if v is not None]  # fmt: skip
+    if given:
+        verb = "needs" if len(given) == 1 else "need"
+        what = "it describes" if len(given) == 1 else "they describe"
+        raise ValueError(f"{' and '.join(given)} {verb} {option} ({what} the approach)")
+
+
+def _approach_args(fd: float | None, threshold: float | None) -> tuple[float, float]:
+    """``--fd`` and ``--contact-threshold``, checked: (f_d, threshold) in N, by default
+    20 N (the paper's) and 1 N (the controller's)."""
+    from ._validation import nonnegative_float, positive_float
+
+    fd_ = 20.0 if fd is None else positive_float("--fd", fd)
+    thr = 1.0 if threshold is None else nonnegative_float("--contact-threshold", threshold)
+    if not fd_ > thr:
+        raise ValueError(
+            f"--fd must exceed --contact-threshold (the controller would never see the "
+            f"set-point as contact), got --fd {fd_!r}, --contact-threshold {thr!r}"
+        )
+    return fd_, thr
 
 
 def _loop_from_args(args: argparse.Namespace):
@@ -129,10 +178,16 @@ def _fmt_eta(eta: float, ke_w: float) -> str:
 
 
 def _cmd_bounds(args: argparse.Namespace) -> int:
+    from ._validation import nonnegative_float
     from .stability import taylor_eta_bound
 
     ke = _parse_ke(args.ke)
     loop = _loop_from_args(args)
+    if args.eta is None:
+        _needs(args, "--eta")
+    else:
+        eta_use = nonnegative_float("--eta", args.eta)
+        fd, thr = _approach_args(args.fd, args.contact_threshold)
     eta = taylor_eta_bound(args.m, args.b, args.lam)
     lines = _exact_lines(args.m, args.b, args.lam, ke, loop)
     print("Taylor bound (32): eta < b*lam/(b*lam + m)   [it sees no rate, sensor or ke]")
@@ -167,8 +222,39 @@ def _cmd_bounds(args: argparse.Namespace) -> int:
                 f"  {'':<12} exact over ke {min(point.ke):g} .. {max(point.ke):g}: "
                 f"sampled {ex[0][2]:.4f}, digital at {1 / point.lam:g} Hz {ex[1][2]:.4f}"
             )
+    if args.eta is not None:
+        print()
+        _print_approach(loop, eta_use, ke, fd, thr, lines[1][2])
     return 0
 
+
+def _print_approach(loop, eta: float, ke: tuple[float, float], fd: float, thr: float,
+                    eta_star: float) -> None:  # fmt: skip
+    """The ``--eta`` lines of ``bounds``: stable or not, and the approach speed limit."""
+    with _one_blas_thread():
+        lim = loop.approach_speed_limit(eta, ke[0], ke[1], fd=fd, contact_threshold=thr,
+                                        full_output=True)  # fmt: skip
+    span = f"ke = {ke[0]:g} N/m" if ke[0] == ke[1] else f"ke = {ke[0]:g} .. {ke[1]:g} N/m"
+    print(f"At eta = {eta:g} (--eta), over {span}:")
+    if eta_star == 0.0:
+        verdict = "UNSTABLE for every eta > 0 (digital eta* = 0)"
+    else:
+        verdict = f"{'stable' if eta < eta_star else 'UNSTABLE'} (digital eta* = {eta_star:.4f})"
+    print(f"  the loop as implemented: {verdict}")
+    head = "  approach speed limit: "
+    if lim.speed == 0.0:
+        print(f"{head}none: {lim.reason}")
+    elif math.isinf(lim.speed):
+        print(f"{head}none found: no contact loss at any approach speed up to 100 m/s")
+    else:
+        # to 3 significant digits: the search is to 1e-4, and the margin is a sawtooth in
+        # the speed at the 1 % level (ForceLoop.approach_speed_limit)
+        print(f"{head}{1e3 * lim.speed:.3g} mm/s (worst at ke = {lim.ke:.4g} N/m)")
+    print(
+        f"  (the fastest free approach after which the tool keeps contact; f_d = {fd:g} N,\n"
+        f"  contact when the measured force exceeds {thr:g} N, the impact at mid adaptation "
+        "period)"
+    )
 
 
 def _stable_digits(obj):
@@ -186,7 +272,9 @@ def _stable_digits(obj):
         return [_stable_digits(v) for v in obj]
     return obj
 
+
 def _cmd_design(args: argparse.Namespace) -> int:
+    import contextlib
     import json
 
     from ._validation import positive_float
@@ -196,11 +284,29 @@ def _cmd_design(args: argparse.Namespace) -> int:
     zeta_min = positive_float("--zeta-min", args.zeta_min)
     if zeta_min >= 1:
         raise ValueError(f"--zeta-min must be below 1, got {zeta_min!r}")
-    design = loop.design(ke[0], ke[1], zeta_min=zeta_min)
+    v = (
+        None
+        if args.approach_speed is None
+        else positive_float("--approach-speed", args.approach_speed)
+    )
+    if v is None:
+        _needs(args, "--approach-speed")
+    fd, thr = _approach_args(args.fd, args.contact_threshold)
+    b_range = None if args.b_range is None else _parse_interval(args.b_range, "--b-range", False)
+    m_range = None if args.m_range is None else _parse_interval(args.m_range, "--m-range", False)
+    searched = v is not None or b_range is not None or m_range is not None
+    with _one_blas_thread() if searched else contextlib.nullcontext():
+        design = loop.design(ke[0], ke[1], zeta_min=zeta_min, approach_speed=v, fd=fd,
+                             contact_threshold=thr, b_range=b_range, m_range=m_range)  # fmt: skip
     if args.json:
         print(json.dumps(_stable_digits(design.as_dict()), indent=2))
     else:
         print(design)
+        if v is not None:
+            print(
+                f"approach: {1e3 * v:g} mm/s asked, f_d = {fd:g} N, contact when the measured "
+                f"force exceeds {thr:g} N, the impact at mid adaptation period"
+            )
     if design.feasible:
         return 0
     # infeasible: why, and what would make it feasible, on stderr; exit status 1
@@ -830,6 +936,25 @@ def _loop_arguments(p: argparse.ArgumentParser) -> None:
     )
 
 
+def _approach_arguments(p: argparse.ArgumentParser, needs: str) -> None:
+    p.add_argument(
+        "--fd",
+        type=float,
+        default=None,
+        metavar="N",
+        help=f"with {needs}: the desired force f_d [N] the tool presses with after the "
+        "impact, above --contact-threshold (default: 20, the paper's)",
+    )
+    p.add_argument(
+        "--contact-threshold",
+        type=float,
+        default=None,
+        metavar="N",
+        help=f"with {needs}: the measured (filtered, delayed) force above which the "
+        "controller is in contact, as ForceTrackingController decides it [N] (default: 1)",
+    )
+
+
 def _impedance_arguments(p: argparse.ArgumentParser, m: float, b: float, where: str) -> None:
     p.add_argument(
         "--m",
@@ -963,6 +1088,20 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--paper", action="store_true", help="also list the bounds for every paper design point"
     )
+    p.add_argument(
+        "--eta",
+        type=float,
+        default=None,
+        metavar="ETA",
+        help="the update rate eta of (17) you mean to use [dimensionless], >= 0: also say "
+        "whether the loop as implemented is stable at it and print its approach speed limit, "
+        "the largest speed at which the tool can meet the wall without losing contact after "
+        "the impact, over the --ke range (ForceLoop.approach_speed_limit: the exact one-axis "
+        "loop on a wall that can only push, the free approach at K = 0 along the axis, the "
+        "impact at mid adaptation period, the return at f_d/b; 9 stiffnesses scanned on a "
+        "range, the least refined).  A second or two more (default: none, no approach)",
+    )
+    _approach_arguments(p, "--eta")
     p.set_defaults(func=_cmd_bounds)
 
     p = sub.add_parser(
@@ -974,7 +1113,11 @@ def build_parser() -> argparse.ArgumentParser:
         "--zeta-min over the interval; 1 when none does (the design is infeasible): then "
         "no eta is recommended, stderr says why and the report gives what would make it "
         "feasible, each searched alone: the smallest larger b, faster rate (T and lam "
-        "together) and faster sensor cut-off.  Takes about a second, a few when infeasible.",
+        "together) and faster sensor cut-off.  With --approach-speed the design must also "
+        "keep contact through the impact at that speed (its approach speed limit above it); "
+        "with --b-range (--m-range) the target impedance is searched too.  Takes about a "
+        "second, a few when infeasible or with --approach-speed, more with both (the "
+        "remedies are searched for contact too).",
     )
     _impedance_arguments(p, M_EXPERIMENT, B_EXPERIMENT_Z, "Sec. VIII")
     p.add_argument(
@@ -997,6 +1140,36 @@ def build_parser() -> argparse.ArgumentParser:
         action="store_true",
         help="print the design as JSON (numbers to 10 significant digits: the bounds are "
         "accurate to 1e-9, and the digits past it change with the BLAS kernel)",
+    )
+    p.add_argument(
+        "--approach-speed",
+        type=float,
+        default=None,
+        metavar="V",
+        help="the speed at which the tool meets the wall [m/s], > 0: the recommended eta must "
+        "keep contact through the impact at it (ForceLoop.approach_speed_limit over the --ke "
+        "range: the exact one-axis loop on a wall that can only push, the free approach at "
+        "K = 0 along the axis, the impact at mid adaptation period, the return at f_d/b); "
+        "the design prints its speed limit, or, infeasible, the remedies with a slower "
+        "approach among them (default: none, the impact not checked)",
+    )
+    _approach_arguments(p, "--approach-speed")
+    p.add_argument(
+        "--b-range",
+        default=None,
+        metavar="LO:HI",
+        help="search the target damping b of (41) too, on 7 log-spaced values in LO:HI "
+        "[N s/m]: a feasible design of the grid is printed, with the b chosen (the values "
+        "ranked by the worst-case decay of their damping design, the first that keeps "
+        "contact at --approach-speed taken; ForceLoop.design's b_range) (default: none, "
+        "--b only)",
+    )
+    p.add_argument(
+        "--m-range",
+        default=None,
+        metavar="LO:HI",
+        help="search the target inertia m of (41) too, on 5 log-spaced values in LO:HI [kg] "
+        "(with --b-range: every pair; default: none, --m only)",
     )
     p.set_defaults(func=_cmd_design)
 

@@ -186,6 +186,193 @@ def test_bounds_and_design_take_the_tdc_inner_loop(capsys):
     assert "needs robot_mass" in capsys.readouterr().err
 
 
+# -- the approach: design --approach-speed, --b-range/--m-range, bounds --eta -----------
+
+#: the KR210-like loop of tests/test_approach_robot.py on the ideal inner loop: m = 200 kg,
+#: b = 6000 N s/m, 500 Hz, lam = 2 ms, the JR3-like sensor, a 2e5 N/m wall
+KR210_LIKE = ["--m", "200", "--b", "6000", "--lam", "0.002", "--rate", "500",
+              "--sensor-cutoff", "31.25", "--sensor-delay", "1", "--ke", "2e5"]  # fmt: skip
+
+
+def _kr210_like():
+    from fti_analysis.design import ForceLoop, Sensor
+
+    return ForceLoop(200.0, 6000.0, 0.002, sensor=Sensor(31.25, 1))
+
+
+def _number_after(text: str, label: str) -> float:
+    """The first number after ``label`` in ``text``."""
+    import re
+
+    return float(re.search(re.escape(label) + r"\s*([-+0-9.e]+)", text)[1])
+
+
+@pytest.fixture
+def one_blas_thread():
+    """The library calls of these tests on one BLAS thread, as the command runs them
+    (the same numbers, several times faster on a loaded machine)."""
+    from fti_analysis.cli import _one_blas_thread
+
+    with _one_blas_thread():
+        yield
+
+
+def test_design_approach_speed_prints_the_speed_limit_its_eta_keeps(capsys, one_blas_thread):
+    """10 mm/s: the recommended eta keeps contact (its limit, recomputed here, is the one
+    printed and above 10 mm/s; the response at 10 mm/s does not leave the wall) and keeps
+    the damping; the row is the library's "approach speed limit" row."""
+    assert main(["design", *KR210_LIKE, "--approach-speed", "0.01"]) == 0
+    out = capsys.readouterr().out
+    eta = _number_after(out, "recommended eta")
+    printed = _number_after(out, "approach speed limit") / 1e3  # mm/s, 4 significant digits
+    assert "mm/s without contact loss (worst at ke = 2e+05 N/m; asked 10 mm/s)" in out
+    assert "approach: 10 mm/s asked, f_d = 20 N, contact when the measured force exceeds 1 N" in out
+    loop = _kr210_like()
+    limit = loop.approach_speed_limit(eta, 2e5, 2e5)
+    assert printed == pytest.approx(limit, rel=1e-3) and limit > 0.01
+    assert loop.approach_response(eta, 2e5, speed=0.01).contact_losses == 0
+    assert loop.damping(eta, 2e5) >= 0.3 - 1e-3  # eta printed to 4 digits
+    # the damping's own recommendation loses contact at 10 mm/s: the design moved eta
+    plain = loop.design(2e5, 2e5)
+    assert loop.approach_speed_limit(plain.eta, 2e5, 2e5) < 0.01 and eta < plain.eta
+
+
+def test_design_approach_speed_infeasible_exits_1_with_a_slower_approach_among_the_remedies(
+    capsys, one_blas_thread
+):
+    """40 mm/s bounces off for every damped eta tried: exit 1, the remedies on stderr (a
+    slower approach, a larger b, none by rate or sensor), the JSON with the new fields;
+    the best limit is one that the library gives at a damped eta, and the impact at
+    40 mm/s loses contact there."""
+    import json
+
+    assert main(["design", *KR210_LIKE, "--approach-speed", "0.04", "--json"]) == 1
+    cap = capsys.readouterr()
+    got = json.loads(cap.out)
+    assert got["feasible"] is False and got["eta"] is None and got["approach_speed"] == 0.04
+    assert got["approach_ke"] == 2e5 and got["reason"].startswith("no eta keeps contact")
+    kinds = [r["parameter"] for r in got["remedies"]]
+    assert kinds == ["approach_speed", "b", "rate_hz", "cutoff_hz"]
+    slower, larger_b, rate, sensor = got["remedies"]
+    assert slower["value"] == got["approach_speed_limit"] and rate["value"] is None
+    assert sensor["value"] is None and larger_b["value"] > 6000
+    err = cap.err.splitlines()
+    assert err[0].startswith("fti-analysis: infeasible design: no eta keeps contact at an "
+                             "approach speed of 40 mm/s")  # fmt: skip
+    assert f"fti-analysis:   a slower approach: {slower['text']}" in err
+    assert f"fti-analysis:   a larger b: {larger_b['text']}" in err
+    # the best limit: the damped eta the reason names, recomputed
+    loop = _kr210_like()
+    eta = _number_after(got["reason"], "(eta =")
+    assert loop.damping(eta, 2e5) >= 0.3
+    limit = loop.approach_speed_limit(eta, 2e5, 2e5)
+    assert got["approach_speed_limit"] == pytest.approx(limit, rel=1e-3) and limit < 0.04
+    assert loop.approach_response(eta, 2e5, speed=0.04).contact_losses >= 1
+    # the larger b keeps contact at 40 mm/s with its own recommended eta
+    from fti_analysis.design import ForceLoop
+
+    wide = ForceLoop(200.0, larger_b["value"], 0.002, sensor=loop.sensor)
+    d = wide.design(2e5, 2e5)
+    assert d.feasible and wide.approach_speed_limit(d.eta, 2e5, 2e5) > 0.04
+
+
+def test_design_b_range_and_m_range_search_the_impedance(capsys, one_blas_thread):
+    """--b-range: 7 log-spaced b, the design returned keeps contact at 40 mm/s (checked
+    here) with a b of the grid; --m-range alone: 5 m, the fastest-decaying feasible one."""
+    import json
+
+    import numpy as np
+
+    argv = ["design", *KR210_LIKE, "--approach-speed", "0.04", "--b-range", "6000:30000"]
+    assert main([*argv, "--json"]) == 0
+    got = json.loads(capsys.readouterr().out)
+    grid = np.geomspace(6000.0, 30000.0, 7)
+    assert [r["b"] for r in got["impedance_search"]] == pytest.approx(list(grid), rel=1e-9)
+    b = got["loop"]["b"]
+    assert got["feasible"] and min(abs(grid / b - 1)) < 1e-9 and got["loop"]["m"] == 200
+    from fti_analysis.design import ForceLoop, Sensor
+
+    chosen = ForceLoop(200.0, b, 0.002, sensor=Sensor(31.25, 1))
+    limit = chosen.approach_speed_limit(got["eta"], 2e5, 2e5)
+    assert got["approach_speed_limit"] == pytest.approx(limit, rel=1e-3) and limit > 0.04
+    assert chosen.damping(got["eta"], 2e5) >= 0.3
+    assert main(["design", *KR210_LIKE, "--m-range", "100:300", "--json"]) == 0
+    got = json.loads(capsys.readouterr().out)
+    rows = got["impedance_search"]
+    assert [r["m"] for r in rows] == pytest.approx(list(np.geomspace(100, 300, 5)), rel=1e-9)
+    best = max((r for r in rows if r["feasible"]), key=lambda r: r["decay_rate"])
+    assert got["loop"]["m"] == pytest.approx(best["m"], rel=1e-9)
+    ref = ForceLoop(best["m"], 6000.0, 0.002, sensor=Sensor(31.25, 1)).design(2e5, 2e5)
+    assert got["eta"] == pytest.approx(ref.eta, rel=1e-9) and got["approach_speed"] is None
+
+
+def test_bounds_eta_prints_the_approach_speed_limit(capsys, one_blas_thread):
+    """--eta 0.00337 on the KR210-like loop: stable, and the limit over 1.5e5..2e5 N/m is
+    the library's to the 3 digits printed (about 12.4 mm/s, worst at the stiff end)."""
+    assert main(["bounds", *KR210_LIKE[:-1], "1.5e5:2e5", "--eta", "0.00337"]) == 0
+    out = capsys.readouterr().out
+    loop = _kr210_like()
+    lim = loop.approach_speed_limit(0.00337, 1.5e5, 2e5, full_output=True)
+    printed = _number_after(out, "approach speed limit:") / 1e3
+    assert printed == pytest.approx(lim.speed, rel=5e-3)  # 3 significant digits
+    assert f"mm/s (worst at ke = {lim.ke:.4g} N/m)" in out and 1.5e5 <= lim.ke <= 2e5
+    assert f"stable (digital eta* = {loop.eta_bound_over(1.5e5, 2e5)[0]:.4f})" in out
+    assert "At eta = 0.00337 (--eta), over ke = 150000 .. 200000 N/m:" in out
+    # an eta above eta*: unstable, and no approach speed keeps contact
+    assert main(["bounds", *KR210_LIKE, "--eta", "0.05"]) == 0
+    out = capsys.readouterr().out
+    assert "the loop as implemented: UNSTABLE (digital eta* = 0.0379)" in out
+    assert "approach speed limit: none: the contact loop is not stable at eta=0.05" in out
+    assert loop.approach_speed_limit(0.05, 2e5, 2e5) == 0.0
+
+
+@pytest.mark.parametrize(
+    "argv, message",
+    [
+        (["design", "--approach-speed", "0"], "--approach-speed must be positive, got 0.0"),
+        (["design", "--approach-speed", "-0.01"], "--approach-speed must be positive, got -0.01"),
+        (["design", "--approach-speed", "nan"],
+         "--approach-speed must be finite (no NaN or infinity), got nan"),
+        (["design", "--approach-speed", "inf"],
+         "--approach-speed must be finite (no NaN or infinity), got inf"),
+        (["design", "--fd", "30"], "--fd needs --approach-speed (it describes the approach)"),
+        (["design", "--approach-speed", "0.01", "--fd", "1", "--contact-threshold", "2"],
+         "--fd must exceed --contact-threshold"),
+        (["design", "--approach-speed", "0.01", "--contact-threshold", "-1"],
+         "--contact-threshold must be non-negative, got -1.0"),
+        (["design", "--b-range", "3000"], "--b-range must be LO:HI, got '3000'"),
+        (["design", "--b-range", "9e3:3e3"], "--b-range: LO must not exceed HI, got '9e3:3e3'"),
+        (["design", "--m-range", "a:b"], "--m-range must be LO:HI of numbers, got 'a:b'"),
+        (["design", "--m-range", "0:50"], "--m-range must be positive and finite, got '0:50'"),
+        (["bounds", "--eta", "-1"], "--eta must be non-negative, got -1.0"),
+        (["bounds", "--eta", "nan"], "--eta must be finite (no NaN or infinity), got nan"),
+        (["bounds", "--fd", "30", "--contact-threshold", "2"],
+         "--fd and --contact-threshold need --eta (they describe the approach)"),
+    ],
+)  # fmt: skip
+def test_bad_approach_options_exit_2_naming_them_before_any_work(argv, message, capsys,
+                                                                 monkeypatch):  # fmt: skip
+    from fti_analysis.design import ForceLoop
+
+    def no_work(*args, **kwargs):
+        raise AssertionError("the design started before the arguments were checked")
+
+    monkeypatch.setattr(ForceLoop, "design", no_work)
+    monkeypatch.setattr(ForceLoop, "approach_speed_limit", no_work)
+    assert main(argv) == 2
+    out, err = capsys.readouterr()
+    assert err.startswith("fti-analysis: error: ") and message in err
+    assert len(err.splitlines()) == 1 and out == ""
+
+
+@pytest.mark.parametrize("option", ["--approach-speed", "--fd", "--contact-threshold"])
+def test_approach_options_given_text_are_an_argparse_error_naming_them(option, capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["design", "--approach-speed", "0.01", option, "fast"])
+    assert info.value.code == 2
+    assert f"argument {option}: invalid float value: 'fast'" in capsys.readouterr().err
+
+
 @pytest.mark.parametrize(
     "argv, message",
     [
@@ -332,8 +519,9 @@ def test_version_is_the_installed_distributions(capsys):
 
 # -- units in --help ------------------------------------------------------------------
 
-UNIT = r"\[(kg|N s/m|N/m|N|m|s|Hz|controller ticks|dimensionless|count|integer)\]"
-NUMBER_TEXT = {"--ke", "--vary"}  # numbers given as text: KE or LO:HI, FIELD=KIND:A:B
+UNIT = r"\[(kg|N s/m|N/m|N|m|m/s|s|Hz|controller ticks|dimensionless|count|integer)\]"
+NUMBER_TEXT = {"--ke", "--vary", "--b-range", "--m-range"}  # numbers given as text:
+# KE or LO:HI, FIELD=KIND:A:B
 
 
 def _subparsers(parser):

@@ -97,6 +97,62 @@ def test_readme_shell_commands_print_the_numbers_it_quotes(capsys):
     assert "# Taylor 0.2424 beside the exact 0.2288 at 500 Hz: a warning" in README
 
 
+def _readme_block_command(start: str) -> list[str]:
+    """The arguments of the README's shell-block command line that starts with ``start``
+    (continuation lines joined, comments dropped)."""
+    lines = README.splitlines()
+    i = next(n for n, ln in enumerate(lines) if ln.startswith(f"fti-analysis {start}"))
+    words = []
+    while True:
+        text = lines[i].split("#")[0].strip()
+        words += text.removesuffix("\\").split()
+        if not text.endswith("\\"):
+            return words[1:]
+        i += 1
+
+
+def test_readme_approach_commands_print_the_numbers_it_quotes(capsys):
+    """The design section's approach paragraph and the command line block's bounds --eta:
+    each number at the digits quoted, from the commands and the library."""
+    from fti_analysis.cli import _one_blas_thread, main
+    from fti_analysis.design import ForceLoop, Sensor
+
+    flat = " ".join(README.split())
+    argv = _readme_command("design --m 200 --b 6000")
+    assert argv[argv.index("--approach-speed") + 1] == "0.04" and "at 40 mm/s:" in flat
+    assert main([*argv, "--json"]) == 1  # infeasible
+    import json
+
+    got = json.loads(capsys.readouterr().out)
+    slower, larger_b, rate, sensor = got["remedies"]
+    assert got["reason"].startswith("no eta keeps contact at an approach speed of 40 mm/s")
+    assert slower["value"] == got["approach_speed_limit"]
+    assert rate["value"] is None and sensor["value"] is None
+    loop = ForceLoop(200.0, 6000.0, 0.002, sensor=Sensor(31.25, 1))
+    with _one_blas_thread():
+        plain = loop.design(2e5, 2e5)
+        own = loop.approach_speed_limit(plain.eta, 2e5, 2e5)
+    assert (
+        f"(the best keeps it up to {1e3 * got['approach_speed_limit']:.0f} mm/s, the damping's "
+        f"own recommendation only up to {1e3 * own:.2g} mm/s)" in flat
+    )
+    assert own < got["approach_speed_limit"] < 0.04
+    b_quoted = f"{larger_b['value']:.2g}".replace("e+0", "e")
+    assert f"a larger b (b ≥ {b_quoted} N s/m)" in flat
+    assert (
+        f"no rate up to {rate['search'][1] / 1e3:g} kHz or sensor up to {sensor['search'][1]:g} "
+        "Hz does" in flat
+    )
+    # the command line block: the approach speed limit at eta = 0.00337
+    argv = _readme_block_command("bounds --m 200")
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    with _one_blas_thread():
+        limit = loop.approach_speed_limit(float(argv[argv.index("--eta") + 1]), 2e5, 2e5)
+    assert f"approach speed limit: {1e3 * limit:.3g} mm/s" in out
+    assert f"# eta: {1e3 * limit:.3g} mm/s (faster, the tool bounces off the wall)" in README
+
+
 def test_readme_claims_summary_is_the_committed_claims():
     from fti_analysis.paper.claims import claims_summary, read_claims
 
@@ -112,9 +168,14 @@ def test_readme_gallery_is_generated():
 
 @pytest.mark.parametrize("index", range(len(BLOCKS)), ids=lambda i: f"{BLOCKS[i][0]}-{i}")
 def test_readme_python_example_runs(index, tmp_path, monkeypatch):
+    from fti_analysis.cli import _one_blas_thread
+
     monkeypatch.chdir(tmp_path)  # a block that writes a file (a sweep's store) writes it here
     name, block = BLOCKS[index]
-    exec(compile(block, f"{name} python block {index}", "exec"), {})
+    # on one BLAS thread, as the command line runs the approach (the same numbers; the
+    # contact transition's thousands of small matrix exponentials run several times faster)
+    with _one_blas_thread():
+        exec(compile(block, f"{name} python block {index}", "exec"), {})
 
 
 def test_readme_quoted_numbers_match_the_library():
@@ -497,6 +558,61 @@ def test_readme_design_numbers_are_computed():
         )
         in flat
     )
+
+
+def test_guide_contact_transition_numbers_are_computed():
+    """The design guide's section on the contact transition: its prose numbers from the
+    library (its Python blocks run in test_readme_python_example_runs), its constants the
+    ones the code uses."""
+    import inspect
+    import re
+
+    from fti_analysis.cli import _one_blas_thread
+    from fti_analysis.design import ForceLoop, Sensor, _approach, _report
+
+    text = _design_section()
+    section = " ".join(text[text.index("## The contact transition") :].split())
+    loop = ForceLoop(200.0, 6000.0, 0.002, sensor=Sensor(31.25, 1))
+    with _one_blas_thread():
+        sprung = loop.approach_response(0.00337, 2e5, speed=0.04, return_speed=0.018)
+        plain = loop.design(2e5, 2e5)
+        own = loop.approach_speed_limit(plain.eta, 2e5, 2e5)
+        d = loop.design(2e5, 2e5, approach_speed=0.04)
+        ok = loop.design(2e5, 2e5, approach_speed=0.01)
+    # the bounce: the return speed as a spring K_n pulling toward a reference 5 mm beyond
+    k_n = (0.018 * loop.b - 20.0) / 0.005
+    c = sprung.cycle
+    assert (
+        f"a return at 18 mm/s (a free-space spring of {k_n:,.0f} N/m toward a reference 5 mm "
+        f"beyond the wall) ends in a stable bounce, one loss every {c.periods} periods "
+        f"({c.period:.2f} s), at an η whose contact equilibrium is stable"
+    ).replace(",", " ", 1) in section
+    assert c.stable and c.contact_losses == 1 and c.equilibrium_stable
+    # the design at 40 and 10 mm/s
+    eta_best = float(re.search(r"\(eta = ([0-9.e-]+),", d.reason)[1])
+    assert (
+        f"The slower approach's {1e3 * d.remedies[0].value:.0f} mm/s is reached at "
+        f"η = {eta_best:.2g}, far below the damping's recommendation ({plain.eta:.2g}, whose "
+        f"limit is {1e3 * own:.2g} mm/s): a slow adaptation; at 10 mm/s the design keeps "
+        f"η = {ok.eta:.2g}."
+    ) in section
+    assert eta_best < plain.eta / 10
+    # the constants the prose names
+    assert "bracketed from f_d/b by factors of 4" in section and "4.0 * v" in inspect.getsource(
+        _approach.speed_limit_at
+    )
+    assert _approach.SCAN_RATIO == 2.0 ** (1.0 / 16.0) and "on the ratio 2^(1/16)" in section
+    assert f"the scan's step ({100 * (_approach.SCAN_RATIO - 1):.1f} %)" in section
+    assert _approach.SPEED_RTOL == 1e-4 and "bisected to 1e-4 relative" in section
+    assert _approach.CHECK_SPEEDS == 4 and "four speeds below it, halving" in section
+    assert _approach.SPEED_RANGE[1] == 100.0 and "no speed up to 100 m/s" in section
+    assert inspect.signature(ForceLoop.approach_speed_limit).parameters["num"].default == 9
+    assert _approach.SETTLE_BAND == 0.02 and "within ±2 % of f_d" in section
+    assert _report._APPROACH_ETAS == 4 and "four more η spread over" in section
+    assert _report._APPROACH_SPAN == 16.0 and "up to 16 times the present value" in section
+    assert 2 ** (1 / 2**_report._APPROACH_BISECT) == 2 ** (1 / 8) and "factor 2^(1/8)" in section
+    assert (_report._B_SEARCH, _report._M_SEARCH) == (7, 5)
+    assert "on a 7-point (and 5-point) log grid" in section
 
 
 def test_readme_design_benchmark_numbers_are_the_committed_benchmark_output():
