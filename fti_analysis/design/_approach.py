@@ -45,6 +45,7 @@ the return map that the bouncing cycles use is exact.
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass, field
 
@@ -52,6 +53,24 @@ import numpy as np
 from scipy.linalg import expm
 
 __all__ = ["ApproachResponse", "BounceCycle", "OUTCOMES"]
+
+def one_blas_thread(func):
+    """Run ``func`` with the BLAS on one thread.
+
+    The hybrid loop multiplies and exponentiates matrices of a dozen rows thousands
+    of times; OpenBLAS's threads only cost there (4 to 28 times slower on this
+    project's 2-core machine under load).  The numbers are the same.
+    """
+
+    @functools.wraps(func)
+    def wrapper(*args, **kwargs):
+        from threadpoolctl import threadpool_limits
+
+        with threadpool_limits(limits=1, user_api="blas"):
+            return func(*args, **kwargs)
+
+    return wrapper
+
 
 #: The outcomes of an approach response.
 OUTCOMES = ("settles", "bounces", "diverges")
@@ -869,6 +888,7 @@ def default_horizon(loop, eta: float, ke: float) -> float:
     return max(max(periods, 20.0) * loop.lam, 1.0)
 
 
+@one_blas_thread
 def response(loop, eta, ke, speed, fd, duration, threshold, phase, return_speed, cycle):
     hl = HybridLoop(loop, eta, ke, fd, threshold, return_speed)
     impact = phase * loop.lam
@@ -1120,8 +1140,23 @@ def _refine(g, a: float, b: float) -> float:
     return lo
 
 
+#: Per-stiffness limits already found (the range's refinement and the design ask
+#: for the same ones again).
+_LIMITS: dict = {}
+
+
 def speed_limit_at(loop, eta, ke, fd, thr, phase, ret) -> tuple[float, str]:
     """The largest approach speed with no contact loss at one stiffness, and why."""
+    key = HybridLoop(loop, eta, ke, fd, thr, ret).key() + (phase,)
+    if key not in _LIMITS:
+        if len(_LIMITS) > 4096:
+            _LIMITS.clear()
+        _LIMITS[key] = _speed_limit_at(loop, eta, ke, fd, thr, phase, ret)
+    return _LIMITS[key]
+
+
+@one_blas_thread
+def _speed_limit_at(loop, eta, ke, fd, thr, phase, ret) -> tuple[float, str]:
     hl = HybridLoop(loop, eta, ke, fd, thr, ret)
     cert = make_certificate(hl)
     if cert is None:
@@ -1185,6 +1220,7 @@ def speed_limit_at(loop, eta, ke, fd, thr, phase, ret) -> tuple[float, str]:
     return safe, "the search did not settle on one limit (a non-monotone loss pattern)"
 
 
+@one_blas_thread
 def speed_limit_over(loop, eta, lo, hi, fd, thr, phase, ret, num) -> SpeedLimit:
     """min over [lo, hi] of the per-stiffness limit: a scan, then Brent in log k_e."""
     from scipy.optimize import minimize_scalar

@@ -853,7 +853,14 @@ class ForceLoop:
             The free-space law's steady speed (m/s) once the controller has seen
             contact (a speed toward the wall, >= 0; after a contact loss it brings
             the tip back at it); default f_d/b, the reference holding beyond the
-            wall (K = 0 along the axis).
+            wall with K = 0 along the axis.  A controller whose impedance keeps a
+            spring K_n along the axis in free space (``ForceTrackingController``
+            applies its K there; Sec. VIII's ``IMPEDANCE_EXPERIMENT`` has 11844
+            N/m) pulls the tip back toward a reference held δ beyond the wall at
+            about (f_d + K_n δ)/b: pass that.  It decides whether a bounce
+            persists: on the KR210 of ``tests/test_approach_robot.py`` (m = 200,
+            b = 6000, δ = 5 mm) the full robot bounces for 6 s from K_n ≈ 19000
+            N/m on, and this loop with the equivalent return speed does too.
         cycle : bool, optional
             Search a bouncing response for its periodic orbit (default True).
 
@@ -1014,14 +1021,17 @@ class ForceLoop:
         if its limit is too low, four more η spread over the damped range are, and
         the fastest-decaying of those that keep contact is recommended.  If none
         does, the design is infeasible and its remedies are the nearest change that
-        keeps contact, one at a time: a slower approach (the largest limit found), a
-        faster rate or a faster sensor (searched up to 16 times the present value,
-        to a factor 2^(1/8)).
+        keeps contact, one at a time: a slower approach (the largest limit of the
+        η tried, which may be a very slow adaptation), a larger b, a faster rate or
+        a faster sensor (searched up to 16 times the present value, to a factor
+        2^(1/8)).
 
         With ``b_range`` (and optionally ``m_range``) the target impedance is
         searched too, on a 7-point (and 5-point) log grid: the feasible design (ζ >=
         ``zeta_min`` and, with ``approach_speed``, contact kept) with the fastest
-        worst-case decay is returned, its loop carrying the chosen m and b;
+        worst-case decay is returned, its loop carrying the chosen m and b (the
+        pairs are tried in the order of their damping-only decay, which bounds the
+        decay they reach once contact is kept, until none can beat the best);
         ``impedance_search`` lists every pair tried.  The grid is the blind spot: a
         better impedance between its points is not seen.
 

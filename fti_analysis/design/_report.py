@@ -838,10 +838,21 @@ def _approach_ok(d: Design, v: float, fd: float, thr: float, spread: bool = True
     """(the design at the best η that keeps contact at v, or None; the limits tried).
 
     ``spread`` False: the recommended η alone is tried."""
+    from ._approach import SpeedLimit, speed_limit_at
+
     loop, lo, hi = d.loop, d.ke_min, d.ke_max
     tried = []
-    lim = loop.approach_speed_limit(d.eta, lo, hi, fd=fd, contact_threshold=thr,
-                                    full_output=True)  # fmt: skip
+
+    def limit(eta: float, ke_probe: float) -> SpeedLimit:
+        # the limit at one stiffness bounds the one over the interval from above:
+        # where it is already too low, the interval's search is not needed
+        v1, why = speed_limit_at(loop, eta, ke_probe, fd, thr, 0.5, fd / loop.b)
+        if not v1 > v:
+            return SpeedLimit(v1, ke_probe, why, np.array([v1]), np.array([ke_probe]))
+        return loop.approach_speed_limit(eta, lo, hi, fd=fd, contact_threshold=thr,
+                                         full_output=True)  # fmt: skip
+
+    lim = limit(d.eta, hi)
     tried.append((d.eta, lim))
     if lim.speed > v:
         return d, lim, tried
@@ -855,8 +866,7 @@ def _approach_ok(d: Design, v: float, fd: float, thr: float, spread: bool = True
                       .round().astype(int))  # fmt: skip
     good = []
     for i in picks:
-        lim_i = loop.approach_speed_limit(float(etas[i]), lo, hi, fd=fd, contact_threshold=thr,
-                                          full_output=True)  # fmt: skip
+        lim_i = limit(float(etas[i]), lim.ke)
         tried.append((float(etas[i]), lim_i))
         if lim_i.speed > v:
             good.append((float(decay[i]), float(etas[i]), lim_i))
@@ -992,6 +1002,16 @@ def _range(name: str, value, now: float) -> tuple[float, float] | None:
 def make_design_full(
     loop: ForceLoop, ke_min, ke_max, zeta_min, approach_speed, fd, thr, b_range, m_range
 ) -> Design:
+    from ._approach import one_blas_thread
+
+    return one_blas_thread(_make_design_full)(
+        loop, ke_min, ke_max, zeta_min, approach_speed, fd, thr, b_range, m_range
+    )
+
+
+def _make_design_full(
+    loop: ForceLoop, ke_min, ke_max, zeta_min, approach_speed, fd, thr, b_range, m_range
+) -> Design:
     """:func:`make_design`, with the approach and the impedance search when asked for."""
     from dataclasses import replace
 
@@ -1026,13 +1046,18 @@ def make_design_full(
                 cands.append((d.decay_rate, len(rows) - 1, d))
     cands.sort(key=lambda c: -c[0])
     chosen = None
-    for _, i, d in cands:
+    # branch and bound: keeping contact can only move a design to a slower-decaying
+    # eta, so a candidate's damping-only decay bounds what it can reach
+    for decay, i, d in cands:
+        if chosen is not None and not decay > chosen.decay_rate:
+            break
         got = _with_approach(d, v, fd_, thr_, remedies=False)
         if v is not None:
             rows[i]["approach_speed_limit"] = got.approach_speed_limit
-        if got.feasible:
+            rows[i]["eta_with_approach"] = math.nan if got.eta is None else got.eta
+            rows[i]["decay_with_approach"] = got.decay_rate
+        if got.feasible and (chosen is None or got.decay_rate > chosen.decay_rate):
             chosen = got
-            break
     search = tuple(rows)
     if chosen is not None:
         return replace(chosen, impedance_search=search)
