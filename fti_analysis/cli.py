@@ -1159,10 +1159,9 @@ def build_parser() -> argparse.ArgumentParser:
         default=None,
         metavar="LO:HI",
         help="search the target damping b of (41) too, on 7 log-spaced values in LO:HI "
-        "[N s/m]: a feasible design of the grid is printed, with the b chosen (the values "
-        "ranked by the worst-case decay of their damping design, the first that keeps "
-        "contact at --approach-speed taken; ForceLoop.design's b_range) (default: none, "
-        "--b only)",
+        "[N s/m]: the feasible design of the grid with the fastest worst-case decay (contact "
+        "kept at --approach-speed) is printed, with the b chosen (ForceLoop.design's "
+        "b_range) (default: none, --b only)",
     )
     p.add_argument(
         "--m-range",

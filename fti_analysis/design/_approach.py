@@ -808,7 +808,6 @@ def make_certificate(hl: HybridLoop):
         stack = np.concatenate([stack, stack @ nxt[-1]])  # M^L .. M^(2L-1)
     # the functionals over one period, on the period-start state (full coordinates)
     rows = []
-    lims = []
     S = np.eye(hl.n)
     for j in range(hl.N):
         C = hl.controller(True, True, j == 0)
@@ -860,7 +859,7 @@ def settle_metrics(t, force, position, on, off, impact, fd, t_end):
     off_time = 0.0
     intervals = []
     ons = [w for w in on if w > impact]
-    for i, t_off in enumerate(off):
+    for t_off in off:
         t_on = next((w for w in ons if w > t_off), t_end)
         intervals.append((t_off, min(t_on, t_end)))
         off_time += min(t_on, t_end) - t_off
@@ -1096,6 +1095,8 @@ SPEED_RTOL = 1e-4
 SCAN_RATIO = 2.0 ** (1.0 / 16.0)
 #: After the refinement, this many speeds below the limit, halving, must keep contact.
 CHECK_SPEEDS = 4
+#: The search brackets the limit from f_d/b by this factor, up or down.
+BRACKET_FACTOR = 4.0
 
 
 def _margin(hl: HybridLoop, speed: float, phase: float, lam: float, ticks: int, cert):
@@ -1180,7 +1181,7 @@ def _speed_limit_at(loop, eta, ke, fd, thr, phase, ret) -> tuple[float, str]:
         while g(v) > 0.0:
             if v >= hi_v:
                 return math.inf, f"no contact loss up to {hi_v:g} m/s at ke={ke:g} N/m"
-            v_safe, v = v, min(4.0 * v, hi_v)
+            v_safe, v = v, min(BRACKET_FACTOR * v, hi_v)
         bracket = (v_safe, v)
     else:
         while not g(v) > 0.0:
@@ -1189,7 +1190,7 @@ def _speed_limit_at(loop, eta, ke, fd, thr, phase, ret) -> tuple[float, str]:
                     f"contact is lost at every speed down to {lo_v:g} m/s at ke={ke:g} N/m: "
                     "the set-point's own transient leaves the wall"
                 )
-            v_loss, v = v, max(v / 4.0, lo_v)
+            v_loss, v = v, max(v / BRACKET_FACTOR, lo_v)
         bracket = (v, v_loss)
     for _ in range(4):
         safe = _refine(g, *bracket)
