@@ -838,3 +838,126 @@ def test_05_verdict_with_coulomb_friction_at_the_fig3_and_fig12_points(name):
             assert v.final_amplitude < 0.25 * op.fd
         else:
             assert not v.contact_kept
+
+
+# --- 10: the contact transition (the KR210 of the bounce report, placeholder inertias;
+# the one-axis loop against the full robot: tests/test_approach_robot.py) ---------------
+KE_10 = (2e4, 2e5)
+V_IMPACT_10, V_SLOW_10, FD_10 = 0.04, 0.012, 20.0
+
+
+@pytest.fixture(scope="module")
+def kr210_loop():
+    """The notebook's loop: pose_force_loop of the KR210 + 5 kg tool at q0, along -z,
+    m = 200, b = 6000, 500 Hz, lam = T, the JR3-like sensor."""
+    import rtbdata
+
+    from fti_analysis.analysis import pose_force_loop
+    from fti_analysis.design import Sensor
+    from fti_analysis.robot import Tool, from_urdf
+
+    urdf = Path(rtbdata.__path__[0]) / "xacro/kuka_description/kuka_kr210/urdf/kr210l150.urdf"
+    model = from_urdf(urdf, "tool0")
+    t = model.tool
+    tool = Tool(mass=5.0, com=tuple(0.5 * np.array(t.tcp)), tcp=t.tcp, rotation=t.rotation)
+    plant = model.replace(tool=tool, name="KR210 + 5 kg tool")
+    q0 = np.array([0.0, 0.2, 0.1, 0.0, 1.27, 0.0])
+    return pose_force_loop(plant, q0, (0.0, 0.0, -1.0), 200.0, 6000.0, 0.002, T=0.002,
+                           sensor=Sensor(31.25, 1), model=model)  # fmt: skip
+
+
+@pytest.fixture(scope="module")
+def kr210_design(kr210_loop):
+    return kr210_loop.design(*KE_10)
+
+
+@pytest.fixture(scope="module")
+def kr210_limit(kr210_loop, kr210_design):
+    return kr210_loop.approach_speed_limit(kr210_design.eta, *KE_10, full_output=True)
+
+
+@pytest.fixture(scope="module")
+def kr210_infeasible(kr210_loop):
+    return kr210_loop.design(*KE_10, approach_speed=V_IMPACT_10)
+
+
+def test_10_linear_design_certifies_eta_0_0033_to_0_0035_with_damping_met(kr210_design):
+    d = kr210_design
+    assert d.zeta_met and d.zeta >= 0.3 and 0.0033 < d.eta < 0.0035 and d.eta < d.eta_star
+
+
+def test_10_at_40_mm_s_the_stiff_wall_throws_the_tool_off_at_the_impact_the_soft_does_not(
+    kr210_loop, kr210_design
+):
+    hit = kr210_loop.approach_response(kr210_design.eta, KE_10[1], speed=V_IMPACT_10)
+    first = hit.contact_loss_times[0] - hit.impact_time
+    assert hit.contact_losses >= 1 and 0 < first < 0.2 and hit.outcome == "settles"
+    assert 175 < hit.peak_force < 190
+    soft = kr210_loop.approach_response(kr210_design.eta, KE_10[0], speed=V_IMPACT_10)
+    assert soft.contact_losses == 0
+
+
+def test_10_speed_limit_12_to_15_mm_s_at_the_stiff_wall_kept_at_0_9x_lost_at_1_1x(
+    kr210_loop, kr210_design, kr210_limit
+):
+    lim = kr210_limit
+    assert 0.012 < lim.speed < 0.015 and lim.ke == KE_10[1]
+    r = {f: kr210_loop.approach_response(kr210_design.eta, lim.ke, speed=f * lim.speed)
+         for f in (0.9, 1.1)}  # fmt: skip
+    assert r[0.9].contact_losses == 0 and r[1.1].contact_losses >= 1
+
+
+def test_10_design_at_40_mm_s_infeasible_a_slower_approach_or_larger_b_would_do(
+    kr210_infeasible,
+):
+    d = kr210_infeasible
+    remedy = {r.parameter: r for r in d.remedies}
+    assert not d.feasible and d.eta is None
+    assert remedy["approach_speed"].value < V_IMPACT_10 and remedy["b"].value > 6000.0
+    assert remedy["rate_hz"].value is None and remedy["cutoff_hz"].value is None
+
+
+def test_10_b_search_keeps_contact_at_40_mm_s_with_the_first_grid_b_above_the_remedys(
+    kr210_loop, kr210_infeasible
+):
+    d = kr210_loop.design(*KE_10, approach_speed=V_IMPACT_10, b_range=(2000.0, 30000.0))
+    b_remedy = {r.parameter: r for r in kr210_infeasible.remedies}["b"].value
+    below = max(r["b"] for r in d.impedance_search if r["b"] < d.loop.b)
+    assert d.feasible and d.loop.b >= b_remedy > below
+    assert d.approach_speed_limit > V_IMPACT_10
+    kept = d.loop.approach_response(d.eta, d.approach_ke, speed=V_IMPACT_10)
+    assert kept.contact_losses == 0
+
+
+def test_10_above_eta_star_the_loop_bounces_with_its_force_below_3_fd(
+    kr210_loop, kr210_design, kr210_limit
+):
+    d = kr210_design
+    eta = 1.2 * d.eta_star
+    assert V_SLOW_10 < kr210_limit.speed and kr210_loop.spectral_radius(eta, d.ke_worst) > 1
+    r = kr210_loop.approach_response(eta, d.ke_worst, speed=V_SLOW_10, duration=8.0)
+    assert r.outcome == "bounces" and not r.equilibrium_stable and r.bounce_peak < 3 * FD_10
+
+
+def test_10_a_free_space_spring_of_20000_makes_a_stable_bounce_beside_the_equilibrium(
+    kr210_loop, kr210_design
+):
+    ret = (FD_10 + 20000.0 * 0.005) / 6000.0
+    r = kr210_loop.approach_response(kr210_design.eta, KE_10[1], speed=V_IMPACT_10,
+                                     return_speed=ret, duration=6.0)  # fmt: skip
+    c = r.cycle
+    assert r.coexists and c is not None and c.stable and c.contact_losses == 1
+    assert 0.1 < c.period < 0.15
+
+
+def test_10_an_ideal_inner_loop_moves_eta_and_the_limit_by_less_than_10_percent(
+    kr210_design, kr210_limit
+):
+    from fti_analysis.design import ForceLoop, Sensor
+
+    ideal = ForceLoop(200.0, 6000.0, 0.002, sensor=Sensor(31.25, 1))
+    d = ideal.design(*KE_10)
+    lim = ideal.approach_speed_limit(d.eta, *KE_10)
+    assert abs(d.eta / kr210_design.eta - 1) < 0.1
+    assert abs(lim / kr210_limit.speed - 1) < 0.1
+    assert ideal.approach_response(d.eta, KE_10[1], speed=V_IMPACT_10).contact_losses >= 1
