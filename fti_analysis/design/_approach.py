@@ -64,13 +64,22 @@ def one_blas_thread(func):
 
     @functools.wraps(func)
     def wrapper(*args, **kwargs):
-        from threadpoolctl import threadpool_limits
+        global _POOLS
+        if _POOLS is None:  # scanning the loaded libraries costs milliseconds: once
+            from threadpoolctl import ThreadpoolController
 
-        with threadpool_limits(limits=1, user_api="blas"):
+            _POOLS = ThreadpoolController()
+        with _POOLS.limit(limits=1, user_api="blas"):
             return func(*args, **kwargs)
 
     return wrapper
 
+
+_POOLS = None
+
+
+#: A block of steady contact is stepped this many adaptation periods at a time.
+BLOCK_PERIODS = 256
 
 #: The outcomes of an approach response.
 OUTCOMES = ("settles", "bounces", "diverges")
@@ -224,6 +233,22 @@ class ApproachResponse:
         return int(self.contact_loss_times.size)
 
 
+_HYBRID: dict = {}
+
+
+def hybrid(loop, eta: float, ke: float, fd: float, threshold: float, return_speed: float):
+    """The :class:`HybridLoop` of these numbers, built once (its maps are cached in it)."""
+    key = (loop.m, loop.b, loop.lam, loop.T, loop.update, loop.sensor.cutoff_hz,
+           loop.sensor.delay_samples, loop.inner, loop.robot_mass, loop.model_mass,
+           eta, ke, fd, threshold, return_speed)  # fmt: skip
+    hl = _HYBRID.get(key)
+    if hl is None:
+        if len(_HYBRID) > 512:
+            _HYBRID.clear()
+        hl = _HYBRID[key] = HybridLoop(loop, eta, ke, fd, threshold, return_speed)
+    return hl
+
+
 class HybridLoop:
     """The loop's state layout, its controller maps and its flows (no input checks).
 
@@ -326,7 +351,27 @@ class HybridLoop:
         return c
 
     def _flow_small(self, contact: bool, h: float) -> np.ndarray:
-        """exp(F h) on (p, v, [s], u)."""
+        """exp(F h) on (p, v, [s], u).
+
+        The ideal inner loop's in closed form (the motion a quadratic, the filter's
+        response to it through the φ-functions, :func:`_phis`); time-delay
+        control's (an oscillator in contact) by ``scipy.linalg.expm``."""
+        if not self.tdc:
+            k = 4 if self.i_s is not None else 3
+            out = np.eye(k)
+            out[0, 1] = h
+            out[0, k - 1] = 0.5 * h * h
+            out[1, k - 1] = h
+            if self.i_s is not None:
+                x = self.a * h
+                e, p1, p2, p3 = _phis(x)
+                out[2, 2] = e
+                if contact:
+                    ke = self.ke
+                    out[2, 0] = ke * x * p1
+                    out[2, 1] = ke * x * h * p2
+                    out[2, 3] = ke * x * h * h * p3
+            return out
         k = 4 if self.i_s is not None else 3
         F = np.zeros((k, k))
         F[0, 1] = 1.0
@@ -422,6 +467,59 @@ class HybridLoop:
             bot = p0 - v0 * v0 / (2.0 * A)
         return min(p0, end, bot)
 
+    def block_maps(self):
+        """(W, U, P^1..P^K): in contact with the flag on, from a period's start.
+
+        W[i] maps the state at the period's start to that at the start of its tick
+        i, U[i] gives tick i's held input from it, and the stack holds the period
+        map's powers (homogeneous coordinates: the affine part included)."""
+        if getattr(self, "_blocks", None) is None:
+            N, n = self.N, self.n
+            W = np.empty((N, n, n))
+            U = np.empty((N, n))
+            S = np.eye(n)
+            for i in range(N):
+                W[i] = S
+                U[i] = self.controller(True, True, i == 0)[self.i_u] @ S
+                S = self.tick_matrix(True, True, i == 0) @ S
+            pows = S[None]  # P^1 .. P^L, doubled: P^(L+1) .. P^(2L) = P^L P^(1..L)
+            while pows.shape[0] < BLOCK_PERIODS:
+                pows = np.concatenate([pows, pows[-1] @ pows])
+            self._blocks = (W, U, pows[:BLOCK_PERIODS])
+        return self._blocks
+
+    def pieces_extrema(self, p, v, u, h):
+        """(min, max) of p over whole ticks in contact, vectorised (:meth:`piece_min`)."""
+        if self.tdc:
+            w = self.omega_r
+            pe = u / self.ke
+            a0, b0 = p - pe, v / w
+            R = np.hypot(a0, b0)
+            phi = np.mod(np.arctan2(b0, a0), 2.0 * np.pi)
+            wh = w * h
+            end = pe + a0 * math.cos(wh) + b0 * math.sin(wh)
+            full = wh >= 2.0 * math.pi
+            top = np.where(full | (phi <= wh), pe + R, -np.inf)
+            bot = np.where(full | (np.mod(phi + np.pi, 2.0 * np.pi) <= wh), pe - R, np.inf)
+            return np.minimum(np.minimum(p, end), bot), np.maximum(np.maximum(p, end), top)
+        A = u
+        end = p + v * h + 0.5 * A * h * h
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tv = -v / A
+            vert = p - v * v / (2.0 * A)
+        inside = (tv > 0.0) & (tv < h)
+        bot = np.where(inside & (A > 0.0), vert, np.inf)
+        top = np.where(inside & (A < 0.0), vert, -np.inf)
+        return np.minimum(np.minimum(p, end), bot), np.maximum(np.maximum(p, end), top)
+
+    def measured_rows(self, Z: np.ndarray) -> np.ndarray:
+        """:meth:`measured` of states in contact, along the last axis."""
+        if self.d > 0:
+            return Z[..., self.i_meas]
+        if self.i_s is not None:
+            return Z[..., self.i_s]
+        return self.ke * Z[..., 0]
+
     def measured(self, x: np.ndarray) -> float:
         if self.d > 0:
             return float(x[self.i_meas])
@@ -439,6 +537,30 @@ class HybridLoop:
         x[self.i_vr] = speed - self.fd / self.b
         x[self.i_1] = 1.0
         return x
+
+
+def _phis(x: float) -> tuple[float, float, float, float]:
+    """(e^-x, φ1(-x), φ2(-x), φ3(-x)), φ_k(z) = Σ_j z^j/(j+k)!, accurate for x >= 0.
+
+    ∫_0^h e^{-a(h-σ)} σ^k dσ = h^(k+1) k! φ_{k+1}(-a h): the filter's response to a
+    polynomial force.  The series below x = 1 (the recurrence cancels there), the
+    recurrence φ_{k+1} = (φ_k - 1/k!)/z above."""
+    e = math.exp(-x)
+    if x < 1.0:
+        z = -x
+        p1 = p2 = p3 = 0.0
+        term = 1.0  # z^j / j!
+        for j in range(24):
+            p1 += term / (j + 1)
+            p2 += term / ((j + 1) * (j + 2))
+            p3 += term / ((j + 1) * (j + 2) * (j + 3))
+            term *= z / (j + 1)
+        return e, p1, p2, p3
+    z = -x
+    p1 = -math.expm1(z) / x
+    p2 = (p1 - 1.0) / z
+    p3 = (p2 - 0.5) / z
+    return e, p1, p2, p3
 
 
 def _quad_root(p0: float, v0: float, A: float, h: float) -> float | None:
@@ -533,6 +655,34 @@ class _Run:
     stop: str
 
 
+def _block(hl: HybridLoop, x: np.ndarray, periods: int, thr: float, lim: float):
+    """Step whole periods of steady contact at once, exactly; None if not one.
+
+    From an update instant in contact with the flag on, the loop is linear until a
+    tick's reading drops to the threshold or its tip's motion reaches the wall (or
+    the force the divergence limit): the period map's powers give the state at
+    every tick of the next periods, each tick's motion is checked over the whole
+    tick (its extrema in closed form), and the periods before the first that
+    fails are taken.  Returns (m, the tick states (m, N, n), the largest and the
+    smallest p over them, the state after them)."""
+    W, U, pows = hl.block_maps()
+    K = min(periods, BLOCK_PERIODS)
+    Y = pows[:K] @ x  # the starts of periods 1..K
+    starts = np.empty((K, hl.n))
+    starts[0] = x
+    starts[1:] = Y[:-1]
+    Z = np.einsum("ink,jk->jin", W, starts)
+    u = np.einsum("ik,jk->ji", U, starts)
+    p = Z[..., 0]
+    lo, hi = hl.pieces_extrema(p, Z[..., 1], u, hl.T)
+    ok = (hl.measured_rows(Z) > thr) & (lo > 0.0) & (hl.ke * hi < lim)
+    bad = np.nonzero(~ok.all(axis=1))[0]
+    m = int(bad[0]) if bad.size else K
+    if m == 0:
+        return None
+    return m, Z[:m], float(np.max(hi[:m])), float(np.min(lo[:m])), Y[m - 1].copy()
+
+
 def run(
     hl: HybridLoop,
     x0: np.ndarray,
@@ -583,10 +733,28 @@ def run(
     next_cert = 0
     cert_every = N * max(1, int(round(0.01 / (N * T))))  # every 10 ms or so
     k_done = ticks
-    for j in range(ticks + 1):
+    use_blocks = jac is None
+    # the eight (mode, flag, update) combinations' u rows and tick maps, by code
+    U8 = [None] * 8
+    G8 = [None] * 8
+    for code in range(8):
+        key = (bool(code & 4), bool(code & 2), bool(code & 1))
+        U8[code] = hl.controller(*key)[i_u].copy()
+        G8[code] = hl.tick_matrix(*key)
+    i_meas = hl.i_meas if hl.d > 0 else (hl.i_s if hl.i_s is not None else -1)
+    quad = not hl.tdc  # the tip's motion is a quadratic in t in both modes
+    half_t2 = 0.5 * T * T
+    j = -1
+    while True:
+        j += 1
+        if j > ticks:
+            break
         k = k0 + j
         p = float(x[0])
-        f = hl.measured(x)
+        if i_meas >= 0:
+            f = float(x[i_meas])
+        else:
+            f = ke * p if p > 0.0 else 0.0
         c = f > thr
         if record:
             force[j] = ke * p if p > 0.0 else 0.0
@@ -623,10 +791,57 @@ def run(
         if c and not seen:
             seen = True
             x[hl.i_vr] = hl.vr_after
+        if use_blocks and upd and rebound and c and p > 0.0 and ticks - j >= 2 * N:
+            got = _block(hl, x, (ticks - j) // N, thr, lim)
+            if got is not None:
+                m, Z, ptop, pbot, xn = got
+                if record:
+                    sl = slice(j, j + m * N)
+                    zp = Z[..., 0].reshape(-1)
+                    pos[sl] = zp
+                    force[sl] = ke * zp
+                    meas[sl] = hl.measured_rows(Z).reshape(-1)
+                    flag[sl] = True
+                    states[sl] = Z.reshape(-1, hl.n)
+                if ptop * ke > peak:
+                    peak = ptop * ke
+                if pbot < min_after:
+                    min_after = pbot
+                x = xn
+                j += m * N - 1
+                continue
         contact0 = p > 0.0
-        C = hl.controller(contact0, c, upd)
-        u = float(C[i_u] @ x)
+        code = (4 if contact0 else 0) + (2 if c else 0) + (1 if upd else 0)
+        u = float(U8[code] @ x)
         v = float(x[1])
+        if quad and p != 0.0:
+            # the ideal inner loop's tick without a switch, inline: p(t) a quadratic
+            pe = p + v * T + u * half_t2
+            inside = u != 0.0 and 0.0 < -v / u < T
+            vert = p - v * v / (2.0 * u) if inside else p
+            if contact0:
+                clear = pe > 0.0 and not (u > 0.0 and inside and vert <= 0.0)
+            else:
+                clear = pe < 0.0 and not (u < 0.0 and inside and vert >= 0.0)
+            if clear:
+                if contact0:
+                    top = max(p, pe, vert)
+                    if top * ke > peak:
+                        peak = top * ke
+                    if rebound:
+                        bot = min(p, pe, vert)
+                        if bot < min_after:
+                            min_after = bot
+                elif off_min is not None:
+                    bot = min(p, pe, vert)
+                    if bot < off_min:
+                        off_min = bot
+                G = G8[code]
+                x = G @ x
+                if jac is not None:
+                    jac = G @ jac
+                continue
+        C = hl.controller(contact0, c, upd)
         if p == 0.0:
             mode = hl.entering_contact(0.0, v, u)
         else:
@@ -889,7 +1104,7 @@ def default_horizon(loop, eta: float, ke: float) -> float:
 
 @one_blas_thread
 def response(loop, eta, ke, speed, fd, duration, threshold, phase, return_speed, cycle):
-    hl = HybridLoop(loop, eta, ke, fd, threshold, return_speed)
+    hl = hybrid(loop, eta, ke, fd, threshold, return_speed)
     impact = phase * loop.lam
     if duration is None:
         duration = impact + default_horizon(loop, eta, ke)
@@ -1148,7 +1363,7 @@ _LIMITS: dict = {}
 
 def speed_limit_at(loop, eta, ke, fd, thr, phase, ret) -> tuple[float, str]:
     """The largest approach speed with no contact loss at one stiffness, and why."""
-    key = HybridLoop(loop, eta, ke, fd, thr, ret).key() + (phase,)
+    key = hybrid(loop, eta, ke, fd, thr, ret).key() + (phase,)
     if key not in _LIMITS:
         if len(_LIMITS) > 4096:
             _LIMITS.clear()
@@ -1158,7 +1373,7 @@ def speed_limit_at(loop, eta, ke, fd, thr, phase, ret) -> tuple[float, str]:
 
 @one_blas_thread
 def _speed_limit_at(loop, eta, ke, fd, thr, phase, ret) -> tuple[float, str]:
-    hl = HybridLoop(loop, eta, ke, fd, thr, ret)
+    hl = hybrid(loop, eta, ke, fd, thr, ret)
     cert = make_certificate(hl)
     if cert is None:
         return 0.0, (
