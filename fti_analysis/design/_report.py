@@ -718,7 +718,7 @@ def _remedy_note(remedies: tuple[Remedy, ...]) -> str:
     )
 
 
-def make_design(loop: ForceLoop, ke_min, ke_max, zeta_min) -> Design:
+def make_design(loop: ForceLoop, ke_min, ke_max, zeta_min, with_remedies: bool = True) -> Design:
     if np.ndim(zeta_min):
         raise TypeError(f"zeta_min must be a number, got {zeta_min!r}")
     zmin = positive_float("zeta_min", zeta_min)
@@ -741,8 +741,9 @@ def make_design(loop: ForceLoop, ke_min, ke_max, zeta_min) -> Design:
             f"such stiffness of the range {lo:g} .. {hi:g} N/m"
         )
         notes.append(f"{reason}; the Taylor bound (32), {taylor:.4g}, does not see this")
-        remedies = _remedies(loop, lo, hi, zmin)
-        notes.append(_remedy_note(remedies))
+        remedies = _remedies(loop, lo, hi, zmin) if with_remedies else ()
+        if with_remedies:
+            notes.append(_remedy_note(remedies))
         empty = np.empty(0)
         return Design(
             loop, lo, hi, zmin, 0.0, ke_worst, taylor,
@@ -764,8 +765,9 @@ def make_design(loop: ForceLoop, ke_min, ke_max, zeta_min) -> Design:
             f"eta = {etas[best]:.4g}"
         )
         notes.append(reason)
-        remedies = _remedies(loop, lo, hi, zmin)
-        notes.append(_remedy_note(remedies))
+        remedies = _remedies(loop, lo, hi, zmin) if with_remedies else ()
+        if with_remedies:
+            notes.append(_remedy_note(remedies))
         return Design(
             loop, lo, hi, zmin, eta_star, ke_worst, taylor,
             feasible=False, eta=None, decay_rate=math.nan, zeta=math.nan,
@@ -1034,7 +1036,10 @@ def _make_design_full(
             row = {"m": float(m), "b": float(b), "feasible": False, "decay_rate": math.nan,
                    "eta": math.nan, "approach_speed_limit": math.nan}  # fmt: skip
             try:
-                d = make_design(_same(loop, m=float(m), b=float(b)), lo, hi, zeta_min)
+                # the grid's own infeasible points need no remedies (the search is one)
+                d = make_design(
+                    _same(loop, m=float(m), b=float(b)), lo, hi, zeta_min, with_remedies=False
+                )
             except ValueError as exc:
                 row["error"] = str(exc)
                 rows.append(row)
