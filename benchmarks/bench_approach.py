@@ -4,7 +4,7 @@ The exact hybrid loop (:meth:`ForceLoop.approach_response`: per-tick matrix
 exponentials, switches located in closed form) against the brute-force reference of
 ``tests/test_approach_brute.py`` (written from the semantics alone: DOP853 at rtol
 1e-12, steps of at most T/16, an event on p = 0 that switches the mode), on the
-KR210-like loop of the contact-transition issue (m = 200, b = 6000, 500 Hz, the
+KR210-like loop of the contact-transition notebook (m = 200, b = 6000, 500 Hz, the
 JR3-like sensor, one tick late, f_d = 20 N):
 
 * a 2-s approach response at 40 mm/s onto 2e5 N/m (the impact loses contact once);

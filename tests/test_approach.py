@@ -21,7 +21,7 @@ from fti_analysis.design import _approach as A
 
 SEED = 20261224
 
-#: The KR210-like loop of the contact-transition issue (the one-axis loop only):
+#: The KR210-like loop of the contact-transition story (the one-axis loop only):
 #: m = 200, b = 6000, 500 Hz, the JR3-like sensor.
 KR = dict(m=200.0, b=6000.0, lam=0.002, sensor=Sensor(31.25, 1))
 
