@@ -599,7 +599,7 @@ def test_guide_contact_transition_numbers_are_computed():
     assert eta_best < plain.eta / 10
     # the constants the prose names
     assert "bracketed from f_d/b by factors of 4" in section and _approach.BRACKET_FACTOR == 4.0
-    assert _approach.SCAN_RATIO == 2.0 ** (1.0 / 16.0) and "on the ratio 2^(1/16)" in section
+    assert _approach.SCAN_RATIO == 2.0 ** (1.0 / 8.0) and "on the ratio 2^(1/8)" in section
     assert f"the scan's step ({100 * (_approach.SCAN_RATIO - 1):.1f} %)" in section
     assert _approach.SPEED_RTOL == 1e-4 and "bisected to 1e-4 relative" in section
     assert _approach.CHECK_SPEEDS == 4 and "four speeds below it, halving" in section

@@ -1307,7 +1307,7 @@ SPEED_RANGE = (1e-7, 100.0)
 #: a sawtooth in the speed at the 1 % level, see :func:`_refine`).
 SPEED_RTOL = 1e-4
 #: The bracket's cell is scanned upwards on this ratio for its first loss.
-SCAN_RATIO = 2.0 ** (1.0 / 16.0)
+SCAN_RATIO = 2.0 ** (1.0 / 8.0)
 #: After the refinement, this many speeds below the limit, halving, must keep contact.
 CHECK_SPEEDS = 4
 #: The search brackets the limit from f_d/b by this factor, up or down.

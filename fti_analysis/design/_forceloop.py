@@ -910,7 +910,7 @@ class ForceLoop:
         At each stiffness the margin of :meth:`approach_response` (the lowest
         position of the tip after it has stopped going in: > 0 it stays on the wall)
         is bracketed from v = f_d/b by factors of 4; the bracket's cell is scanned
-        upwards on the ratio 2^(1/16) to its first loss, and that step is bisected
+        upwards on the ratio 2^(1/8) to its first loss, and that step is bisected
         to 1e-4 relative; the limit is the safe end.  A run with no loss ends on a
         certificate rather than a horizon: in contact the loop is linear, and its
         exact linear future (the contact period map's powers, then a bound on the
@@ -924,7 +924,7 @@ class ForceLoop:
         the search below it).  **Blind spots**: contact loss is not monotone in the
         speed.  The margin is a sawtooth at the 1 % level, where the impact and the
         dips after it fall against the controller's ticks, with loss windows
-        between safe speeds; a window narrower than the scan's step (4.4 %) below
+        between safe speeds; a window narrower than the scan's step (9.1 %) below
         the first loss found is not seen, and finer than 1e-4 the limit means
         nothing.  Nor is a minimum over stiffness between two scan points that the
         refinement does not bracket seen, nor a graze between the certificate's
