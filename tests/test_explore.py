@@ -16,7 +16,9 @@ import pytest
 
 from fti_analysis.design import ForceLoop, Sensor
 from fti_analysis.explore import (
+    CONTACT_THRESHOLD,
     DELAY_SEARCH,
+    IMPACT_SPEEDS,
     ArmTask,
     Explorer,
     LoopSettings,
@@ -29,7 +31,7 @@ from fti_analysis.sim import simulate
 
 CONTROL_NAMES = {
     "m", "b", "ke_min", "ke_max", "ke", "rate_hz", "n_lam", "update", "filter",
-    "cutoff_hz", "delay", "eta", "fd", "inner", "simulate",
+    "cutoff_hz", "delay", "eta", "fd", "inner", "approach_speed", "simulate",
 }  # fmt: skip
 
 
@@ -72,6 +74,55 @@ def _check_state_is_forceloops(exp: Explorer) -> None:
     np.testing.assert_array_equal(st["crack"].force_error, crack.force_error)
     # the page shows the same eta*
     assert f'<span class="fti-eta-star">{eta_star:.4f}</span>' in st["message"]
+    _check_approach_is_forceloops(exp, loop)
+
+
+def _approach_html(exp: Explorer) -> str:
+    msg = exp.state["message"]
+    return msg.split('<span class="fti-approach">', 1)[1].split("</span></td>", 1)[0]
+
+
+def _check_approach_is_forceloops(exp: Explorer, loop: ForceLoop) -> None:
+    """The approach view: ForceLoop's approach_response and approach_speed_limit at the
+    widgets' eta, nominal ke, f_d and approach speed (the library's own defaults of
+    contact threshold and phase), drawn and written on the page."""
+    c = {k: w.value for k, w in exp.controls.items() if k != "simulate"}
+    st, v, fd = exp.state, c["approach_speed"], c["fd"]
+    if not fd > 1.0:  # approach_response refuses it (1 N: its default contact threshold)
+        assert st["approach"] is st["approach_limit"] is st["approach_margin"] is None
+        assert "not computed" in _approach_html(exp)
+        return
+    ref = loop.approach_response(
+        c["eta"], c["ke"], speed=v, fd=fd, duration=exp._opts["approach_time"]
+    )
+    a = st["approach"]
+    np.testing.assert_array_equal(a.t, ref.t)
+    np.testing.assert_array_equal(a.force, ref.force)
+    np.testing.assert_array_equal(a.contact_loss_times, ref.contact_loss_times)
+    assert (a.impact_time, a.peak_force, a.outcome) == (
+        ref.impact_time, ref.peak_force, ref.outcome
+    )  # fmt: skip
+    limit = loop.approach_speed_limit(c["eta"], c["ke"], c["ke"], fd=fd)
+    assert st["approach_limit"] == limit and st["approach_margin"] == limit / v
+    assert st["approach_error"] is None
+    # drawn: the force trace, and one dashed segment at each contact loss
+    views = exp._views
+    np.testing.assert_array_equal(views.approach.get_xdata(), ref.t)
+    np.testing.assert_array_equal(views.approach.get_ydata(), ref.force)
+    x = np.asarray(views.losses.get_xdata(), float)
+    np.testing.assert_array_equal(x[0::3], ref.contact_loss_times)
+    np.testing.assert_array_equal(x[1::3], ref.contact_loss_times)
+    assert np.isnan(x[2::3]).all()
+    # written: the peak, the losses, the outcome and the limit
+    text = _approach_html(exp)
+    assert f"at {1e3 * v:.3g} mm/s" in text
+    if ref.outcome != "diverges":
+        assert f"peak {ref.peak_force:.4g} N" in text and ref.outcome in text
+        assert ("contact lost</b> " in text) == (ref.contact_losses > 0)
+        if ref.contact_losses:
+            assert f"{ref.contact_losses}×" in text
+        if 0.0 < limit < math.inf:
+            assert f"{1e3 * limit:.4g} mm/s ({limit / v:.3g}× the approach)" in text
 
 
 def test_controls_are_the_documented_widgets_and_the_start_is_the_papers_fig8(fig8):
@@ -142,7 +193,8 @@ def test_a_value_beyond_a_slider_is_kept_and_widens_its_range_not_clamped():
     # ipywidgets' sliders clamp to their range (b = 1e5 became 10**max = 13 914) and
     # IntSlider truncates: the explorer's keep the value and widen the range instead
     exp = Explorer.preset("fig8")
-    for name, value in (("b", 1e5), ("eta", 1e-6), ("ke_max", 3e6), ("n_lam", 40)):
+    for name, value in (("b", 1e5), ("eta", 1e-6), ("ke_max", 3e6), ("n_lam", 40),
+                        ("approach_speed", 5.0), ("approach_speed", 1e-5)):  # fmt: skip
         before = exp.controls[name].max
         with exp.hold():
             exp.controls[name].value = value
@@ -171,6 +223,12 @@ def test_a_value_beyond_a_slider_is_kept_and_widens_its_range_not_clamped():
         ("delay", -1, ValueError, r"^delay must be >= 0, got -1"),
         ("fd", float("nan"), ValueError, r"^fd must be finite"),
         ("fd", "20", TypeError, r"^fd must be a real number"),
+        ("approach_speed", 0.0, ValueError, r"^approach_speed must be positive, got 0\.0"),
+        ("approach_speed", -0.04, ValueError, r"^approach_speed must be positive"),
+        ("approach_speed", float("nan"), ValueError, r"^approach_speed must be finite"),
+        ("approach_speed", float("inf"), ValueError, r"^approach_speed must be finite"),
+        ("approach_speed", "fast", TypeError, r"^approach_speed must be a real number"),
+        ("approach_speed", True, TypeError, r"^approach_speed must be a real number"),
     ],
 )  # fmt: skip
 def test_a_value_a_control_cannot_hold_is_refused_by_name_and_nothing_changes(
@@ -281,6 +339,10 @@ def test_zeta_min_inside_0_1_gives_the_verdicts_it_did():
         ("crack_depth", 0.0, r"^crack_depth must be positive"),
         ("crack_flank", float("inf"), r"^crack_flank must be finite"),
         ("crack_flank", 1e300, r"^crack_depth=0\.02 m, crack_flank=1e\+300 s: duration"),
+        ("approach_time", -1.0, r"^approach_time must be positive"),
+        ("approach_time", float("nan"), r"^approach_time must be finite"),
+        ("approach_time", 1e300, r"^approach_time=1e\+300 s: duration .* 2000000 ticks"),
+        ("approach_time", 1e-3, r"^approach_time=0\.001 s ends before the impact at t = 0\.0025"),
     ],
 )  # fmt: skip
 def test_evaluate_names_its_own_options(option, value, pattern):
@@ -319,6 +381,8 @@ def test_settings_check_the_masses_and_evaluate_and_explorer_check_their_argumen
         (dict(inner="tdc", robot_mass=3.0, model_mass="x"), TypeError, r"^model_mass must be"),
         (dict(update=["literal"]), ValueError, r"^update must be one of"),
         (dict(inner=["ideal"]), ValueError, r"^inner must be one of"),
+        (dict(approach_speed=0.0), ValueError, r"^approach_speed must be positive"),
+        (dict(approach_speed="0.04"), TypeError, r"^approach_speed must be a real number"),
     ):
         with pytest.raises(error, match=pattern):
             LoopSettings(**base, **kw)
@@ -327,6 +391,8 @@ def test_settings_check_the_masses_and_evaluate_and_explorer_check_their_argumen
     s = LoopSettings(**base, eta=0.3)
     with pytest.raises(TypeError, match=r"^title must be a str or None, got int"):
         Explorer(s, task=None, title=5)
+    with pytest.raises(ValueError, match=r"^approach_time must be positive"):
+        Explorer(s, task=None, approach_time=0.0)
     # the eta slider is logarithmic: eta = 0 was shown and computed as 1e-4 silently
     with pytest.raises(ValueError, match=r"^eta must be > 0 in the explorer"):
         Explorer(s.replace(eta=0.0), task=None)
@@ -407,3 +473,86 @@ def test_the_explorer_displays_as_a_widget_and_blits_after_the_first_draw(fig8):
     exp.controls["b"].value = 450.0  # a small move: the ranges hold, only the lines move
     assert exp._views.last_render == "blit"
     assert exp._image.value[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+# ------------------------------------------------------------------ the approach view
+def test_preset_approach_speeds_are_the_tools_speed_at_the_first_contact_of_their_runs():
+    # Fig. 8: the three-link arm along x; Sec. VIII: the six-axis PUMA 560 along -z
+    r = scenarios.run("fig8")
+    i = int(np.argmax(r.f_press > 0))
+    assert IMPACT_SPEEDS["fig8"] == pytest.approx(r.xd[i - 1, 0], abs=5e-4)
+    exp = ex.experiment("exp_flat")
+    plant, ctrl, q0 = ex.build(exp)
+    res = simulate(plant, ctrl, exp.surface, q0, 1.6, sensor=exp.sensor, n_sub=exp.n_sub)
+    i = int(np.argmax(res.f_press > 0))
+    v = (res.x[i - 1] - res.x[i - 2]) @ np.asarray(res.direction) / (res.t[i - 1] - res.t[i - 2])
+    assert IMPACT_SPEEDS["exp_flat"] == pytest.approx(v, abs=5e-4)
+    for name in ("fig8", "exp_flat"):
+        explorer = Explorer.preset(
+            name,
+        )
+        assert explorer.controls["approach_speed"].value == IMPACT_SPEEDS[name]
+        assert explorer.settings().approach_speed == IMPACT_SPEEDS[name]
+        _check_state_is_forceloops(explorer)
+
+
+def test_approach_view_marks_the_losses_above_the_speed_limit_and_none_below_it():
+    exp = Explorer.preset("exp_flat")
+    limit = exp.state["approach_limit"]
+    assert 0.0 < limit < math.inf and exp.state["approach"].contact_losses == 0
+    for factor, lost in ((0.9, False), (1.1, True), (3.0, True)):
+        exp.controls["approach_speed"].value = factor * limit
+        a = exp.state["approach"]
+        assert (a.contact_losses > 0) == lost, factor
+        assert exp.state["approach_margin"] == pytest.approx(1.0 / factor, rel=1e-12)
+        _check_state_is_forceloops(exp)
+    # above eta* the loop bounces to the end of the window, its force bounded
+    exp.controls["eta"].value = 1.2 * exp.state["eta_bound_nominal"]
+    a = exp.state["approach"]
+    assert a.outcome == "bounces" and not a.equilibrium_stable and a.bounce_peak < 10 * a.fd
+    assert "bounces" in _approach_html(exp)
+    _check_state_is_forceloops(exp)
+
+
+def test_approach_view_is_drawn_with_the_other_views_and_blits_on_a_small_move():
+    exp = Explorer.preset("fig8")
+    assert exp._views.ax_approach.get_xlim() == (0.0, float(exp.state["approach"].t[-1]))
+    exp.controls["approach_speed"].value = 1.02 * exp.controls["approach_speed"].value
+    assert exp._views.last_render == "blit"
+    _check_state_is_forceloops(exp)
+
+
+def test_a_force_not_above_the_contact_threshold_leaves_the_approach_out_and_says_why():
+    exp = Explorer.preset("fig8")
+    exp.controls["fd"].value = 0.5
+    st = exp.state
+    # the other views are computed; the approach is not, and the page says why
+    assert st["error"] is None and st["approach"] is None
+    assert st["approach_error"].startswith(
+        f"fd = 0.5 N is not above the contact threshold of {CONTACT_THRESHOLD:g} N"
+    )
+    assert "not computed" in _approach_html(exp)
+    assert len(exp._views.approach.get_xdata()) == len(exp._views.losses.get_xdata()) == 0
+    # ForceLoop refuses the approach there for the same reason
+    with pytest.raises(ValueError, match="fd must exceed contact_threshold"):
+        _loop_from_widgets(exp).approach_response(0.3, 8e4, speed=0.066, fd=0.5)
+    _check_state_is_forceloops(exp)
+    exp.controls["fd"].value = 20.0
+    assert st is not exp.state and exp.state["approach"] is not None
+    _check_state_is_forceloops(exp)
+
+
+def test_an_approach_forceloop_cannot_run_is_left_out_by_name_and_the_other_views_stand():
+    exp = Explorer.preset("fig8")
+    before = exp.state["eta_bound"]
+    exp.controls["approach_speed"].value = 1e300  # the control holds it; ForceLoop cannot
+    st = exp.state
+    assert exp.controls["approach_speed"].value == 1e300 and st["error"] is None
+    assert st["approach"] is None and st["eta_bound"] == before
+    assert st["approach_error"].startswith(
+        "ForceLoop.approach_response at approach_speed=1e+300 m/s, fd=20.0 N: "
+    )
+    assert "not computed" in _approach_html(exp)
+    exp.controls["approach_speed"].value = 0.05
+    assert exp.state["error"] is None and exp.state["approach_error"] is None
+    _check_state_is_forceloops(exp)

@@ -2,13 +2,15 @@
 
 :class:`Explorer` is an ipywidgets app: sliders for the impedance (m, b), the
 stiffness range and its nominal value, the controller rate, λ, the update timing,
-the sensor's filter and delay, η and f_d.  Each move recomputes
+the sensor's filter and delay, η, f_d and the approach speed.  Each move recomputes
 (:func:`evaluate`, from :class:`fti_analysis.design.ForceLoop`) and redraws
 together the z-plane poles, η*(k_e) with the Taylor bound (32), the exact discrete
-force step and crack responses, and the verdict with the η, stiffness and delay
-margins.  A button runs a robot task (:class:`ArmTask` for any arm of the general
-stack, :class:`ScenarioTask` for a Sec. VII scenario) in a background thread with a
-progress bar, and plots its force next to the 1-D prediction.
+force step and crack responses, the approach and impact (the contact force with the
+contact losses marked, :meth:`~fti_analysis.design.ForceLoop.approach_response`, and
+the speed limit), and the verdict with the η, stiffness and delay margins.  A
+button runs a robot task (:class:`ArmTask` for any arm of the general stack,
+:class:`ScenarioTask` for a Sec. VII scenario) in a background thread with a progress
+bar, and plots its force next to the 1-D prediction.
 
 ``Explorer.preset("fig8")`` and ``Explorer.preset("exp_flat")`` start on the
 paper's designs.  Scripts and tests drive the explorer through ``.controls`` (name
@@ -16,9 +18,16 @@ paper's designs.  Scripts and tests drive the explorer through ``.controls`` (na
 (ipywidgets).
 """
 
-from ._evaluate import CURVE_POINTS, DELAY_SEARCH, VERDICTS, evaluate
+from ._evaluate import (
+    APPROACH_PHASE,
+    CONTACT_THRESHOLD,
+    CURVE_POINTS,
+    DELAY_SEARCH,
+    VERDICTS,
+    evaluate,
+)
 from ._explorer import PROGRESS_INTERVAL, Explorer
-from ._presets import PRESETS
+from ._presets import IMPACT_SPEEDS, PRESETS
 from ._settings import INNERS, LoopSettings
 from ._tasks import ArmTask, RobotRun, RobotTask, ScenarioTask
 
@@ -31,9 +40,12 @@ __all__ = [
     "ScenarioTask",
     "RobotRun",
     "PRESETS",
+    "IMPACT_SPEEDS",
     "VERDICTS",
     "INNERS",
     "CURVE_POINTS",
     "DELAY_SEARCH",
+    "CONTACT_THRESHOLD",
+    "APPROACH_PHASE",
     "PROGRESS_INTERVAL",
 ]

@@ -10,7 +10,14 @@ from .._validation import positive_float
 from ..design import GROUP_RANGE
 from ._settings import LoopSettings
 
-__all__ = ["evaluate", "VERDICTS", "CURVE_POINTS", "DELAY_SEARCH"]
+__all__ = [
+    "evaluate",
+    "VERDICTS",
+    "CURVE_POINTS",
+    "DELAY_SEARCH",
+    "CONTACT_THRESHOLD",
+    "APPROACH_PHASE",
+]
 
 #: The verdicts of a setting, over the whole stiffness range.
 VERDICTS = ("stable", "oscillatory", "unstable")
@@ -21,9 +28,22 @@ CURVE_POINTS = 48
 #: Extra ticks of delay the delay margin searches (a larger margin reads ">= 16").
 DELAY_SEARCH = 16
 
+#: The measured force (N) above which the approach view's controller is in contact:
+#: the default of :class:`~fti_analysis.controller.ForceTrackingController` and of
+#: :meth:`~fti_analysis.design.ForceLoop.approach_response`.
+CONTACT_THRESHOLD = 1.0
+
+#: When the approach view's tool meets the wall, as a fraction of the first adaptation
+#: period: :meth:`~fti_analysis.design.ForceLoop.approach_response`'s default.
+APPROACH_PHASE = 0.5
+
 
 def _check_options(
-    zeta_min: float, response_time: float, crack_depth: float, crack_flank: float
+    zeta_min: float,
+    response_time: float,
+    crack_depth: float,
+    crack_flank: float,
+    approach_time: float = 2.0,
 ) -> dict:
     """The options of :func:`evaluate` checked, each by its name, as floats.
 
@@ -42,6 +62,7 @@ def _check_options(
         response_time=positive_float("response_time", response_time),
         crack_depth=positive_float("crack_depth", crack_depth),
         crack_flank=positive_float("crack_flank", crack_flank),
+        approach_time=positive_float("approach_time", approach_time),
     )
 
 
@@ -51,6 +72,7 @@ def evaluate(
     response_time: float = 1.0,
     crack_depth: float = 0.02,
     crack_flank: float = 1.0,
+    approach_time: float = 2.0,
 ) -> dict:
     """The explorer's numbers for one setting, from :class:`~fti_analysis.design.ForceLoop`.
 
@@ -66,6 +88,10 @@ def evaluate(
     crack_depth, crack_flank : float
         The crack of the crack response (m, s a flank), > 0; default the paper's
         (the response lasts three flanks: at most 2e6 ticks).
+    approach_time : float
+        Length of the approach response (s) from the start of the free approach, > 0
+        (it must reach the impact, half an adaptation period in, and be at most 2e6
+        ticks); default 2.
 
     Returns
     -------
@@ -77,8 +103,18 @@ def evaluate(
         least ζ over the range), ``ke_least_damped``, ``verdict``, ``reason``,
         ``eta_margin`` (η*/η), ``ke_limit``, ``ke_margin`` (ke_limit/ke_max),
         ``delay_margin`` (extra ticks at the worst stiffness), ``step``
-        (:class:`~fti_analysis.design.StepResponse`) and ``crack``
-        (:class:`~fti_analysis.design.CrackResponse`).
+        (:class:`~fti_analysis.design.StepResponse`), ``crack``
+        (:class:`~fti_analysis.design.CrackResponse`), and the approach at
+        ``s.approach_speed`` onto the nominal stiffness: ``approach``
+        (:class:`~fti_analysis.design.ApproachResponse`, f_d and a contact threshold of
+        :data:`CONTACT_THRESHOLD`), ``approach_limit`` (the largest approach speed
+        without contact loss there, m/s, :meth:`ForceLoop.approach_speed_limit
+        <fti_analysis.design.ForceLoop.approach_speed_limit>`), ``approach_margin``
+        (``approach_limit / approach_speed``) and ``approach_error``: None, or why the
+        approach is not computed (``fd`` not above the contact threshold: the
+        controller would never see contact; or what ForceLoop refused at these
+        numbers), and ``approach``, ``approach_limit`` and ``approach_margin`` are then
+        None: the other views stand.
 
     Raises
     ------
@@ -86,7 +122,8 @@ def evaluate(
         Whatever :class:`~fti_analysis.design.ForceLoop` refuses (the message names
         the parameter); s that is not a :class:`LoopSettings`; zeta_min not in
         (0, 1), response_time, crack_depth or crack_flank not finite and positive,
-        or a response longer than ForceLoop computes (the message names the option).
+        or a response longer than ForceLoop computes, an approach_time that ends
+        before the impact (the message names the option).
 
     Examples
     --------
@@ -98,7 +135,7 @@ def evaluate(
     """
     if not isinstance(s, LoopSettings):
         raise TypeError(f"s must be a LoopSettings, got {type(s).__name__}: {s!r}")
-    opts = _check_options(zeta_min, response_time, crack_depth, crack_flank)
+    opts = _check_options(zeta_min, response_time, crack_depth, crack_flank, approach_time)
     zeta_min = opts["zeta_min"]
     loop = s.loop()
     try:
@@ -170,6 +207,38 @@ def evaluate(
         raise ValueError(
             f"crack_depth={crack_depth!r} m, crack_flank={crack_flank!r} s: {exc}"
         ) from exc
+    approach, approach_limit, approach_margin, approach_error = None, None, None, None
+    impact = APPROACH_PHASE * s.lam
+    if not opts["approach_time"] > impact:
+        raise ValueError(
+            f"approach_time={approach_time!r} s ends before the impact at t = {impact:.6g} s "
+            f"({APPROACH_PHASE:g} lam)"
+        )
+    if s.fd > CONTACT_THRESHOLD:
+        approach_args = dict(fd=s.fd, contact_threshold=CONTACT_THRESHOLD, phase=APPROACH_PHASE)
+        try:
+            approach = loop.approach_response(
+                s.eta, s.ke, speed=s.approach_speed, duration=opts["approach_time"],
+                **approach_args,
+            )  # fmt: skip
+            approach_limit = float(loop.approach_speed_limit(s.eta, s.ke, s.ke, **approach_args))
+        except ValueError as exc:
+            if "ticks" in str(exc):  # the option asked for too many: refused, as response_time
+                raise ValueError(f"approach_time={approach_time!r} s: {exc}") from exc
+            # what ForceLoop cannot run at these numbers: the approach view says so, the
+            # other views stand
+            approach, approach_limit = None, None
+            approach_error = (
+                f"ForceLoop.approach_response at approach_speed={s.approach_speed!r} m/s, "
+                f"fd={s.fd!r} N: {exc}"
+            )
+        else:
+            approach_margin = approach_limit / s.approach_speed
+    else:
+        approach_error = (
+            f"fd = {s.fd:g} N is not above the contact threshold of {CONTACT_THRESHOLD:g} N: "
+            "the controller would never see contact"
+        )
     return {
         "settings": s,
         "loop": loop,
@@ -194,4 +263,8 @@ def evaluate(
         "delay_margin": delay_margin,
         "step": step,
         "crack": crack,
+        "approach": approach,
+        "approach_limit": approach_limit,
+        "approach_margin": approach_margin,
+        "approach_error": approach_error,
     }

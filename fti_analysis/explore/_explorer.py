@@ -52,6 +52,45 @@ def _crack_text(r) -> str:
     )
 
 
+def _duration(t: float) -> str:
+    return f"{t * 1e3:.3g} ms" if t < 1.0 else f"{t:.3g} s"
+
+
+def _approach_text(st: dict) -> str:
+    """The approach row: the impact, the contact losses and the outcome, the speed limit."""
+    s, r = st["settings"], st["approach"]
+    if r is None:
+        return f"not computed: {html.escape(st['approach_error'])}"
+    v = f"at {_fmt(1e3 * s.approach_speed, ' mm/s', 3)}"
+    if r.outcome == "diverges":
+        return f"{v}: diverges (cut at {r.diverged_at:.3g} s)"
+    if r.contact_losses:
+        first = r.contact_loss_times[0] - r.impact_time
+        lost = (
+            f"<b>contact lost</b> {r.contact_losses}× (first {_duration(first)} after the "
+            f"impact, {_duration(r.time_off_wall)} off the wall)"
+        )
+    else:
+        lost = "stays in contact"
+    out = f"{v}: peak {r.peak_force:.4g} N, {lost}, {r.outcome}"
+    if r.outcome == "bounces":
+        if r.cycle is not None:
+            c = r.cycle
+            out += f" (cycle of {c.period:.3g} s, {'stable' if c.stable else 'unstable'})"
+        elif r.bounce_interval is not None:
+            out += f" (every {r.bounce_interval:.3g} s)"
+    lim = st["approach_limit"]
+    if lim == 0.0:
+        limit = "none: contact is lost at every speed"
+    elif lim == math.inf:
+        limit = "∞ (no speed the search tries loses contact)"
+    else:
+        limit = (
+            f"{_fmt(1e3 * lim, ' mm/s', 4)} ({_fmt(st['approach_margin'], '× the approach', 3)})"
+        )
+    return f"{out}; speed limit at k_e {limit}"
+
+
 class _Cancelled(Exception):
     pass
 
@@ -62,7 +101,9 @@ class Explorer:
     Every change of a control recomputes :func:`~fti_analysis.explore.evaluate` for the
     new :class:`LoopSettings` and redraws, together, the z-plane poles, η*(k_e) over
     the range with the Taylor bound (32) and the chosen η, the exact discrete force
-    step and crack responses, and the verdict with its margins.  A button runs the
+    step and crack responses, the approach and impact at the chosen approach speed
+    (the contact force with its contact losses marked, the outcome, the peak and the
+    speed limit), and the verdict with its margins.  A button runs the
     robot task (if any) in a background thread with a progress bar, then plots its
     force next to the 1-D prediction.
 
@@ -84,6 +125,8 @@ class Explorer:
     crack_depth, crack_flank : float
         The crack of the crack response, > 0: default the paper's, 0.02 m and 1 s a
         flank.
+    approach_time : float
+        Length of the approach response (s), > 0, beyond the impact (default 2).
     title : str, optional
         A heading.
 
@@ -92,8 +135,9 @@ class Explorer:
     controls : dict
         Name -> widget: ``m``, ``b``, ``ke_min``, ``ke_max``, ``ke``, ``rate_hz``,
         ``n_lam``, ``update``, ``filter``, ``cutoff_hz``, ``delay``, ``eta``, ``fd``,
-        ``inner`` and the button ``simulate``.  Setting a ``value`` updates the views,
-        from a script as from the browser.  A value is never clamped nor truncated:
+        ``inner``, ``approach_speed`` (m/s) and the button ``simulate``.  Setting a
+        ``value`` updates the views, from a script as from the browser.  A value is
+        never clamped nor truncated:
         a number the parameter can take but outside a slider's range is kept exactly
         and widens that slider's range; what a control cannot hold (a string, a
         bool, NaN, infinity, a number <= 0 on the logarithmic sliders, a
@@ -107,7 +151,8 @@ class Explorer:
         from a script, or into the f_d box, which has no range.)
     state : dict
         The current numbers: everything :func:`evaluate` returns (``eta_bound``,
-        ``poles``, ``verdict``, ``step``, ``crack``, ...), plus ``error`` (None, or
+        ``poles``, ``verdict``, ``step``, ``crack``, ``approach``, ``approach_limit``,
+        ...), plus ``error`` (None, or
         the message of a setting the loop refuses), ``message`` (the HTML shown) and
         ``robot`` (the last :class:`RobotRun`, or None).
     widget : ipywidgets.Widget
@@ -132,6 +177,7 @@ class Explorer:
         response_time: float = 1.0,
         crack_depth: float = 0.02,
         crack_flank: float = 1.0,
+        approach_time: float = 2.0,
         title: str | None = None,
     ) -> None:
         import ipywidgets as w
@@ -145,7 +191,9 @@ class Explorer:
         if title is not None and not isinstance(title, str):
             raise TypeError(f"title must be a str or None, got {type(title).__name__}: {title!r}")
         # zeta_min in (0, 1), the others positive: each refused by its name
-        self._opts = _check_options(zeta_min, response_time, crack_depth, crack_flank)
+        self._opts = _check_options(
+            zeta_min, response_time, crack_depth, crack_flank, approach_time
+        )
         if settings.eta == 0.0:
             raise ValueError(
                 "eta must be > 0 in the explorer (its η slider is logarithmic and cannot "
@@ -222,6 +270,9 @@ class Explorer:
                 style=style,
                 layout=layout,
             ),
+            "approach_speed": logs(
+                "approach_speed", s.approach_speed, 1.5, "v approach (m/s)", ".3g"
+            ),
             "fd": NumberBox(
                 "fd",
                 value=s.fd,
@@ -278,6 +329,8 @@ class Explorer:
                 w.HTML("<b>adaptation</b>"),
                 ctl["eta"],
                 ctl["fd"],
+                w.HTML("<b>approach</b>"),
+                ctl["approach_speed"],
             ]
         )
         left.layout = w.Layout(flex="0 0 auto", min_width="26em")
@@ -328,6 +381,7 @@ class Explorer:
             eta=c["eta"].value,
             fd=c["fd"].value,
             inner=c["inner"].value,
+            approach_speed=c["approach_speed"].value,
         )
 
     @contextmanager
@@ -399,6 +453,7 @@ class Explorer:
             ("least damping ζ", f"{st['damping']:.3f}"),
             ("force step", _step_text(st["step"])),
             ("crack", _crack_text(st["crack"])),
+            ("approach", f'<span class="fti-approach">{_approach_text(st)}</span>'),
         ]
         table = "".join(f"<tr><td>{k}</td><td>{v}</td></tr>" for k, v in rows)
         return (

@@ -5,10 +5,18 @@ from __future__ import annotations
 from ._settings import LoopSettings
 from ._tasks import ArmTask, ScenarioTask
 
-__all__ = ["preset", "PRESETS"]
+__all__ = ["preset", "PRESETS", "IMPACT_SPEEDS"]
 
 #: The presets of :meth:`Explorer.preset`.
 PRESETS = ("fig8", "exp_flat")
+
+#: The tool's speed toward the wall just before the first contact of each preset's own
+#: robot run (m/s), the approach speed its 1-D approach view starts from: Fig. 8's
+#: three-link arm 66.0 mm/s along x (``scenarios.run("fig8")``, the last sample before
+#: contact), Sec. VIII's six-axis PUMA 560 18.7 mm/s along -z (the flat-surface
+#: experiment's first 1.6 s, ``experiments.build("exp_flat")``).  Measured from the
+#: runs; ``tests/test_explore.py`` measures both again.
+IMPACT_SPEEDS = {"fig8": 0.066, "exp_flat": 0.0187}
 
 
 def preset(name: str) -> tuple[LoopSettings, object, dict]:
@@ -16,11 +24,13 @@ def preset(name: str) -> tuple[LoopSettings, object, dict]:
 
     ``"fig8"``: the scenario's force-axis m and b (Sec. VII-C: M = I, B = diag[440, 40,
     440]), its T and λ, η = 0.3 and f_d; the stiffness range is (51)'s two values, the
-    nominal one is the stiffness while the crack is crossed.  ``"exp_flat"``: the z
+    nominal one is the stiffness while the crack is crossed; the approach speed is
+    the arm's at its first contact (:data:`IMPACT_SPEEDS`).  ``"exp_flat"``: the z
     axis of Sec. VIII's impedance (m = 50 kg, b = 1571 N s/m), T = λ = 5 ms, the
     experiment's η and JR3-like sensor (cut-off, delay), and time-delay control on
     the PUMA 560's inertia along z at the start pose; the range spans the two
-    surfaces of Sec. VIII (the curved sheet's 1e4 and the flat surface's 1e5 N/m).
+    surfaces of Sec. VIII (the curved sheet's 1e4 and the flat surface's 1e5 N/m), the
+    approach speed the arm's at its first contact.
 
     Examples
     --------
@@ -44,6 +54,7 @@ def preset(name: str) -> tuple[LoopSettings, object, dict]:
             n_lam=n_lam,
             eta=sc.eta,
             fd=sc.fd,
+            approach_speed=IMPACT_SPEEDS["fig8"],
         )
         opts = dict(
             response_time=1.0,
@@ -75,6 +86,7 @@ def preset(name: str) -> tuple[LoopSettings, object, dict]:
             inner="tdc",
             robot_mass=m_r,
             model_mass=m_hat,
+            approach_speed=IMPACT_SPEEDS["exp_flat"],
         )
         opts = dict(
             response_time=2.0,

@@ -48,6 +48,11 @@ class LoopSettings:
         For ``"tdc"``: the robot's inertia along the force axis and the model's (kg),
         > 0 where given (also with ``"ideal"``, which keeps them for a switch to
         ``"tdc"``).
+    approach_speed : float
+        The tool's speed toward the wall before the impact (m/s), > 0, for the
+        approach view (:meth:`~fti_analysis.design.ForceLoop.approach_response` at the
+        nominal stiffness); default 0.01 (10 mm/s).  The robot run keeps its own
+        scenario's approach.
 
     Raises
     ------
@@ -80,9 +85,10 @@ class LoopSettings:
     inner: str = "ideal"
     robot_mass: float | None = None
     model_mass: float | None = None
+    approach_speed: float = 0.01
 
     def __post_init__(self) -> None:
-        for name in ("m", "b", "ke_min", "ke_max", "ke", "rate_hz", "fd"):
+        for name in ("m", "b", "ke_min", "ke_max", "ke", "rate_hz", "fd", "approach_speed"):
             object.__setattr__(self, name, positive_float(name, getattr(self, name)))
         if self.ke_min > self.ke_max:
             raise ValueError(

@@ -61,21 +61,24 @@ def _sticky(current: tuple[float, float] | None, lo: float, hi: float) -> tuple[
 
 
 class LoopViews:
-    """z-plane poles, η*(k_e), the step response and the crack response, in one figure."""
+    """z-plane poles, η*(k_e), the step and crack responses, and the approach and impact
+    (its contact losses marked), in one figure."""
 
     def __init__(
-        self, width: float = 9.6, height: float = 6.2, dpi: int = 80, blit: bool = True
+        self, width: float = 9.6, height: float = 8.8, dpi: int = 80, blit: bool = True
     ) -> None:
         self.blit = bool(blit)
         # fixed margins: a layout engine would re-measure every label on each redraw
         fig = Figure(figsize=(width, height), dpi=dpi)
         fig.subplots_adjust(
-            left=0.075, right=0.985, top=0.95, bottom=0.085, hspace=0.38, wspace=0.22
+            left=0.075, right=0.985, top=0.965, bottom=0.06, hspace=0.42, wspace=0.22
         )
         FigureCanvasAgg(fig)
         self.fig = fig
-        ax = fig.subplots(2, 2)
-        self.ax_z, self.ax_eta, self.ax_step, self.ax_crack = ax.ravel()
+        grid = fig.add_gridspec(3, 2)
+        self.ax_z, self.ax_eta = fig.add_subplot(grid[0, 0]), fig.add_subplot(grid[0, 1])
+        self.ax_step, self.ax_crack = fig.add_subplot(grid[1, 0]), fig.add_subplot(grid[1, 1])
+        self.ax_approach = fig.add_subplot(grid[2, :])
         th = np.linspace(0.0, 2.0 * np.pi, 361)
         self.ax_z.plot(np.cos(th), np.sin(th), color="0.5", lw=0.8)
         self.ax_z.axhline(0.0, color="0.85", lw=0.6)
@@ -103,11 +106,22 @@ class LoopViews:
         self.ax_crack.axhline(0.0, color="0.6", lw=0.8)
         self.ax_crack.set_title("crossing the crack: the force error", fontsize=9)
         _labels(self.ax_crack, "t (s) from the crack's start", "f_e - f_d (N)")
+        (self.approach,) = self.ax_approach.plot([], [], color="tab:blue", lw=1.0)
+        self.approach_fd = self.ax_approach.axhline(0.0, color="0.6", lw=0.8)
+        # every contact loss a vertical segment of one line (NaN-separated): one artist
+        # however many losses
+        (self.losses,) = self.ax_approach.plot([], [], color="tab:red", ls="--", lw=0.9)
+        self.ax_approach.set_title(
+            "approach and impact at the nominal k_e: the contact force (dashed: contact lost)",
+            fontsize=9,
+        )
+        _labels(self.ax_approach, "t (s) from the free approach", "f_e (N)", y_at=-0.045)
         self._moving = {
             self.ax_z: (self.poles_range, self.poles),
             self.ax_eta: (self.band, self.curve, self.taylor, self.eta_line, self.worst),
             self.ax_step: (self.step,),
             self.ax_crack: (self.crack,),
+            self.ax_approach: (self.approach, self.approach_fd, self.losses),
         }
         for artists in self._moving.values():
             for a in artists:
@@ -166,7 +180,31 @@ class LoopViews:
             old = self._limits.get(ax)
             ylim = _sticky(None if old is None else old[1], float(vals.min()), float(vals.max()))
             changed |= self._set_limits(ax, (0.0, float(t[-1]) if len(t) > 1 else 1.0), ylim)
+        changed |= self._update_approach(st)
         return self._render(changed)
+
+    def _update_approach(self, st: dict) -> bool:
+        """The approach's contact force, f_d and a dashed line at each contact loss (all
+        empty when the approach is not computed: ``st["approach_error"]`` says why)."""
+        ax, r = self.ax_approach, st["approach"]
+        if r is None:
+            for line in (self.approach, self.losses):
+                line.set_data([], [])
+            self.approach_fd.set_ydata([st["settings"].fd] * 2)
+            return False
+        self.approach.set_data(r.t, r.force)
+        self.approach_fd.set_ydata([r.fd] * 2)
+        ok = np.isfinite(r.force)
+        vals = np.concatenate([r.force[ok], [0.0, r.fd]])
+        old = self._limits.get(ax)
+        ylim = _sticky(None if old is None else old[1], float(vals.min()), float(vals.max()))
+        changed = self._set_limits(ax, (0.0, float(r.t[-1])), ylim)
+        y0, y1 = self._limits[ax][1]
+        n = r.contact_loss_times.size
+        xs = np.column_stack([r.contact_loss_times, r.contact_loss_times, np.full(n, np.nan)])
+        ys = np.tile([y0, y1, np.nan], (n, 1))
+        self.losses.set_data(xs.ravel(), ys.ravel())
+        return changed
 
     def _render(self, full: bool) -> bytes:
         canvas = self.fig.canvas
