@@ -181,6 +181,23 @@ def test_speed_limit_of_an_unstable_loop_is_zero():
     assert lim.speed == 0.0 and "not stable" in lim.reason
 
 
+def test_speed_limit_without_adaptation():
+    """η = 0: the integrator of (17) is marginal, so there is no certificate and the
+    no-loss runs end at the horizon.  On the soft wall the contact is overdamped
+    (ζ = b/(2√(m k_e)) = 1.5): no speed makes the tip leave; on the stiff one (ζ =
+    0.47) it rebounds, and the limit has a loss just above it."""
+    loop = ForceLoop(**KR)
+    soft = loop.approach_speed_limit(0.0, 2e4, 2e4, full_output=True)
+    assert soft.speed == math.inf and "no contact loss up to 100 m/s" in soft.reason
+    r = loop.approach_response(0.0, 2e4, speed=10.0, duration=3.0, cycle=False)
+    assert r.contact_losses == 0
+    stiff = loop.approach_speed_limit(0.0, 2e5, 2e5, full_output=True)
+    assert 0.0 < stiff.speed < 1.0 and "horizon" in stiff.reason
+    below = loop.approach_response(0.0, 2e5, speed=0.9 * stiff.speed, cycle=False)
+    above = loop.approach_response(0.0, 2e5, speed=1.1 * stiff.speed, cycle=False)
+    assert below.contact_losses == 0 and above.contact_losses >= 1
+
+
 def test_design_keeps_contact_at_the_approach_speed():
     """A design asked for 5 mm/s keeps contact at it over the range; one asked for
     40 mm/s is infeasible, and its slower-approach remedy keeps contact."""
@@ -221,6 +238,9 @@ def test_design_with_an_impedance_search_finds_a_b_that_keeps_contact():
         (dict(speed=math.nan), "speed"),
         (dict(speed="fast"), "speed"),
         (dict(speed=[0.1]), "speed"),
+        (dict(speed=1e300), "speed"),
+        (dict(speed=1e-300), "speed"),
+        (dict(speed=0.01, fd=1e300), "fd"),
         (dict(speed=0.01, phase=1.0), "phase"),
         (dict(speed=0.01, phase=-0.1), "phase"),
         (dict(speed=0.01, fd=1.0), "fd"),

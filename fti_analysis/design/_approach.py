@@ -665,6 +665,11 @@ def _block(hl: HybridLoop, x: np.ndarray, periods: int, thr: float, lim: float):
     tick (its extrema in closed form), and the periods before the first that
     fails are taken.  Returns (m, the tick states (m, N, n), the largest and the
     smallest p over them, the state after them)."""
+    with np.errstate(over="ignore", invalid="ignore"):  # a diverging loop: not taken
+        return _block_steps(hl, x, periods, thr, lim)
+
+
+def _block_steps(hl: HybridLoop, x: np.ndarray, periods: int, thr: float, lim: float):
     W, U, pows = hl.block_maps()
     K = min(periods, BLOCK_PERIODS)
     Y = pows[:K] @ x  # the starts of periods 1..K
@@ -965,7 +970,10 @@ def contact_period_map(hl: HybridLoop) -> tuple[np.ndarray, np.ndarray]:
 #: bounds the rest.
 CERT_DECAY = 0.5
 #: ... over at most this many adaptation periods (else no certificate).
-CERT_PERIODS = 20_000
+CERT_PERIODS = 1 << 16
+#: ... and its table of future values at most this many numbers (else no certificate:
+#: the runs then end at the horizon).
+CERT_SIZE = 8_000_000
 
 
 #: Certificates already built, by loop and operating point (a speed search and the
@@ -1018,7 +1026,7 @@ def make_certificate(hl: HybridLoop):
             J = int(idx[0]) + 1  # |M^J| small: follow M^0 .. M^(J-1)
             pows, tail = stack[:J], nxt[J - 1]
             break
-        if stack.shape[0] >= CERT_PERIODS:
+        if stack.shape[0] >= CERT_PERIODS or 2 * stack.size * 5 * hl.N > CERT_SIZE:
             return None
         stack = np.concatenate([stack, stack @ nxt[-1]])  # M^L .. M^(2L-1)
     # the functionals over one period, on the period-start state (full coordinates)
@@ -1376,10 +1384,14 @@ def _speed_limit_at(loop, eta, ke, fd, thr, phase, ret) -> tuple[float, str]:
     hl = hybrid(loop, eta, ke, fd, thr, ret)
     cert = make_certificate(hl)
     if cert is None:
-        return 0.0, (
-            f"the contact loop is not stable at eta={eta:g}, ke={ke:g} N/m: every approach "
-            "ends off the wall or bouncing"
-        )
+        rho = float(loop.spectral_radius(eta, ke))
+        if eta > 0.0 and not rho < 1.0:
+            return 0.0, (
+                f"the contact loop is not stable at eta={eta:g}, ke={ke:g} N/m (spectral "
+                f"radius {rho:.6g}): every approach ends off the wall or bouncing"
+            )
+        # stable but too slow for the certificate's table (or eta = 0, the integrator
+        # of (17) marginal): the no-loss runs end at the horizon instead
     ticks = int(math.ceil((phase * loop.lam + 2.0 * default_horizon(loop, eta, ke)) / loop.T))
     ticks = min(ticks, MAX_TICKS)
     lam = loop.lam

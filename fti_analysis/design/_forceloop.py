@@ -57,6 +57,14 @@ ETA_MAX = 1e6
 #: reference; 1e-14/κ below it).
 ACCURACY = 1e-9
 
+#: The approach speeds (m/s) :meth:`ForceLoop.approach_response` accepts: a nanometre
+#: per second to a kilometre per second (beyond, the start's distance from the wall
+#: and the impact's force lose their meaning in double precision).
+APPROACH_SPEEDS = (1e-9, 1e3)
+
+#: The largest desired force (N) of the approach analysis.
+MAX_FORCE = 1e9
+
 #: The most stiffness values (or broadcast (η, k_e) pairs) one call evaluates: about
 #: 6 s of :meth:`ForceLoop.eta_bound` on this project's 2-core machine.
 MAX_POINTS = 200_000
@@ -887,6 +895,11 @@ class ForceLoop:
         if np.ndim(speed):
             raise TypeError(f"speed must be a number, got {speed!r}")
         v = positive_float("speed", speed)
+        if not APPROACH_SPEEDS[0] <= v <= APPROACH_SPEEDS[1]:
+            raise ValueError(
+                f"speed must be in [{APPROACH_SPEEDS[0]:g}, {APPROACH_SPEEDS[1]:g}] m/s, got "
+                f"{speed!r}"
+            )
         dur = None if duration is None else positive_float("duration", duration)
         if not isinstance(cycle, bool):
             raise TypeError(f"cycle must be True or False, got {cycle!r}")
@@ -988,6 +1001,8 @@ class ForceLoop:
         ke_ = float(self._ke(ke))
         thr = nonnegative_float("contact_threshold", contact_threshold)
         fd_ = 20.0 if fd is None else positive_float("fd", fd)
+        if fd_ > MAX_FORCE:
+            raise ValueError(f"fd must be at most {MAX_FORCE:g} N, got {fd!r}")
         if not fd_ > thr:
             raise ValueError(
                 f"fd must exceed contact_threshold (the controller would never see the "
