@@ -355,7 +355,8 @@ def test_evaluate_names_its_own_options(option, value, pattern):
 def test_a_refusal_by_forceloop_names_the_explorers_own_fields():
     # ForceLoop speaks of "ke" and "T"; the explorer's fields are ke_min/ke_max and rate_hz
     s = LoopSettings(1.0, 440.0, 4e4, 8e4, 5e4, 1000.0, n_lam=5, eta=0.3)
-    with pytest.raises(ValueError, match=r"^ke_min=40000\.0, ke_max=1e\+300 N/m: ke \(with m"):
+    pattern = r"^ke_min=40000\.0, ke_max=1e\+300 N/m: ke_max = 1e\+300: ke \(with m"
+    with pytest.raises(ValueError, match=pattern):
         evaluate(s.replace(ke_max=1e300))
     with pytest.raises(ValueError, match=r"T=1e-300.*\(T = 1/rate_hz, .*rate_hz=1e\+300 Hz"):
         evaluate(s.replace(rate_hz=1e300))

@@ -573,7 +573,11 @@ class ForceLoop:
             raise ValueError(
                 f"ke_min must not exceed ke_max, got ke_min={ke_min!r}, ke_max={ke_max!r}"
             )
-        self._ke(np.array([lo, hi]))
+        for name, value in (("ke_min", lo), ("ke_max", hi)):
+            try:
+                self._ke(np.array([value]))
+            except ValueError as exc:
+                raise ValueError(f"{name} = {value!r}: {exc}") from None
         return lo, hi
 
     def ke_limit(self, eta: float, ke_start: float | None = None) -> float:
@@ -1014,6 +1018,10 @@ class ForceLoop:
         ret = fd_ / self.b if return_speed is None else nonnegative_float(
             "return_speed", return_speed
         )
+        if ret > APPROACH_SPEEDS[1]:
+            raise ValueError(
+                f"return_speed must be at most {APPROACH_SPEEDS[1]:g} m/s, got {return_speed!r}"
+            )
         return eta_, ke_, fd_, thr, ph, ret
 
     def design(
