@@ -70,6 +70,18 @@ MAX_FORCE = 1e9
 MAX_POINTS = 200_000
 
 
+def check_speed(name: str, value: object) -> float:
+    """An approach speed (m/s): a number within :data:`APPROACH_SPEEDS`, or an error naming it."""
+    if np.ndim(value):
+        raise TypeError(f"{name} must be a number, got {value!r}")
+    v = positive_float(name, value)
+    if not APPROACH_SPEEDS[0] <= v <= APPROACH_SPEEDS[1]:
+        raise ValueError(
+            f"{name} must be in [{APPROACH_SPEEDS[0]:g}, {APPROACH_SPEEDS[1]:g}] m/s, got {value!r}"
+        )
+    return v
+
+
 def _check_update(update: object) -> str:
     if not isinstance(update, str) or update not in UPDATES:
         raise ValueError(f"update must be one of {UPDATES}, got {update!r}")
@@ -896,14 +908,7 @@ class ForceLoop:
         eta_, ke_, fd_, thr, ph, ret = self._approach_args(
             eta, ke, fd, contact_threshold, phase, return_speed
         )
-        if np.ndim(speed):
-            raise TypeError(f"speed must be a number, got {speed!r}")
-        v = positive_float("speed", speed)
-        if not APPROACH_SPEEDS[0] <= v <= APPROACH_SPEEDS[1]:
-            raise ValueError(
-                f"speed must be in [{APPROACH_SPEEDS[0]:g}, {APPROACH_SPEEDS[1]:g}] m/s, got "
-                f"{speed!r}"
-            )
+        v = check_speed("speed", speed)
         dur = None if duration is None else positive_float("duration", duration)
         if not isinstance(cycle, bool):
             raise TypeError(f"cycle must be True or False, got {cycle!r}")

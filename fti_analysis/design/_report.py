@@ -1017,18 +1017,9 @@ def _make_design_full(
     """:func:`make_design`, with the approach and the impedance search when asked for."""
     from dataclasses import replace
 
-    v = None
-    if approach_speed is not None:
-        if np.ndim(approach_speed):
-            raise TypeError(f"approach_speed must be a number, got {approach_speed!r}")
-        v = positive_float("approach_speed", approach_speed)
-        from ._forceloop import APPROACH_SPEEDS
+    from ._forceloop import check_speed
 
-        if not APPROACH_SPEEDS[0] <= v <= APPROACH_SPEEDS[1]:
-            raise ValueError(
-                f"approach_speed must be in [{APPROACH_SPEEDS[0]:g}, {APPROACH_SPEEDS[1]:g}] "
-                f"m/s, got {approach_speed!r}"
-            )
+    v = None if approach_speed is None else check_speed("approach_speed", approach_speed)
     lo, hi = loop._interval(ke_min, ke_max)
     _, _, fd_, thr_, _, _ = loop._approach_args(0.0, lo, fd, thr, 0.5, None)
     br = _range("b_range", b_range, loop.b)
