@@ -418,9 +418,7 @@ class HybridLoop:
         """The mode at p = 0: which side the motion goes to."""
         if v != 0.0:
             return v > 0.0
-        if self.tdc:
-            return u > 0.0
-        return u > 0.0
+        return u > 0.0  # at rest on the wall: the held input's sign (p'' = u or u/m_r)
 
     def crossing(self, contact: bool, p0: float, v0: float, u: float, h: float) -> float | None:
         """The first t in (0, h] at which p returns to 0 in this mode, or None."""
