@@ -154,14 +154,24 @@ def test_the_explorer_runs_in_jupyterlab_and_the_b_slider_moves_eta_star(lab, tm
         before = float(eta_star.text_content())
         assert abs(before - 0.7879) < 5e-4  # the Fig. 8 preset, from the live kernel
         slider = page.locator(".widget-hslider", has=page.locator("text=b (N s/m)")).first
-        slider.scroll_into_view_if_needed()
         handle = slider.locator(".noUi-handle")
-        box = handle.bounding_box()
-        x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
-        page.mouse.move(x, y)
-        page.mouse.down()
-        page.mouse.move(x + 12, y, steps=4)
-        page.mouse.up()
+        readout = slider.locator(".widget-readout")
+        b_before = readout.text_content()
+        # the last redraws after the robot runs can still move the layout under the mouse
+        # (seen with the slower Nehalem BLAS kernel): let it settle, and drag again where a
+        # drag missed the handle (the readout did not move)
+        for _ in range(3):
+            slider.scroll_into_view_if_needed()
+            page.wait_for_timeout(1000)
+            box = handle.bounding_box()
+            x, y = box["x"] + box["width"] / 2, box["y"] + box["height"] / 2
+            page.mouse.move(x, y)
+            page.mouse.down()
+            page.mouse.move(x + 12, y, steps=4)
+            page.mouse.up()
+            page.wait_for_timeout(1000)
+            if readout.text_content() != b_before:
+                break
         deadline = time.monotonic() + 30
         while float(eta_star.text_content()) == before:
             assert time.monotonic() < deadline, "eta* did not change after the b slider moved"
