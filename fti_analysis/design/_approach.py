@@ -947,9 +947,7 @@ def contact_period_map(hl: HybridLoop) -> tuple[np.ndarray, np.ndarray]:
     M acts on the dynamic states; x_eq is the full homogeneous equilibrium state.
     """
     n = hl.n
-    P = np.eye(n)
-    for j in range(hl.N):
-        P = hl.tick_matrix(True, True, j == 0) @ P
+    P = hl.block_maps()[2][0]  # the period map, the first of the block's powers
     dyn = hl.dyn
     M = P[np.ix_(dyn, dyn)]
     off = P[dyn, hl.i_1]
