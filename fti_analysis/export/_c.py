@@ -49,6 +49,9 @@ ERRORS = {
 #: ``ready`` of an initialised state.
 _MAGIC = 0x46544931
 
+_SOURCE_TITLE = ("{p}.c: see {p}.h.  C99, <math.h> only (no other header or library), no "
+                 "allocation, no globals.")
+
 _PREFIX = re.compile(r"^[a-z][a-z0-9_]{0,30}$")
 
 
@@ -288,7 +291,7 @@ def _jung(law, cert: Certificate, thr: float, p: str) -> tuple[str, str, str]:
             "        }\n"
         )
     source = (
-        _comment(cert, f"{p}.c: see {p}.h.  C99, <math.h> only (no other header or library), no allocation, no globals.")
+        _comment(cert, _SOURCE_TITLE.format(p=p))
         + f'#include <math.h>\n\n#include "{p}.h"\n\n'
         + f"#define {P}_MAGIC {_MAGIC}\n\n"
         + f"void {p}_default_params({p}_params *p)\n{{\n"
@@ -411,7 +414,7 @@ def _offset(law, cert: Certificate, thr: float, p: str) -> tuple[str, str, str]:
             "        }\n"
         )
     source = (
-        _comment(cert, f"{p}.c: see {p}.h.  C99, <math.h> only (no other header or library), no allocation, no globals.")
+        _comment(cert, _SOURCE_TITLE.format(p=p))
         + f'#include <math.h>\n\n#include "{p}.h"\n\n'
         + f"#define {P}_MAGIC {_MAGIC}\n\n"
         + f"void {p}_default_params({p}_params *p)\n{{\n"

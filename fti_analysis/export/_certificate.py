@@ -122,7 +122,8 @@ class Certificate:
             f"  rate: {_g(self.rate_hz)} Hz (T = {_g(self.T)} s)",
         ]
         if self.lam is not None:
-            out.append(f"  adaptation (17): lambda = {_g(self.lam)} s ({self.N} tick{'s' if self.N > 1 else ''}), "
+            ticks = f"{self.N} tick" + ("s" if self.N > 1 else "")
+            out.append(f"  adaptation (17): lambda = {_g(self.lam)} s ({ticks}), "
                        f"update timing '{self.update}'")  # fmt: skip
         out += [
             f"  sensor assumed: {self.sensor}",
