@@ -488,6 +488,51 @@ def _cmd_check_admittance(args: argparse.Namespace) -> int:
     return 0 if rep["range_stable"] else 1
 
 
+def _cmd_export(args: argparse.Namespace) -> int:
+    from ._validation import nonnegative_float, positive_float
+    from .export import export_bundle
+
+    ke = _parse_ke(args.ke)
+    for opt in ("m", "b"):
+        positive_float(f"--{opt}", getattr(args, opt))
+    if args.rate is None or not (math.isfinite(args.rate) and args.rate > 0):
+        raise ValueError(f"--rate must be a positive frequency in Hz, got {args.rate!r}")
+    if args.lam is not None:
+        positive_float("--lam", args.lam)
+    if args.eta is not None:
+        nonnegative_float("--eta", args.eta)
+    if args.sensor_cutoff is not None:
+        positive_float("--sensor-cutoff", args.sensor_cutoff)
+    zeta_min = positive_float("--zeta-min", args.zeta_min)
+    if zeta_min >= 1:
+        raise ValueError(f"--zeta-min must be below 1, got {zeta_min!r}")
+    out = Path(args.out)
+    if out.exists() and not args.force:
+        raise ValueError(f"--out {args.out} exists: pass --force to replace it")
+    with _one_blas_thread():
+        bundle = export_bundle(
+            out, force=args.force, m=args.m, b=args.b, T=1.0 / args.rate, ke_min=ke[0],
+            ke_max=ke[1], lam=args.lam, update=args.update, eta=args.eta, zeta_min=zeta_min,
+            sensor_cutoff=args.sensor_cutoff, sensor_delay=args.sensor_delay,
+            contact_threshold=args.contact_threshold, ros2=not args.no_ros2, axis=args.axis,
+        )  # fmt: skip
+    c = bundle.c.certificate
+    how = "designed" if bundle.eta_designed else "given"
+    print(f"wrote {len(bundle.files)} files to {out}: {', '.join(sorted(bundle.files))}")
+    print(f"  fti_jung: eta = {c.gain:.6g} ({how}), certified bound eta* = {c.gain_bound:.6g} "
+          f"over ke = {c.ke_min:g} .. {c.ke_max:g} N/m, gain margin {c.gain_margin:.4g}, "
+          f"delay margin {c.delay_margin} ticks at ke = {c.ke_max:g} N/m")  # fmt: skip
+    if bundle.ros2 is not None:
+        r = bundle.ros2.certificate
+        law = bundle.ros2.law
+        print(f"  admittance_controller: M = {law.mass:g} kg, damping_ratio = "
+              f"{law.damping_ratio:g}, S = {law.stiffness:.6g} N/m (D = {law.damping:.6g} N s/m), "
+              f"filter_coefficient = {law.filter_coefficient:.6g}; with fti_offset: eta = "
+              f"{r.gain:.6g}, eta* = {r.gain_bound:.6g}, gain margin "
+              f"{r.gain_margin:.4g}")  # fmt: skip
+    return 0
+
+
 # -- checks of the arguments, all made before any work --------------------------------
 
 
@@ -1222,6 +1267,57 @@ def _sweep_arguments(p: argparse.ArgumentParser, store_default: str) -> None:
     _progress_argument(p)
 
 
+def _export_parser(sub) -> None:
+    """The ``export`` subcommand's parser."""
+    p = sub.add_parser(
+        "export",
+        help="write the designed law as C99 and a ros2_control configuration, certified",
+        description="Design the rate eta of the adaptive law (17) for the loop (or take "
+        "--eta), certify it over the --ke range (eta below its certified bound, the loop "
+        "stable on the range, the margins) and write into --out: fti_jung.h and fti_jung.c "
+        "(the law (17)/(41) in C99: the contact detection, the update timing, the adaptation "
+        "period; init refuses parameters outside the certificate), admittance_controller.yaml "
+        "and fti_offset.h/.c (ros2_controllers' admittance controller with the smallest "
+        "stiffness that gives it the damping b, and (17) as its wrench-reference offset, "
+        "certified as that combination) and a README.md with the certificates.  Nothing is "
+        "written on an error; an existing --out needs --force.  Takes a few seconds.",
+    )
+    p.add_argument("--m", type=float, required=True,
+                   help="target impedance inertia m of (41) along the force axis [kg]")
+    p.add_argument("--b", type=float, required=True,
+                   help="target impedance damping b of (41) along the force axis [N s/m]")
+    p.add_argument("--rate", type=float, required=True, metavar="HZ",
+                   help="controller rate 1/T [Hz] (a whole number for ros2_control)")
+    p.add_argument("--lam", type=float, default=None,
+                   help="adaptation period lambda of (17), a whole multiple of 1/rate [s] "
+                   "(default: 1/rate)")
+    p.add_argument("--ke", required=True,
+                   help="environment stiffness range to certify [N/m], LO:HI or a value")
+    p.add_argument("--sensor-cutoff", type=float, default=None, metavar="HZ",
+                   help="force sensor low-pass cut-off [Hz]; the admittance controller's "
+                   "filter_coefficient realises it (default: none)")
+    p.add_argument("--sensor-delay", type=int, default=0, metavar="TICKS",
+                   help="force reading delay [controller ticks], an integer >= 0 (default: 0)")
+    p.add_argument("--update", default="literal", choices=("literal", "immediate"),
+                   help="the timing of (17) (default: literal)")
+    p.add_argument("--eta", type=float, default=None,
+                   help="the rate of (17) [dimensionless], below its certified bound "
+                   "(default: designed with --zeta-min)")
+    p.add_argument("--zeta-min", type=float, default=0.3, metavar="ZETA",
+                   help="least damping ratio of every pole over the range for the designed "
+                   "eta (default: %(default)s)")
+    p.add_argument("--contact-threshold", type=float, default=1.0, metavar="N",
+                   help="contact while the measured force exceeds it [N] (default: 1)")
+    p.add_argument("--axis", type=int, default=2, metavar="N",
+                   help="the admittance controller's force axis 0..5 (x, y, z, rx, ry, rz; "
+                   "default: %(default)s, z)")
+    p.add_argument("--no-ros2", action="store_true",
+                   help="write the C law and the README only")
+    p.add_argument("--out", required=True, metavar="DIR", help="the folder to write")
+    p.add_argument("--force", action="store_true", help="replace an existing --out")
+    p.set_defaults(func=_cmd_export)
+
+
 def _check_admittance_parser(sub) -> None:
     """The ``check-admittance`` subcommand's parser."""
     p = sub.add_parser(
@@ -1541,6 +1637,7 @@ def build_parser() -> argparse.ArgumentParser:
     p.set_defaults(func=_cmd_montecarlo)
 
     _check_admittance_parser(sub)
+    _export_parser(sub)
 
     return parser
 

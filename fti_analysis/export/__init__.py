@@ -27,8 +27,10 @@ from ._build import (
     find_compiler,
     load_c,
 )
+from ._bundle import Bundle, design_bundle, export_bundle
 from ._c import CFLAGS, ERRORS, CCode, c_controller
 from ._certificate import Certificate, certify
+from ._ros2 import ROBOT_DEFAULTS, Ros2Admittance, filter_coefficient, ros2_admittance
 
 __all__ = [
     "c_controller",
@@ -44,4 +46,11 @@ __all__ = [
     "CFLAGS",
     "LINK_FLAGS",
     "ERRORS",
+    "ros2_admittance",
+    "Ros2Admittance",
+    "filter_coefficient",
+    "ROBOT_DEFAULTS",
+    "export_bundle",
+    "design_bundle",
+    "Bundle",
 ]

@@ -25,7 +25,7 @@ import textwrap
 from dataclasses import dataclass
 from pathlib import Path
 
-from ._certificate import Certificate, certify
+from ._certificate import Certificate, certify, wrap_lines
 
 __all__ = ["CCode", "c_controller", "ERRORS", "CFLAGS"]
 
@@ -109,10 +109,7 @@ def _c(v: float) -> str:
 
 def _comment(cert: Certificate, title: str) -> str:
     """A C block comment: the title wrapped, the certificate's lines (no "*/" inside)."""
-    body = textwrap.wrap(title, 86) + [""]
-    for ln in cert.lines():
-        indent = " " * (len(ln) - len(ln.lstrip()))
-        body += textwrap.wrap(ln, 86, subsequent_indent=indent + "    ") or [""]
+    body = textwrap.wrap(title, 86) + [""] + wrap_lines(cert.lines())
     text = "\n".join((" * " + ln).rstrip() for ln in body)
     return "/*\n" + text.replace("*/", "* /").replace("/*", "/ *") + "\n */\n"
 

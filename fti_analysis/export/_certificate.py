@@ -18,7 +18,7 @@ import numpy as np
 
 from .._validation import positive_float
 
-__all__ = ["Certificate", "certify", "GRID"]
+__all__ = ["Certificate", "certify", "GRID", "wrap_lines"]
 
 #: The stiffnesses (log-spaced over the range, ends included) at which the
 #: certificate checks the loop's spectral radius at the law's gain.
@@ -147,6 +147,17 @@ class Certificate:
             f"  delay margin at ke = {_g(self.ke_max)} N/m: {dm} extra ticks of sensor delay",
         ]
         return out
+
+
+def wrap_lines(lines: list[str], width: int = 86) -> list[str]:
+    """Lines wrapped to ``width``, continuations indented 4 more than their line."""
+    import textwrap
+
+    out: list[str] = []
+    for ln in lines:
+        indent = " " * (len(ln) - len(ln.lstrip()))
+        out += textwrap.wrap(ln, width, subsequent_indent=indent + "    ") or [""]
+    return out
 
 
 def _g(v) -> str:
