@@ -47,6 +47,7 @@ MODULES: tuple[str, ...] = (
     "sim",
     "analysis",
     "design",
+    "export",
     "sweep",
     "explore",
     "derivation",

@@ -42,6 +42,16 @@ _NAMES = {v: k for k, v in ERRORS.items()}
 def find_compiler(cc: str | None = None) -> str:
     """The C compiler: ``cc``, else ``$CC``, else ``gcc``, else ``cc``, found on PATH.
 
+    Parameters
+    ----------
+    cc : str, optional
+        A compiler's name or path.
+
+    Returns
+    -------
+    str
+        Its full path.
+
     Raises
     ------
     RuntimeError
@@ -115,6 +125,13 @@ def compile_c(code: CCode, directory: str | Path | None = None, *, cc: str | Non
 class CLibrary:
     """A compiled export opened with cffi: its ``ffi``, ``lib`` and the laws it steps.
 
+    Parameters
+    ----------
+    code : CCode
+        The export.
+    path : Path
+        Its shared library (:func:`compile_c`).
+
     Attributes
     ----------
     code : CCode
@@ -132,18 +149,39 @@ class CLibrary:
         self.ffi.cdef(code.cdef)
         self.lib = self.ffi.dlopen(str(self.path))
 
+    def __repr__(self) -> str:
+        return f"CLibrary({self.code.prefix!r})"
+
     def fn(self, name: str):
-        """The library's ``<prefix>_<name>`` function."""
+        """The library's ``<prefix>_<name>`` function.
+
+        Parameters
+        ----------
+        name : str
+            ``"default_params"``, ``"init"``, ``"reset"`` or ``"step"``.
+        """
         return getattr(self.lib, f"{self.code.prefix}_{name}")
 
     def law(self, **params) -> CompiledJungLaw:
-        """A new :class:`CompiledJungLaw` (its own state), parameters overriding the defaults."""
+        """A new :class:`CompiledJungLaw` (its own state).
+
+        Parameters
+        ----------
+        **params
+            Overrides of the export's defaults (:class:`CompiledJungLaw`).
+        """
         if self.code.kind != "jung":
             raise TypeError(f"law() steps a JungLaw export; this is a {self.code.kind!r} export")
         return CompiledJungLaw(self, **params)
 
     def admittance(self, **params) -> CompiledAdmittance:
-        """A new :class:`CompiledAdmittance`: the stock law driven by this C offset."""
+        """A new :class:`CompiledAdmittance`: the stock law driven by this C offset.
+
+        Parameters
+        ----------
+        **params
+            Overrides of the offset's defaults (:class:`CompiledAdmittance`).
+        """
         if self.code.kind != "offset":
             raise TypeError(
                 f"admittance() steps an offset export; this is a {self.code.kind!r} export"
@@ -153,6 +191,24 @@ class CLibrary:
 
 def load_c(code: CCode, directory: str | Path | None = None, *, cc: str | None = None) -> CLibrary:
     """Compile (:func:`compile_c`) and open an export.
+
+    Parameters
+    ----------
+    code : CCode
+        From :func:`~fti_analysis.export.c_controller`.
+    directory : str or Path, optional
+        Where to build (:func:`compile_c`).
+    cc : str, optional
+        The compiler.
+
+    Returns
+    -------
+    CLibrary
+
+    Raises
+    ------
+    RuntimeError
+        Without a compiler, or when compiling fails.
 
     Examples
     --------
@@ -199,7 +255,8 @@ class _Compiled(ForceLaw):
         self.contact_mismatches = 0
 
     def params(self) -> dict:
-        return {k: getattr(self._p, k) for k in self._fields}
+        """``clib`` and the C parameters: ``type(law)(**law.params())`` is the same law."""
+        return {"clib": self._clib, **{k: getattr(self._p, k) for k in self._fields}}
 
 
 class CompiledJungLaw(_Compiled):

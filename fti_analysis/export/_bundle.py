@@ -35,6 +35,8 @@ class Bundle:
         The folder's README.md.
     eta_designed : bool
         Whether η was designed (else given).
+    files : dict
+        File name -> text: everything the folder holds.
     """
 
     c: CCode
@@ -61,7 +63,49 @@ def design_bundle(
     ros2: bool = True,
     axis: int = 2,
 ) -> Bundle:
-    """Every file of the export, in memory (nothing written): see :func:`export_bundle`."""
+    """Every file of the export, in memory (nothing written); :func:`export_bundle` writes it.
+
+    Parameters
+    ----------
+    m, b : float
+        The target impedance of (41) along the force axis: inertia (kg), damping
+        (N s/m).
+    T : float
+        The controller period (s).
+    ke_min, ke_max : float
+        The stiffness range to certify (N/m).
+    lam : float, optional
+        The adaptation period λ of (17), a whole multiple of T; default T.
+    update : {"literal", "immediate"}
+        The timing of (17).
+    eta : float, optional
+        The rate of (17); default designed
+        (:meth:`~fti_analysis.design.LawLoop.design` with ``zeta_min``, for each of the
+        two loops: the law, and the admittance controller with the offset).
+    zeta_min : float, optional
+        The least damping ratio of every pole over the range for a designed η (default
+        0.3), 0 < zeta_min < 1.
+    sensor_cutoff : float, optional
+        The force sensor's low-pass cut-off (Hz); default none.
+    sensor_delay : int, optional
+        The force reading's delay (ticks); default 0.
+    contact_threshold : float, optional
+        Contact while the measured pressing force exceeds it (N); default 1.
+    ros2 : bool, optional
+        Also the ros2_control files (default True).
+    axis : int, optional
+        The admittance controller's force axis 0..5 (default 2, z).
+
+    Returns
+    -------
+    Bundle
+
+    Raises
+    ------
+    ValueError
+        For a bad argument (named), an infeasible design, or an ``eta`` not below its
+        certified bound.
+    """
     from ..controller.laws import JungLaw
     from ..design import LawLoop, Sensor
 

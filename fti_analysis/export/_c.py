@@ -88,7 +88,17 @@ class CCode:
         return {f"{self.prefix}.h": self.header, f"{self.prefix}.c": self.source}
 
     def write(self, directory: str | Path) -> list[Path]:
-        """Write the header and the source into an existing ``directory``; their paths."""
+        """Write the header and the source into an existing ``directory``; their paths.
+
+        Parameters
+        ----------
+        directory : str or Path
+            An existing folder.
+
+        Returns
+        -------
+        list of Path
+        """
         d = Path(directory)
         if not d.is_dir():
             raise ValueError(f"directory must be an existing folder, got {str(directory)!r}")

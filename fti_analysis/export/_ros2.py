@@ -71,6 +71,18 @@ def filter_coefficient(cutoff_hz: float | None, T: float) -> float:
     the sampled first-order low-pass of time constant τ = 1/(2π f_c) with
     exp(-T/τ) = 1 - α.  Without a cut-off (None), 1: no smoothing.
 
+    Parameters
+    ----------
+    cutoff_hz : float or None
+        The cut-off (Hz), > 0.
+    T : float
+        The controller period (s), > 0.
+
+    Returns
+    -------
+    float
+        α in (0, 1].
+
     Examples
     --------
     >>> round(filter_coefficient(31.25, 0.005), 6)
