@@ -1305,12 +1305,12 @@ def _export_parser(sub) -> None:
                    "(default: designed with --zeta-min)")
     p.add_argument("--zeta-min", type=float, default=0.3, metavar="ZETA",
                    help="least damping ratio of every pole over the range for the designed "
-                   "eta (default: %(default)s)")
+                   "eta, 0 < zeta-min < 1 [dimensionless] (default: %(default)s)")
     p.add_argument("--contact-threshold", type=float, default=1.0, metavar="N",
                    help="contact while the measured force exceeds it [N] (default: 1)")
     p.add_argument("--axis", type=int, default=2, metavar="N",
-                   help="the admittance controller's force axis 0..5 (x, y, z, rx, ry, rz; "
-                   "default: %(default)s, z)")
+                   help="the admittance controller's force axis [integer] 0..5 (x, y, z, rx, "
+                   "ry, rz; default: %(default)s, z)")
     p.add_argument("--no-ros2", action="store_true",
                    help="write the C law and the README only")
     p.add_argument("--out", required=True, metavar="DIR", help="the folder to write")

@@ -9,8 +9,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text(encoding="utf-8")
 GUIDE_PAGES = (
-    "findings", "theory", "design", "laws", "robots", "sweeps", "explorer", "paper", "claims",
-    "library", "choices", "layout",
+    "findings", "theory", "design", "laws", "export", "robots", "sweeps", "explorer", "paper",
+    "claims", "library", "choices", "layout",
 )  # fmt: skip
 GUIDE = {
     name: (ROOT / "docs" / "guide" / f"{name}.md").read_text(encoding="utf-8")
@@ -931,3 +931,34 @@ def test_readme_bad_input_counts_are_the_committed_checker_output():
     flat = " ".join(DOCS.split())
     assert f"`tools/check_bad_input.py` runs {n} bad and extreme inputs" in flat
     assert f"{clear} clear errors naming the parameter, {legal} legal results, {bad} not as" in flat
+
+
+def test_readme_export_command_prints_the_numbers_it_quotes(tmp_path, capsys):
+    """The quick start's export: the designed eta and the certified eta* at the digits
+    quoted (a design's gain comes out of a search: compared within half its last digit)."""
+    from fti_analysis.cli import main
+
+    argv = _readme_block_command("export --m 50 --b 1571 --rate 200 --ke 1e4:3e4 --sensor")
+    argv[argv.index("--out") + 1] = str(tmp_path / "deploy")
+    assert main(argv) == 0
+    out = capsys.readouterr().out
+    eta = float(re.search(r"fti_jung: eta = (\S+) \(designed\)", out)[1])
+    bound = float(re.search(r"certified bound eta\* = (\S+) over", out)[1])
+    assert "# eta 0.0154 designed, certified eta* 0.0940" in README
+    assert abs(eta - 0.0154) <= 0.5e-4 and abs(bound - 0.0940) <= 0.5e-4
+    assert sorted(p.name for p in (tmp_path / "deploy").iterdir()) == [
+        "README.md", "admittance_controller.yaml", "fti_jung.c", "fti_jung.h", "fti_offset.c",
+        "fti_offset.h"]  # fmt: skip
+
+
+def test_guide_export_benchmark_numbers_are_the_committed_benchmark_output():
+    text = (ROOT / "benchmarks" / "results" / "bench_export.txt").read_text(encoding="utf-8")
+    row = next(ln for ln in text.splitlines() if ln.startswith("Jung literal, lam = T"))
+    c_ns, _, passed, py_ns, cffi_ns, ratio = row.split()[5:11]
+    assert passed == "PASS" and float(c_ns.removesuffix("ns")) <= 100.0
+    page = _page("export")
+    assert f"{c_ns.removesuffix('ns')} ns per tick timed inside C" in page
+    py = round(float(py_ns.removesuffix("ns")))
+    assert f"{ratio.replace('x', '×')} faster than the Python law's {py} ns" in page
+    assert f"a call costs {round(float(cffi_ns.removesuffix('ns')))} ns" in page
+    assert "same doubles: the harness's" in text and text.count("C: yes, cffi: yes") == 2

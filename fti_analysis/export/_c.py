@@ -140,7 +140,7 @@ def c_controller(loop, ke_min: float, ke_max: float, *, contact_threshold: float
         Contact while the measured pressing force exceeds it (N), >= 0; default 1 (as
         :class:`~fti_analysis.controller.ForceTrackingController`'s).
     prefix : str, optional
-        The C names' prefix, lower case, [a-z][a-z0-9_]*; default ``"fti_jung"`` or
+        The C names' prefix, lower case, ``[a-z][a-z0-9_]*``; default ``"fti_jung"`` or
         ``"fti_offset"``.
 
     Returns
