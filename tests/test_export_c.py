@@ -264,6 +264,9 @@ def test_offset_with_stock_law_equals_the_analysed_combination(update):
         assert deployed.step(f[i], 20.0, x[i], xd[i], c) == ref.step(f[i], 20.0, x[i], xd[i], c)
         assert deployed.offset == ref.offset
     assert deployed.contact_mismatches == 0 and ref.offset != 0.0
+    assert deployed.state() == ref.state()  # the analysed law's state layout
+    deployed.set_state(ref.state())
+    assert deployed.step(25.0, 20.0, 0.0, 0.0) == ref.step(25.0, 20.0, 0.0, 0.0)
     # and in the closed loop from the approach through the impact
     deployed.reset()
     a = loop.approach_response(2e4, duration=1.0)

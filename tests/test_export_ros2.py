@@ -9,6 +9,7 @@ reading the file back; mpmath for the filter coefficient.
 
 import json
 import math
+from pathlib import Path
 
 import mpmath
 import pytest
@@ -21,6 +22,7 @@ from fti_analysis.design import LawLoop, Sensor
 from fti_analysis.export import filter_coefficient, ros2_admittance
 
 SEC8 = dict(m=50.0, b=1571.0, T=0.005)
+DATA = Path(__file__).parent / "data"
 
 
 def _flat(d, prefix=""):
@@ -74,6 +76,23 @@ def test_yaml_names_and_values_against_the_parameter_definition():
     assert c.gain_bound == pytest.approx(ref, rel=1e-12)
     assert f"eta* = {c.gain_bound:.6g}" in r.yaml
     assert r.offset.kind == "offset" and "wrench_reference" in r.offset.header
+
+
+def test_yaml_names_are_the_upstream_fixtures():
+    """The names against ros2_controllers' own test fixture (94e74de,
+    admittance_controller/test/test_params.yaml, tests/data/ citing it): the same keys,
+    less its legacy ones, plus joint_damping (defaulted there)."""
+    fixture = yaml.safe_load((DATA / "admittance_test_params.yaml").read_text())
+    upstream = _flat(fixture["test_admittance_controller"]["ros__parameters"])
+    upstream = {k for k in upstream if k != "kinematics.group_name" and
+                not k.endswith(".external")}  # fmt: skip
+    r = ros2_admittance(**SEC8, ke_min=1e4, ke_max=3e4, eta=0.02)
+    ours = set(_flat(yaml.safe_load(r.yaml)["admittance_controller"]["ros__parameters"]))
+    # left at their defaults (the definition has one for each): the IK damping alpha and the
+    # chainable interfaces
+    left = {"chainable_command_interfaces", "kinematics.alpha"}
+    assert ours == (upstream - left) | {"admittance.joint_damping"}
+    assert all(ADMITTANCE_PARAMETERS[k]["default"] is not None for k in left)
 
 
 def test_round_trip_through_check_admittance(tmp_path, capsys):

@@ -385,15 +385,21 @@ class CompiledAdmittance(_Compiled):
         return self.stock.step(f_meas, ref, x, xd, contact)
 
     def state(self) -> tuple[float, ...]:
+        """As the analysed ``AdmittanceLaw(eta=...)``'s: the offset (and, literal, the
+        stored error), the stock law's states, the tick count."""
         s = self._s
-        return (s.offset, s.err_prev) + self.stock.state()[:-1] + (int(s.ticks),)
+        own = (s.offset, s.err_prev) if self._analysed.update == "literal" else (s.offset,)
+        return own + self.stock.state()[:-1] + (int(s.ticks),)
 
     def set_state(self, values: Sequence[float]) -> None:
         s = self._s
-        s.offset, s.err_prev = float(values[0]), float(values[1])
+        n = 2 if self._analysed.update == "literal" else 1
+        s.offset = float(values[0])
+        if n == 2:
+            s.err_prev = float(values[1])
         k = int(values[-1])
         s.ticks, s.phase = k, k % int(self._p.N)
-        self.stock.set_state(list(values[2:-1]) + [k])
+        self.stock.set_state(list(values[n:-1]) + [k])
 
     def form(self) -> LawForm:
         return self._analysed.form()
