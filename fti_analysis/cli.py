@@ -506,7 +506,12 @@ def _cmd_export(args: argparse.Namespace) -> int:
     zeta_min = positive_float("--zeta-min", args.zeta_min)
     if zeta_min >= 1:
         raise ValueError(f"--zeta-min must be below 1, got {zeta_min!r}")
-    out = Path(args.out)
+    if not args.no_ros2 and abs(args.rate - round(args.rate)) > 1e-9 * args.rate:
+        raise ValueError(
+            f"--rate must be a whole number of Hz for ros2_control's update_rate, got "
+            f"{args.rate!r} (or pass --no-ros2)"
+        )
+    out = _out_folder(args.out, "--out")
     if out.exists() and not args.force:
         raise ValueError(f"--out {args.out} exists: pass --force to replace it")
     with _one_blas_thread():

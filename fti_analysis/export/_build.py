@@ -19,6 +19,7 @@ controller steps the compiled code in place of the Python law:
 from __future__ import annotations
 
 import hashlib
+import numbers
 import os
 import shutil
 import subprocess
@@ -26,6 +27,7 @@ import tempfile
 from collections.abc import Sequence
 from pathlib import Path
 
+from .._validation import as_count
 from ..controller.laws import AdmittanceLaw, ForceLaw, JungLaw
 from ..controller.laws._base import LawForm
 from ._c import CFLAGS, ERRORS, CCode
@@ -57,6 +59,8 @@ def find_compiler(cc: str | None = None) -> str:
     RuntimeError
         If none is found (on Debian: ``apt-get install gcc``).
     """
+    if cc is not None and not (isinstance(cc, str) and cc):
+        raise TypeError(f"cc must be a compiler's name or path (a string), got {cc!r}")
     for name in ([cc] if cc else [os.environ.get("CC"), "gcc", "cc"]):
         if name and shutil.which(name):
             return shutil.which(name)
@@ -97,13 +101,26 @@ def compile_c(code: CCode, directory: str | Path | None = None, *, cc: str | Non
     ------
     RuntimeError
         Without a compiler, or when the compiler fails (its messages quoted).
+    TypeError, ValueError
+        For a bad argument (named).
     """
     if not isinstance(code, CCode):
         raise TypeError(f"code must be a fti_analysis.export.CCode, got {code!r}")
+    if isinstance(flags, str) or not (
+        isinstance(flags, Sequence) and all(isinstance(f, str) for f in flags)
+    ):
+        raise TypeError(f"flags must be a sequence of strings (not one string), got {flags!r}")
+    if directory is not None and not isinstance(directory, (str, os.PathLike)):
+        raise TypeError(f"directory must be a path or None, got {directory!r}")
     compiler = find_compiler(cc)
-    flags = tuple(str(f) for f in flags)
+    flags = tuple(flags)
     d = _cache_dir() if directory is None else Path(directory)
-    d.mkdir(parents=True, exist_ok=True)
+    if d.exists() and not d.is_dir():
+        raise ValueError(f"directory must be a folder, got the file {str(directory)!r}")
+    try:
+        d.mkdir(parents=True, exist_ok=True)
+    except OSError as exc:
+        raise ValueError(f"directory: cannot create {str(directory)!r} ({exc.strerror})") from None
     key = hashlib.sha256("\0".join([code.header, code.source, compiler, *flags]).encode())
     lib = d / f"lib{code.prefix}-{key.hexdigest()[:16]}.so"
     if lib.exists():
@@ -242,6 +259,12 @@ class _Compiled(ForceLaw):
         for k, v in params.items():
             if k not in self._fields:
                 raise TypeError(f"unknown parameter {k!r}; the export's are {self._fields}")
+            if k == "N":
+                v = as_count("N", v, minimum=1)
+                if v > 2**31 - 1:
+                    raise ValueError(f"N must be at most 2**31 - 1, got {params[k]!r}")
+            elif isinstance(v, bool) or not isinstance(v, numbers.Real):
+                raise TypeError(f"{k} must be a real number, got {v!r}")
             setattr(self._p, k, v)
         self._s = ffi.new(f"{p}_state *")
         self._out = ffi.new(f"{p}_command *")

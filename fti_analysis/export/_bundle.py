@@ -110,6 +110,14 @@ def design_bundle(
     from ..design import LawLoop, Sensor
 
     m, b, T = positive_float("m", m), positive_float("b", b), positive_float("T", T)
+    if not isinstance(ros2, bool):
+        raise TypeError(f"ros2 must be True or False, got {ros2!r}")
+    if isinstance(axis, bool):
+        raise TypeError(f"axis must be an integer 0..5, got {axis!r}")
+    if as_count("axis", axis, minimum=0) > 5:
+        raise ValueError(f"axis must be 0..5 (x, y, z, rx, ry, rz), got {axis!r}")
+    if sensor_cutoff is not None:
+        positive_float("sensor_cutoff", sensor_cutoff)
     thr = nonnegative_float("contact_threshold", contact_threshold)
     zeta_min = positive_float("zeta_min", zeta_min)
     if zeta_min >= 1.0:
@@ -168,20 +176,36 @@ def export_bundle(out: str | os.PathLike, *, force: bool = False, **kwargs) -> B
     FileExistsError
         If ``out`` exists and ``force`` is false (checked before any work).
     ValueError
-        As :func:`design_bundle`; nothing is written then.
+        As :func:`design_bundle`, or for an ``out`` that cannot be created (under a file,
+        in a folder not writable); nothing is written then.
+    TypeError
+        For an ``out`` that is not a path, a ``force`` that is not a bool.
     """
     if not isinstance(out, (str, os.PathLike)):
         raise TypeError(f"out must be a path, got {out!r}")
+    if not isinstance(force, bool):
+        raise TypeError(f"force must be True or False, got {force!r}")
     dest = Path(out)
     if dest.exists() and not force:
         raise FileExistsError(f"out exists: {str(dest)!r} (pass force=True, --force, to "
                               "replace it)")  # fmt: skip
     if dest.exists() and not dest.is_dir():
         raise ValueError(f"out exists and is not a folder: {str(dest)!r}")
+    base = dest.resolve().parent
+    while not base.exists() and base.parent != base:
+        base = base.parent
+    if not base.is_dir() or not os.access(base, os.W_OK | os.X_OK):
+        raise ValueError(
+            f"out: cannot create the folder {str(dest)!r}: {str(base)!r} is "
+            + ("not a folder" if not base.is_dir() else "not writable")
+        )
     bundle = design_bundle(**kwargs)
     parent = dest.resolve().parent
-    parent.mkdir(parents=True, exist_ok=True)
-    tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.tmp-", dir=parent))
+    try:
+        parent.mkdir(parents=True, exist_ok=True)
+        tmp = Path(tempfile.mkdtemp(prefix=f".{dest.name}.tmp-", dir=parent))
+    except OSError as exc:
+        raise ValueError(f"out: cannot create the folder {str(dest)!r} ({exc.strerror})") from None
     try:
         for name, text in bundle.files.items():
             (tmp / name).write_text(text, encoding="utf-8")

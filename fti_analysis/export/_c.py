@@ -52,7 +52,7 @@ _MAGIC = 0x46544931
 _SOURCE_TITLE = ("{p}.c: see {p}.h.  C99, <math.h> only (no other header or library), no "
                  "allocation, no globals.")
 
-_PREFIX = re.compile(r"^[a-z][a-z0-9_]{0,30}$")
+_PREFIX = re.compile(r"[a-z][a-z0-9_]{0,30}")
 
 
 @dataclass(frozen=True)
@@ -208,7 +208,7 @@ def c_controller(loop, ke_min: float, ke_max: float, *, contact_threshold: float
         raise ValueError(f"contact_threshold must be finite, got {contact_threshold!r}")
     if prefix is None:
         prefix = "fti_jung" if kind == "jung" else "fti_offset"
-    if not isinstance(prefix, str) or not _PREFIX.match(prefix):
+    if not isinstance(prefix, str) or not _PREFIX.fullmatch(prefix):
         raise ValueError(f"prefix must match [a-z][a-z0-9_]{{0,30}}, got {prefix!r}")
     cert = certify(loop, ke_min, ke_max)
     if kind == "jung":
@@ -272,7 +272,8 @@ def _jung(law, cert: Certificate, thr: float, p: str) -> tuple[str, str, str]:
         _comment(cert, title)
         + f"#ifndef {P}_H\n#define {P}_H\n\n#include <math.h>\n\n"
         + _codes(P)
-        + "\n/* the certified values: init refuses others (eta: 0 <= eta < ETA_MAX) */\n"
+        + "\n/* the certified values: init refuses others.  eta: 0 < eta < ETA_MAX is\n"
+        + "   certified; eta = 0 turns (17) off (Omega held) */\n"
         + f"#define {P}_M {_c(law.m)}\n#define {P}_B {_c(law.b)}\n"
         + f"#define {P}_ETA {_c(law.eta)}\n#define {P}_ETA_MAX {_c(cert.gain_bound)}\n"
         + f"#define {P}_T {_c(law.T)}\n#define {P}_N {law.N}L\n"
@@ -397,7 +398,8 @@ def _offset(law, cert: Certificate, thr: float, p: str) -> tuple[str, str, str]:
         _comment(cert, title)
         + f"#ifndef {P}_H\n#define {P}_H\n\n#include <math.h>\n\n"
         + _codes(P)
-        + "\n/* the certified values: init refuses others (eta: 0 <= eta < ETA_MAX) */\n"
+        + "\n/* the certified values: init refuses others.  eta: 0 < eta < ETA_MAX is\n"
+        + "   certified; eta = 0 turns (17) off (the offset held) */\n"
         + f"#define {P}_B_EFF {_c(law.b_eff)}\n"
         + f"#define {P}_ETA {_c(law.eta)}\n#define {P}_ETA_MAX {_c(cert.gain_bound)}\n"
         + f"#define {P}_T {_c(law.T)}\n#define {P}_N {law.N}L\n"

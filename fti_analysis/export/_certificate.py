@@ -59,7 +59,8 @@ class Certificate:
         Its value in the export.
     gain_bound : float
         The gain's certified bound over the range (the loop is stable for every gain in
-        [0, gain_bound) at every stiffness of the range; nan without a gain).
+        (0, gain_bound) at every stiffness of the range; nan without a gain).  A gain of 0
+        is refused: the idle integrator of (17) is then a pole on z = 1.
         :meth:`~fti_analysis.design.LawLoop.gain_bound_over`: checked a posteriori at
         bound (1 - 1e-9) on a grid four times finer than its scan.
     ke_worst : float
@@ -134,7 +135,7 @@ class Certificate:
             out += [
                 f"  {self.gain_name} = {_g(self.gain)}; certified bound {self.gain_name}* = "
                 f"{_g(self.gain_bound)} over the range (reached at ke = {_g(self.ke_worst)} "
-                f"N/m): stable for 0 <= {self.gain_name} < {self.gain_name}*",
+                f"N/m): stable for 0 < {self.gain_name} < {self.gain_name}*",
                 f"  gain margin {self.gain_name}* / {self.gain_name} = {_g(self.gain_margin)}",
             ]
         lim = "none below the search's top" if math.isinf(self.ke_limit) else \
@@ -199,8 +200,8 @@ def certify(loop, ke_min: float, ke_max: float) -> Certificate:
     TypeError
         If ``loop`` is not a LawLoop.
     ValueError
-        If the range is not valid, or the law's gain is not below its certified bound
-        over the range, or the loop is unstable somewhere on the range (the message
+        If the range is not valid, or the law's gain is 0 or not below its certified
+        bound over the range, or the loop is unstable somewhere on the range (the message
         gives the numbers).
 
     Examples
@@ -224,6 +225,12 @@ def certify(loop, ke_min: float, ke_max: float) -> Certificate:
     law = loop.law
     gain = law.gain
     grid = np.array([lo]) if lo == hi else np.geomspace(lo, hi, GRID)
+    if law.gain_name is not None and gain == 0.0:
+        raise ValueError(
+            f"{law.gain_name} = 0 has no certificate: without adaptation the idle integrator of "
+            f"(17) is a pole on z = 1 (marginal); certify a positive {law.gain_name} (the C "
+            f"init still accepts {law.gain_name} = 0 at run time, to turn (17) off)"
+        )
     if law.gain_name is not None:
         bound, worst = loop.gain_bound_over(lo, hi)
         if not gain < bound:
@@ -249,7 +256,7 @@ def certify(loop, ke_min: float, ke_max: float) -> Certificate:
     return Certificate(
         law=law.name, params=dict(law.params()), T=float(law.T), rate_hz=1.0 / law.T,
         lam=float(law.lam) if adaptive else None, N=int(getattr(law, "N", 1)),
-        update=law.update if adaptive else None, sensor=sensor.describe(),
+        update=getattr(law, "update", None) if adaptive else None, sensor=sensor.describe(),
         sensor_cutoff_hz=sensor.cutoff_hz, sensor_delay=int(sensor.delay_samples),
         plant=_plant(loop), ke_min=lo, ke_max=hi, gain_name=law.gain_name,
         gain=None if gain is None else float(gain), gain_bound=float(bound),

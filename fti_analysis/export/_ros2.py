@@ -35,6 +35,7 @@ The choices (the S = 0 trap of :class:`~fti_analysis.controller.laws.AdmittanceL
 from __future__ import annotations
 
 import math
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass
 
@@ -62,6 +63,10 @@ ROBOT_DEFAULTS = {
     "gravity_compensation.CoG.pos": (0.1, 0.0, 0.0),
     "gravity_compensation.CoG.force": 23.0,
 }
+
+
+#: A ROS 2 node name: ASCII letters, digits and _, not starting with a digit, <= 255.
+_NODE = re.compile(r"[A-Za-z_][A-Za-z0-9_]{0,254}")
 
 
 def filter_coefficient(cutoff_hz: float | None, T: float) -> float:
@@ -232,8 +237,9 @@ def ros2_admittance(
     ['admittance_controller.yaml', 'fti_offset.c', 'fti_offset.h']
     """
     from ..controller.laws import AdmittanceLaw, stiffness_for_damping
+    from ..controller.laws._admittance import STIFFNESS_BOUNDS
     from ..controller.laws._ros2_params import ADMITTANCE_PARAMETERS, AXES
-    from ..design import LawLoop, Sensor
+    from ..design import MAX_DELAY_SAMPLES, LawLoop, Sensor
 
     m = positive_float("m", m)
     b = positive_float("b", b)
@@ -251,17 +257,37 @@ def ros2_admittance(
     ax = as_count("axis", axis, minimum=0)
     if ax > 5:
         raise ValueError(f"axis must be 0..5 ({', '.join(AXES)}), got {axis!r}")
-    if not isinstance(node, str) or not node or not node.replace("_", "").isalnum():
-        raise ValueError(f"node must be a ROS name of letters, digits and _, got {node!r}")
+    if not isinstance(node, str) or not _NODE.fullmatch(node):
+        raise ValueError(
+            f"node must be a ROS 2 node name (ASCII letters, digits and _, not starting with a "
+            f"digit, at most 255 characters), got {node!r}"
+        )
+    if robot is not None and not isinstance(robot, dict):
+        raise TypeError(f"robot must be a dict of dotted names to values, or None, got {robot!r}")
     d = b - m * jd
     if not d > 0.0:
         raise ValueError(
             f"joint_damping={joint_damping!r} gives M*joint_damping = {m * jd:g} N s/m >= "
             f"b = {b:g}: no stiffness is left to give the damping"
         )
+    den = 4.0 * zeta * zeta * m
+    S = d * d / den if 0.0 < den < math.inf else math.nan
+    hi = STIFFNESS_BOUNDS[1]
+    if not 0.0 < S <= hi:
+        raise ValueError(
+            f"b={b!r}, m={m!r}, damping_ratio={damping_ratio!r} give the stiffness "
+            f"S = D²/(4 damping_ratio² M) = {S:.6g} N/m, outside (0, {hi:g}], the "
+            "admittance_controller's bound (and S = 0 would give no damping)"
+        )
     S = stiffness_for_damping(d, m, zeta)
+    if sensor_cutoff is not None:
+        positive_float("sensor_cutoff", sensor_cutoff)
+    delay = as_count("sensor_delay", sensor_delay, minimum=0)
+    if delay > MAX_DELAY_SAMPLES:
+        raise ValueError(f"sensor_delay must be at most {MAX_DELAY_SAMPLES} ticks, got "
+                         f"{sensor_delay!r}")  # fmt: skip
     alpha = filter_coefficient(sensor_cutoff, T)
-    sensor = Sensor(None, sensor_delay)
+    sensor = Sensor(None, delay)
     base = dict(mass=m, damping_ratio=zeta, stiffness=S, T=T, joint_damping=jd,
                 filter_coefficient=alpha)  # fmt: skip
     if eta is None:
@@ -284,6 +310,25 @@ def ros2_admittance(
         if k not in ROBOT_DEFAULTS:
             raise ValueError(f"robot: {k!r} is not one of {sorted(ROBOT_DEFAULTS)}")
         names[k] = v
+    pos = names["gravity_compensation.CoG.pos"]
+    try:
+        pos_ok = not isinstance(pos, str) and len(pos) == 3 and all(
+            not isinstance(x, bool) and math.isfinite(float(x)) for x in pos)  # fmt: skip
+    except (TypeError, ValueError):
+        pos_ok = False
+    if not pos_ok:
+        raise ValueError(
+            f"robot['gravity_compensation.CoG.pos'] must be 3 finite numbers (m), got {pos!r}"
+        )
+    force = names["gravity_compensation.CoG.force"]
+    try:
+        force_ok = not isinstance(force, (bool, str)) and math.isfinite(float(force))
+    except (TypeError, ValueError):
+        force_ok = False
+    if not force_ok:
+        raise ValueError(
+            f"robot['gravity_compensation.CoG.force'] must be a finite number (N), got {force!r}"
+        )
     for k, v in names.items():
         kind = ADMITTANCE_PARAMETERS[k]["type"]
         if kind == "string_array" and not (

@@ -65,7 +65,18 @@ def stiffness_for_damping(damping: float, mass: float, damping_ratio: float) -> 
     d = nonnegative_float("damping", damping)
     m = positive_float("mass", mass)
     z = positive_float("damping_ratio", damping_ratio)
-    s = d * d / (4.0 * z * z * m)
+    den = 4.0 * z * z * m
+    if not 0.0 < den < math.inf:
+        raise ValueError(
+            f"4 damping_ratio² mass over- or underflows for damping_ratio={damping_ratio!r}, "
+            f"mass={mass!r}"
+        )
+    s = d * d / den
+    if d > 0.0 and s == 0.0:
+        raise ValueError(
+            f"the stiffness D²/(4ζ²M) underflows to 0 for damping={damping!r}, mass={mass!r}, "
+            f"damping_ratio={damping_ratio!r}"
+        )
     if not math.isfinite(s):
         raise ValueError(
             f"the stiffness D²/(4ζ²M) overflows for damping={damping!r}, mass={mass!r}, "
