@@ -131,6 +131,10 @@ def as_count(name: str, value: object, minimum: int = 1) -> int:
         value, int | float | np.integer | np.floating
     ):
         raise TypeError(f"{name} must be an integer, got {value!r}")
+    if isinstance(value, int | np.integer):  # exact; np.isfinite overflows past 2**64
+        if int(value) < minimum:
+            raise ValueError(f"{name} must be >= {minimum}, got {value!r}")
+        return int(value)
     if not np.isfinite(value) or int(value) != value:
         raise ValueError(f"{name} must be an integer, got {value!r}")
     if isinstance(value, float | np.floating) and abs(value) > 2.0**53:
