@@ -260,27 +260,84 @@ int {p}_step({p}_state *s, double f_meas, double f_d, double x, double xd,
 """
 
 
-def _jung(law, cert: Certificate, thr: float, p: str) -> tuple[str, str, str]:
+def _files(cert: Certificate, p: str, *, title: str, held: str, own: list[tuple[str, str, float]],
+           state: str, update: str, N: int, eta: float, thr: float, types: str, protos: str,
+           inputs: tuple[str, ...], locals_: str, adapt: str,
+           result: str) -> tuple[str, str, str]:  # fmt: skip
+    """The header and the source of an export: the parts every export shares.
+
+    ``own`` holds the law's certified parameters (field, macro, value) checked by init
+    as ERR_IMPEDANCE, ``state`` the adapted state's field (reset with the stored
+    error), ``inputs`` the step's inputs after ``f_meas`` and ``f_d`` (checked
+    finite), ``adapt`` the body of the adaptation instant, ``result`` the lines
+    filling ``out``.
+    """
     P = p.upper()
-    types = _JUNG_TYPES.format(p=p)
-    protos = _JUNG_PROTOS.format(p=p)
-    title = (f"{p}.h: the force-tracking law of Jung, Hsia & Bonitz (2004), the impedance "
-             f"(41) with K = 0 in contact and the adaptive law (17), on one force axis, as "
-             f"analysed by fti-analysis.  Generated: do not edit; regenerate with "
-             f"fti_analysis.export.c_controller or `fti-analysis export`.")  # fmt: skip
     header = (
         _comment(cert, title)
         + f"#ifndef {P}_H\n#define {P}_H\n\n#include <math.h>\n\n"
         + _codes(P)
         + "\n/* the certified values: init refuses others.  eta: 0 < eta < ETA_MAX is\n"
-        + "   certified; eta = 0 turns (17) off (Omega held) */\n"
-        + f"#define {P}_M {_c(law.m)}\n#define {P}_B {_c(law.b)}\n"
-        + f"#define {P}_ETA {_c(law.eta)}\n#define {P}_ETA_MAX {_c(cert.gain_bound)}\n"
-        + f"#define {P}_T {_c(law.T)}\n#define {P}_N {law.N}L\n"
+        + f"   certified; eta = 0 turns (17) off ({held} held) */\n"
+        + "".join(f"#define {P}_{macro} {_c(v)}\n" for _, macro, v in own)
+        + f"#define {P}_ETA {_c(eta)}\n#define {P}_ETA_MAX {_c(cert.gain_bound)}\n"
+        + f"#define {P}_T {_c(cert.T)}\n#define {P}_N {N}L\n"
         + f"#define {P}_CONTACT_THRESHOLD {_c(thr)}\n"
-        + f"#define {P}_UPDATE_{law.update.upper()} 1\n\n"
+        + f"#define {P}_UPDATE_{update.upper()} 1\n\n"
         + types + "\n" + protos + f"\n#endif /* {P}_H */\n"
     )
+    args = "".join(f", double {name}" for name in inputs)
+    finite = " && ".join(f"isfinite({name})" for name in ("f_meas", "f_d", *inputs))
+    impedance = " || ".join(f"p->{field} != {P}_{macro}" for field, macro, _ in own)
+    sig = f"int {p}_step({p}_state *s, double f_meas, double f_d{args}, {p}_command *out)"
+    if len(sig) > 86:
+        sig = f"int {p}_step({p}_state *s, double f_meas, double f_d{args},\n    {p}_command *out)"
+    source = (
+        _comment(cert, _SOURCE_TITLE.format(p=p))
+        + f'#include <math.h>\n\n#include "{p}.h"\n\n'
+        + f"#define {P}_MAGIC {_MAGIC}\n\n"
+        + f"void {p}_default_params({p}_params *p)\n{{\n"
+        + "    if (p == 0) {\n        return;\n    }\n"
+        + "".join(f"    p->{field} = {P}_{macro};\n" for field, macro, _ in own)
+        + f"    p->eta = {P}_ETA;\n    p->T = {P}_T;\n"
+        + f"    p->N = {P}_N;\n    p->contact_threshold = {P}_CONTACT_THRESHOLD;\n}}\n\n"
+        + f"int {p}_reset({p}_state *s)\n{{\n"
+        + f"    if (s == 0) {{\n        return {P}_ERR_NULL;\n    }}\n"
+        + f"    if (s->ready != {P}_MAGIC) {{\n        return {P}_ERR_UNINIT;\n    }}\n"
+        + f"    s->{state} = 0.0;\n    s->err_prev = 0.0;\n    s->phase = 0;\n    s->ticks = 0;\n"
+        + f"    return {P}_OK;\n}}\n\n"
+        + f"int {p}_init({p}_state *s, const {p}_params *p)\n{{\n"
+        + f"    if (s == 0 || p == 0) {{\n        return {P}_ERR_NULL;\n    }}\n"
+        + "    s->ready = 0;\n"
+        + f"    if (p->T != {P}_T) {{\n        return {P}_ERR_RATE;\n    }}\n"
+        + f"    if (p->N != {P}_N) {{\n        return {P}_ERR_ADAPTATION;\n    }}\n"
+        + f"    if ({impedance}) {{\n        return {P}_ERR_IMPEDANCE;\n    }}\n"
+        + f"    if (!(p->eta >= 0.0 && p->eta < {P}_ETA_MAX)) {{\n"
+        + f"        return {P}_ERR_GAIN;\n    }}\n"
+        + "    if (!(p->contact_threshold >= 0.0 && isfinite(p->contact_threshold))) {\n"
+        + f"        return {P}_ERR_THRESHOLD;\n    }}\n"
+        + f"    s->p = *p;\n    s->ready = {P}_MAGIC;\n    return {p}_reset(s);\n}}\n\n"
+        + sig + "\n{\n"
+        + locals_
+        + f"    if (s == 0 || out == 0) {{\n        return {P}_ERR_NULL;\n    }}\n"
+        + f"    if (s->ready != {P}_MAGIC) {{\n        return {P}_ERR_UNINIT;\n    }}\n"
+        + f"    if (!({finite})) {{\n"
+        + f"        return {P}_ERR_INPUT;\n    }}\n"
+        + "    contact = f_meas > s->p.contact_threshold;\n"
+        + "    if (s->phase == 0) {\n" + adapt + "    }\n"
+        + "    s->phase = (s->phase + 1 == s->p.N) ? 0 : s->phase + 1;\n"
+        + "    s->ticks += 1;\n"
+        + result
+        + f"    return {P}_OK;\n}}\n"
+    )
+    return header, source, types + protos
+
+
+def _jung(law, cert: Certificate, thr: float, p: str) -> tuple[str, str, str]:
+    title = (f"{p}.h: the force-tracking law of Jung, Hsia & Bonitz (2004), the impedance "
+             f"(41) with K = 0 in contact and the adaptive law (17), on one force axis, as "
+             f"analysed by fti-analysis.  Generated: do not edit; regenerate with "
+             f"fti_analysis.export.c_controller or `fti-analysis export`.")  # fmt: skip
     if law.update == "literal":
         adapt = (
             "        /* (17), literal: Omega(t) = Omega(t - lambda) + eta e(t - lambda)/b,\n"
@@ -298,56 +355,25 @@ def _jung(law, cert: Certificate, thr: float, p: str) -> tuple[str, str, str]:
             "            s->omega = s->omega + s->p.eta * (f_d - f_meas) / s->p.b;\n"
             "        }\n"
         )
-    source = (
-        _comment(cert, _SOURCE_TITLE.format(p=p))
-        + f'#include <math.h>\n\n#include "{p}.h"\n\n'
-        + f"#define {P}_MAGIC {_MAGIC}\n\n"
-        + f"void {p}_default_params({p}_params *p)\n{{\n"
-        + "    if (p == 0) {\n        return;\n    }\n"
-        + f"    p->m = {P}_M;\n    p->b = {P}_B;\n    p->eta = {P}_ETA;\n    p->T = {P}_T;\n"
-        + f"    p->N = {P}_N;\n    p->contact_threshold = {P}_CONTACT_THRESHOLD;\n}}\n\n"
-        + f"int {p}_reset({p}_state *s)\n{{\n"
-        + f"    if (s == 0) {{\n        return {P}_ERR_NULL;\n    }}\n"
-        + f"    if (s->ready != {P}_MAGIC) {{\n        return {P}_ERR_UNINIT;\n    }}\n"
-        + "    s->omega = 0.0;\n    s->err_prev = 0.0;\n    s->phase = 0;\n    s->ticks = 0;\n"
-        + f"    return {P}_OK;\n}}\n\n"
-        + f"int {p}_init({p}_state *s, const {p}_params *p)\n{{\n"
-        + f"    if (s == 0 || p == 0) {{\n        return {P}_ERR_NULL;\n    }}\n"
-        + "    s->ready = 0;\n"
-        + f"    if (p->T != {P}_T) {{\n        return {P}_ERR_RATE;\n    }}\n"
-        + f"    if (p->N != {P}_N) {{\n        return {P}_ERR_ADAPTATION;\n    }}\n"
-        + f"    if (p->m != {P}_M || p->b != {P}_B) {{\n        return {P}_ERR_IMPEDANCE;\n    }}\n"
-        + f"    if (!(p->eta >= 0.0 && p->eta < {P}_ETA_MAX)) {{\n"
-        + f"        return {P}_ERR_GAIN;\n    }}\n"
-        + "    if (!(p->contact_threshold >= 0.0 && isfinite(p->contact_threshold))) {\n"
-        + f"        return {P}_ERR_THRESHOLD;\n    }}\n"
-        + f"    s->p = *p;\n    s->ready = {P}_MAGIC;\n    return {p}_reset(s);\n}}\n\n"
-        + f"int {p}_step({p}_state *s, double f_meas, double f_d, double x, double xd,\n"
-        + f"    {p}_command *out)\n{{\n"
-        + "    double acc;\n    int contact;\n"
-        + f"    if (s == 0 || out == 0) {{\n        return {P}_ERR_NULL;\n    }}\n"
-        + f"    if (s->ready != {P}_MAGIC) {{\n        return {P}_ERR_UNINIT;\n    }}\n"
-        + "    if (!(isfinite(f_meas) && isfinite(f_d) && isfinite(x) && isfinite(xd))) {\n"
-        + f"        return {P}_ERR_INPUT;\n    }}\n"
-        + "    contact = f_meas > s->p.contact_threshold;\n"
-        + "    if (s->phase == 0) {\n" + adapt + "    }\n"
-        + "    s->phase = (s->phase + 1 == s->p.N) ? 0 : s->phase + 1;\n"
-        + "    s->ticks += 1;\n"
-        + "    if (contact) {\n"
-        + "        /* (41) with K = 0 and x_e'' = x_e' = 0 along the axis */\n"
-        + "        acc = (f_d - f_meas + s->p.b * (-xd + s->omega)) / s->p.m;\n"
-        + "    } else {\n"
-        + "        /* free space: (13) with K = 0, the approach at f_d/b */\n"
-        + "        acc = (f_d - s->p.b * xd) / s->p.m;\n"
-        + "    }\n"
-        + "    out->acc = acc;\n"
-        + "    out->vel = xd + acc * s->p.T;\n"
-        + "    out->pos = x + xd * s->p.T + 0.5 * acc * s->p.T * s->p.T;\n"
-        + "    out->omega = s->omega;\n"
-        + "    out->contact = contact;\n"
-        + f"    return {P}_OK;\n}}\n"
+    result = (
+        "    if (contact) {\n"
+        "        /* (41) with K = 0 and x_e'' = x_e' = 0 along the axis */\n"
+        "        acc = (f_d - f_meas + s->p.b * (-xd + s->omega)) / s->p.m;\n"
+        "    } else {\n"
+        "        /* free space: (13) with K = 0, the approach at f_d/b */\n"
+        "        acc = (f_d - s->p.b * xd) / s->p.m;\n"
+        "    }\n"
+        "    out->acc = acc;\n"
+        "    out->vel = xd + acc * s->p.T;\n"
+        "    out->pos = x + xd * s->p.T + 0.5 * acc * s->p.T * s->p.T;\n"
+        "    out->omega = s->omega;\n"
+        "    out->contact = contact;\n"
     )
-    return header, source, types + protos
+    return _files(cert, p, title=title, held="Omega", own=[("m", "M", law.m), ("b", "B", law.b)],
+                  state="omega", update=law.update, N=law.N, eta=law.eta, thr=thr,
+                  types=_JUNG_TYPES.format(p=p), protos=_JUNG_PROTOS.format(p=p),
+                  inputs=("x", "xd"), locals_="    double acc;\n    int contact;\n",
+                  adapt=adapt, result=result)  # fmt: skip
 
 
 _OFFSET_TYPES = """\
@@ -384,9 +410,6 @@ int {p}_step({p}_state *s, double f_meas, double f_d, {p}_command *out);
 
 
 def _offset(law, cert: Certificate, thr: float, p: str) -> tuple[str, str, str]:
-    P = p.upper()
-    types = _OFFSET_TYPES.format(p=p)
-    protos = _OFFSET_PROTOS.format(p=p)
     title = (f"{p}.h: the adaptive law (17) of Jung, Hsia & Bonitz (2004) as the wrench "
              f"reference of ros2_controllers' admittance_controller, on its selected axis: "
              f"~/wrench_reference = f_d + b_eff Omega, the rest of the loop the stock "
@@ -394,19 +417,6 @@ def _offset(law, cert: Certificate, thr: float, p: str) -> tuple[str, str, str]:
              f"is the pressing force (the sensor's wrench along the axis is -f_meas).  "
              f"Generated: do not edit; regenerate with fti_analysis.export.ros2_admittance "
              f"or `fti-analysis export`.")  # fmt: skip
-    header = (
-        _comment(cert, title)
-        + f"#ifndef {P}_H\n#define {P}_H\n\n#include <math.h>\n\n"
-        + _codes(P)
-        + "\n/* the certified values: init refuses others.  eta: 0 < eta < ETA_MAX is\n"
-        + "   certified; eta = 0 turns (17) off (the offset held) */\n"
-        + f"#define {P}_B_EFF {_c(law.b_eff)}\n"
-        + f"#define {P}_ETA {_c(law.eta)}\n#define {P}_ETA_MAX {_c(cert.gain_bound)}\n"
-        + f"#define {P}_T {_c(law.T)}\n#define {P}_N {law.N}L\n"
-        + f"#define {P}_CONTACT_THRESHOLD {_c(thr)}\n"
-        + f"#define {P}_UPDATE_{law.update.upper()} 1\n\n"
-        + types + "\n" + protos + f"\n#endif /* {P}_H */\n"
-    )
     if law.update == "literal":
         adapt = (
             "        /* (17), literal, times b_eff: q(t) = q(t - lambda) + eta e(t - lambda) */\n"
@@ -422,43 +432,13 @@ def _offset(law, cert: Certificate, thr: float, p: str) -> tuple[str, str, str]:
             "            s->offset = s->offset + s->p.eta * (f_d - f_meas);\n"
             "        }\n"
         )
-    source = (
-        _comment(cert, _SOURCE_TITLE.format(p=p))
-        + f'#include <math.h>\n\n#include "{p}.h"\n\n'
-        + f"#define {P}_MAGIC {_MAGIC}\n\n"
-        + f"void {p}_default_params({p}_params *p)\n{{\n"
-        + "    if (p == 0) {\n        return;\n    }\n"
-        + f"    p->b_eff = {P}_B_EFF;\n    p->eta = {P}_ETA;\n    p->T = {P}_T;\n"
-        + f"    p->N = {P}_N;\n    p->contact_threshold = {P}_CONTACT_THRESHOLD;\n}}\n\n"
-        + f"int {p}_reset({p}_state *s)\n{{\n"
-        + f"    if (s == 0) {{\n        return {P}_ERR_NULL;\n    }}\n"
-        + f"    if (s->ready != {P}_MAGIC) {{\n        return {P}_ERR_UNINIT;\n    }}\n"
-        + "    s->offset = 0.0;\n    s->err_prev = 0.0;\n    s->phase = 0;\n    s->ticks = 0;\n"
-        + f"    return {P}_OK;\n}}\n\n"
-        + f"int {p}_init({p}_state *s, const {p}_params *p)\n{{\n"
-        + f"    if (s == 0 || p == 0) {{\n        return {P}_ERR_NULL;\n    }}\n"
-        + "    s->ready = 0;\n"
-        + f"    if (p->T != {P}_T) {{\n        return {P}_ERR_RATE;\n    }}\n"
-        + f"    if (p->N != {P}_N) {{\n        return {P}_ERR_ADAPTATION;\n    }}\n"
-        + f"    if (p->b_eff != {P}_B_EFF) {{\n        return {P}_ERR_IMPEDANCE;\n    }}\n"
-        + f"    if (!(p->eta >= 0.0 && p->eta < {P}_ETA_MAX)) {{\n"
-        + f"        return {P}_ERR_GAIN;\n    }}\n"
-        + "    if (!(p->contact_threshold >= 0.0 && isfinite(p->contact_threshold))) {\n"
-        + f"        return {P}_ERR_THRESHOLD;\n    }}\n"
-        + f"    s->p = *p;\n    s->ready = {P}_MAGIC;\n    return {p}_reset(s);\n}}\n\n"
-        + f"int {p}_step({p}_state *s, double f_meas, double f_d, {p}_command *out)\n{{\n"
-        + "    int contact;\n"
-        + f"    if (s == 0 || out == 0) {{\n        return {P}_ERR_NULL;\n    }}\n"
-        + f"    if (s->ready != {P}_MAGIC) {{\n        return {P}_ERR_UNINIT;\n    }}\n"
-        + "    if (!(isfinite(f_meas) && isfinite(f_d))) {\n"
-        + f"        return {P}_ERR_INPUT;\n    }}\n"
-        + "    contact = f_meas > s->p.contact_threshold;\n"
-        + "    if (s->phase == 0) {\n" + adapt + "    }\n"
-        + "    s->phase = (s->phase + 1 == s->p.N) ? 0 : s->phase + 1;\n"
-        + "    s->ticks += 1;\n"
-        + "    out->wrench_reference = f_d + s->offset;\n"
-        + "    out->offset = s->offset;\n"
-        + "    out->contact = contact;\n"
-        + f"    return {P}_OK;\n}}\n"
+    result = (
+        "    out->wrench_reference = f_d + s->offset;\n"
+        "    out->offset = s->offset;\n"
+        "    out->contact = contact;\n"
     )
-    return header, source, types + protos
+    return _files(cert, p, title=title, held="the offset",
+                  own=[("b_eff", "B_EFF", law.b_eff)], state="offset", update=law.update,
+                  N=law.N, eta=law.eta, thr=thr, types=_OFFSET_TYPES.format(p=p),
+                  protos=_OFFSET_PROTOS.format(p=p), inputs=(), locals_="    int contact;\n",
+                  adapt=adapt, result=result)  # fmt: skip
