@@ -1,0 +1,643 @@
+"""The contact identified from a log: onset and loss, the surface, Kelvin–Voigt and Hunt–Crossley.
+
+The log is the measured pressing force f along the force axis (N, > 0 pressing), the
+tool's position x along the axis into the wall (m) and its velocity ẋ (m/s), at the
+times t (s).  The models, with δ = x - x_s the penetration beyond the surface x_s:
+
+* Kelvin–Voigt: f = k_e δ + b_e ẋ;
+* Hunt–Crossley (Hunt & Crossley 1975, J. Appl. Mech. 42(2), 440-445; the form of
+  Marhefka & Orin 1999, IEEE SMC-A 29(6)): f = k δ^n (1 + λ ẋ), the damping growing
+  with the penetration so that the force is continuous at the impact.
+
+Each is fitted in batch by least squares on the samples in contact, with confidence
+intervals from the residual variance and the fit's Jacobian (the Gauss–Newton
+covariance σ² (JᵀJ)⁻¹, Student's t), and recursively (:class:`RecursiveLeastSquares`)
+for online use.  Kelvin–Voigt is linear in (k_e, -k_e x_s, b_e): one linear solve
+gives the surface too.  Hunt–Crossley is nonlinear in (k, n, λ, x_s): a trust-region
+least squares (scipy) started from the Kelvin–Voigt fit.  Which model the data
+support: the one with the smaller AIC, and Kelvin–Voigt whenever Hunt–Crossley's
+interval of n holds 1 (the linear spring then is not rejected).
+
+What this does not model (yet): the sensor's low-pass and delay make the measured
+force lag the position and bias b_e; a sensor bias moves x_s.  Fit on slow contact
+(the steady press, a slow approach) or identify the sensor first.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass, field
+
+import numpy as np
+from numpy.typing import ArrayLike
+
+from .._validation import positive_float
+
+__all__ = [
+    "ContactSegment",
+    "detect_contact",
+    "KelvinVoigtFit",
+    "HuntCrossleyFit",
+    "fit_kelvin_voigt",
+    "fit_hunt_crossley",
+    "RecursiveLeastSquares",
+    "ContactEstimate",
+    "identify_contact",
+    "noise_std",
+]
+
+
+def _arrays(*named):
+    """The named arrays as 1-D finite floats of one length (``("t", t), ("f", f), ...``)."""
+    out = []
+    for name, v in named:
+        a = np.asarray(v, dtype=float)
+        if a.ndim != 1:
+            raise ValueError(f"{name} must be 1-D, got shape {a.shape}")
+        bad = np.flatnonzero(~np.isfinite(a))
+        if bad.size:
+            raise ValueError(f"{name} has a non-finite value at index {bad[0]}: {a[bad[0]]!r}")
+        out.append(a)
+    if len({a.size for a in out}) != 1:
+        names = ", ".join(n for n, _ in named)
+        raise ValueError(f"{names} must have one length, got {[a.size for a in out]}")
+    return out
+
+
+def noise_std(f: ArrayLike) -> float:
+    """A robust estimate of the force's white-noise standard deviation (N).
+
+    1.4826 MAD(Δf)/√2: the differences of successive samples remove the slow signal,
+    the median absolute deviation ignores the impact's few large steps, 1.4826 makes it
+    a Gaussian standard deviation and √2 undoes the difference's doubling of the
+    variance.
+
+    Examples
+    --------
+    >>> rng = np.random.default_rng(0)
+    >>> f = 20.0 + 0.1 * rng.standard_normal(20000)
+    >>> round(noise_std(f), 2)
+    0.1
+    """
+    d = np.diff(np.asarray(f, dtype=float))
+    if d.size < 2:
+        raise ValueError(f"f needs at least 3 samples, got {d.size + 1}")
+    return float(1.4826 * np.median(np.abs(d - np.median(d))) / math.sqrt(2.0))
+
+
+@dataclass(frozen=True)
+class ContactSegment:
+    """One stretch of contact in a log.
+
+    Attributes
+    ----------
+    start, stop : int
+        Sample indices: in contact for ``start <= i < stop``.
+    t_onset, t_loss : float
+        The times of the first sample in contact and of the first one out (the log's
+        end, ``nan``, if contact lasts to it).
+    """
+
+    start: int
+    stop: int
+    t_onset: float
+    t_loss: float
+
+
+def detect_contact(t: ArrayLike, f: ArrayLike, threshold: float | None = None,
+                   min_samples: int = 5) -> tuple[list[ContactSegment], float]:  # fmt: skip
+    """The stretches of contact: the measured force above a threshold.
+
+    Parameters
+    ----------
+    t, f : array_like
+        Times (s) and the measured pressing force (N).
+    threshold : float, optional
+        Contact while f > threshold (N).  Default: 6 :func:`noise_std` above the median
+        of the log's lowest tenth of forces (the free-space reading, a sensor bias
+        included), and at least 2 % of the largest force above it.
+    min_samples : int, optional
+        Stretches shorter than this are dropped (noise spikes); default 5.
+
+    Returns
+    -------
+    (list of ContactSegment, float)
+        The stretches, in time order, and the threshold used.
+
+    Raises
+    ------
+    ValueError
+        For bad arrays, or a log without contact (the message gives the largest force
+        and the threshold).
+
+    Examples
+    --------
+    >>> t = np.arange(1000) * 1e-3
+    >>> f = np.where((t > 0.2) & (t < 0.7), 20.0, 0.0)
+    >>> segs, thr = detect_contact(t, f, threshold=1.0)
+    >>> [(s.start, s.stop) for s in segs], round(segs[0].t_onset, 3), round(segs[0].t_loss, 3)
+    ([(201, 700)], 0.201, 0.7)
+    """
+    t, f = _arrays(("t", t), ("f", f))
+    if t.size < 3:
+        raise ValueError(f"a log needs at least 3 samples, got {t.size}")
+    if isinstance(min_samples, bool) or not isinstance(min_samples, int) or min_samples < 1:
+        raise ValueError(f"min_samples must be an integer >= 1, got {min_samples!r}")
+    if threshold is None:
+        low = np.sort(f)[: max(3, f.size // 10)]
+        base = float(np.median(low))
+        thr = base + max(6.0 * noise_std(f), 0.02 * (float(f.max()) - base))
+    else:
+        thr = float(threshold)
+        if not math.isfinite(thr):
+            raise ValueError(f"threshold must be a finite force (N), got {threshold!r}")
+    on = f > thr
+    edges = np.flatnonzero(np.diff(np.concatenate([[False], on, [False]]).astype(np.int8)))
+    segs = []
+    for a, b in zip(edges[::2], edges[1::2], strict=True):
+        if b - a >= min_samples:
+            segs.append(ContactSegment(int(a), int(b), float(t[a]),
+                                       float(t[b]) if b < t.size else math.nan))  # fmt: skip
+    if not segs:
+        raise ValueError(
+            f"the log has no contact: the largest force is {float(f.max()):.6g} N, the "
+            f"threshold {thr:.6g} N (for {min_samples} samples or more)"
+        )
+    return segs, thr
+
+
+def _t_quantile(dof: int, confidence: float) -> float:
+    from scipy.stats import t as student
+
+    return float(student.ppf(0.5 + confidence / 2.0, dof))
+
+
+def _confidence(confidence: float) -> float:
+    c = positive_float("confidence", confidence)
+    if not c < 1.0:
+        raise ValueError(f"confidence must be in (0, 1), got {confidence!r}")
+    return c
+
+
+@dataclass(frozen=True)
+class KelvinVoigtFit:
+    """A Kelvin–Voigt contact f = k_e (x - x_s) + b_e ẋ fitted by least squares.
+
+    Attributes
+    ----------
+    ke, be, surface : float
+        Stiffness (N/m), damping (N s/m), surface position x_s (m).
+    cov : numpy.ndarray, shape (3, 3)
+        Covariance of (ke, be, surface) (delta method for the surface).
+    sigma : float
+        The residuals' standard deviation (N).
+    n : int
+        Samples fitted.
+    rss : float
+        Residual sum of squares (N²).
+    """
+
+    ke: float
+    be: float
+    surface: float
+    cov: np.ndarray = field(repr=False)
+    sigma: float
+    n: int
+    rss: float
+
+    @property
+    def aic(self) -> float:
+        """Akaike's criterion n ln(RSS/n) + 2·3 (Gaussian residuals)."""
+        return self.n * math.log(self.rss / self.n) + 6.0
+
+    def interval(self, name: str, confidence: float = 0.95) -> tuple[float, float]:
+        """The two-sided ``confidence`` interval of ``"ke"``, ``"be"`` or ``"surface"``."""
+        i = {"ke": 0, "be": 1, "surface": 2}.get(name)
+        if i is None:
+            raise ValueError(f"name must be 'ke', 'be' or 'surface', got {name!r}")
+        h = _t_quantile(self.n - 3, _confidence(confidence)) * math.sqrt(self.cov[i, i])
+        v = (self.ke, self.be, self.surface)[i]
+        return (v - h, v + h)
+
+    def predict(self, x: ArrayLike, xd: ArrayLike) -> np.ndarray:
+        """The model's force (N) at positions ``x`` and velocities ``xd`` (never pulling)."""
+        x, xd = np.asarray(x, float), np.asarray(xd, float)
+        return np.maximum(self.ke * (x - self.surface) + self.be * xd, 0.0)
+
+
+def fit_kelvin_voigt(x: ArrayLike, xd: ArrayLike, f: ArrayLike) -> KelvinVoigtFit:
+    """Kelvin–Voigt by linear least squares on samples in contact.
+
+    f = k_e x + c + b_e ẋ with c = -k_e x_s: one linear solve (QR), the covariance
+    σ² (AᵀA)⁻¹ with σ² = RSS/(n - 3), the surface's variance by the delta method.
+
+    Parameters
+    ----------
+    x, xd, f : array_like
+        Position (m), velocity (m/s) and measured force (N) of samples in contact.
+
+    Returns
+    -------
+    KelvinVoigtFit
+
+    Examples
+    --------
+    >>> rng = np.random.default_rng(1)
+    >>> x = 0.01 + 2e-4 * rng.random(2000)
+    >>> xd = 0.01 * rng.standard_normal(2000)
+    >>> f = 5e4 * (x - 0.01) + 300.0 * xd + 0.1 * rng.standard_normal(2000)
+    >>> r = fit_kelvin_voigt(x, xd, f)
+    >>> round(r.ke, -2), round(r.be), round(r.surface, 5)
+    (50000.0, 300, 0.01)
+    """
+    x, xd, f = _arrays(("x", x), ("xd", xd), ("f", f))
+    n = f.size
+    if n < 6:
+        raise ValueError(f"Kelvin-Voigt needs at least 6 samples in contact, got {n}")
+    A = np.column_stack([x, np.ones(n), xd])
+    theta, _, rank, _ = np.linalg.lstsq(A, f, rcond=None)
+    if rank < 3:
+        raise ValueError(
+            "the contact samples do not determine k_e, b_e and the surface: the position "
+            "or the velocity does not vary (rank < 3)"
+        )
+    k, c, b = (float(v) for v in theta)
+    r = f - A @ theta
+    rss = float(r @ r)
+    s2 = rss / (n - 3)
+    C = s2 * np.linalg.inv(A.T @ A)
+    if not k > 0.0:
+        raise ValueError(f"the fitted stiffness is not positive (k_e = {k:.6g} N/m): no "
+                         "spring in the contact samples")  # fmt: skip
+    xs = -c / k
+    # (k, b, x_s = -c/k): Jacobian of the map from (k, c, b)
+    G = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [c / k**2, -1.0 / k, 0.0]])
+    cov = G @ C @ G.T
+    return KelvinVoigtFit(k, b, xs, cov, math.sqrt(s2), n, rss)
+
+
+@dataclass(frozen=True)
+class HuntCrossleyFit:
+    """A Hunt–Crossley contact f = k δ^n (1 + λ ẋ), δ = x - x_s, fitted by least squares.
+
+    Attributes
+    ----------
+    k : float
+        Stiffness coefficient (N/m^n).
+    n : float
+        The exponent (1: a linear spring; 1.5: Hertz).
+    lam : float
+        λ (s/m): the damping k λ δ^n grows with the penetration.
+    surface : float
+        x_s (m).
+    cov : numpy.ndarray, shape (4, 4)
+        Covariance of (k, n, lam, surface).
+    sigma, n_samples, rss
+        The residuals' standard deviation (N), samples fitted, residual sum (N²).
+    """
+
+    k: float
+    n: float
+    lam: float
+    surface: float
+    cov: np.ndarray = field(repr=False)
+    sigma: float
+    n_samples: int
+    rss: float
+
+    @property
+    def aic(self) -> float:
+        """Akaike's criterion n ln(RSS/n) + 2·4 (Gaussian residuals)."""
+        return self.n_samples * math.log(self.rss / self.n_samples) + 8.0
+
+    def interval(self, name: str, confidence: float = 0.95) -> tuple[float, float]:
+        """The two-sided interval of ``"k"``, ``"n"``, ``"lam"`` or ``"surface"``."""
+        i = {"k": 0, "n": 1, "lam": 2, "surface": 3}.get(name)
+        if i is None:
+            raise ValueError(f"name must be 'k', 'n', 'lam' or 'surface', got {name!r}")
+        h = _t_quantile(self.n_samples - 4, _confidence(confidence)) * math.sqrt(self.cov[i, i])
+        v = (self.k, self.n, self.lam, self.surface)[i]
+        return (v - h, v + h)
+
+    def stiffness_at(self, force: float) -> float:
+        """The tangent stiffness df/dδ = n k δ^(n-1) at rest under ``force`` (N/m)."""
+        fd = positive_float("force", force)
+        d = (fd / self.k) ** (1.0 / self.n)
+        return self.n * self.k * d ** (self.n - 1.0)
+
+    def predict(self, x: ArrayLike, xd: ArrayLike) -> np.ndarray:
+        """The model's force (N) at positions ``x`` and velocities ``xd`` (never pulling)."""
+        d = np.maximum(np.asarray(x, float) - self.surface, 0.0)
+        return np.maximum(self.k * d**self.n * (1.0 + self.lam * np.asarray(xd, float)), 0.0)
+
+
+def _hc_residual(p, x, xd, f, scale):
+    k, n, lam, xs = p[0] * scale[0], p[1], p[2] * scale[2], p[3] * scale[3]
+    d = np.maximum(x - xs, 1e-300)
+    dn = d**n
+    g = 1.0 + lam * xd
+    r = k * dn * g - f
+    ln = np.log(d)
+    J = np.column_stack([
+        scale[0] * dn * g,
+        k * dn * ln * g,
+        scale[2] * k * dn * xd,
+        -scale[3] * k * n * d ** (n - 1.0) * g,
+    ])  # fmt: skip
+    return r, J
+
+
+def fit_hunt_crossley(x: ArrayLike, xd: ArrayLike, f: ArrayLike,
+                      start: KelvinVoigtFit | None = None) -> HuntCrossleyFit:  # fmt: skip
+    """Hunt–Crossley by nonlinear least squares (scipy's trust region) on samples in contact.
+
+    Started from the Kelvin–Voigt fit (n = 1, k = k_e, λ = b_e/k_e, x_s its
+    surface); the surface is kept below every sample's position (δ > 0).  The
+    covariance is σ² (JᵀJ)⁻¹ at the solution, σ² = RSS/(n - 4).
+
+    Parameters
+    ----------
+    x, xd, f : array_like
+        Position (m), velocity (m/s) and measured force (N) of samples in contact.
+    start : KelvinVoigtFit, optional
+        The start (default: :func:`fit_kelvin_voigt` of the same samples).
+
+    Returns
+    -------
+    HuntCrossleyFit
+
+    Examples
+    --------
+    >>> rng = np.random.default_rng(2)
+    >>> x = 0.01 + 1e-3 * rng.random(3000)
+    >>> xd = 0.02 * rng.standard_normal(3000)
+    >>> f = 2e6 * (x - 0.01) ** 1.5 * (1 + 0.5 * xd) + 0.1 * rng.standard_normal(3000)
+    >>> r = fit_hunt_crossley(x, xd, f)
+    >>> round(r.n, 2), round(r.lam, 1)
+    (1.5, 0.5)
+    """
+    from scipy.optimize import least_squares
+
+    x, xd, f = _arrays(("x", x), ("xd", xd), ("f", f))
+    if f.size < 8:
+        raise ValueError(f"Hunt-Crossley needs at least 8 samples in contact, got {f.size}")
+    kv = fit_kelvin_voigt(x, xd, f) if start is None else start
+    xmin = float(x.min())
+    span = max(float(x.max()) - xmin, 1e-12)
+    xs0 = min(kv.surface, xmin - 1e-3 * span)
+    # refit k at n = 1 from the start's surface, then scale every parameter to O(1)
+    scale = np.array([kv.ke, 1.0, max(kv.be / kv.ke, 1e-6), span])
+    p0 = np.array([1.0, 1.0, (kv.be / kv.ke) / scale[2], xs0 / scale[3]])
+    ub_xs = (xmin - 1e-9 * span) / scale[3]
+
+    def fun(p):
+        return _hc_residual(p, x, xd, f, scale)[0]
+
+    def jac(p):
+        return _hc_residual(p, x, xd, f, scale)[1]
+
+    lb = [1e-12, 0.2, -np.inf, -np.inf]
+    ub = [np.inf, 5.0, np.inf, ub_xs]
+    p0[3] = min(p0[3], ub_xs - 1e-9)
+    sol = least_squares(fun, p0, jac=jac, bounds=(lb, ub), method="trf", x_scale="jac",
+                        xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=500)  # fmt: skip
+    r, J = _hc_residual(sol.x, x, xd, f, scale)
+    rss = float(r @ r)
+    m = f.size
+    s2 = rss / (m - 4)
+    try:
+        Cs = s2 * np.linalg.inv(J.T @ J)
+    except np.linalg.LinAlgError:
+        raise ValueError(
+            "the contact samples do not determine Hunt-Crossley's k, n, lambda and the "
+            "surface (a singular fit): the penetration barely varies"
+        ) from None
+    D = np.diag(scale)
+    cov = D @ Cs @ D
+    k, n, lam, xs = (float(v) for v in sol.x * scale)
+    return HuntCrossleyFit(k, n, lam, xs, cov, math.sqrt(s2), m, rss)
+
+
+class RecursiveLeastSquares:
+    """Recursive least squares θ ← θ + K (y - φᵀθ), with forgetting, for online fits.
+
+    P starts at ``p0`` I (a vague prior); each :meth:`update` costs O(p²) for p
+    parameters, in plain floats (no numpy call per sample).  With forgetting 1 the
+    estimate after N samples equals the batch least squares with the prior's weight
+    1/p0 (the tests compare them).
+
+    Parameters
+    ----------
+    n : int
+        The number of parameters, >= 1.
+    forgetting : float, optional
+        ρ in (0, 1]: the weight of a sample k steps old is ρ^k (default 1: none).
+    p0 : float, optional
+        The initial covariance scale, > 0 (default 1e8).
+    theta0 : sequence of float, optional
+        The initial estimate (default zeros).
+
+    Examples
+    --------
+    >>> rls = RecursiveLeastSquares(2)
+    >>> for u in range(1, 50):
+    ...     _ = rls.update((u, 1.0), 3.0 * u + 2.0)
+    >>> [round(v, 6) for v in rls.theta]
+    [3.0, 2.0]
+
+    The Kelvin-Voigt regressors are (x, 1, ẋ): θ = (k_e, -k_e x_s, b_e).
+    """
+
+    def __init__(self, n: int, forgetting: float = 1.0, p0: float = 1e8,
+                 theta0=None) -> None:  # fmt: skip
+        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
+            raise ValueError(f"n must be an integer >= 1, got {n!r}")
+        rho = positive_float("forgetting", forgetting)
+        if rho > 1.0:
+            raise ValueError(f"forgetting must be in (0, 1], got {forgetting!r}")
+        p0 = positive_float("p0", p0)
+        if not math.isfinite(p0):
+            raise ValueError(f"p0 must be finite, got {p0!r}")
+        self.n, self.forgetting = n, rho
+        self.theta = [0.0] * n if theta0 is None else [float(v) for v in theta0]
+        if len(self.theta) != n or not all(math.isfinite(v) for v in self.theta):
+            raise ValueError(f"theta0 must be {n} finite numbers, got {theta0!r}")
+        self.P = [[p0 if i == j else 0.0 for j in range(n)] for i in range(n)]
+        self.samples = 0
+
+    def update(self, phi, y: float) -> float:
+        """One sample: regressors ``phi`` (n floats) and output ``y``; the prior residual."""
+        n, P, th = self.n, self.P, self.theta
+        if len(phi) != n:
+            raise ValueError(f"phi must have {n} entries, got {len(phi)}")
+        if n == 3:
+            return self._update3(phi, y)
+        Pphi = [sum(P[i][j] * phi[j] for j in range(n)) for i in range(n)]
+        den = self.forgetting + sum(phi[i] * Pphi[i] for i in range(n))
+        if not (den > 0.0 and math.isfinite(den)):
+            raise ValueError(f"the update's denominator is {den!r}: phi is not finite")
+        e = y - sum(phi[i] * th[i] for i in range(n))
+        if not math.isfinite(e):
+            raise ValueError(f"the residual is {e!r}: y or phi is not finite")
+        K = [v / den for v in Pphi]
+        for i in range(n):
+            th[i] += K[i] * e
+        inv = 1.0 / self.forgetting
+        for i in range(n):
+            Ki = K[i]
+            row = P[i]
+            for j in range(n):
+                row[j] = (row[j] - Ki * Pphi[j]) * inv
+        self.samples += 1
+        return e
+
+    def _update3(self, phi, y: float) -> float:
+        """:meth:`update` unrolled for three parameters (Kelvin-Voigt's): the same
+        operations on P's rows without the loops (P stays as the general update keeps
+        it, row by row)."""
+        a, b, c = phi
+        P0, P1, P2 = self.P
+        th = self.theta
+        u0 = P0[0] * a + P0[1] * b + P0[2] * c
+        u1 = P1[0] * a + P1[1] * b + P1[2] * c
+        u2 = P2[0] * a + P2[1] * b + P2[2] * c
+        den = self.forgetting + (a * u0 + b * u1 + c * u2)
+        if not (den > 0.0 and math.isfinite(den)):
+            raise ValueError(f"the update's denominator is {den!r}: phi is not finite")
+        e = y - (a * th[0] + b * th[1] + c * th[2])
+        if not math.isfinite(e):
+            raise ValueError(f"the residual is {e!r}: y or phi is not finite")
+        k0, k1, k2 = u0 / den, u1 / den, u2 / den
+        th[0] += k0 * e
+        th[1] += k1 * e
+        th[2] += k2 * e
+        inv = 1.0 / self.forgetting
+        P0[0] = (P0[0] - k0 * u0) * inv
+        P0[1] = (P0[1] - k0 * u1) * inv
+        P0[2] = (P0[2] - k0 * u2) * inv
+        P1[0] = (P1[0] - k1 * u0) * inv
+        P1[1] = (P1[1] - k1 * u1) * inv
+        P1[2] = (P1[2] - k1 * u2) * inv
+        P2[0] = (P2[0] - k2 * u0) * inv
+        P2[1] = (P2[1] - k2 * u1) * inv
+        P2[2] = (P2[2] - k2 * u2) * inv
+        self.samples += 1
+        return e
+
+
+@dataclass(frozen=True)
+class ContactEstimate:
+    """What a log says about the contact: the fits, the surface, the model supported.
+
+    Attributes
+    ----------
+    segments : list of ContactSegment
+        The stretches of contact found.
+    threshold : float
+        The detection threshold used (N).
+    kelvin_voigt : KelvinVoigtFit
+    hunt_crossley : HuntCrossleyFit or None
+        None where the fit failed (its reason in ``notes``).
+    model : {"kelvin-voigt", "hunt-crossley"}
+        The model the data support: Hunt–Crossley where its AIC is smaller and its
+        interval of n (at ``confidence``) excludes 1, else Kelvin–Voigt.
+    confidence : float
+        The level of the intervals behind ``model``.
+    fd : float
+        The force (N) at which a Hunt–Crossley contact's tangent stiffness is taken
+        (the median pressing force in contact).
+    notes : tuple of str
+    """
+
+    segments: list
+    threshold: float
+    kelvin_voigt: KelvinVoigtFit
+    hunt_crossley: HuntCrossleyFit | None
+    model: str
+    confidence: float
+    fd: float
+    notes: tuple = ()
+
+    @property
+    def surface(self) -> float:
+        """The surface position x_s (m) of the model supported."""
+        m = self.hunt_crossley if self.model == "hunt-crossley" else self.kelvin_voigt
+        return m.surface
+
+    def ke_range(self, confidence: float = 0.95) -> tuple[float, float]:
+        """The stiffness range (N/m) for a design: the ``confidence`` interval of k_e.
+
+        For Kelvin–Voigt, k_e's interval.  For Hunt–Crossley, the tangent stiffness
+        n k δ^(n-1) at rest under :attr:`fd` over the interval of (k, n) (the ends
+        of n's interval with k's, by the delta method on ln k_t): the stiffness the
+        linear loop sees at the operating force.
+        """
+        c = _confidence(confidence)
+        if self.model == "kelvin-voigt":
+            lo, hi = self.kelvin_voigt.interval("ke", c)
+            return (max(lo, 0.0), hi)
+        hc = self.hunt_crossley
+        kt = hc.stiffness_at(self.fd)
+        # ln k_t = ln n + ln k + (n-1)/n (ln fd - ln k): gradient in (k, n)
+        lf, lk = math.log(self.fd), math.log(hc.k)
+        g = np.array([(1.0 - (hc.n - 1.0) / hc.n) / hc.k,
+                      1.0 / hc.n + (lf - lk) / hc.n**2, 0.0, 0.0])  # fmt: skip
+        s = math.sqrt(float(g @ hc.cov @ g))
+        h = _t_quantile(hc.n_samples - 4, c) * s
+        return (kt * math.exp(-h), kt * math.exp(h))
+
+
+def identify_contact(t: ArrayLike, f: ArrayLike, x: ArrayLike, xd: ArrayLike, *,
+                     threshold: float | None = None, confidence: float = 0.95,
+                     hunt_crossley: bool = True) -> ContactEstimate:  # fmt: skip
+    """Detect contact in a log and fit both contact models to the samples in it.
+
+    Parameters
+    ----------
+    t, f, x, xd : array_like
+        Times (s), measured pressing force (N), position (m) and velocity (m/s) along
+        the axis (into the wall).
+    threshold : float, optional
+        The contact detection threshold (N); default :func:`detect_contact`'s.
+    confidence : float, optional
+        The level of the intervals that decide the model (default 0.95).
+    hunt_crossley : bool, optional
+        Also fit Hunt–Crossley (default True).
+
+    Returns
+    -------
+    ContactEstimate
+
+    Examples
+    --------
+    >>> rng = np.random.default_rng(3)
+    >>> t = np.arange(4000) * 1e-3
+    >>> x = 0.005 * np.sin(2 * np.pi * 0.5 * t) + 0.003
+    >>> xd = 0.005 * np.pi * np.cos(2 * np.pi * 0.5 * t)
+    >>> f = np.maximum(4e4 * x + 50.0 * xd, 0.0) * (x > 0) + 0.05 * rng.standard_normal(4000)
+    >>> est = identify_contact(t, f, x, xd)
+    >>> est.model, [round(v, -2) for v in est.ke_range()]
+    ('kelvin-voigt', [40000.0, 40000.0])
+    """
+    t, f, x, xd = _arrays(("t", t), ("f", f), ("x", x), ("xd", xd))
+    c = _confidence(confidence)
+    segs, thr = detect_contact(t, f, threshold)
+    idx = np.concatenate([np.arange(s.start, s.stop) for s in segs])
+    kv = fit_kelvin_voigt(x[idx], xd[idx], f[idx])
+    notes = []
+    hc = None
+    model = "kelvin-voigt"
+    if hunt_crossley:
+        try:
+            hc = fit_hunt_crossley(x[idx], xd[idx], f[idx], kv)
+        except ValueError as exc:
+            notes.append(f"Hunt-Crossley not fitted: {exc}")
+        if hc is not None:
+            lo, hi = hc.interval("n", c)
+            if hc.aic < kv.aic and not lo <= 1.0 <= hi:
+                model = "hunt-crossley"
+            else:
+                notes.append(f"Hunt-Crossley's n = {hc.n:.4g}, interval [{lo:.4g}, {hi:.4g}]"
+                             f" at {c:g}: the linear spring is not rejected")  # fmt: skip
+    fd = float(np.median(f[idx]))
+    return ContactEstimate(segs, thr, kv, hc, model, c, fd, tuple(notes))
