@@ -1,12 +1,15 @@
-"""Environments for the general simulator: the protocol, a plane wall, the Sec. VIII surfaces.
+"""Environments for the general simulator: the protocol, plane walls, the Sec. VIII surfaces.
 
 The public names live here; the implementation is in the private modules
-:mod:`~fti_analysis.env._environment` and :mod:`~fti_analysis.env._surfaces`.
+:mod:`~fti_analysis.env._environment`, :mod:`~fti_analysis.env._hunt_crossley` and
+:mod:`~fti_analysis.env._surfaces`.
 
 * :class:`Environment`: the protocol, ``force(t, p, v) -> 3-vector``, the force the
   robot exerts on the environment at the TCP (base frame), optionally ``fast()``;
 * :class:`Wall`: a plane of any unit normal through a point, with stiffness and
   optional damping, for any force direction;
+* :class:`HuntCrossleyWall`: the same plane with the Hunt-Crossley contact force
+  ``k δ^n (1 + lam δ̇)`` (nonlinear spring, damping that grows with the penetration);
 * :class:`FlatSurface`, :class:`CurvedSheet`: the surfaces of the Sec. VIII
   experiments (a plane and a bent sheet, stiffness and damping, their own ``fast()``),
   and :class:`SurfaceEnvironment`, either under the protocol;
@@ -25,11 +28,13 @@ Examples
 """
 
 from ._environment import Environment, FastEnvForce, SurfaceEnvironment, Wall, fast_force
+from ._hunt_crossley import HuntCrossleyWall
 from ._surfaces import CurvedSheet, FastForce, FlatSurface
 
 __all__ = [
     "Environment",
     "Wall",
+    "HuntCrossleyWall",
     "SurfaceEnvironment",
     "FlatSurface",
     "CurvedSheet",
