@@ -113,9 +113,11 @@ def detect_contact(t: ArrayLike, f: ArrayLike, threshold: float | None = None,
     t, f : array_like
         Times (s) and the measured pressing force (N).
     threshold : float, optional
-        Contact while f > threshold (N).  Default: 6 :func:`noise_std` above the median
-        of the log's lowest tenth of forces (the free-space reading, a sensor bias
-        included), and at least 2 % of the largest force above it.
+        Contact while f > threshold (N).  Default: 6 :func:`noise_std` above the
+        free-space reading (a sensor bias included: the median of the forces within 6
+        noise deviations of the log's 1 % quantile), and at least 2 % of the largest
+        force above it.  The default needs some free space in the log (at least 1 % of
+        its samples).
     min_samples : int, optional
         Stretches shorter than this are dropped (noise spikes); default 5.
 
@@ -144,9 +146,10 @@ def detect_contact(t: ArrayLike, f: ArrayLike, threshold: float | None = None,
     if isinstance(min_samples, bool) or not isinstance(min_samples, int) or min_samples < 1:
         raise ValueError(f"min_samples must be an integer >= 1, got {min_samples!r}")
     if threshold is None:
-        low = np.sort(f)[: max(3, f.size // 10)]
-        base = float(np.median(low))
-        thr = base + max(6.0 * noise_std(f), 0.02 * (float(f.max()) - base))
+        sigma = noise_std(f)
+        q = float(np.quantile(f, 0.01))
+        base = float(np.median(f[f <= q + 6.0 * sigma]))  # the free-space cluster
+        thr = base + max(6.0 * sigma, 0.02 * (float(f.max()) - base))
     else:
         thr = float(threshold)
         if not math.isfinite(thr):
@@ -349,10 +352,12 @@ def _hc_residual(p, x, xd, f, scale):
 
 def fit_hunt_crossley(x: ArrayLike, xd: ArrayLike, f: ArrayLike,
                       start: KelvinVoigtFit | None = None) -> HuntCrossleyFit:  # fmt: skip
-    """Hunt–Crossley by nonlinear least squares (scipy's trust region) on samples in contact.
+    """Hunt–Crossley by nonlinear least squares (scipy) on samples in contact.
 
     Started from the Kelvin–Voigt fit (n = 1, k = k_e, λ = b_e/k_e, x_s its
-    surface); the surface is kept below every sample's position (δ > 0).  The
+    surface), by Levenberg–Marquardt, or, where that leaves the bounds (the surface
+    below every sample's position, δ > 0; 0.2 <= n <= 5; k > 0), the bounded trust
+    region.  The
     covariance is σ² (JᵀJ)⁻¹ at the solution, σ² = RSS/(n - 4).
 
     Parameters
@@ -399,8 +404,15 @@ def fit_hunt_crossley(x: ArrayLike, xd: ArrayLike, f: ArrayLike,
     lb = [1e-12, 0.2, -np.inf, -np.inf]
     ub = [np.inf, 5.0, np.inf, ub_xs]
     p0[3] = min(p0[3], ub_xs - 1e-9)
-    sol = least_squares(fun, p0, jac=jac, bounds=(lb, ub), method="trf", x_scale="jac",
-                        xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=500)  # fmt: skip
+    # Levenberg-Marquardt first (unbounded, as scipy's curve_fit: the fastest here); the
+    # bounded trust region where it leaves the bounds (a surface beyond a sample, n
+    # outside [0.2, 5], k <= 0) or fails
+    sol = least_squares(fun, p0, jac=jac, method="lm", x_scale="jac", xtol=1e-12,
+                        ftol=1e-12, gtol=1e-12, max_nfev=2000)  # fmt: skip
+    inside = all(lo <= v <= hi for v, lo, hi in zip(sol.x, lb, ub, strict=True))
+    if not (sol.success and inside):
+        sol = least_squares(fun, p0, jac=jac, bounds=(lb, ub), method="trf", x_scale="jac",
+                            xtol=1e-12, ftol=1e-12, gtol=1e-12, max_nfev=500)  # fmt: skip
     r, J = _hc_residual(sol.x, x, xd, f, scale)
     rss = float(r @ r)
     m = f.size
