@@ -48,6 +48,7 @@ MODULES: tuple[str, ...] = (
     "analysis",
     "design",
     "export",
+    "identify",
     "sweep",
     "explore",
     "derivation",

@@ -157,3 +157,40 @@ def test_bad_input_is_named():
         RecursiveLeastSquares(3).update((1.0, 2.0), 3.0)
     with pytest.raises(ValueError, match="not finite"):
         RecursiveLeastSquares(3).update((math.nan, 1.0, 0.0), 3.0)
+
+
+def test_a_full_robot_log_through_a_bag(tmp_path):
+    """The six-axis PUMA 560 under the paper's law (200 Hz, f_d = 20 N) pressing a
+    Kelvin-Voigt floor (k_e = 5e4 N/m) 5 mm below its tool, the sensor unfiltered and
+    undelayed with 0.1 N noise (seed 1); the log written to a ROS 2 bag (wrench and pose
+    topics), read back and identified: k_e within 3 %, the surface within 10 µm, the
+    model Kelvin-Voigt.  (A filtered or delayed sensor lags the force behind the
+    position: its identification comes first, and is not built yet.)"""
+    from fti_analysis.controller import ApproachReference, ForceTrackingController
+    from fti_analysis.env import Wall
+    from fti_analysis.identify import ContactLog, identify, write_bag
+    from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT
+    from fti_analysis.paper.puma560 import LINKS6, Q_NOMINAL6
+    from fti_analysis.robot import SerialArm, Tool
+    from fti_analysis.sensor import ForceSensor
+    from fti_analysis.sim import simulate
+
+    arm = SerialArm(LINKS6, tool=Tool(tcp=(0.0, 0.0, 0.2)))
+    T0 = arm.fkine(Q_NOMINAL6)
+    z0 = T0[2, 3] - 0.005
+    ref = ApproachReference(T0[:3, 3], T0[:3, :3], (0, 0, -1), 0.01, 0.5)
+    ctrl = ForceTrackingController(arm, IMPEDANCE_EXPERIMENT, ref, (0, 0, -1), fd=20.0)
+    sensor = ForceSensor(noise_std=0.1, cutoff_hz=math.inf, delay_samples=0, seed=1)
+    res = simulate(arm, ctrl, Wall((0, 0, 1), (0, 0, z0), ke=5e4), Q_NOMINAL6, 2.0, n_sub=2,
+                   sensor=sensor)  # fmt: skip
+    log = ContactLog.from_arrays(res.t, res.f_press_meas, -res.x[:, 2])  # x into the floor
+    bag = tmp_path / "touch"
+    write_bag(bag, log, axis=(0, 0, -1))
+    back = ContactLog.from_bag(bag, "/ft_sensor/wrench", pose_topic="/tool_pose",
+                               axis=(0, 0, -1))  # fmt: skip
+    est = identify(back)
+    assert est.model == "kelvin-voigt"
+    assert est.kelvin_voigt.ke == pytest.approx(5e4, rel=0.03)
+    assert est.surface == pytest.approx(-z0, abs=1e-5)
+    lo, hi = est.ke_range()
+    assert lo < 5e4 < hi

@@ -14,10 +14,9 @@ import types
 
 import numpy as np
 import pytest
+import rosbags  # noqa: F401  (dev installs it: a missing reference fails, never skips)
 
 from fti_analysis.identify._log import MIN_SAMPLES, ContactLog, write_bag
-
-rosbags = pytest.importorskip("rosbags")  # the dev extra installs it
 
 WRENCH, POSE = "/ft_sensor/wrench", "/tool_pose"
 
@@ -184,7 +183,7 @@ def test_from_dataframe_without_pandas_raises_an_import_error_saying_so(monkeypa
 
 
 def test_from_dataframe_reads_columns_or_the_time_index_with_a_mapping():
-    pd = pytest.importorskip("pandas")  # not in the project venv: run with pandas installed
+    import pandas as pd  # the dev extra installs it
     log = _log()
     back = ContactLog.from_dataframe(log.to_pandas())  # t as the index
     for c in log.columns:

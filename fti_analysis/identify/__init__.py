@@ -1,1 +1,50 @@
-"""Know your wall: the contact and the sensor identified from a log (being built)."""
+"""Know your wall: the contact identified from a log (arrays, CSV, a DataFrame, a ROS 2 bag).
+
+* :class:`ContactLog`: time, the measured pressing force, the tool's position (and its
+  velocity, the commanded position) along the force axis, checked; read from arrays,
+  a CSV, a pandas DataFrame or a ROS 2 bag (``geometry_msgs/msg/WrenchStamped`` with
+  a pose topic or ``sensor_msgs/msg/JointState`` and a robot model, through the
+  pure-Python ``rosbags``), and written to one (:func:`write_bag`);
+* :func:`identify` (:func:`identify_contact` on arrays): contact onset and loss
+  (:func:`detect_contact`), the surface, a Kelvin–Voigt and a Hunt–Crossley contact
+  fitted in batch (:func:`fit_kelvin_voigt`, :func:`fit_hunt_crossley`) with
+  confidence intervals, the model the data support, and
+  :meth:`ContactEstimate.ke_range` for a design; :class:`RecursiveLeastSquares` for
+  online fits.
+
+Still to come (see the guide): the sensor's cut-off and delay from a logged transient,
+the robot's effective mass, the ``identify`` command and its notebook.
+"""
+
+from ._contact import (
+    ContactEstimate,
+    ContactSegment,
+    HuntCrossleyFit,
+    KelvinVoigtFit,
+    RecursiveLeastSquares,
+    detect_contact,
+    fit_hunt_crossley,
+    fit_kelvin_voigt,
+    identify,
+    identify_contact,
+    noise_std,
+)
+from ._log import COLUMNS, MIN_SAMPLES, ContactLog, write_bag
+
+__all__ = [
+    "ContactLog",
+    "write_bag",
+    "identify",
+    "identify_contact",
+    "ContactEstimate",
+    "ContactSegment",
+    "detect_contact",
+    "KelvinVoigtFit",
+    "HuntCrossleyFit",
+    "fit_kelvin_voigt",
+    "fit_hunt_crossley",
+    "RecursiveLeastSquares",
+    "noise_std",
+    "COLUMNS",
+    "MIN_SAMPLES",
+]

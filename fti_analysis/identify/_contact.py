@@ -43,6 +43,7 @@ __all__ = [
     "RecursiveLeastSquares",
     "ContactEstimate",
     "identify_contact",
+    "identify",
     "noise_std",
 ]
 
@@ -71,6 +72,15 @@ def noise_std(f: ArrayLike) -> float:
     the median absolute deviation ignores the impact's few large steps, 1.4826 makes it
     a Gaussian standard deviation and √2 undoes the difference's doubling of the
     variance.
+
+    Parameters
+    ----------
+    f : array_like
+        The force samples (N), at least 3.
+
+    Returns
+    -------
+    float
 
     Examples
     --------
@@ -214,7 +224,19 @@ class KelvinVoigtFit:
         return self.n * math.log(self.rss / self.n) + 6.0
 
     def interval(self, name: str, confidence: float = 0.95) -> tuple[float, float]:
-        """The two-sided ``confidence`` interval of ``"ke"``, ``"be"`` or ``"surface"``."""
+        """The two-sided ``confidence`` interval of ``"ke"``, ``"be"`` or ``"surface"``.
+
+        Parameters
+        ----------
+        name : str
+            The parameter.
+        confidence : float, optional
+            The level, in (0, 1) (default 0.95).
+
+        Returns
+        -------
+        (float, float)
+        """
         i = {"ke": 0, "be": 1, "surface": 2}.get(name)
         if i is None:
             raise ValueError(f"name must be 'ke', 'be' or 'surface', got {name!r}")
@@ -223,7 +245,17 @@ class KelvinVoigtFit:
         return (v - h, v + h)
 
     def predict(self, x: ArrayLike, xd: ArrayLike) -> np.ndarray:
-        """The model's force (N) at positions ``x`` and velocities ``xd`` (never pulling)."""
+        """The model's force (N) at positions ``x`` and velocities ``xd`` (never pulling).
+
+        Parameters
+        ----------
+        x, xd : array_like
+            Position (m) and velocity (m/s) along the axis.
+
+        Returns
+        -------
+        numpy.ndarray
+        """
         x, xd = np.asarray(x, float), np.asarray(xd, float)
         return np.maximum(self.ke * (x - self.surface) + self.be * xd, 0.0)
 
@@ -314,7 +346,19 @@ class HuntCrossleyFit:
         return self.n_samples * math.log(self.rss / self.n_samples) + 8.0
 
     def interval(self, name: str, confidence: float = 0.95) -> tuple[float, float]:
-        """The two-sided interval of ``"k"``, ``"n"``, ``"lam"`` or ``"surface"``."""
+        """The two-sided ``confidence`` interval of ``"k"``, ``"n"``, ``"lam"`` or ``"surface"``.
+
+        Parameters
+        ----------
+        name : str
+            The parameter.
+        confidence : float, optional
+            The level, in (0, 1) (default 0.95).
+
+        Returns
+        -------
+        (float, float)
+        """
         i = {"k": 0, "n": 1, "lam": 2, "surface": 3}.get(name)
         if i is None:
             raise ValueError(f"name must be 'k', 'n', 'lam' or 'surface', got {name!r}")
@@ -323,13 +367,33 @@ class HuntCrossleyFit:
         return (v - h, v + h)
 
     def stiffness_at(self, force: float) -> float:
-        """The tangent stiffness df/dδ = n k δ^(n-1) at rest under ``force`` (N/m)."""
+        """The tangent stiffness df/dδ = n k δ^(n-1) at rest under ``force`` (N/m).
+
+        Parameters
+        ----------
+        force : float
+            The pressing force (N), > 0.
+
+        Returns
+        -------
+        float
+        """
         fd = positive_float("force", force)
         d = (fd / self.k) ** (1.0 / self.n)
         return self.n * self.k * d ** (self.n - 1.0)
 
     def predict(self, x: ArrayLike, xd: ArrayLike) -> np.ndarray:
-        """The model's force (N) at positions ``x`` and velocities ``xd`` (never pulling)."""
+        """The model's force (N) at positions ``x`` and velocities ``xd`` (never pulling).
+
+        Parameters
+        ----------
+        x, xd : array_like
+            Position (m) and velocity (m/s) along the axis.
+
+        Returns
+        -------
+        numpy.ndarray
+        """
         d = np.maximum(np.asarray(x, float) - self.surface, 0.0)
         return np.maximum(self.k * d**self.n * (1.0 + self.lam * np.asarray(xd, float)), 0.0)
 
@@ -478,7 +542,19 @@ class RecursiveLeastSquares:
         self.samples = 0
 
     def update(self, phi, y: float) -> float:
-        """One sample: regressors ``phi`` (n floats) and output ``y``; the prior residual."""
+        """One sample; the residual before it (y - φᵀθ with the old θ).
+
+        Parameters
+        ----------
+        phi : sequence of float
+            The regressors (n of them).
+        y : float
+            The output.
+
+        Returns
+        -------
+        float
+        """
         n, P, th = self.n, self.P, self.theta
         if len(phi) != n:
             raise ValueError(f"phi must have {n} entries, got {len(phi)}")
@@ -583,6 +659,15 @@ class ContactEstimate:
         n k δ^(n-1) at rest under :attr:`fd` over the interval of (k, n) (the ends
         of n's interval with k's, by the delta method on ln k_t): the stiffness the
         linear loop sees at the operating force.
+
+        Parameters
+        ----------
+        confidence : float, optional
+            The level, in (0, 1) (default 0.95).
+
+        Returns
+        -------
+        (float, float)
         """
         c = _confidence(confidence)
         if self.model == "kelvin-voigt":
@@ -648,8 +733,47 @@ def identify_contact(t: ArrayLike, f: ArrayLike, x: ArrayLike, xd: ArrayLike, *,
             lo, hi = hc.interval("n", c)
             if hc.aic < kv.aic and not lo <= 1.0 <= hi:
                 model = "hunt-crossley"
-            else:
+            elif lo <= 1.0 <= hi:
                 notes.append(f"Hunt-Crossley's n = {hc.n:.4g}, interval [{lo:.4g}, {hi:.4g}]"
                              f" at {c:g}: the linear spring is not rejected")  # fmt: skip
+            else:
+                notes.append(f"Kelvin-Voigt's AIC ({kv.aic:.6g}) is below Hunt-Crossley's "
+                             f"({hc.aic:.6g}), n = {hc.n:.4g}")  # fmt: skip
     fd = float(np.median(f[idx]))
     return ContactEstimate(segs, thr, kv, hc, model, c, fd, tuple(notes))
+
+
+def identify(log, *, threshold: float | None = None, confidence: float = 0.95,
+             hunt_crossley: bool = True) -> ContactEstimate:  # fmt: skip
+    """:func:`identify_contact` on a :class:`~fti_analysis.identify.ContactLog`.
+
+    The log's velocity where it has one, else its estimate
+    (:meth:`~fti_analysis.identify.ContactLog.velocity`).
+
+    Parameters
+    ----------
+    log : ContactLog
+        The log.
+    threshold, confidence, hunt_crossley
+        As :func:`identify_contact`.
+
+    Returns
+    -------
+    ContactEstimate
+
+    Examples
+    --------
+    >>> from fti_analysis.identify import ContactLog
+    >>> t = np.arange(3000) * 1e-3
+    >>> x = 0.4 + 4e-4 * np.clip(t - 0.5, 0.0, None) * (1 + 0.2 * np.sin(6 * t))
+    >>> log = ContactLog.from_arrays(t, 5e4 * (x - 0.4), x)
+    >>> est = identify(log, hunt_crossley=False)
+    >>> est.model, round(est.kelvin_voigt.ke), round(est.surface, 6)
+    ('kelvin-voigt', 50000, 0.4)
+    """
+    from ._log import ContactLog
+
+    if not isinstance(log, ContactLog):
+        raise TypeError(f"log must be a fti_analysis.identify.ContactLog, got {log!r}")
+    return identify_contact(log.t, log.f, log.x, log.velocity(), threshold=threshold,
+                            confidence=confidence, hunt_crossley=hunt_crossley)  # fmt: skip
