@@ -192,6 +192,18 @@ def _confidence(confidence: float) -> float:
     return c
 
 
+def _interval(fit, names: tuple[str, ...], samples: int, name: str,
+              confidence: float) -> tuple[float, float]:  # fmt: skip
+    """A fit's two-sided interval of ``name``: value ± t_{dof} sqrt(cov[i, i]), with
+    dof = samples - the number of parameters (the order of ``names`` is that of cov)."""
+    if name not in names:
+        raise ValueError(f"name must be one of {names}, got {name!r}")
+    i = names.index(name)
+    h = _t_quantile(samples - len(names), _confidence(confidence)) * math.sqrt(fit.cov[i, i])
+    v = getattr(fit, name)
+    return (v - h, v + h)
+
+
 @dataclass(frozen=True)
 class KelvinVoigtFit:
     """A Kelvin–Voigt contact f = k_e (x - x_s) + b_e ẋ fitted by least squares.
@@ -237,12 +249,7 @@ class KelvinVoigtFit:
         -------
         (float, float)
         """
-        i = {"ke": 0, "be": 1, "surface": 2}.get(name)
-        if i is None:
-            raise ValueError(f"name must be 'ke', 'be' or 'surface', got {name!r}")
-        h = _t_quantile(self.n - 3, _confidence(confidence)) * math.sqrt(self.cov[i, i])
-        v = (self.ke, self.be, self.surface)[i]
-        return (v - h, v + h)
+        return _interval(self, ("ke", "be", "surface"), self.n, name, confidence)
 
     def predict(self, x: ArrayLike, xd: ArrayLike) -> np.ndarray:
         """The model's force (N) at positions ``x`` and velocities ``xd`` (never pulling).
@@ -359,12 +366,7 @@ class HuntCrossleyFit:
         -------
         (float, float)
         """
-        i = {"k": 0, "n": 1, "lam": 2, "surface": 3}.get(name)
-        if i is None:
-            raise ValueError(f"name must be 'k', 'n', 'lam' or 'surface', got {name!r}")
-        h = _t_quantile(self.n_samples - 4, _confidence(confidence)) * math.sqrt(self.cov[i, i])
-        v = (self.k, self.n, self.lam, self.surface)[i]
-        return (v - h, v + h)
+        return _interval(self, ("k", "n", "lam", "surface"), self.n_samples, name, confidence)
 
     def stiffness_at(self, force: float) -> float:
         """The tangent stiffness df/dδ = n k δ^(n-1) at rest under ``force`` (N/m).
