@@ -53,6 +53,22 @@ def _vec3(name: str, value: ArrayLike) -> tuple[float, float, float]:
     return (float(arr[0]), float(arr[1]), float(arr[2]))
 
 
+def _set_plane(wall) -> None:
+    """Check and store a plane wall's ``normal`` (a unit 3-vector, the force direction's
+    check) and ``point`` on the frozen dataclass ``wall``."""
+    from ..controller import check_direction  # the same check as the force direction
+
+    object.__setattr__(wall, "normal", check_direction("normal", wall.normal))
+    object.__setattr__(wall, "point", _vec3("point", wall.point))
+
+
+def _plane_depth(wall, p: ArrayLike) -> float:
+    """A plane wall's penetration ``normal . (point - p)`` (m) at the checked ``p``."""
+    p_ = _vec3("p", p)
+    n, c = wall.normal, wall.point
+    return n[0] * (c[0] - p_[0]) + n[1] * (c[1] - p_[1]) + n[2] * (c[2] - p_[2])
+
+
 @dataclass(frozen=True)
 class Wall:
     """A plane wall: a linear spring (and optional damper) along its normal.
@@ -94,10 +110,7 @@ class Wall:
     damping: float = 0.0
 
     def __post_init__(self) -> None:
-        from ..controller import check_direction  # the same check as the force direction
-
-        object.__setattr__(self, "normal", check_direction("normal", self.normal))
-        object.__setattr__(self, "point", _vec3("point", self.point))
+        _set_plane(self)
         object.__setattr__(self, "ke", positive_float("ke", self.ke))
         object.__setattr__(self, "damping", nonnegative_float("damping", self.damping))
 
@@ -113,9 +126,7 @@ class Wall:
         -------
         float
         """
-        p_ = _vec3("p", p)
-        n, c = self.normal, self.point
-        return n[0] * (c[0] - p_[0]) + n[1] * (c[1] - p_[1]) + n[2] * (c[2] - p_[2])
+        return _plane_depth(self, p)
 
     def force(self, t: float, p: ArrayLike, v: ArrayLike) -> np.ndarray:
         """Force (N) the robot exerts on the wall at position ``p``, velocity ``v``.

@@ -20,7 +20,7 @@ import numpy as np
 from numpy.typing import ArrayLike
 
 from .._validation import finite_float, nonnegative_float, positive_float
-from ._environment import _ZERO, FastEnvForce, _vec3
+from ._environment import _ZERO, FastEnvForce, _plane_depth, _set_plane, _vec3
 
 __all__ = ["HuntCrossleyWall"]
 
@@ -115,10 +115,7 @@ class HuntCrossleyWall:
     lam: float = 0.0
 
     def __post_init__(self) -> None:
-        from ..controller import check_direction  # the same check as Wall's normal
-
-        object.__setattr__(self, "normal", check_direction("normal", self.normal))
-        object.__setattr__(self, "point", _vec3("point", self.point))
+        _set_plane(self)  # Wall's checks of the normal and the point
         object.__setattr__(self, "k", positive_float("k", self.k))
         n = finite_float("n", self.n)
         lo, hi = self.N_RANGE
@@ -145,9 +142,7 @@ class HuntCrossleyWall:
         >>> round(w.depth((0.52, 0, 0)), 12)  # 2 cm in front of the wall
         -0.02
         """
-        p_ = _vec3("p", p)
-        n, c = self.normal, self.point
-        return n[0] * (c[0] - p_[0]) + n[1] * (c[1] - p_[1]) + n[2] * (c[2] - p_[2])
+        return _plane_depth(self, p)
 
     def force(self, t: float, p: ArrayLike, v: ArrayLike) -> np.ndarray:
         """Force (N) the robot exerts on the wall at position ``p``, velocity ``v``.
