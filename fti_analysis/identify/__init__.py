@@ -10,10 +10,12 @@
   fitted in batch (:func:`fit_kelvin_voigt`, :func:`fit_hunt_crossley`) with
   confidence intervals, the model the data support, and
   :meth:`ContactEstimate.ke_range` for a design; :class:`RecursiveLeastSquares` for
-  online fits.
-
-Still to come (see the guide): the sensor's cut-off and delay from a logged transient,
-the robot's effective mass, the ``identify`` command and its notebook.
+  online fits;
+* :func:`fit_sensor`: the sensor's first-order cut-off and delay in ticks, fitted
+  through the contact model to the logged transients (:func:`identify` does it by
+  default), and :meth:`ContactEstimate.sensor` / :meth:`ContactEstimate.design_inputs`
+  for :meth:`fti_analysis.design.ForceLoop.design` and
+  :func:`fti_analysis.analysis.pose_force_loop`.
 """
 
 from ._contact import (
@@ -30,6 +32,7 @@ from ._contact import (
     noise_std,
 )
 from ._log import COLUMNS, MIN_SAMPLES, ContactLog, write_bag
+from ._sensor import MAX_FIT_DELAY, UPSAMPLE, SensorFit, fit_sensor, hunt_crossley_through
 
 __all__ = [
     "ContactLog",
@@ -45,6 +48,11 @@ __all__ = [
     "fit_hunt_crossley",
     "RecursiveLeastSquares",
     "noise_std",
+    "SensorFit",
+    "fit_sensor",
+    "hunt_crossley_through",
+    "MAX_FIT_DELAY",
+    "UPSAMPLE",
     "COLUMNS",
     "MIN_SAMPLES",
 ]

@@ -18,9 +18,10 @@ least squares (scipy) started from the Kelvin–Voigt fit.  Which model the data
 support: the one with the smaller AIC, and Kelvin–Voigt whenever Hunt–Crossley's
 interval of n holds 1 (the linear spring then is not rejected).
 
-What this does not model (yet): the sensor's low-pass and delay make the measured
-force lag the position and bias b_e; a sensor bias moves x_s.  Fit on slow contact
-(the steady press, a slow approach) or identify the sensor first.
+The sensor's low-pass and delay make the measured force lag the position: by default
+:func:`identify_contact` fits them too (:func:`~fti_analysis.identify.fit_sensor`) and
+refits both models through them.  A sensor bias moves x_s (not modelled: remove it
+from the free-space readings first).
 """
 
 from __future__ import annotations
@@ -46,6 +47,19 @@ __all__ = [
     "identify",
     "noise_std",
 ]
+
+
+#: Fewest free-approach samples that give a bias estimate.
+MIN_BIAS_SAMPLES = 20
+
+
+def _finite_float(name: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, int | float | np.integer | np.floating):
+        raise TypeError(f"{name} must be a real number, got {value!r}")
+    v = float(value)
+    if not math.isfinite(v):
+        raise ValueError(f"{name} must be finite, got {value!r}")
+    return v
 
 
 def _arrays(*named):
@@ -637,6 +651,14 @@ class ContactEstimate:
         The force (N) at which a Hunt–Crossley contact's tangent stiffness is taken
         (the median pressing force in contact).
     notes : tuple of str
+    sensor_fit : SensorFit or None
+        The sensor's cut-off and delay (:func:`~fti_analysis.identify.fit_sensor`)
+        fitted through the model supported; then ``kelvin_voigt`` and
+        ``hunt_crossley`` are each fitted through a sensor fitted with it (every
+        sample from ``max_delay`` on: their AICs compare).  None where it was not
+        fitted (the reason in ``notes``).
+    bias : float
+        The free-space reading (N) removed from the force before the fits.
     """
 
     segments: list
@@ -647,6 +669,47 @@ class ContactEstimate:
     confidence: float
     fd: float
     notes: tuple = ()
+    sensor_fit: object = None
+    bias: float = 0.0
+
+    def sensor(self):
+        """The identified sensor for a design (:class:`fti_analysis.design.Sensor`).
+
+        Returns
+        -------
+        fti_analysis.design.Sensor
+
+        Raises
+        ------
+        ValueError
+            The sensor was not fitted (``identify(..., sensor=False)``, or a log that
+            does not allow it: the reason is in :attr:`notes`).
+        """
+        if self.sensor_fit is None:
+            why = "; ".join(n for n in self.notes if n.startswith("sensor")) or (
+                "identify(..., sensor=False)")
+            raise ValueError(f"the sensor was not identified from this log ({why})")
+        return self.sensor_fit.sensor()
+
+    def design_inputs(self, confidence: float = 0.95) -> dict:
+        """What :meth:`fti_analysis.design.ForceLoop.design` and ``pose_force_loop`` take.
+
+        Parameters
+        ----------
+        confidence : float, optional
+            The level of the stiffness range (default 0.95).
+
+        Returns
+        -------
+        dict
+            ``ke_min``, ``ke_max`` (:meth:`ke_range`), ``sensor`` (:meth:`sensor`, or
+            None where it was not fitted) and ``T`` (the log's tick, or None).
+        """
+        lo, hi = self.ke_range(confidence)
+        fit = self.sensor_fit
+        return {"ke_min": lo, "ke_max": hi,
+                "sensor": None if fit is None else fit.sensor(),
+                "T": None if fit is None else fit.T}  # fmt: skip
 
     @property
     def surface(self) -> float:
@@ -688,7 +751,9 @@ class ContactEstimate:
 
 def identify_contact(t: ArrayLike, f: ArrayLike, x: ArrayLike, xd: ArrayLike, *,
                      threshold: float | None = None, confidence: float = 0.95,
-                     hunt_crossley: bool = True) -> ContactEstimate:  # fmt: skip
+                     hunt_crossley: bool = True, sensor: bool = True,
+                     max_delay: int = 10,
+                     bias: float | None = None) -> ContactEstimate:  # fmt: skip
     """Detect contact in a log and fit both contact models to the samples in it.
 
     Parameters
@@ -702,10 +767,30 @@ def identify_contact(t: ArrayLike, f: ArrayLike, x: ArrayLike, xd: ArrayLike, *,
         The level of the intervals that decide the model (default 0.95).
     hunt_crossley : bool, optional
         Also fit Hunt–Crossley (default True).
+    sensor : bool, optional
+        Also fit the sensor's cut-off and delay (:func:`fit_sensor`, default True),
+        once through each model; the model is then chosen on those fits, and keeps
+        its sensor.
+        A log that is not uniformly sampled is fitted without it (noted).
+    max_delay : int, optional
+        The largest sensor delay tried (ticks; default 10).
+    bias : float, optional
+        The sensor's reading in free space (N), removed before the fits.  Default:
+        the median reading of the free approach (the samples before the first contact
+        whose position is short of the fitted surface by a tenth of the largest
+        penetration, at least :data:`MIN_BIAS_SAMPLES` of them; else 0, noted), the
+        fits then repeated.  Give 0 for none.
 
     Returns
     -------
     ContactEstimate
+
+    Notes
+    -----
+    Without the sensor the fits take the measured force for the true one: a filter
+    and a delay make the force lag the position, which reads as a negative damping
+    (k_e x(t - Δ) ≈ k_e x(t) - k_e Δ ẋ) and a stiffness low by several per cent on
+    a bouncing approach.
 
     Examples
     --------
@@ -720,17 +805,59 @@ def identify_contact(t: ArrayLike, f: ArrayLike, x: ArrayLike, xd: ArrayLike, *,
     """
     t, f, x, xd = _arrays(("t", t), ("f", f), ("x", x), ("xd", xd))
     c = _confidence(confidence)
+    if not isinstance(sensor, bool):
+        raise TypeError(f"sensor must be True or False, got {sensor!r}")
     segs, thr = detect_contact(t, f, threshold)
-    idx = np.concatenate([np.arange(s.start, s.stop) for s in segs])
-    kv = fit_kelvin_voigt(x[idx], xd[idx], f[idx])
     notes = []
-    hc = None
+    idx = np.concatenate([np.arange(s.start, s.stop) for s in segs])
+    b0 = 0.0 if bias is None else _finite_float("bias", bias)
+    for attempt in range(2):
+        fb = f - b0
+        kv = fit_kelvin_voigt(x[idx], xd[idx], fb[idx])
+        hc, hc_note = None, None
+        if hunt_crossley:
+            try:
+                hc = fit_hunt_crossley(x[idx], xd[idx], fb[idx], kv)
+            except ValueError as exc:
+                hc_note = f"Hunt-Crossley not fitted: {exc}"
+        if bias is not None or attempt:
+            break
+        # the free approach: before the first contact and short of both fits' surfaces
+        # by a tenth of the largest penetration (a soft wall's first touch stays out)
+        xs = kv.surface if hc is None else min(kv.surface, hc.surface)
+        reach = float(x[idx].max()) - xs
+        free = np.flatnonzero(x[: segs[0].start] < xs - 0.1 * reach)
+        if free.size < MIN_BIAS_SAMPLES:
+            notes.append(f"no bias removed: {free.size} samples of free approach, short of "
+                         f"the surface, before the first contact (fewer than "
+                         f"{MIN_BIAS_SAMPLES})")  # fmt: skip
+            break
+        b0 = float(np.median(f[free]))
+    if hc_note:
+        notes.append(hc_note)
+    f = fb
+    sfit = sfit_hc = None
+    if sensor:
+        # the sensor fitted on each model's basis: the one the data support keeps it
+        from ._sensor import fit_sensor
+
+        try:
+            sfit = fit_sensor(t, f, x, xd, kv, max_delay=max_delay, confidence=c)
+        except ValueError as exc:
+            if "uniformly sampled" not in str(exc):
+                raise
+            notes.append(f"sensor not fitted: {exc}")
+        if sfit is not None:
+            kv = sfit.contact
+            if hc is not None:
+                try:
+                    sfit_hc = fit_sensor(t, f, x, xd, hc, max_delay=max_delay, confidence=c)
+                    hc = sfit_hc.contact
+                except ValueError as exc:
+                    notes.append(f"Hunt-Crossley not fitted through the sensor: {exc}")
+                    hc = None
     model = "kelvin-voigt"
     if hunt_crossley:
-        try:
-            hc = fit_hunt_crossley(x[idx], xd[idx], f[idx], kv)
-        except ValueError as exc:
-            notes.append(f"Hunt-Crossley not fitted: {exc}")
         if hc is not None:
             lo, hi = hc.interval("n", c)
             if hc.aic < kv.aic and not lo <= 1.0 <= hi:
@@ -741,12 +868,17 @@ def identify_contact(t: ArrayLike, f: ArrayLike, x: ArrayLike, xd: ArrayLike, *,
             else:
                 notes.append(f"Kelvin-Voigt's AIC ({kv.aic:.6g}) is below Hunt-Crossley's "
                              f"({hc.aic:.6g}), n = {hc.n:.4g}")  # fmt: skip
+    if sfit_hc is not None and model == "hunt-crossley":
+        sfit = sfit_hc
+    if sfit is not None:
+        notes.extend(f"sensor: {n}" for n in sfit.notes)
     fd = float(np.median(f[idx]))
-    return ContactEstimate(segs, thr, kv, hc, model, c, fd, tuple(notes))
+    return ContactEstimate(segs, thr, kv, hc, model, c, fd, tuple(notes), sfit, b0)
 
 
 def identify(log, *, threshold: float | None = None, confidence: float = 0.95,
-             hunt_crossley: bool = True) -> ContactEstimate:  # fmt: skip
+             hunt_crossley: bool = True, sensor: bool = True,
+             max_delay: int = 10, bias: float | None = None) -> ContactEstimate:  # fmt: skip
     """:func:`identify_contact` on a :class:`~fti_analysis.identify.ContactLog`.
 
     The log's velocity where it has one, else its estimate
@@ -756,7 +888,7 @@ def identify(log, *, threshold: float | None = None, confidence: float = 0.95,
     ----------
     log : ContactLog
         The log.
-    threshold, confidence, hunt_crossley
+    threshold, confidence, hunt_crossley, sensor, max_delay, bias
         As :func:`identify_contact`.
 
     Returns
@@ -778,4 +910,5 @@ def identify(log, *, threshold: float | None = None, confidence: float = 0.95,
     if not isinstance(log, ContactLog):
         raise TypeError(f"log must be a fti_analysis.identify.ContactLog, got {log!r}")
     return identify_contact(log.t, log.f, log.x, log.velocity(), threshold=threshold,
-                            confidence=confidence, hunt_crossley=hunt_crossley)  # fmt: skip
+                            confidence=confidence, hunt_crossley=hunt_crossley,
+                            sensor=sensor, max_delay=max_delay, bias=bias)  # fmt: skip
