@@ -1,7 +1,7 @@
 """ContactLog: time, pressing force and tool position along the force axis, from a user's log.
 
 The input side of contact identification: :class:`ContactLog` holds the samples
-(``t``, ``f``, ``x`` and, where logged, ``xd`` and ``x_cmd``) checked once, and reads
+(``t``, ``f``, ``x`` and, where logged, ``xd``, ``x_cmd`` and ``u``) checked once, and reads
 them from NumPy arrays (:meth:`ContactLog.from_arrays`), a CSV file
 (:meth:`ContactLog.from_csv`), a pandas DataFrame (:meth:`ContactLog.from_dataframe`)
 or a ROS 2 bag (:meth:`ContactLog.from_bag`: ``geometry_msgs/msg/WrenchStamped`` with
@@ -13,7 +13,10 @@ Conventions
 -----------
 * The *axis* is the pressing direction, pointing into the wall.  ``x`` is the tool's
   position along it (m, growing as the tool goes into the wall), ``f`` the pressing
-  force along it (N, > 0 while pressing; the paper's f_e).
+  force along it (N, > 0 while pressing; the paper's f_e).  ``u``, where logged, is the
+  actuation force along it (N, > 0 pushing into the wall): the controller's force
+  command, or the joint efforts projected by the user; with it the robot's effective
+  mass along the axis is identifiable (``effective_mass``).
 * A force/torque sensor publishes the wrench the environment exerts on it: while the
   tool presses, the wall pushes back out of the wall, so the reading's component along
   the axis is negative.  :meth:`ContactLog.from_bag` therefore takes
@@ -49,8 +52,8 @@ __all__ = ["ContactLog", "write_bag", "MIN_SAMPLES", "COLUMNS"]
 MIN_SAMPLES = 5
 
 #: The columns of a log, in order: the required ``t``, ``f``, ``x``, then the optional
-#: ``xd`` and ``x_cmd``.
-COLUMNS: tuple[str, ...] = ("t", "f", "x", "xd", "x_cmd")
+#: ``xd``, ``x_cmd`` and ``u``.
+COLUMNS: tuple[str, ...] = ("t", "f", "x", "xd", "x_cmd", "u")
 _REQUIRED = ("t", "f", "x")
 
 _WRENCH = "geometry_msgs/msg/WrenchStamped"
@@ -190,12 +193,18 @@ class ContactLog:
     source : str, optional
         Where the samples came from (a file, a bag and its topics); default
         ``"arrays"``.
+    u : array_like, shape (N,), optional
+        The actuation force along the axis (N, > 0 pushing into the wall) where it was
+        logged: the controller's force command, or the joint efforts projected onto
+        the axis by the user.  It is the last field so that the positional order of
+        the others (``source`` sixth) stays as it was.  Not read from or written to a
+        ROS 2 bag.
 
     Attributes
     ----------
     t, f, x : numpy.ndarray
         Read-only float copies.
-    xd, x_cmd : numpy.ndarray or None
+    xd, x_cmd, u : numpy.ndarray or None
         Read-only float copies, or None where not logged.
     source : str
 
@@ -234,6 +243,7 @@ class ContactLog:
     xd: np.ndarray | None = None
     x_cmd: np.ndarray | None = None
     source: str = "arrays"
+    u: np.ndarray | None = None
 
     def __post_init__(self) -> None:
         if not isinstance(self.source, str):
@@ -403,6 +413,7 @@ class ContactLog:
         x: ArrayLike,
         xd: ArrayLike | None = None,
         x_cmd: ArrayLike | None = None,
+        u: ArrayLike | None = None,
         *,
         source: str = "arrays",
     ) -> ContactLog:
@@ -415,6 +426,8 @@ class ContactLog:
             position along the axis (m, into the wall).
         xd, x_cmd : array_like, shape (N,), optional
             Velocity (m/s) and commanded position (m) along the axis, where logged.
+        u : array_like, shape (N,), optional
+            The actuation force along the axis (N, > 0 into the wall), where logged.
         source : str, optional
             Where they came from; default ``"arrays"``.
 
@@ -428,7 +441,7 @@ class ContactLog:
         >>> log.columns, log.f.dtype
         (('t', 'f', 'x'), dtype('float64'))
         """
-        return cls(t, f, x, xd=xd, x_cmd=x_cmd, source=source)
+        return cls(t, f, x, xd=xd, x_cmd=x_cmd, source=source, u=u)
 
     @classmethod
     def from_csv(
@@ -450,14 +463,15 @@ class ContactLog:
         columns : mapping, optional
             The file's column for each log column, e.g. ``{"t": "time", "f":
             "force_z", "x": "z"}``; a log column not mapped is looked up under its own
-            name (``t``, ``f``, ``x``, and ``xd`` and ``x_cmd`` where present).
+            name (``t``, ``f``, ``x``, and ``xd``, ``x_cmd`` and ``u`` where present).
         axis_sign : {1, -1}, optional
             -1 when the file's axis points out of the wall (e.g. z up while pressing
             down): every column but ``t`` is negated.  Default 1.
         sign : {1, -1}, optional
-            A further factor on the force: -1 when the file's force is the sensor's
-            reaction (negative while pressing along the file's axis).  Default 1: the
-            file's force is the pressing force.
+            A further factor on the measured force ``f`` only: -1 when the file's force
+            is the sensor's reaction (negative while pressing along the file's axis).
+            Default 1: the file's force is the pressing force.  The actuation force
+            ``u`` is not a sensor reading and takes ``axis_sign`` alone.
         delimiter : str, optional
             The field separator; default ``","``.
 
@@ -465,7 +479,7 @@ class ContactLog:
         -------
         ContactLog
             ``f = sign * axis_sign * f_file``, ``x = axis_sign * x_file`` (likewise
-            ``xd`` and ``x_cmd``).
+            ``xd``, ``x_cmd`` and ``u``).
 
         Raises
         ------
@@ -663,7 +677,9 @@ class ContactLog:
             At the wrench stamps that lie within the position stream (and the command
             stream): ``x`` (and ``x_cmd``) interpolated linearly onto them, the wrench
             samples outside dropped; its ``source`` names the bag, the topics and how
-            many were dropped.  ``xd`` is not read (:meth:`velocity` estimates it).
+            many were dropped.  ``xd`` is not read (:meth:`velocity` estimates it), nor
+            ``u`` (no standard message carries it: add it through :meth:`from_arrays`,
+            :meth:`from_csv` or :meth:`from_dataframe`).
 
         Raises
         ------
@@ -999,8 +1015,9 @@ def write_bag(
     ``t`` rounded to the nanosecond: ``WrenchStamped`` with the force
     ``sign * f * force_axis`` (no torque), ``PoseStamped`` with the position
     ``x * axis`` (identity orientation), and, where the log has ``x_cmd``, a
-    ``PoseStamped`` of the command.  Written with ``rosbags`` (the sqlite3 storage,
-    the message definitions of ROS 2 Humble embedded).
+    ``PoseStamped`` of the command; the log's ``xd`` and ``u`` are not written.
+    Written with ``rosbags`` (the sqlite3 storage, the message definitions of ROS 2
+    Humble embedded).
 
     Parameters
     ----------
