@@ -15,7 +15,10 @@
   through the contact model to the logged transients (:func:`identify` does it by
   default), and :meth:`ContactEstimate.sensor` / :meth:`ContactEstimate.design_inputs`
   for :meth:`fti_analysis.design.ForceLoop.design` and
-  :func:`fti_analysis.analysis.pose_force_loop`.
+  :func:`fti_analysis.analysis.pose_force_loop`;
+* :func:`effective_mass` (:func:`fit_effective_mass` on arrays): the robot's effective
+  mass along the axis, m_r ẍ = u - f + c, where the log carries the actuation force
+  ``u`` (positions and forces alone do not determine it).
 """
 
 from ._contact import (
@@ -32,6 +35,7 @@ from ._contact import (
     noise_std,
 )
 from ._log import COLUMNS, MIN_SAMPLES, ContactLog, write_bag
+from ._mass import MassFit, effective_mass, fit_effective_mass
 from ._sensor import MAX_FIT_DELAY, UPSAMPLE, SensorFit, fit_sensor, hunt_crossley_through
 
 __all__ = [
@@ -49,6 +53,9 @@ __all__ = [
     "RecursiveLeastSquares",
     "noise_std",
     "SensorFit",
+    "MassFit",
+    "fit_effective_mass",
+    "effective_mass",
     "fit_sensor",
     "hunt_crossley_through",
     "MAX_FIT_DELAY",

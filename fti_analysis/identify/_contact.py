@@ -777,9 +777,8 @@ def identify_contact(t: ArrayLike, f: ArrayLike, x: ArrayLike, xd: ArrayLike, *,
     bias : float, optional
         The sensor's reading in free space (N), removed before the fits.  Default:
         the median reading of the free approach (the samples before the first contact
-        whose position is short of the fitted surface by a tenth of the largest
-        penetration, at least :data:`MIN_BIAS_SAMPLES` of them; else 0, noted), the
-        fits then repeated.  Give 0 for none.
+        whose position is short of Kelvin–Voigt's surface by the largest penetration,
+        at least :data:`MIN_BIAS_SAMPLES` of them; else 0, noted).  Give 0 for none.
 
     Returns
     -------
@@ -811,30 +810,27 @@ def identify_contact(t: ArrayLike, f: ArrayLike, x: ArrayLike, xd: ArrayLike, *,
     notes = []
     idx = np.concatenate([np.arange(s.start, s.stop) for s in segs])
     b0 = 0.0 if bias is None else _finite_float("bias", bias)
-    for attempt in range(2):
-        fb = f - b0
-        kv = fit_kelvin_voigt(x[idx], xd[idx], fb[idx])
-        hc, hc_note = None, None
-        if hunt_crossley:
-            try:
-                hc = fit_hunt_crossley(x[idx], xd[idx], fb[idx], kv)
-            except ValueError as exc:
-                hc_note = f"Hunt-Crossley not fitted: {exc}"
-        if bias is not None or attempt:
-            break
-        # the free approach: before the first contact and short of both fits' surfaces
-        # by a tenth of the largest penetration (a soft wall's first touch stays out)
-        xs = kv.surface if hc is None else min(kv.surface, hc.surface)
-        reach = float(x[idx].max()) - xs
-        free = np.flatnonzero(x[: segs[0].start] < xs - 0.1 * reach)
+    if bias is None:
+        # the free approach: before the first contact and a whole penetration short of
+        # Kelvin-Voigt's surface (a soft wall's first touch, below the threshold, and
+        # a convex wall's intercept beyond its true surface stay out)
+        kv = fit_kelvin_voigt(x[idx], xd[idx], f[idx])
+        reach = float(x[idx].max()) - kv.surface
+        free = np.flatnonzero(x[: segs[0].start] < kv.surface - abs(reach))
         if free.size < MIN_BIAS_SAMPLES:
-            notes.append(f"no bias removed: {free.size} samples of free approach, short of "
-                         f"the surface, before the first contact (fewer than "
-                         f"{MIN_BIAS_SAMPLES})")  # fmt: skip
-            break
-        b0 = float(np.median(f[free]))
-    if hc_note:
-        notes.append(hc_note)
+            notes.append(f"no bias removed: {free.size} samples of free approach, a "
+                         f"penetration short of the surface, before the first contact "
+                         f"(fewer than {MIN_BIAS_SAMPLES})")  # fmt: skip
+        else:
+            b0 = float(np.median(f[free]))
+    fb = f - b0
+    kv = fit_kelvin_voigt(x[idx], xd[idx], fb[idx])
+    hc = None
+    if hunt_crossley:
+        try:
+            hc = fit_hunt_crossley(x[idx], xd[idx], fb[idx], kv)
+        except ValueError as exc:
+            notes.append(f"Hunt-Crossley not fitted: {exc}")
     f = fb
     sfit = sfit_hc = None
     if sensor:

@@ -13,8 +13,9 @@ eighth of a tick, the model's regressors are formed on that grid and passed thro
 the filter exactly (first-order hold between grid points), sampled at the ticks and
 shifted by d.  For Kelvin–Voigt the force is linear in (k_e, k_e (x_s0 - x_s), b_e)
 given the contact mask: a linear solve per (τ, d), whose residual sum is profiled over
-τ (a log grid, then a bounded scalar search) for every d = 0 ... ``max_delay``.  The
-mask is rebuilt from the new surface and the search repeated (twice in all).  For
+τ (a 25-point log grid, then a bounded scalar search) for every d = 0 ...
+``max_delay``.  The mask is rebuilt from the new surface and the search repeated
+around the first τ (7 grid points, every d).  For
 Hunt–Crossley the basis is (δ^n, δ^n ẋ) at the current (x_s, n); its (k, n, λ, x_s)
 are then refitted through the sensor by nonlinear least squares.
 
@@ -51,7 +52,7 @@ UPSAMPLE = 8
 #: The largest delay (ticks) the fit tries.
 MAX_FIT_DELAY = 64
 # τ searched over [T/20, 200 T] on a log grid, then refined
-_TAU_LO, _TAU_HI, _TAU_GRID = 0.05, 200.0, 41
+_TAU_LO, _TAU_HI, _TAU_GRID = 0.05, 200.0, 25
 
 
 @dataclass(frozen=True)
@@ -159,20 +160,33 @@ class _Grid:
         self.T = T
 
     def filtered(self, Z: np.ndarray, tau: float) -> np.ndarray:
-        """Columns of Z (grid rows) through the filter, sampled at the ticks."""
+        """Columns of Z (grid rows) through the filter, sampled at the ticks.
+
+        The first-order hold between grid points, y+ = α y + b0 z + b1 z+ with α =
+        exp(-h/τ), unrolled over a tick: y_{k+1} = α^U y_k + Σ_j w_j z_{kU+j}, the
+        weights w_j applied to each tick's U + 1 grid points at once and the
+        recursion run at the tick rate.  At rest at the start (y_0 = z_0).
+        """
         from scipy.signal import lfilter
 
+        u = UPSAMPLE
         if tau == 0.0:
-            return Z[::UPSAMPLE]
+            return Z[::u]
         r = self.h / tau
-        a = math.exp(-r)
-        c = -math.expm1(-r) / r  # (τ/h)(1 - a)
-        b = [1.0 - c, c - a]  # first-order hold: y+ = a y + (c - a) z + (1 - c) z+
-        zi = Z[:1] * 1.0  # at rest at the first sample: y = z
-        # lfilter's state for a steady start y0 = z0: zi = (b1 + a ... ) -- the direct
-        # form II transposed state is y0 - b0 z0 = z0 (1 - b0) for DC gain 1
-        Y = lfilter(b, [1.0, -a], Z, axis=0, zi=(zi * (1.0 - b[0])))[0]
-        return Y[::UPSAMPLE]
+        alpha = math.exp(-r)
+        c = -math.expm1(-r) / r  # (τ/h)(1 - α)
+        b0, b1 = c - alpha, 1.0 - c
+        j = np.arange(u + 1)
+        w = np.zeros(u + 1)
+        w[:u] += b0 * alpha ** (u - 1 - j[:u])
+        w[1:] += b1 * alpha ** (u - j[1:])
+        p = Z.shape[1]
+        blocks = Z[:-1].reshape(-1, u, p)
+        W = np.einsum("kjp,j->kp", blocks, w[:u]) + w[u] * Z[u::u]
+        A = alpha**u
+        y0 = Z[0]
+        Y = lfilter([1.0], [1.0, -A], W, axis=0, zi=(A * y0)[None, :])[0]
+        return np.vstack([y0[None, :], Y])
 
 
 def _kv_basis(g: _Grid, xs0: float, kv: tuple[float, float, float]) -> np.ndarray:
@@ -225,12 +239,31 @@ class _Profile:
         if tau in self.cache:
             return self.cache[tau]
         Y = self.g.filtered(self.Z, tau)
-        out = np.empty(self.D + 1)
-        for d in range(self.D + 1):
-            A = Y[self.rows - d]
-            theta, _ = _lsq(A, self.y)
-            r = self.y - A @ theta
-            out[d] = r @ r
+        # normal equations on unit-norm columns (the exact solve is for the fit itself),
+        # every d's Gram matrix from one prefix sum; the residual sum y'y - h'θ holds
+        # at the solution and cancels to eps y'y only (the sum is stationary there)
+        w = np.linalg.norm(Y, axis=0)
+        w[w == 0.0] = 1.0
+        Ys = Y / w
+        y = self.y
+        n, D = Ys.shape[0], self.D
+        P = np.zeros((n + 1, Ys.shape[1], Ys.shape[1]))
+        np.cumsum(Ys[:, :, None] * Ys[:, None, :], axis=0, out=P[1:])
+        yy = float(y @ y)
+        out = np.empty(D + 1)
+        for d in range(D + 1):
+            G = P[n - d] - P[D - d]
+            h = Ys[D - d: n - d].T @ y
+            try:
+                theta = np.linalg.solve(G, h)
+                if theta[-1] < 0.0:
+                    theta = np.append(np.linalg.solve(G[:-1, :-1], h[:-1]), 0.0)
+                out[d] = max(yy - float(h @ theta), 0.0)
+            except np.linalg.LinAlgError:
+                A = Ys[self.rows - d]
+                theta, _ = _lsq(A, y)
+                r = y - A @ theta
+                out[d] = r @ r
         self.cache[tau] = out
         return out
 
@@ -253,8 +286,12 @@ class _Profile:
         return tau, r
 
 
-def _search(prof: _Profile, T: float):
+def _search(prof: _Profile, T: float, around: float | None = None):
+    """The best (d, τ): every d, τ on the log grid (or its 7 points around ``around``)."""
     taus = T * np.geomspace(_TAU_LO, _TAU_HI, _TAU_GRID)
+    if around is not None:
+        i = int(np.argmin(np.abs(np.log(taus / max(around, taus[0])))))
+        taus = taus[max(i - 3, 0): i + 4]
     R = np.array([prof.all_delays(float(tau)) for tau in taus])  # (tau, d)
     best = R.min(axis=0)
     d = int(np.argmin(best))
@@ -435,10 +472,11 @@ def fit_sensor(t, f, x, xd, contact, *, max_delay: int = 10,
     notes = []
     if isinstance(contact, KelvinVoigtFit):
         kv = (contact.ke, max(contact.be, 0.0), contact.surface)
+        tau = None
         for _ in range(2):
             xs0 = kv[2]
             prof = _Profile(g, _kv_basis(g, xs0, kv), f, max_delay)
-            d, tau, rss, by_d, taus, Rd = _search(prof, T)
+            d, tau, rss, by_d, taus, Rd = _search(prof, T, tau)
             rss, theta, A, rank = prof.solve(tau, d)
             if rank < 3:
                 raise ValueError("the log does not determine k_e, b_e and the surface "
@@ -450,9 +488,10 @@ def fit_sensor(t, f, x, xd, contact, *, max_delay: int = 10,
             kv = (fit.ke, fit.be, fit.surface)
     else:
         hc = contact
+        tau = None
         for _ in range(2):
             prof = _Profile(g, _hc_basis(g, (hc.k, hc.n, hc.lam, hc.surface)), f, max_delay)
-            d, tau, rss, by_d, taus, Rd = _search(prof, T)
+            d, tau, rss, by_d, taus, Rd = _search(prof, T, tau)
             hc = _hc_through(g, f, prof.rows, d, tau, hc)
         fit = hc
     tau_iv = _tau_interval(prof, d, tau, rss, taus, Rd, level)
