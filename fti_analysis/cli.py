@@ -538,6 +538,264 @@ def _cmd_export(args: argparse.Namespace) -> int:
     return 0
 
 
+# -- identify: the contact from a log ------------------------------------------------
+
+#: ``--axis``: the pressing direction in the bag's frame, as ContactLog.from_bag takes it.
+_AXES = {
+    "x": (1.0, 0.0, 0.0), "y": (0.0, 1.0, 0.0), "z": (0.0, 0.0, 1.0),
+    "-x": (-1.0, 0.0, 0.0), "-y": (0.0, -1.0, 0.0), "-z": (0.0, 0.0, -1.0),
+}  # fmt: skip
+#: The wrench and pose topics read by default (those write_bag writes).
+_WRENCH_TOPIC, _POSE_TOPIC = "/ft_sensor/wrench", "/tool_pose"
+
+
+def _log_format(path: Path, given: str | None) -> str:
+    """``--format``, or the format told by the path: a folder, .db3 or .mcap is a bag,
+    .csv a CSV file."""
+    if given is not None:
+        return given
+    if path.is_dir() or path.suffix.lower() in (".db3", ".mcap"):
+        return "bag"
+    if path.suffix.lower() == ".csv":
+        return "csv"
+    raise ValueError(
+        f"LOG {str(path)!r}: cannot tell its format from the name (a .csv file, or a bag: a "
+        "folder, .db3 or .mcap); pass --format csv or --format bag"
+    )
+
+
+def _parse_columns(text: str) -> dict[str, str]:
+    """``--columns t=time,f=force,x=pos``: the CSV's column for each log column."""
+    from .identify import COLUMNS
+
+    out: dict[str, str] = {}
+    for item in text.split(","):
+        key, eq, name = (s.strip() for s in item.partition("="))
+        if not eq or not key or not name:
+            raise ValueError(
+                f"--columns must be KEY=NAME pairs separated by commas, e.g. "
+                f"t=time,f=force,x=pos; got {item.strip()!r} in {text!r}"
+            )
+        if key not in COLUMNS:
+            raise ValueError(
+                f"--columns: unknown key {key!r} (in {text!r}); the keys are {', '.join(COLUMNS)}"
+            )
+        if key in out:
+            raise ValueError(f"--columns: the key {key!r} is given twice (in {text!r})")
+        out[key] = name
+    return out
+
+
+def _read_log(args: argparse.Namespace):
+    """The ContactLog of ``identify``'s arguments, every option checked first."""
+    from .identify import ContactLog
+
+    path = Path(args.log)
+    if not path.exists():
+        raise ValueError(f"LOG: no such file or folder {args.log!r}")
+    fmt = _log_format(path, args.format)
+    sign = None
+    if args.sign is not None:
+        if args.sign.strip() not in ("-1", "1", "+1"):
+            raise ValueError(f"--sign must be -1 or 1, got {args.sign!r}")
+        sign = -1.0 if args.sign.strip() == "-1" else 1.0
+    if args.axis is not None and args.axis not in _AXES:
+        raise ValueError(
+            f"--axis must be one of {', '.join(_AXES)} (a negative one as --axis=-z), "
+            f"got {args.axis!r}"
+        )
+    if fmt == "csv":
+        for opt, value in (("--wrench-topic", args.wrench_topic),
+                           ("--pose-topic", args.pose_topic)):  # fmt: skip
+            if value is not None:
+                raise ValueError(f"{opt} is for a bag, not a CSV log ({args.log!r})")
+        if path.is_dir():
+            raise ValueError(f"LOG {args.log!r} is a folder, not a CSV file (a bag: --format bag)")
+        columns = None if args.columns is None else _parse_columns(args.columns)
+        axis_sign = -1.0 if args.axis is not None and args.axis.startswith("-") else 1.0
+        try:
+            return ContactLog.from_csv(path, columns, axis_sign=axis_sign,
+                                       sign=1.0 if sign is None else sign)  # fmt: skip
+        except ValueError as exc:  # the library's hint names its parameter: give the option
+            hint = "(map them with columns={'t': ..., 'f': ..., 'x': ...})"
+            text = str(exc).replace(hint, "(map them with --columns t=...,f=...,x=...)")
+            raise ValueError(text) from None
+    if args.columns is not None:
+        raise ValueError(f"--columns is for a CSV log, not a bag ({args.log!r})")
+    wrench = _WRENCH_TOPIC if args.wrench_topic is None else args.wrench_topic
+    pose = _POSE_TOPIC if args.pose_topic is None else args.pose_topic
+    try:
+        return ContactLog.from_bag(path, wrench, pose_topic=pose,
+                                   axis=_AXES[args.axis or "z"],
+                                   sign=-1.0 if sign is None else sign)  # fmt: skip
+    except ValueError as exc:  # the library names the topics by its parameters
+        text = str(exc)
+        for param, opt in (("wrench_topic ", "--wrench-topic "), ("pose_topic ", "--pose-topic ")):
+            if text.startswith(param):
+                text = opt + text.removeprefix(param)
+        raise ValueError(text) from None
+
+
+def _round_out(v: float, digits: int, up: bool) -> float:
+    """``v`` to ``digits`` significant digits, rounded outward (down, or ``up``): a
+    range printed for a design never shrinks."""
+    if v == 0.0 or not math.isfinite(v):
+        return v
+    q = 10.0 ** (math.floor(math.log10(abs(v))) - digits + 1)
+    return float(f"{(math.ceil(v / q) if up else math.floor(v / q)) * q:.{digits}g}")
+
+
+def _identify_report(args: argparse.Namespace, log, est) -> dict:
+    """What ``identify`` prints: every number of the estimate, JSON-ready (None for an
+    absent value or a NaN, "inf" for an infinity)."""
+    from .design._report import _num
+
+    c = est.confidence
+    kv = est.kelvin_voigt
+
+    def fit(obj, names):
+        out = {}
+        for name in names:
+            out[name] = _num(getattr(obj, name))
+            out[f"{name}_interval"] = [_num(v) for v in obj.interval(name, c)]
+        return out
+
+    hc = est.hunt_crossley
+    sf = est.sensor_fit
+    sensor = None
+    if sf is not None:
+        sensor = {
+            "cutoff_hz": _num(sf.cutoff_hz),
+            "cutoff_interval": [_num(v) for v in sf.cutoff_interval],
+            "tau": _num(sf.tau), "tau_interval": [_num(v) for v in sf.tau_interval],
+            "delay_samples": sf.delay_samples, "delay_determined": sf.delay_determined,
+            "T": _num(sf.T), "notes": list(sf.notes),
+        }  # fmt: skip
+    inputs = est.design_inputs(c)
+    lo, hi = inputs["ke_min"], inputs["ke_max"]
+    lo_out, hi_out = _round_out(lo, 5, False), _round_out(hi, 5, True)
+    cmd = ["fti-analysis design", f"--ke {lo_out:g}:{hi_out:g}"]
+    py = f"ForceLoop(M, B, LAM{{}}).design({lo_out:g}, {hi_out:g})"
+    extra = ""
+    if inputs["sensor"] is not None:
+        s = inputs["sensor"]
+        cmd.append(f"--rate {1.0 / inputs['T']:.10g}")
+        extra = f", T={inputs['T']:.10g}, sensor=Sensor("
+        if s.cutoff_hz is not None:
+            cmd.append(f"--sensor-cutoff {s.cutoff_hz:.4g}")
+            extra += f"cutoff_hz={s.cutoff_hz:.4g}, "
+        cmd.append(f"--sensor-delay {s.delay_samples}")
+        extra += f"delay_samples={s.delay_samples})"
+    return {
+        "log": {"path": str(args.log), "source": log.source, "samples": len(log),
+                "T": _num(log.dt), "columns": list(log.columns)},
+        "model": est.model,
+        "confidence": c,
+        "kelvin_voigt": {**fit(kv, ("ke", "be", "surface")), "sigma": _num(kv.sigma),
+                         "samples": kv.n, "aic": _num(kv.aic)},
+        "hunt_crossley": None if hc is None else {
+            **fit(hc, ("k", "n", "lam", "surface")), "sigma": _num(hc.sigma),
+            "samples": hc.n_samples, "aic": _num(hc.aic)},
+        "surface": _num(est.surface),
+        "bias": _num(est.bias),
+        "fd": _num(est.fd),
+        "threshold": _num(est.threshold),
+        "segment_count": len(est.segments),
+        "segments": [{"start": s.start, "stop": s.stop, "t_onset": _num(s.t_onset),
+                      "t_loss": _num(s.t_loss)} for s in est.segments],
+        "sensor": sensor,
+        "notes": list(est.notes),
+        "design_inputs": {
+            "ke_min": _num(lo), "ke_max": _num(hi),
+            "cutoff_hz": None if inputs["sensor"] is None else _num(inputs["sensor"].cutoff_hz),
+            "delay_samples": None if inputs["sensor"] is None
+            else inputs["sensor"].delay_samples,
+            "T": _num(inputs["T"]),
+        },
+        "design_command": " ".join(cmd),
+        "python": "from fti_analysis.design import ForceLoop, Sensor; " + py.format(extra),
+    }  # fmt: skip
+
+
+def _fmt_iv(iv, unit: str, fmt: str = ".6g") -> str:
+    lo, hi = (v if isinstance(v, str) else format(v, fmt) for v in iv)
+    return f"[{lo}, {hi}] {unit}".rstrip()
+
+
+def _print_identify(rep: dict, no_sensor: bool) -> None:
+    pct = f"{100 * rep['confidence']:g} %"
+    log = rep["log"]
+    rate = "" if log["T"] is None else f" at {1.0 / log['T']:.6g} Hz"
+    print(f"Contact identified from {log['source']} ({log['samples']} samples{rate}; "
+          f"columns {', '.join(log['columns'])}):")  # fmt: skip
+    kv, hc = rep["kelvin_voigt"], rep["hunt_crossley"]
+    if rep["model"] == "kelvin-voigt":
+        print("  model: Kelvin-Voigt, f = k_e (x - x_s) + b_e xd")
+        print(f"  k_e = {kv['ke']:.6g} N/m   {_fmt_iv(kv['ke_interval'], 'N/m')} ({pct})")
+        print(f"  b_e = {kv['be']:.6g} N s/m   {_fmt_iv(kv['be_interval'], 'N s/m')}")
+        print(f"  x_s = {kv['surface']:.8g} m   {_fmt_iv(kv['surface_interval'], 'm', '.8g')}")
+    else:
+        print("  model: Hunt-Crossley, f = k d^n (1 + lam xd), d = x - x_s")
+        print(f"  k   = {hc['k']:.6g} N/m^n   {_fmt_iv(hc['k_interval'], 'N/m^n')} ({pct})")
+        print(f"  n   = {hc['n']:.5g}   {_fmt_iv(hc['n_interval'], '', '.5g')}")
+        print(f"  lam = {hc['lam']:.6g} s/m   {_fmt_iv(hc['lam_interval'], 's/m')}")
+        print(f"  x_s = {hc['surface']:.8g} m   {_fmt_iv(hc['surface_interval'], 'm', '.8g')}")
+        print(f"  (Kelvin-Voigt beside it: k_e = {kv['ke']:.6g} N/m, b_e = {kv['be']:.6g} N s/m)")
+    if rep["model"] == "kelvin-voigt" and hc is not None:
+        print(f"  (Hunt-Crossley beside it: n = {hc['n']:.4g} "
+              f"{_fmt_iv(hc['n_interval'], '', '.4g')}, not supported: see the notes)")  # fmt: skip
+    print(f"  surface: x_s = {rep['surface']:.8g} m; force bias removed: {rep['bias']:.4g} N")
+    s = rep["sensor"]
+    if s is None:
+        print(f"  sensor: not identified ({'--no-sensor' if no_sensor else 'see the notes'})")
+    else:
+        if s["cutoff_hz"] is None:
+            cut = f"no filter (cut-off {_fmt_iv(s['cutoff_interval'], 'Hz', '.4g')})"
+        else:
+            cut = f"low-pass {s['cutoff_hz']:.4g} Hz {_fmt_iv(s['cutoff_interval'], 'Hz', '.4g')}"
+        det = "determined" if s["delay_determined"] else "NOT determined"
+        print(f"  sensor: {cut}, delay {s['delay_samples']} ticks ({det}), "
+              f"tick T = {s['T']:.6g} s")  # fmt: skip
+    first = rep["segments"][0]
+    loss = "the log's end" if first["t_loss"] is None else f"t = {first['t_loss']:.6g} s"
+    print(f"  contact: {rep['segment_count']} segment(s) above {rep['threshold']:.4g} N; the "
+          f"first from t = {first['t_onset']:.6g} s to {loss}; median force {rep['fd']:.4g} N")
+    if rep["notes"]:
+        print("  notes:")
+        for note in rep["notes"]:
+            print(f"    - {note}")
+    d = rep["design_inputs"]
+    sensor = "none identified" if d["delay_samples"] is None else (
+        ("no filter" if d["cutoff_hz"] is None else f"low-pass {d['cutoff_hz']:.4g} Hz")
+        + f", {d['delay_samples']}-tick delay at {1.0 / d['T']:.6g} Hz")  # fmt: skip
+    print(f"Design inputs ({pct}): ke = {d['ke_min']:.6g} .. {d['ke_max']:.6g} N/m, "
+          f"sensor {sensor}:")  # fmt: skip
+    print(f"  {rep['design_command']}")
+    print(f"  {rep['python']}")
+    print("  (with your target impedance: --m, --b, --lam on the command line; M, B, LAM in "
+          "Python)")
+
+
+def _cmd_identify(args: argparse.Namespace) -> int:
+    import json
+
+    from .identify import MAX_FIT_DELAY, identify
+
+    c = args.confidence
+    if not (math.isfinite(c) and 0.0 < c < 1.0):
+        raise ValueError(f"--confidence must be in (0, 1), got {c!r}")
+    if not 0 <= args.max_delay <= MAX_FIT_DELAY:
+        raise ValueError(f"--max-delay must be 0 ... {MAX_FIT_DELAY} ticks, got {args.max_delay!r}")
+    log = _read_log(args)
+    est = identify(log, confidence=c, sensor=not args.no_sensor, max_delay=args.max_delay)
+    rep = _identify_report(args, log, est)
+    if args.json:
+        print(json.dumps(_stable_digits(rep), indent=2))
+    else:
+        _print_identify(rep, args.no_sensor)
+    return 0
+
+
 # -- checks of the arguments, all made before any work --------------------------------
 
 
@@ -1323,6 +1581,58 @@ def _export_parser(sub) -> None:
     p.set_defaults(func=_cmd_export)
 
 
+def _identify_parser(sub) -> None:
+    """The ``identify`` subcommand's parser."""
+    p = sub.add_parser(
+        "identify",
+        help="identify the contact (k_e, the surface, the sensor) from a CSV log or a ROS 2 bag",
+        description="Read a log of one contact (a CSV file, or a ROS 2 bag with a "
+        "WrenchStamped and a PoseStamped topic), find the contact, fit a Kelvin-Voigt and a "
+        "Hunt-Crossley contact through the force sensor's first-order low-pass and delay "
+        "(fti_analysis.identify.identify) and print the model the data support, its "
+        "parameters with their intervals, the surface, the force bias removed, the sensor's "
+        "cut-off and delay, the contact segments, the notes, and the design inputs: the "
+        "stiffness range and a design command line to paste.  Takes about a second.",
+    )
+    p.add_argument("log", metavar="LOG",
+                   help="the log: a CSV file (a header row; the columns t [s], f [N, > 0 "
+                   "pressing], x [m, into the wall], and optionally xd [m/s]) or a ROS 2 bag "
+                   "(its folder, or its .db3 or .mcap file)")
+    p.add_argument("--format", choices=("bag", "csv"), default=None,
+                   help="the log's format (default: from LOG: a folder, .db3 or .mcap is a "
+                   "bag, .csv a CSV file)")
+    p.add_argument("--wrench-topic", default=None, metavar="TOPIC",
+                   help=f"a bag's geometry_msgs/msg/WrenchStamped topic (default: "
+                   f"{_WRENCH_TOPIC})")
+    p.add_argument("--pose-topic", default=None, metavar="TOPIC",
+                   help=f"a bag's geometry_msgs/msg/PoseStamped topic of the tool (default: "
+                   f"{_POSE_TOPIC})")
+    p.add_argument("--axis", default=None, metavar="AXIS",
+                   help="the pressing direction, into the wall: x, y, z, -x, -y or -z (a "
+                   "negative one written --axis=-z); a bag's position and force are taken "
+                   "along it (default: z); a CSV's columns are along it already, and a "
+                   "negative axis negates every one but t")
+    p.add_argument("--sign", default=None, metavar="SIGN",
+                   help="-1 or 1, a factor on the force: a bag's default -1 takes the sensor's "
+                   "reading for the wall's reaction (pointing out of it while pressing); a "
+                   "CSV's default 1 takes its force for the pressing force")
+    p.add_argument("--columns", default=None, metavar="MAP",
+                   help="a CSV's column for each log column, e.g. t=time,f=force,x=pos "
+                   "(the keys t, f, x, xd, x_cmd, u; default: the log's own names)")
+    p.add_argument("--confidence", type=float, default=0.95, metavar="LEVEL",
+                   help="the level of the intervals and of the model choice, in (0, 1) "
+                   "[dimensionless] (default: %(default)s)")
+    p.add_argument("--max-delay", type=int, default=10, metavar="TICKS",
+                   help="the largest sensor delay tried, in the log's ticks [integer] 0 ... "
+                   "64 (default: %(default)s)")
+    p.add_argument("--no-sensor", action="store_true",
+                   help="fit no sensor: take the measured force for the contact's")
+    p.add_argument("--json", action="store_true",
+                   help='print the estimate as one JSON object (numbers to 10 significant '
+                   'digits; null where absent, infinities as "inf")')
+    p.set_defaults(func=_cmd_identify)
+
+
 def _check_admittance_parser(sub) -> None:
     """The ``check-admittance`` subcommand's parser."""
     p = sub.add_parser(
@@ -1643,6 +1953,7 @@ def build_parser() -> argparse.ArgumentParser:
 
     _check_admittance_parser(sub)
     _export_parser(sub)
+    _identify_parser(sub)
 
     return parser
 
