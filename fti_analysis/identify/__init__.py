@@ -36,7 +36,7 @@ from ._contact import (
 )
 from ._log import COLUMNS, MIN_SAMPLES, ContactLog, write_bag
 from ._mass import MassFit, effective_mass, fit_effective_mass
-from ._sensor import MAX_FIT_DELAY, UPSAMPLE, SensorFit, fit_sensor, hunt_crossley_through
+from ._sensor import MAX_FIT_DELAY, UPSAMPLE, SensorFit, fit_sensor
 
 __all__ = [
     "ContactLog",
@@ -57,7 +57,6 @@ __all__ = [
     "fit_effective_mass",
     "effective_mass",
     "fit_sensor",
-    "hunt_crossley_through",
     "MAX_FIT_DELAY",
     "UPSAMPLE",
     "COLUMNS",

@@ -415,6 +415,13 @@ class HuntCrossleyFit:
 
 
 def _hc_residual(p, x, xd, f, scale):
+    # Levenberg-Marquardt's trial steps may overflow d**n (a huge n): an infinite
+    # residual, which it rejects -- not a warning for the user
+    with np.errstate(over="ignore", invalid="ignore"):
+        return _hc_residual_raw(p, x, xd, f, scale)
+
+
+def _hc_residual_raw(p, x, xd, f, scale):
     k, n, lam, xs = p[0] * scale[0], p[1], p[2] * scale[2], p[3] * scale[3]
     d = np.maximum(x - xs, 1e-300)
     dn = d**n
@@ -659,6 +666,9 @@ class ContactEstimate:
         fitted (the reason in ``notes``).
     bias : float
         The free-space reading (N) removed from the force before the fits.
+    approach_speed : float
+        The logged speed (m/s) at which the tool crossed the surface of the model
+        supported on its first contact (linear between samples): the impact's.
     """
 
     segments: list
@@ -671,6 +681,7 @@ class ContactEstimate:
     notes: tuple = ()
     sensor_fit: object = None
     bias: float = 0.0
+    approach_speed: float = math.nan
 
     def sensor(self):
         """The identified sensor for a design (:class:`fti_analysis.design.Sensor`).
@@ -827,8 +838,14 @@ def identify_contact(t: ArrayLike, f: ArrayLike, x: ArrayLike, xd: ArrayLike, *,
     kv = fit_kelvin_voigt(x[idx], xd[idx], fb[idx])
     hc = None
     if hunt_crossley:
+        # through the sensor this is only the start: the first 2 s of contact suffice
+        ih = idx
+        if sensor and t.size > 1:
+            ih = idx[t[idx] <= t[segs[0].start] + 2.0]
+            ih = idx if ih.size < 50 else ih
         try:
-            hc = fit_hunt_crossley(x[idx], xd[idx], fb[idx], kv)
+            hc = fit_hunt_crossley(x[ih], xd[ih], fb[ih],
+                                   kv if ih is idx else None)  # fmt: skip
         except ValueError as exc:
             notes.append(f"Hunt-Crossley not fitted: {exc}")
     f = fb
@@ -869,7 +886,20 @@ def identify_contact(t: ArrayLike, f: ArrayLike, x: ArrayLike, xd: ArrayLike, *,
     if sfit is not None:
         notes.extend(f"sensor: {n}" for n in sfit.notes)
     fd = float(np.median(f[idx]))
-    return ContactEstimate(segs, thr, kv, hc, model, c, fd, tuple(notes), sfit, b0)
+    xs = (hc if model == "hunt-crossley" else kv).surface
+    return ContactEstimate(segs, thr, kv, hc, model, c, fd, tuple(notes), sfit, b0,
+                           _crossing_speed(x, xd, xs, segs[0].start))  # fmt: skip
+
+
+def _crossing_speed(x: np.ndarray, xd: np.ndarray, xs: float, start: int) -> float:
+    """ẋ where x first reaches xs going in, searched back from the contact's start."""
+    i = min(start, x.size - 1)
+    while i > 0 and x[i] >= xs:
+        i -= 1
+    if x[i] >= xs or i + 1 >= x.size:  # in contact from the log's start
+        return float(xd[i])
+    w = (xs - x[i]) / (x[i + 1] - x[i])
+    return float(xd[i] + w * (xd[i + 1] - xd[i]))
 
 
 def identify(log, *, threshold: float | None = None, confidence: float = 0.95,

@@ -11,16 +11,23 @@ contact model).  The log's position is interpolated between ticks (cubic Hermite
 x and ẋ, :data:`UPSAMPLE` points a tick) so that the impact's onset falls within an
 eighth of a tick, the model's regressors are formed on that grid and passed through
 the filter exactly (first-order hold between grid points), sampled at the ticks and
-shifted by d.  For Kelvin–Voigt the force is linear in (k_e, k_e (x_s0 - x_s), b_e)
-given the contact mask: a linear solve per (τ, d), whose residual sum is profiled over
-τ (a 25-point log grid, then a bounded scalar search) for every d = 0 ...
-``max_delay``.  The mask is rebuilt from the new surface and the search repeated
-around the first τ (7 grid points, every d).  For
-Hunt–Crossley the basis is (δ^n, δ^n ẋ) at the current (x_s, n); its (k, n, λ, x_s)
-are then refitted through the sensor by nonlinear least squares.
+shifted by d.  The contact mask gives each grid point its share of the cell in
+contact, so that the fit is continuous in the surface.
+
+The search: for a basis at the current contact model -- Kelvin–Voigt (δ, 1, ẋ), linear
+in (k_e, k_e (x_s0 - x_s), b_e); Hunt–Crossley (δ^n, δ^n ẋ) at the current (x_s, n) --
+every d = 0 ... ``max_delay`` is profiled over τ by linear solves (a 25-point log grid,
+then a bounded scalar search for the three delays best on it).  At the best delay the
+model and τ are fitted together by nonlinear least squares: (k_e, b_e, x_s, τ), or (k,
+n, λ, x_s, τ) from three starts of λ (the lead λ and the lag τ trade along a ridge
+that alternating steps crawl along).  The basis is rebuilt at that fit and the delay
+searched again until it repeats (at most four times), and the best fit's two
+neighbouring delays are fitted too.  Damping is kept >= 0 (b_e, λ): a damper that
+pushes the tool in is a lag in disguise.
 
 The delay is the d of the smallest residual sum; the cut-off's interval is the
-profile-likelihood one (an F test on the residual sum over τ at that d).  Every row
+profile-likelihood one (an F test on the residual sum over τ at that d) for
+Kelvin–Voigt, the joint fit's (Student t) for Hunt–Crossley.  Every row
 from ``max_delay`` on enters each fit, so the residual sums of different d and τ
 compare the same samples.
 
@@ -39,13 +46,15 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .._validation import positive_float
 from ._contact import (
     HuntCrossleyFit,
     KelvinVoigtFit,
     _confidence,
 )
+from ._contact import _t_quantile as _t_ppf
 
-__all__ = ["SensorFit", "fit_sensor", "hunt_crossley_through", "UPSAMPLE", "MAX_FIT_DELAY"]
+__all__ = ["SensorFit", "fit_sensor", "UPSAMPLE", "MAX_FIT_DELAY"]
 
 #: Grid points a tick on which the position is interpolated and the filter run.
 UPSAMPLE = 8
@@ -189,11 +198,16 @@ class _Grid:
         return np.vstack([y0[None, :], Y])
 
 
+def _mask(g: _Grid, xs: float) -> np.ndarray:
+    """The share of each grid point's cell (±h/2) in contact, x > xs: the crossing placed
+    within the cell by the point's velocity, so that the fit is continuous in xs."""
+    reach = np.maximum(np.abs(g.xd) * g.h, 1e-300)
+    return np.clip((g.x - xs) / reach + 0.5, 0.0, 1.0)
+
+
 def _kv_basis(g: _Grid, xs0: float, kv: tuple[float, float, float]) -> np.ndarray:
     ke, be, xs = kv
-    d = g.x - xs
-    c = (d > 0.0) & (ke * d + be * g.xd > 0.0)
-    c = c.astype(float)
+    c = _mask(g, xs) * (ke * (g.x - xs) + be * g.xd > 0.0)
     return np.column_stack([(g.x - xs0) * c, c, g.xd * c])
 
 
@@ -286,19 +300,19 @@ class _Profile:
         return tau, r
 
 
-def _search(prof: _Profile, T: float, around: float | None = None):
-    """The best (d, τ): every d, τ on the log grid (or its 7 points around ``around``)."""
+def _search(prof: _Profile, T: float, refine: int = 3):
+    """The best (d, τ): every d on the log grid of τ, then τ refined for the ``refine``
+    delays best on the grid (a coarse grid favours the d whose τ falls near a point)."""
     taus = T * np.geomspace(_TAU_LO, _TAU_HI, _TAU_GRID)
-    if around is not None:
-        i = int(np.argmin(np.abs(np.log(taus / max(around, taus[0])))))
-        taus = taus[max(i - 3, 0): i + 4]
     R = np.array([prof.all_delays(float(tau)) for tau in taus])  # (tau, d)
-    best = R.min(axis=0)
-    d = int(np.argmin(best))
-    tau, rss = prof.best_tau(d, taus, R[:, d])
-    by_d = best.copy()
-    by_d[d] = min(by_d[d], rss)
-    return d, tau, rss, by_d, taus, R[:, d]
+    by_d = R.min(axis=0)
+    found = {}
+    for d in np.argsort(by_d, kind="stable")[:refine]:
+        found[int(d)] = prof.best_tau(int(d), taus, R[:, d])
+        by_d[d] = min(by_d[d], found[int(d)][1])
+    d = min(found, key=lambda k: found[k][1])
+    tau, rss = found[d]
+    return d, tau, rss, by_d, taus, R
 
 
 def _tau_interval(prof: _Profile, d: int, tau: float, rss: float, taus, Rd, level: float):
@@ -337,71 +351,207 @@ def _marginal(J: np.ndarray, s2: float) -> np.ndarray:
     return (s2 * np.linalg.inv(J.T @ J))[:-1, :-1]
 
 
-def _kv_from(theta, A, rss, rows, xs0, dtau) -> KelvinVoigtFit:
+def _kv_linear(g: _Grid, f: np.ndarray, rows: np.ndarray, d: int, tau: float,
+               start: KelvinVoigtFit) -> tuple[KelvinVoigtFit, float, float, float]:
+    """Kelvin–Voigt through a sensor held (d, τ): one linear solve on the basis at the
+    start's mask, the covariance the joint one with τ (as :func:`_kv_joint`'s)."""
+    xs0 = start.surface
+    prof = _Profile(g, _kv_basis(g, xs0, (start.ke, start.be, xs0)), f, int(rows[0]))
+    rss, theta, A, rank = prof.solve(tau, d)
+    if rank < 3:
+        raise ValueError("the log does not determine k_e, b_e and the surface through "
+                         "the sensor (rank < 3)")  # fmt: skip
     k, c, b = (float(v) for v in theta)
     if not k > 0.0:
         raise ValueError(f"the stiffness fitted through the sensor is not positive "
                          f"(k_e = {k:.6g} N/m)")  # fmt: skip
-    s2 = rss / (rows - 4)
-    C = _marginal(np.column_stack([A, dtau]), s2)
+    Zp = prof.Z @ theta
+    dtau = _tau_column(lambda tt: g.filtered(Zp[:, None], tt)[rows - d, 0], tau, g.T)
+    s2 = rss / (rows.size - 4)
+    C = s2 * np.linalg.inv(np.column_stack([A, dtau]).T @ np.column_stack([A, dtau]))
     G = np.array([[1.0, 0.0, 0.0], [0.0, 0.0, 1.0], [c / k**2, -1.0 / k, 0.0]])
-    return KelvinVoigtFit(k, b, xs0 - c / k, G @ C @ G.T, math.sqrt(s2), rows, rss)
+    fit = KelvinVoigtFit(k, b, xs0 - c / k, G @ C[:3, :3] @ G.T, math.sqrt(s2), rows.size, rss)
+    return fit, tau, math.sqrt(C[3, 3]), rss
 
 
-def _hc_through(g: _Grid, f: np.ndarray, rows: np.ndarray, d: int, tau: float,
-                start: HuntCrossleyFit) -> HuntCrossleyFit:  # fmt: skip
+def _kv_joint(g: _Grid, f: np.ndarray, rows: np.ndarray, d: int,
+              starts) -> tuple[KelvinVoigtFit, float, float, float]:  # fmt: skip
+    """Kelvin–Voigt and τ fitted together through a sensor of delay d (nonlinear LS).
+
+    (k_e, b_e >= 0, x_s, τ), the surface in the contact mask too (its column by a
+    central difference: the mask moves with it).  Returns the fit (its covariance the
+    marginal of the joint one), τ, τ's standard deviation and the residual sum.  From
+    each of ``starts`` (k_e, b_e, x_s, τ); the smallest residual sum is kept.
+    """
     from scipy.optimize import least_squares
 
     y = f[rows]
-    scale = np.array([start.k, 1.0, max(abs(start.lam), 1e-6), max(abs(start.surface), 1e-3)])
+    T = g.T
+    ke0, be0, xs0, _ = starts[0]
+    span = max(float(np.ptp(g.x)), 1e-9)
+    scale = np.array([ke0, max(be0, 1e-3 * ke0 * T), span, T])
 
-    def model(p):
-        k, n, lam, xs = p * scale
-        dd = np.maximum(g.x - xs, 0.0)
-        inside = dd > 0.0
-        ds = np.where(inside, dd, 1.0)
-        dn = np.where(inside, ds**n, 0.0)
-        gg = 1.0 + lam * g.xd
-        on = (inside & (gg > 0.0)).astype(float)
-        fm = k * dn * gg * on
-        J = np.column_stack([
-            scale[0] * dn * gg * on,
-            k * dn * np.log(ds) * gg * on,
-            scale[2] * k * dn * g.xd * on,
-            -scale[3] * k * n * np.where(inside, ds ** (n - 1.0), 0.0) * gg * on,
-        ])  # fmt: skip
-        return fm, J
+    def force(p):
+        ke, be, xs = p[:3] * scale[:3]
+        lin = ke * (g.x - xs) + be * g.xd
+        c = _mask(g, xs) * (lin > 0.0)
+        return lin * c, c
+
+    def pred(fm, tau):
+        return g.filtered(fm[:, None], tau)[rows - d, 0]
 
     def fun(p):
-        return g.filtered(model(p)[0][:, None], tau)[rows - d, 0] - y
+        return pred(force(p)[0], p[3] * T) - y
 
     def jac(p):
-        return g.filtered(model(p)[1], tau)[rows - d]
+        fm, c = force(p)
+        tau = p[3] * T
+        xs = p[2] * scale[2]
+        A = g.filtered(np.column_stack([scale[0] * (g.x - xs) * c, scale[1] * g.xd * c]),
+                       tau)[rows - d]  # fmt: skip
+        e = 1e-6
+        q1, q2 = p.copy(), p.copy()
+        q1[2] += e
+        q2[2] -= e
+        jx = (fun(q1) - fun(q2)) / (2 * e)
+        jt = T * _tau_column(lambda tt: pred(fm, tt), tau, T)
+        return np.column_stack([A, jx, jt])
 
-    # λ >= 0: as b_e >= 0 for Kelvin-Voigt (a negative one is a lag in disguise)
-    p0 = np.array([start.k, start.n, max(start.lam, 0.0), start.surface]) / scale
-    bounds = ([1e-12, 0.2, 0.0, -np.inf], [np.inf, 5.0, np.inf, np.inf])
-    sol = least_squares(fun, p0, jac=jac, method="trf", x_scale="jac", xtol=1e-10,
-                        ftol=1e-10, gtol=1e-10, max_nfev=200, bounds=bounds)  # fmt: skip
+    lo = [1e-12, 0.0, -np.inf, 1e-6]
+    hi = [np.inf, np.inf, np.inf, _TAU_HI]
+    sol = None
+    for ke_s, be_s, xs_s, tau_s in starts:
+        p0 = np.array([ke_s, max(be_s, 0.0), xs_s, max(tau_s, 1e-3 * T)]) / scale
+        p0 = np.clip(p0, np.array(lo) * (1 + 1e-9), hi)
+        one = least_squares(fun, p0, jac=jac, method="trf", x_scale="jac", xtol=1e-10,
+                            ftol=1e-10, gtol=1e-10, max_nfev=200, bounds=(lo, hi))  # fmt: skip
+        if sol is None or one.cost < sol.cost:
+            sol = one
     r = sol.fun
-    fm = model(sol.x)[0][:, None]
-    dtau = _tau_column(lambda tt: g.filtered(fm, tt)[rows - d, 0], tau, g.T)
-    J = np.column_stack([jac(sol.x), dtau])
+    J = jac(sol.x)
+    rss = float(r @ r)
+    m = rows.size
+    s2 = rss / (m - 4)
+    try:
+        C = s2 * np.linalg.inv(J.T @ J)
+    except np.linalg.LinAlgError:
+        raise ValueError("Kelvin-Voigt's parameters are not determined through the "
+                         "sensor (a singular fit)") from None  # fmt: skip
+    D = np.diag(scale)
+    C = D @ C @ D
+    ke, be, xs, tau = (float(v) for v in sol.x * scale)
+    if not ke > 0.0:
+        raise ValueError(f"the stiffness fitted through the sensor is not positive "
+                         f"(k_e = {ke:.6g} N/m)")  # fmt: skip
+    if tau <= 1e-6 * T * (1 + 1e-6):
+        tau = 0.0
+    fit = KelvinVoigtFit(ke, be, xs, C[:3, :3], math.sqrt(s2), m, rss)
+    return fit, tau, math.sqrt(C[3, 3]), rss
+
+
+def _hc_joint(g: _Grid, f: np.ndarray, rows: np.ndarray, d: int, tau0: float,
+              start: HuntCrossleyFit, lam_starts,
+              fix_tau: bool = False) -> tuple[HuntCrossleyFit, float, float, float]:  # fmt: skip
+    """Hunt–Crossley and τ fitted together through a sensor of delay d (nonlinear LS).
+
+    A joint fit, not an alternation: λ (a lead) and τ (a lag) trade along a ridge that
+    coordinate steps crawl along.  From each λ of ``lam_starts`` (λ >= 0, as b_e >= 0);
+    the smallest residual sum is kept.  Returns the fit (its covariance the marginal of
+    the joint one), τ, τ's standard deviation and the residual sum.
+    """
+    from scipy.optimize import least_squares
+
+    y = f[rows]
+    T = g.T
+    lam_scale = max(max(lam_starts), 1e-6)
+    scale = np.array([start.k, 1.0, lam_scale, max(abs(start.surface), 1e-3), T])
+
+    gx, gv = g.x, g.xd
+    cache: dict = {}
+
+    def model(p):
+        key = p[:4].tobytes()
+        if key not in cache:  # fun and jac at the same point share one evaluation
+            cache.clear()
+            cache[key] = _model(p)
+        return cache[key]
+
+    def _model(p):
+        k, n, lam, xs = p[:4] * scale[:4]
+        dd = gx - xs
+        gg = 1.0 + lam * gv
+        on = (dd > 0.0) & (gg > 0.0)
+        fm = np.zeros(gx.size)
+        J = np.zeros((gx.size, 4))
+        if on.any():
+            ds, go, vo = dd[on], gg[on], gv[on]
+            ld = np.log(ds)
+            dn = np.exp(n * ld)
+            base = dn * go
+            fm[on] = k * base
+            J[on, 0] = scale[0] * base
+            J[on, 1] = k * base * ld
+            J[on, 2] = scale[2] * k * dn * vo
+            J[on, 3] = -scale[3] * k * n * base / ds
+        return fm, J
+
+    def pred(fm, tau):
+        return g.filtered(fm[:, None], tau)[rows - d, 0]
+
+    def fun(p):
+        return pred(model(p)[0], p[4] * T) - y
+
+    def jac(p):
+        fm, J = model(p)
+        tau = p[4] * T
+        Jf = g.filtered(J, tau)[rows - d]
+        return np.column_stack([Jf, T * _tau_column(lambda tt: pred(fm, tt), tau, T)])
+
+    lo = [1e-12, 0.2, 0.0, -np.inf, 1e-6]
+    hi = [np.inf, 5.0, np.inf, np.inf, _TAU_HI]
+    p_tau = max(tau0, 1e-3 * T) / T
+    if fix_tau:  # τ held (the whole log after the window): (k, n, λ, x_s) only
+        lo, hi = lo[:4], hi[:4]
+
+        def fun4(p):
+            return fun(np.append(p, p_tau))
+
+        def jac4(p):
+            fm, J = model(np.append(p, p_tau))
+            return g.filtered(J, p_tau * T)[rows - d]
+
+    best = None
+    for lam0 in lam_starts:
+        p0 = np.array([start.k, start.n, lam0, start.surface, max(tau0, 1e-3 * T)]) / scale
+        p0 = np.clip(p0[:len(lo)], np.array(lo) * (1 + 1e-9), hi)
+        sol = least_squares(fun4 if fix_tau else fun, p0, jac=jac4 if fix_tau else jac,
+                            method="trf", x_scale="jac", xtol=1e-10, ftol=1e-10,
+                            gtol=1e-10, max_nfev=200, bounds=(lo, hi))  # fmt: skip
+        if best is None or sol.cost < best.cost:
+            best = sol
+    if fix_tau:
+        best.x = np.append(best.x, p_tau)
+    r = best.fun
+    J = jac(best.x)
     rss = float(r @ r)
     m = rows.size
     s2 = rss / (m - 5)
     try:
-        Cs = _marginal(J, s2)
+        C = s2 * np.linalg.inv(J.T @ J)
     except np.linalg.LinAlgError:
         raise ValueError("Hunt-Crossley's parameters are not determined through the "
                          "sensor (a singular fit)") from None  # fmt: skip
     D = np.diag(scale)
-    k, n, lam, xs = (float(v) for v in sol.x * scale)
-    return HuntCrossleyFit(k, n, lam, xs, D @ Cs @ D, math.sqrt(s2), m, rss)
+    C = D @ C @ D
+    k, n, lam, xs, tau = (float(v) for v in best.x * scale)
+    if tau <= 1e-6 * T * (1 + 1e-6):
+        tau = 0.0
+    fit = HuntCrossleyFit(k, n, lam, xs, C[:4, :4], math.sqrt(s2), m, rss)
+    return fit, tau, math.sqrt(C[4, 4]), rss
 
 
-def fit_sensor(t, f, x, xd, contact, *, max_delay: int = 10,
-               confidence: float = 0.95) -> SensorFit:  # fmt: skip
+def fit_sensor(t, f, x, xd, contact, *, max_delay: int = 10, confidence: float = 0.95,
+               window: float | None = 2.0) -> SensorFit:  # fmt: skip
     """The sensor's cut-off and delay in ticks, fitted through a contact model.
 
     Parameters
@@ -416,6 +566,13 @@ def fit_sensor(t, f, x, xd, contact, *, max_delay: int = 10,
         The largest delay tried (ticks), 0 ... :data:`MAX_FIT_DELAY`; default 10.
     confidence : float, optional
         The level of the cut-off's interval and of the delay's test (default 0.95).
+    window : float or None, optional
+        The delay and τ are fitted on the transients only: from 50 ticks before the
+        first crossing of the contact model's surface to ``window`` s (default 2)
+        after the last; then the contact model on the whole log through that sensor
+        (its covariance still the joint one with τ).  None: everything on the whole
+        log.  (A window shorter than
+        80 % of the log only; ``rss_by_delay`` and the delay's test are the window's.)
 
     Returns
     -------
@@ -440,18 +597,19 @@ def fit_sensor(t, f, x, xd, contact, *, max_delay: int = 10,
     Examples
     --------
     >>> from fti_analysis.identify import fit_kelvin_voigt
-    >>> T, tau, d = 1e-3, 5e-3, 2
-    >>> t = np.arange(3000) * T
-    >>> x = 0.002 * np.sin(2 * np.pi * 2.0 * t)                  # in and out of contact
-    >>> xd = 0.008 * np.pi * np.cos(2 * np.pi * 2.0 * t)
-    >>> from scipy.signal import lfilter
-    >>> true = np.maximum(4e4 * x + 30.0 * xd, 0.0) * (x > 0)
-    >>> y = lfilter([1 - math.exp(-T / tau)], [1, -math.exp(-T / tau)], np.r_[0.0, true[:-1]])
-    >>> meas = np.r_[np.zeros(d), y[:-d]]
+    >>> from scipy.signal import lsim
+    >>> T, tau, d, up = 1e-3, 5e-3, 2, 50
+    >>> tf = np.arange(3000 * up) * (T / up)
+    >>> xf = 0.002 * np.sin(2 * np.pi * 2.0 * tf)             # in and out of contact
+    >>> vf = 0.008 * np.pi * np.cos(2 * np.pi * 2.0 * tf)
+    >>> true = np.maximum(4e4 * xf + 30.0 * vf, 0.0) * (xf > 0)
+    >>> y = lsim(([1.0], [tau, 1.0]), true, tf)[1][::up]    # filtered, sampled each tick
+    >>> meas = np.r_[np.zeros(d), y[:-d]]                   # and read two ticks late
+    >>> t, x, xd = tf[::up], xf[::up], vf[::up]
     >>> kv = fit_kelvin_voigt(x[meas > 1], xd[meas > 1], meas[meas > 1])
     >>> s = fit_sensor(t, meas, x, xd, kv)
-    >>> s.delay_samples, round(s.cutoff_hz, 0), round(s.contact.ke, -2)
-    (2, 32.0, 40000.0)
+    >>> s.delay_samples, round(s.cutoff_hz), round(s.contact.ke, -1), round(s.contact.be)
+    (2, 32, 40000.0, 30)
     """
     from ._contact import _arrays
 
@@ -468,38 +626,43 @@ def fit_sensor(t, f, x, xd, contact, *, max_delay: int = 10,
         raise TypeError(f"contact must be a KelvinVoigtFit or a HuntCrossleyFit, got {contact!r}")
     level = _confidence(confidence)
     T = _uniform_tick(t)
-    g = _Grid(x, xd, T)
+    window = positive_float("window", window) if window is not None else None
     notes = []
-    if isinstance(contact, KelvinVoigtFit):
-        kv = (contact.ke, max(contact.be, 0.0), contact.surface)
-        tau = None
-        for _ in range(2):
-            xs0 = kv[2]
-            prof = _Profile(g, _kv_basis(g, xs0, kv), f, max_delay)
-            d, tau, rss, by_d, taus, Rd = _search(prof, T, tau)
-            rss, theta, A, rank = prof.solve(tau, d)
-            if rank < 3:
-                raise ValueError("the log does not determine k_e, b_e and the surface "
-                                 "through the sensor (rank < 3)")  # fmt: skip
-            Zp = prof.Z @ theta
-            dtau = _tau_column(lambda tt, Zp=Zp, d=d, prof=prof:
-                               g.filtered(Zp[:, None], tt)[prof.rows - d, 0], tau, T)  # fmt: skip
-            fit = _kv_from(theta, A, rss, prof.rows.size, xs0, dtau)
-            kv = (fit.ke, fit.be, fit.surface)
+    kind = "kv" if isinstance(contact, KelvinVoigtFit) else "hc"
+    n = f.size
+    span = None if window is None else _span(x, contact.surface, T, window, max_delay)
+    if span is not None and span[1] - span[0] < 0.8 * n and span[1] - span[0] >= max_delay + 20:
+        # the search on the transients' window, then one joint fit on the whole log
+        a, b = span
+        d, tau, _, rss_w, by_d, fit, _ = _delay_and_tau(
+            _Grid(x[a:b], xd[a:b], T), f[a:b], max_delay, contact, kind)
+        rows_w = b - a - max_delay
+        g = _Grid(x, xd, T)
+        rows = np.arange(max_delay, n)
+        if kind == "kv":
+            fit, tau, tau_sd, rss = _kv_linear(g, f, rows, d, tau, fit)
+        else:
+            fit, tau, tau_sd, rss = _hc_joint(g, f, rows, d, tau, fit, [fit.lam],
+                                              fix_tau=True)  # fmt: skip
+        prof = _Profile(g, _kv_basis(g, fit.surface, (fit.ke, fit.be, fit.surface)), f,
+                        max_delay) if kind == "kv" else None  # fmt: skip
     else:
-        hc = contact
-        tau = None
-        for _ in range(2):
-            prof = _Profile(g, _hc_basis(g, (hc.k, hc.n, hc.lam, hc.surface)), f, max_delay)
-            d, tau, rss, by_d, taus, Rd = _search(prof, T, tau)
-            hc = _hc_through(g, f, prof.rows, d, tau, hc)
-        fit = hc
-    tau_iv = _tau_interval(prof, d, tau, rss, taus, Rd, level)
+        g = _Grid(x, xd, T)
+        d, tau, tau_sd, rss, by_d, fit, prof = _delay_and_tau(g, f, max_delay, contact, kind)
+        rss_w, rows_w = rss, n - max_delay
+    if kind == "kv":
+        taus = T * np.geomspace(_TAU_LO, _TAU_HI, _TAU_GRID)
+        tau_iv = _tau_interval(prof, d, tau, prof.solve(tau, d)[0], taus, None, level)
+    else:
+        h = tau_sd * _t_ppf(n - max_delay - 5, level)
+        tau_iv = (max(tau - h, 0.0), tau + h)
     from scipy.stats import chi2
 
-    s2 = rss / (prof.rows.size - prof.Z.shape[1] - 1)
+    # the delay's test on the rows it was chosen on (the window's, where there is one)
+    s2 = rss_w / (rows_w - (4 if kind == "kv" else 5))
+    rss_for_test = rss_w
     others = [r for i, r in enumerate(by_d) if i != d]
-    determined = bool(not others or min(others) - rss > chi2.ppf(level, 1) * s2)
+    determined = bool(not others or min(others) - rss_for_test > chi2.ppf(level, 1) * s2)
     if not determined:
         notes.append("the delay is not determined: the next best delay fits within the "
                      f"{level:g} test (a log without a sharp transient)")  # fmt: skip
@@ -508,30 +671,72 @@ def fit_sensor(t, f, x, xd, contact, *, max_delay: int = 10,
     if d == max_delay and max_delay > 0:
         notes.append(f"the delay is the largest tried (max_delay = {max_delay}): try more")
     return SensorFit(T, d, float(tau), tau_iv, level, tuple(float(v) for v in by_d),
-                     float(rss), int(prof.rows.size), determined, fit, tuple(notes))  # fmt: skip
+                     float(rss), int(n - max_delay), determined, fit, tuple(notes))  # fmt: skip
 
 
-def hunt_crossley_through(t, f, x, xd, sensor: SensorFit,
-                          start: HuntCrossleyFit) -> HuntCrossleyFit:  # fmt: skip
-    """Hunt–Crossley refitted through a fitted sensor (its delay and filter held).
+def _span(x: np.ndarray, xs: float, T: float, window: float, max_delay: int):
+    """The samples from before the first crossing of xs going in to ``window`` s after
+    the last (50 ticks and ``max_delay`` before); None if x never crosses xs."""
+    inside = x >= xs
+    on = np.flatnonzero(inside[1:] & ~inside[:-1]) + 1
+    if inside[0]:
+        on = np.concatenate([[0], on])
+    if on.size == 0:
+        return None
+    a = max(int(on[0]) - 50 - max_delay, 0)
+    b = min(int(on[-1]) + int(round(window / T)) + 1, x.size)
+    return a, b
 
-    The rows are those of the sensor's fit (from its ``max_delay`` on), so the
-    residual sum and AIC compare with its Kelvin–Voigt fit's.
 
-    Parameters
-    ----------
-    t, f, x, xd : numpy.ndarray
-        The log, as :func:`fit_sensor`'s.
-    sensor : SensorFit
-        The sensor.
-    start : HuntCrossleyFit
-        The start (the fit on the measured force).
+def _delay_and_tau(g: _Grid, f: np.ndarray, max_delay: int, contact, kind: str):
+    """The search and the joint fits on one stretch: (d, τ, sd(τ), rss, rss by d, fit,
+    the profile at the fit (Kelvin–Voigt) or None)."""
+    T = g.T
+    if kind == "kv":
+        kv = (contact.ke, max(contact.be, 0.0), contact.surface)
+        tried = {}
+        for _ in range(4):  # the basis at the last fit: d until it repeats
+            prof = _Profile(g, _kv_basis(g, kv[2], kv), f, max_delay)
+            d, tau, _, by_d, taus, R = _search(prof, T)
+            if d in tried:
+                break
+            tried[d] = _kv_joint(g, f, prof.rows, d, [(*kv, tau), (kv[0], 0.0, kv[2], tau)])
+            fit = tried[d][0]
+            kv = (fit.ke, fit.be, fit.surface)
+        best = min(tried.values(), key=lambda r: r[3])[0]
+        for dn in (d - 1, d + 1):  # the neighbours: from the best fit, its τ on the grid
+            if 0 <= dn <= max_delay and dn not in tried:
+                t0 = float(taus[int(np.argmin(R[:, dn]))])
+                tried[dn] = _kv_joint(g, f, prof.rows, dn,
+                                      [(best.ke, best.be, best.surface, t0),
+                                       (best.ke, 0.0, best.surface, t0)])  # fmt: skip
+    else:
+        hc = contact
+        vmax = max(float(np.max(np.abs(g.xd))), 1e-9)
+        starts = sorted({max(hc.lam, 0.0), 0.05 / vmax, 0.3 / vmax})
+        fit, tried = hc, {}
+        for _ in range(4):  # the basis at the last fit's (x_s, n, λ): d until it repeats
+            prof = _Profile(g, _hc_basis(g, (fit.k, fit.n, fit.lam, fit.surface)), f,
+                            max_delay)  # fmt: skip
+            d, tau, _, by_d, taus, R = _search(prof, T)
+            if d in tried:
+                break
+            tried[d] = _hc_joint(g, f, prof.rows, d, tau, fit, starts if not tried else
+                                 [fit.lam])  # fmt: skip
+            fit = tried[d][0]
+        best = min(tried.values(), key=lambda r: r[3])[0]
+        for dn in (d - 1, d + 1):  # the neighbours: from the best fit, its τ on the grid
+            if 0 <= dn <= max_delay and dn not in tried:
+                t0 = float(taus[int(np.argmin(R[:, dn]))])
+                tried[dn] = _hc_joint(g, f, prof.rows, dn, t0, best, [best.lam])
+    by_d = np.array(by_d, float)
+    for dn, r in tried.items():
+        by_d[dn] = min(by_d[dn], r[3])
+    d = min(tried, key=lambda k: tried[k][3])
+    fit, tau, tau_sd, rss = tried[d]
+    prof = None
+    if kind == "kv":
+        prof = _Profile(g, _kv_basis(g, fit.surface, (fit.ke, fit.be, fit.surface)), f,
+                        max_delay)  # fmt: skip
+    return d, tau, tau_sd, rss, by_d, fit, prof
 
-    Returns
-    -------
-    HuntCrossleyFit
-    """
-    g = _Grid(np.asarray(x, float), np.asarray(xd, float), sensor.T)
-    f = np.asarray(f, float)
-    rows = np.arange(f.size - sensor.rows, f.size)
-    return _hc_through(g, f, rows, sensor.delay_samples, sensor.tau, start)
