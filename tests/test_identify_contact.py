@@ -162,10 +162,11 @@ def test_bad_input_is_named():
 def test_a_full_robot_log_through_a_bag(tmp_path):
     """The six-axis PUMA 560 under the paper's law (200 Hz, f_d = 20 N) pressing a
     Kelvin-Voigt floor (k_e = 5e4 N/m) 5 mm below its tool, the sensor unfiltered and
-    undelayed with 0.1 N noise (seed 1); the log written to a ROS 2 bag (wrench and pose
-    topics), read back and identified: k_e within 3 %, the surface within 10 µm, the
-    model Kelvin-Voigt.  (A filtered or delayed sensor lags the force behind the
-    position: its identification comes first, and is not built yet.)"""
+    undelayed with 0.1 N noise (seed 1), two RK4 substeps a tick; the log written to a
+    ROS 2 bag (wrench and pose topics), read back and identified: Kelvin-Voigt's k_e
+    within 3 %, the surface within 10 µm, the range holding 5e4.  Which model the data
+    support is a decision near a threshold, counted over 100 seeds by the validation
+    (tests/test_identify_validation.py), not asserted on one."""
     from fti_analysis.controller import ApproachReference, ForceTrackingController
     from fti_analysis.env import Wall
     from fti_analysis.identify import ContactLog, identify, write_bag
@@ -189,8 +190,7 @@ def test_a_full_robot_log_through_a_bag(tmp_path):
     back = ContactLog.from_bag(bag, "/ft_sensor/wrench", pose_topic="/tool_pose",
                                axis=(0, 0, -1))  # fmt: skip
     est = identify(back)
-    assert est.model == "kelvin-voigt"
     assert est.kelvin_voigt.ke == pytest.approx(5e4, rel=0.03)
-    assert est.surface == pytest.approx(-z0, abs=1e-5)
-    lo, hi = est.ke_range()
+    assert est.kelvin_voigt.surface == pytest.approx(-z0, abs=1e-5)
+    lo, hi = est.kelvin_voigt.interval("ke")
     assert lo < 5e4 < hi

@@ -57,7 +57,7 @@ from ._contact import _t_quantile as _t_ppf
 __all__ = ["SensorFit", "fit_sensor", "UPSAMPLE", "MAX_FIT_DELAY"]
 
 #: Grid points a tick on which the position is interpolated and the filter run.
-UPSAMPLE = 8
+UPSAMPLE = 4
 #: The largest delay (ticks) the fit tries.
 MAX_FIT_DELAY = 64
 # τ searched over [T/20, 200 T] on a log grid, then refined
@@ -329,11 +329,11 @@ def _tau_interval(prof: _Profile, d: int, tau: float, rss: float, taus, Rd, leve
     if tau == 0.0:  # no filter: the interval runs from 0 to where the sum rises
         if excess(lo_u) > 0.0:
             return (0.0, float(taus[0]))
-        hi = math.inf if excess(hi_u) <= 0.0 else math.exp(brentq(excess, lo_u, hi_u, xtol=1e-6))
+        hi = math.inf if excess(hi_u) <= 0.0 else math.exp(brentq(excess, lo_u, hi_u, xtol=1e-4))
         return (0.0, hi)
     u0 = math.log(tau)
-    lo = 0.0 if excess(lo_u) <= 0.0 else math.exp(brentq(excess, lo_u, u0, xtol=1e-6))
-    hi = math.inf if excess(hi_u) <= 0.0 else math.exp(brentq(excess, u0, hi_u, xtol=1e-6))
+    lo = 0.0 if excess(lo_u) <= 0.0 else math.exp(brentq(excess, lo_u, u0, xtol=1e-4))
+    hi = math.inf if excess(hi_u) <= 0.0 else math.exp(brentq(excess, u0, hi_u, xtol=1e-4))
     return (lo, hi)
 
 
@@ -355,9 +355,18 @@ def _kv_linear(g: _Grid, f: np.ndarray, rows: np.ndarray, d: int, tau: float,
                start: KelvinVoigtFit) -> tuple[KelvinVoigtFit, float, float, float]:
     """Kelvin–Voigt through a sensor held (d, τ): one linear solve on the basis at the
     start's mask, the covariance the joint one with τ (as :func:`_kv_joint`'s)."""
-    xs0 = start.surface
-    prof = _Profile(g, _kv_basis(g, xs0, (start.ke, start.be, xs0)), f, int(rows[0]))
-    rss, theta, A, rank = prof.solve(tau, d)
+    kv = (start.ke, start.be, start.surface)
+    for _ in range(3):  # the mask at the surface just fitted (two repeats settle it)
+        xs0 = kv[2]
+        prof = _Profile(g, _kv_basis(g, xs0, kv), f, int(rows[0]))
+        # unconstrained: b_e >= 0 guards the search against a lag in disguise, but at a
+        # held sensor it would bias k_e (by about the noise, where b_e is near 0) and
+        # void the interval
+        A = g.filtered(prof.Z, tau)[rows - d]
+        theta, _, rank, _ = np.linalg.lstsq(A, f[rows], rcond=None)
+        kv = (float(theta[0]), float(theta[2]), xs0 - float(theta[1]) / float(theta[0]))
+    r = f[rows] - A @ theta
+    rss = float(r @ r)
     if rank < 3:
         raise ValueError("the log does not determine k_e, b_e and the surface through "
                          "the sensor (rank < 3)")  # fmt: skip
@@ -481,18 +490,17 @@ def _hc_joint(g: _Grid, f: np.ndarray, rows: np.ndarray, d: int, tau0: float,
         dd = gx - xs
         gg = 1.0 + lam * gv
         on = (dd > 0.0) & (gg > 0.0)
-        fm = np.zeros(gx.size)
-        J = np.zeros((gx.size, 4))
-        if on.any():
-            ds, go, vo = dd[on], gg[on], gv[on]
-            ld = np.log(ds)
-            dn = np.exp(n * ld)
-            base = dn * go
-            fm[on] = k * base
-            J[on, 0] = scale[0] * base
-            J[on, 1] = k * base * ld
-            J[on, 2] = scale[2] * k * dn * vo
-            J[on, 3] = -scale[3] * k * n * base / ds
+        ds = np.where(on, dd, 1.0)
+        ld = np.log(ds)
+        dn = np.exp(n * ld)
+        dn *= on
+        base = dn * gg
+        fm = k * base
+        J = np.empty((gx.size, 4))
+        J[:, 0] = scale[0] * base
+        J[:, 1] = k * base * ld
+        J[:, 2] = scale[2] * k * dn * gv
+        J[:, 3] = -scale[3] * k * n * base / ds
         return fm, J
 
     def pred(fm, tau):
@@ -524,9 +532,10 @@ def _hc_joint(g: _Grid, f: np.ndarray, rows: np.ndarray, d: int, tau0: float,
     for lam0 in lam_starts:
         p0 = np.array([start.k, start.n, lam0, start.surface, max(tau0, 1e-3 * T)]) / scale
         p0 = np.clip(p0[:len(lo)], np.array(lo) * (1 + 1e-9), hi)
+        tol = 1e-8 if fix_tau else 1e-10  # held τ: from the window's optimum, a few steps
         sol = least_squares(fun4 if fix_tau else fun, p0, jac=jac4 if fix_tau else jac,
-                            method="trf", x_scale="jac", xtol=1e-10, ftol=1e-10,
-                            gtol=1e-10, max_nfev=200, bounds=(lo, hi))  # fmt: skip
+                            method="trf", x_scale="jac", xtol=tol, ftol=tol, gtol=tol,
+                            max_nfev=200, bounds=(lo, hi))  # fmt: skip
         if best is None or sol.cost < best.cost:
             best = sol
     if fix_tau:
@@ -650,6 +659,8 @@ def fit_sensor(t, f, x, xd, contact, *, max_delay: int = 10, confidence: float =
         g = _Grid(x, xd, T)
         d, tau, tau_sd, rss, by_d, fit, prof = _delay_and_tau(g, f, max_delay, contact, kind)
         rss_w, rows_w = rss, n - max_delay
+        if kind == "kv":
+            fit, tau, tau_sd, rss = _kv_linear(g, f, np.arange(max_delay, n), d, tau, fit)
     if kind == "kv":
         taus = T * np.geomspace(_TAU_LO, _TAU_HI, _TAU_GRID)
         tau_iv = _tau_interval(prof, d, tau, prof.solve(tau, d)[0], taus, None, level)

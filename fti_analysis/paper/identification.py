@@ -18,7 +18,8 @@ speed, :data:`RUN_SPEED`, 5-20 mm/s), and the production run with that η must s
 with no contact loss.
 
 :data:`CONFIGS` are the walls and sensors (soft and hard Kelvin–Voigt, Hunt–Crossley,
-noise 0.05-0.5 N, quantisation and a bias); :func:`validation_row` is one seed of one;
+noise 0.05-0.5 N, quantisation and a bias); :func:`round_trip` is one seed of one,
+every stage kept, and :func:`validation_row` its numbers beside the truth;
 :func:`validate` runs them (``python -m fti_analysis.paper.identification``) and
 :func:`summary` gives the accuracy and coverage table committed under
 ``figures/identify/``.
@@ -29,11 +30,13 @@ from __future__ import annotations
 import json
 import math
 import tempfile
+from dataclasses import dataclass, field
 from pathlib import Path
 
 import numpy as np
 
-__all__ = ["CONFIGS", "TARGETS", "validation_row", "validate", "summary", "summary_markdown"]
+__all__ = ["CONFIGS", "TARGETS", "TOUCH_SPEED", "RUN_SPEED", "RoundTrip", "round_trip",
+           "settled", "validation_row", "validate", "summary", "summary_markdown"]
 
 #: The validation's walls and sensors.  ``wall``: ("kv", k_e) or ("hc", k, n, λ);
 #: ``rate``: the controller's (Hz); the sensor: noise (N), cut-off (Hz), delay (ticks),
@@ -102,27 +105,55 @@ def _run(arm, q0, wall, speed, eta, sensor, T=_T):
     return simulate(arm, ctrl, wall, q0, 0.5 * ta + _HOLD, sensor=sensor)
 
 
-def validation_row(config: str, seed: int) -> dict:
-    """One seed of one of :data:`CONFIGS`: the touch, its bag, the estimate, the round trip.
+@dataclass(frozen=True)
+class RoundTrip:
+    """One seed of one of :data:`CONFIGS`, every stage kept (:func:`round_trip`).
+
+    Attributes
+    ----------
+    config : str
+    seed : int
+    touch_speed, speed : float
+        The touch's and the production run's peak approach speeds (m/s).
+    surface : float
+        The true surface along the axis, x_s = -z0 (m).
+    touch : SimulationResult
+        The logged touch (η = 0).
+    log : ContactLog
+        The touch as read back from its ROS 2 bag.
+    estimate : ContactEstimate
+    design : Design
+        :meth:`~fti_analysis.design.ForceLoop.design` on the estimate, at ``speed``.
+    run : SimulationResult or None
+        The production run with the designed η (None where the design found none).
+    """
+
+    config: str
+    seed: int
+    touch_speed: float
+    speed: float
+    surface: float
+    touch: object = field(repr=False)
+    log: object = field(repr=False)
+    estimate: object = field(repr=False)
+    design: object = field(repr=False)
+    run: object = field(repr=False)
+
+
+def round_trip(config: str, seed: int) -> RoundTrip:
+    """Touch, bag, identify, design, run again: one seed of one of :data:`CONFIGS`.
 
     Parameters
     ----------
     config : str
         A key of :data:`CONFIGS`.
     seed : int
-        The seed of the approach speed (uniform in 5-20 mm/s) and of the sensor's noise
-        (the round trip's run takes ``seed + 10000``).
+        The seed of the two approach speeds (:data:`TOUCH_SPEED`, :data:`RUN_SPEED`)
+        and of the sensor's noise (the production run's is ``seed + 10000``).
 
     Returns
     -------
-    dict
-        The truth beside the estimate: ``ke`` / ``ke_lo`` / ``ke_hi`` (the design
-        range at 95 %, the tangent stiffness at the median press for Hunt–Crossley)
-        and ``ke_true``; ``n`` / ``n_lo`` / ``n_hi`` (Hunt–Crossley, else None);
-        ``cutoff`` / ``cutoff_lo`` / ``cutoff_hi`` and ``delay`` with
-        ``delay_determined``; ``surface_err`` (m), ``bias`` (N); the model; the
-        round trip's ``eta``, ``settled`` (the last 0.5 s's mean within 2 % of f_d)
-        and ``lost`` (samples out of contact after the first touch).
+    RoundTrip
     """
     from ..analysis import pose_force_loop
     from ..identify import ContactLog, identify, write_bag
@@ -157,6 +188,57 @@ def validation_row(config: str, seed: int) -> dict:
                                        robot=arm, axis=(0, 0, -1))  # fmt: skip
     est = identify(back)
     lo, hi = est.ke_range()
+    # the design on the estimate at the pose in contact, for the production approach
+    k_on = int(np.flatnonzero(res.contact)[-1])
+    loop = pose_force_loop(arm, res.q[k_on], (0, 0, -1), 50.0, 1571.0, _LAM, T=T,
+                           sensor=est.sensor())  # fmt: skip
+    design = loop.design(lo, hi, approach_speed=speed)
+    run = None
+    if design.eta is not None:
+        sensor2 = ForceSensor(noise_std=c["noise"], cutoff_hz=c["cutoff"],
+                              delay_samples=c["delay"], resolution=c["resolution"],
+                              seed=seed + 10000)  # fmt: skip
+        run = _run(arm, q0, wall, speed, design.eta, sensor2, T)
+    return RoundTrip(config, int(seed), touch, speed, -z0, res, back, est, design, run)
+
+
+def settled(run) -> tuple[bool, int]:
+    """A production run's outcome: (the last 0.5 s's mean true force within 2 % of f_d,
+    the samples without contact after the first touch); (False, -1) for none."""
+    if run is None or run.diverged:
+        return False, -1
+    on = np.flatnonzero(run.f_press > 0.0)
+    if not on.size:
+        return False, -1
+    lost = int((run.f_press[on[0]:] <= 0.0).sum())
+    tail = run.f_press[run.t > run.t[-1] - 0.5]
+    return bool(abs(float(tail.mean()) - _FD) <= 0.02 * _FD), lost
+
+
+def validation_row(config: str, seed: int) -> dict:
+    """One seed of one of :data:`CONFIGS` (:func:`round_trip`), as the truth beside the estimate.
+
+    Parameters
+    ----------
+    config : str
+        A key of :data:`CONFIGS`.
+    seed : int
+        As :func:`round_trip`.
+
+    Returns
+    -------
+    dict
+        ``ke`` / ``ke_lo`` / ``ke_hi`` (the design range at 95 %, the tangent
+        stiffness at the median press for Hunt–Crossley) and ``ke_true``; ``n`` /
+        ``n_lo`` / ``n_hi`` (Hunt–Crossley's, None where not fitted); ``cutoff`` /
+        ``cutoff_lo`` / ``cutoff_hi`` and ``delay`` with ``delay_determined``;
+        ``surface_err`` (m), ``bias`` (N); the model; the production run's ``eta``,
+        ``settled`` and ``lost`` (:func:`settled`).
+    """
+    rt = round_trip(config, seed)
+    c = CONFIGS[config]
+    est = rt.estimate
+    lo, hi = est.ke_range()
     if c["wall"][0] == "kv":
         ke_true, n_true = c["wall"][1], None
         ke = (est.kelvin_voigt.ke if est.model == "kelvin-voigt"
@@ -169,25 +251,9 @@ def validation_row(config: str, seed: int) -> dict:
     n_lo, n_hi = hc.interval("n") if hc is not None else (None, None)
     sf = est.sensor_fit
     clo, chi = sf.cutoff_interval
-    # the round trip: design on the estimate, run again
-    k_on = int(np.flatnonzero(res.contact)[-1])
-    loop = pose_force_loop(arm, res.q[k_on], (0, 0, -1), 50.0, 1571.0, _LAM, T=T,
-                           sensor=est.sensor())  # fmt: skip
-    design = loop.design(lo, hi, approach_speed=speed)
-    eta = design.eta
-    settled, lost = False, -1
-    if eta is not None:
-        sensor2 = ForceSensor(noise_std=c["noise"], cutoff_hz=c["cutoff"],
-                              delay_samples=c["delay"], resolution=c["resolution"],
-                              seed=seed + 10000)  # fmt: skip
-        res2 = _run(arm, q0, wall, speed, eta, sensor2, T)
-        on = np.flatnonzero(res2.f_press > 0.0)
-        if not res2.diverged and on.size:
-            lost = int((res2.f_press[on[0]:] <= 0.0).sum())
-            tail = res2.f_press[res2.t > res2.t[-1] - 0.5]
-            settled = bool(abs(float(tail.mean()) - _FD) <= 0.02 * _FD)
+    ok, lost = settled(rt.run)
     return {
-        "config": config, "seed": int(seed), "touch_speed": touch, "speed": speed,
+        "config": config, "seed": int(seed), "touch_speed": rt.touch_speed, "speed": rt.speed,
         "impact_speed": est.approach_speed, "model": est.model,
         "ke": float(ke), "ke_lo": float(lo), "ke_hi": float(hi), "ke_true": float(ke_true),
         "n": None if hc is None else float(hc.n), "n_lo": n_lo, "n_hi": n_hi,
@@ -195,8 +261,8 @@ def validation_row(config: str, seed: int) -> dict:
         "cutoff": sf.cutoff_hz, "cutoff_lo": clo, "cutoff_hi": chi,
         "cutoff_true": c["cutoff"], "delay": sf.delay_samples, "delay_true": c["delay"],
         "delay_determined": sf.delay_determined,
-        "surface_err": float(est.surface - (-z0)), "bias": est.bias,
-        "bias_true": c["bias"], "eta": eta, "settled": settled, "lost": lost,
+        "surface_err": float(est.surface - rt.surface), "bias": est.bias,
+        "bias_true": c["bias"], "eta": rt.design.eta, "settled": ok, "lost": lost,
     }  # fmt: skip
 
 
