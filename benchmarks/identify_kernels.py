@@ -48,7 +48,8 @@ def main(argv=None) -> int:
     kernels = blas_kernels()
     with ThreadPoolExecutor(a.jobs) as pool:
         runs = dict(zip(kernels, pool.map(_rows, kernels), strict=True))
-    print(f"# identification spread over the BLAS kernels ({platform.processor() or platform.machine()})")
+    cpu = platform.processor() or platform.machine()
+    print(f"# identification spread over the BLAS kernels ({cpu})")
     print(f"# kernels: {', '.join(kernels)}; seeds {SEEDS}")
     worst = dict.fromkeys(FLOATS, 0.0)
     mismatches = 0
