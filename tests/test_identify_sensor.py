@@ -46,9 +46,8 @@ def _trajectory(t, v=0.1, xs=0.0, settle=0.02, wobble=0.3):
     e = np.exp(-a * s)
     c = v - a * D
     xin = xs + D * (1 - e) + c * s * e + wobble * D * np.sin(w * s) * (1 - e) ** 2
-    ws = wobble * D
-    vin = (D * a * e + c * e - a * c * s * e
-           + ws * (w * np.cos(w * s) * (1 - e) ** 2 + np.sin(w * s) * 2 * (1 - e) * a * e))  # fmt: skip
+    ws, u = wobble * D, 1 - e
+    vin = D * a * e + c * e - a * c * s * e + ws * (w * np.cos(w * s) * u**2 + np.sin(w * s) * 2 * u * a * e)
     on = t >= t0
     x[on], xd[on] = xin[on], vin[on]
     return x, xd
