@@ -47,7 +47,8 @@ def _trajectory(t, v=0.1, xs=0.0, settle=0.02, wobble=0.3):
     c = v - a * D
     xin = xs + D * (1 - e) + c * s * e + wobble * D * np.sin(w * s) * (1 - e) ** 2
     ws, u = wobble * D, 1 - e
-    vin = D * a * e + c * e - a * c * s * e + ws * (w * np.cos(w * s) * u**2 + np.sin(w * s) * 2 * u * a * e)
+    wob = w * np.cos(w * s) * u**2 + np.sin(w * s) * 2 * u * a * e
+    vin = D * a * e + c * e - a * c * s * e + ws * wob
     on = t >= t0
     x[on], xd[on] = xin[on], vin[on]
     return x, xd
