@@ -22,6 +22,7 @@
 """
 
 from ._contact import (
+    MODEL_CONFIDENCE,
     ContactEstimate,
     ContactSegment,
     HuntCrossleyFit,
@@ -52,6 +53,7 @@ __all__ = [
     "fit_hunt_crossley",
     "RecursiveLeastSquares",
     "noise_std",
+    "MODEL_CONFIDENCE",
     "SensorFit",
     "MassFit",
     "fit_effective_mass",

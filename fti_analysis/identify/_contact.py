@@ -16,7 +16,8 @@ for online use.  Kelvin–Voigt is linear in (k_e, -k_e x_s, b_e): one linear so
 gives the surface too.  Hunt–Crossley is nonlinear in (k, n, λ, x_s): a trust-region
 least squares (scipy) started from the Kelvin–Voigt fit.  Which model the data
 support: the one with the smaller AIC, and Kelvin–Voigt whenever Hunt–Crossley's
-interval of n holds 1 (the linear spring then is not rejected).
+interval of n at 0.99 (:data:`MODEL_CONFIDENCE`) holds 1 (the linear spring then is not
+rejected).
 
 The sensor's low-pass and delay make the measured force lag the position: by default
 :func:`identify_contact` fits them too (:func:`~fti_analysis.identify.fit_sensor`) and
@@ -49,6 +50,12 @@ __all__ = [
 ]
 
 
+#: The level of the test that rejects the linear spring (n = 1) for Hunt-Crossley: a
+#: wall is Kelvin-Voigt unless n's interval at this level (or ``confidence``, if
+#: higher) excludes 1.  At 0.95 a linear wall read as Hunt-Crossley on 5 % of logs, and
+#: the tangent stiffness's interval of a wrong model misses the truth (the validation:
+#: 4 of 5 such seeds); at 0.99 on about 1 %.
+MODEL_CONFIDENCE = 0.99
 #: Fewest free-approach samples that give a bias estimate.
 MIN_BIAS_SAMPLES = 20
 
@@ -651,7 +658,8 @@ class ContactEstimate:
         None where the fit failed (its reason in ``notes``).
     model : {"kelvin-voigt", "hunt-crossley"}
         The model the data support: Hunt–Crossley where its AIC is smaller and its
-        interval of n (at ``confidence``) excludes 1, else Kelvin–Voigt.
+        interval of n at :data:`MODEL_CONFIDENCE` (0.99, or ``confidence`` if higher)
+        excludes 1, else Kelvin–Voigt.
     confidence : float
         The level of the intervals behind ``model``.
     fd : float
@@ -775,7 +783,8 @@ def identify_contact(t: ArrayLike, f: ArrayLike, x: ArrayLike, xd: ArrayLike, *,
     threshold : float, optional
         The contact detection threshold (N); default :func:`detect_contact`'s.
     confidence : float, optional
-        The level of the intervals that decide the model (default 0.95).
+        The level of the intervals (default 0.95); the model is decided at
+        :data:`MODEL_CONFIDENCE` (0.99) or this, if higher.
     hunt_crossley : bool, optional
         Also fit Hunt–Crossley (default True).
     sensor : bool, optional
@@ -872,12 +881,13 @@ def identify_contact(t: ArrayLike, f: ArrayLike, x: ArrayLike, xd: ArrayLike, *,
     model = "kelvin-voigt"
     if hunt_crossley:
         if hc is not None:
-            lo, hi = hc.interval("n", c)
+            cm = max(c, MODEL_CONFIDENCE)
+            lo, hi = hc.interval("n", cm)
             if hc.aic < kv.aic and not lo <= 1.0 <= hi:
                 model = "hunt-crossley"
             elif lo <= 1.0 <= hi:
                 notes.append(f"Hunt-Crossley's n = {hc.n:.4g}, interval [{lo:.4g}, {hi:.4g}]"
-                             f" at {c:g}: the linear spring is not rejected")  # fmt: skip
+                             f" at {cm:g}: the linear spring is not rejected")  # fmt: skip
             else:
                 notes.append(f"Kelvin-Voigt's AIC ({kv.aic:.6g}) is below Hunt-Crossley's "
                              f"({hc.aic:.6g}), n = {hc.n:.4g}")  # fmt: skip

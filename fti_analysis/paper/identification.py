@@ -14,7 +14,7 @@ with the joint states and the arm's kinematics) and is identified
 (:func:`fti_analysis.identify.identify`).  Then the round trip: the identified range
 and sensor design η (:func:`fti_analysis.analysis.pose_force_loop` at the pose in
 contact, :meth:`~fti_analysis.design.ForceLoop.design` with the production approach
-speed, :data:`RUN_SPEED`, 5-20 mm/s), and the production run with that η must settle
+speed, :data:`RUN_SPEED`, 20-50 mm/s), and the production run with that η must settle
 with no contact loss.
 
 :data:`CONFIGS` are the walls and sensors (soft and hard Kelvin–Voigt, Hunt–Crossley,
