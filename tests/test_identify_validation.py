@@ -32,6 +32,7 @@ from fti_analysis.paper.identification import (
     summary,
     summary_markdown,
     validation_row,
+    with_table,
 )
 
 HERE = Path(__file__).resolve().parents[1] / "figures" / "identify"
@@ -71,7 +72,10 @@ def test_the_targets(rows):
 
 
 def test_the_table_is_the_rows(rows):
-    assert (HERE / "validation.md").read_text() == summary_markdown(rows)
+    table = summary_markdown(rows)
+    assert (HERE / "validation.md").read_text() == table
+    guide = (HERE.parents[1] / "docs" / "guide" / "identify.md").read_text()
+    assert with_table(guide, table) == guide
 
 
 # Tolerances of the live re-run against the committed rows, above the spread measured

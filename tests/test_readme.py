@@ -9,8 +9,8 @@ import pytest
 ROOT = Path(__file__).resolve().parents[1]
 README = (ROOT / "README.md").read_text(encoding="utf-8")
 GUIDE_PAGES = (
-    "findings", "theory", "design", "laws", "export", "robots", "sweeps", "explorer", "paper",
-    "claims", "library", "choices", "layout",
+    "findings", "theory", "design", "laws", "identify", "export", "robots", "sweeps", "explorer",
+    "paper", "claims", "library", "choices", "layout",
 )  # fmt: skip
 GUIDE = {
     name: (ROOT / "docs" / "guide" / f"{name}.md").read_text(encoding="utf-8")

@@ -36,7 +36,7 @@ from pathlib import Path
 import numpy as np
 
 __all__ = ["CONFIGS", "TARGETS", "TOUCH_SPEED", "RUN_SPEED", "RoundTrip", "round_trip",
-           "settled", "validation_row", "validate", "summary", "summary_markdown"]
+           "settled", "validation_row", "validate", "summary", "summary_markdown", "with_table"]
 
 #: The validation's walls and sensors.  ``wall``: ("kv", k_e) or ("hc", k, n, λ);
 #: ``rate``: the controller's (Hz); the sensor: noise (N), cut-off (Hz), delay (ticks),
@@ -389,13 +389,28 @@ def main(argv=None) -> int:
     p.add_argument("--jobs", type=int, default=1)
     p.add_argument("--config", action="append")
     p.add_argument("--out", default="figures/identify")
+    p.add_argument("--guide", default=None,
+                   help="a page whose identify-validation block gets the table")  # fmt: skip
     a = p.parse_args(argv)
     out = Path(a.out)
     out.mkdir(parents=True, exist_ok=True)
     rows = validate(a.config, range(a.seeds), a.jobs, out / "validation.jsonl")
-    (out / "validation.md").write_text(summary_markdown(rows))
-    print(summary_markdown(rows))
+    table = summary_markdown(rows)
+    (out / "validation.md").write_text(table)
+    if a.guide:
+        page = Path(a.guide)
+        page.write_text(with_table(page.read_text(), table))
+    print(table)
     return 0
+
+
+_START, _END = "<!-- identify-validation:start -->", "<!-- identify-validation:end -->"
+
+
+def with_table(text: str, table: str) -> str:
+    """``text`` with the block between the identify-validation markers replaced by ``table``."""
+    i, j = text.index(_START) + len(_START), text.index(_END)
+    return text[:i] + "\n" + table + text[j:]
 
 
 if __name__ == "__main__":
