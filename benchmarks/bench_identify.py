@@ -4,10 +4,11 @@ Targets (the work item's):
 
 | operation | target |
 |---|---|
-| batch identification, a 20-s log at 1 kHz (detection, Kelvin-Voigt, Hunt-Crossley) | <= 1 s |
+| batch identification of a 20-s log at 1 kHz, the sensor included | <= 1 s |
 | recursive least squares, Kelvin-Voigt's three parameters | <= 5 us a sample |
 
-Beside each, in the same run: scipy's ``curve_fit`` (numerical Jacobian, Levenberg-
+Beside each, in the same run: the identification without the sensor (``sensor=False``,
+the previous design), scipy's ``curve_fit`` (numerical Jacobian, Levenberg-
 Marquardt) on the same Hunt-Crossley samples from the same start, and a numpy RLS (the
 textbook matrix update with ``np.outer`` per sample).  The logs are synthetic presses
 (a Hunt-Crossley wall, n = 1.5, 0.1 N noise, seed 0), so the estimates are printed
@@ -61,7 +62,11 @@ def main() -> None:
     n = t.size
     est = identify_contact(t, f, x, xd)
     hc = est.hunt_crossley
+    sf = est.sensor_fit
     t_batch = best(lambda: identify_contact(t, f, x, xd), 1, 5)
+    t_contact = best(lambda: identify_contact(t, f, x, xd, sensor=False), 1, 5)
+    t_seq = best(lambda: (identify_contact(t, f, x, xd, sensor=False),
+                          identify_contact(t, f, x, xd)), 1, 3)  # fmt: skip
     s = slice(est.segments[0].start, est.segments[0].stop)
     kv = fit_kelvin_voigt(x[s], xd[s], f[s])
     t_hc = best(lambda: fit_hunt_crossley(x[s], xd[s], f[s], kv), 1, 5)
@@ -76,8 +81,14 @@ def main() -> None:
                                    maxfev=20000), 1, 3)  # fmt: skip
     print(f"contact identification benchmark: a {n / 1000:g}-s log at 1 kHz ({n} samples), "
           f"Hunt-Crossley truth k = {K:g}, n = {N_EXP}, lambda = {LAM}, 0.1 N noise")  # fmt: skip
-    print(f"batch identify_contact (detection, KV, HC): {1e3 * t_batch:8.1f} ms  target 1000 ms "
+    print(f"batch identify_contact (detection, bias, KV, HC, the sensor through each): "
+          f"{1e3 * t_batch:8.1f} ms  target 1000 ms "
           f"{'PASS' if t_batch <= 1.0 else 'FAIL'}")  # fmt: skip
+    print(f"  the same without the sensor (the previous design, sensor=False): "
+          f"{1e3 * t_contact:8.1f} ms; the sensor's share {1e3 * (t_batch - t_contact):.1f} ms; "
+          f"both in one call of the timer: {1e3 * t_seq:.1f} ms")  # fmt: skip
+    print(f"  sensor: delay {sf.delay_samples} (truth 0: an ideal sensor), cut-off "
+          f"{'none' if sf.cutoff_hz is None else f'{sf.cutoff_hz:.0f} Hz'}")  # fmt: skip
     print(f"  model {est.model}; n = {hc.n:.4f} (truth {N_EXP}), k = {hc.k:.5g}, lambda = "
           f"{hc.lam:.4f}, surface {hc.surface:.7f} m (truth {XS})")  # fmt: skip
     print(f"Hunt-Crossley fit alone:   {1e3 * t_hc:8.1f} ms   scipy curve_fit (reference): "
