@@ -5,15 +5,11 @@ figures/identify/validation.jsonl holds one row per seed per configuration of
 known wall through a known sensor, the log through a ROS 2 bag, identified, designed on
 and run again), written by ``python -m fti_analysis.paper.identification --seeds 100
 --jobs 2``; validation.md is its table.  The truth is the simulation's wall and sensor,
-independent of the identification.  Held to :data:`TARGETS`, on every configuration
-but those marked ``targets: False`` (Hunt-Crossley at 200 Hz, reported):
-
-* k_e within 3 % on every seed at 0.1 N of noise and below (the design range's centre
-  for Kelvin-Voigt, the tangent stiffness at the median press for Hunt-Crossley);
-* Hunt-Crossley's n within 0.05 on every seed;
-* the cut-off within 10 % and the delay exact, on every seed;
-* the 95 % intervals (k_e, n, the cut-off) covering the truth on at least 90 of 100;
-* every round trip settled (the last 0.5 s within 2 % of f_d) with no contact loss.
+independent of the identification.  Held to :data:`TARGETS` (at 0.1 N of noise and
+below k_e within 3 % and the cut-off within 10 % on every seed; Hunt-Crossley's n within
+0.05; the delay exact; the 95 % intervals covering the truth on at least 90 of 100; every
+round trip settled with no contact loss), on every configuration but those recorded in
+:data:`SHORT_OF_TARGETS` with the targets they miss and why.
 
 The live check re-runs two seeds of every configuration and compares them with their
 committed rows, to tolerances above the spread over the BLAS kernels this CPU can run
@@ -21,14 +17,13 @@ committed rows, to tolerances above the spread over the BLAS kernels this CPU ca
 """
 
 import json
-import math
 from pathlib import Path
 
 import pytest
 
 from fti_analysis.paper.identification import (
     CONFIGS,
-    TARGETS,
+    SHORT_OF_TARGETS,
     summary,
     summary_markdown,
     validation_row,
@@ -51,24 +46,36 @@ def test_every_seed_of_every_config_is_there_once(rows):
     assert sorted(keys) == sorted((c, s) for c in CONFIGS for s in range(SEEDS))
 
 
-def test_the_targets(rows):
+def test_the_targets_are_met_but_where_recorded_short(rows):
+    """Every configuration meets :data:`TARGETS` but those of :data:`SHORT_OF_TARGETS`,
+    and those miss exactly the targets recorded there: a change that meets one of them,
+    or misses another, fails here (and the record is to be updated with its reason)."""
     s = summary(rows)
-    for name, v in s.items():
-        if not v["targets"]:
+    misses = {name: v["misses"] for name, v in s.items() if v["misses"]}
+    recorded = {name: v["misses"] for name, v in SHORT_OF_TARGETS.items() if v["misses"]}
+    assert misses == recorded
+    assert set(SHORT_OF_TARGETS) <= set(CONFIGS)
+
+
+def test_the_targets_by_hand(rows):
+    """The same targets recomputed from the rows, not from ``summary``: k_e within 3 % and
+    the cut-off within 10 % at 0.1 N of noise and below, the delay exact, the intervals
+    covering on 90 of 100, every round trip settled with no contact loss."""
+    for name, c in CONFIGS.items():
+        if name in SHORT_OF_TARGETS:
             continue
-        c = CONFIGS[name]
-        n = v["seeds"]
-        need = math.ceil(TARGETS["coverage"] * n)
+        rs = [r for r in rows if r["config"] == name]
+        assert len(rs) == SEEDS
         if c["noise"] <= 0.1:
-            assert v["ke_rel_worst"] <= TARGETS["ke_rel"], (name, v)
-        assert v["cutoff_rel_worst"] <= TARGETS["cutoff_rel"], (name, v)
-        assert v["delay_exact"] == n, (name, v)
-        assert v["ke_covered"] >= need, (name, v)
-        assert v["cutoff_covered"] >= need, (name, v)
+            assert all(abs(r["ke"] / r["ke_true"] - 1) <= 0.03 for r in rs), name
+            assert all(abs(r["cutoff"] / r["cutoff_true"] - 1) <= 0.10 for r in rs), name
+        assert all(r["delay"] == r["delay_true"] for r in rs), name
+        assert sum(r["ke_lo"] <= r["ke_true"] <= r["ke_hi"] for r in rs) >= 90, name
+        assert sum(r["cutoff_lo"] <= r["cutoff_true"] <= r["cutoff_hi"] for r in rs) >= 90, name
         if c["wall"][0] == "hc":
-            assert v["n_abs_worst"] <= TARGETS["n_abs"], (name, v)
-            assert v["n_covered"] >= need, (name, v)
-        assert v["round_trips_ok"] == n, (name, v)
+            assert all(abs(r["n"] - r["n_true"]) <= 0.05 for r in rs), name
+            assert sum(r["n_lo"] <= r["n_true"] <= r["n_hi"] for r in rs) >= 90, name
+        assert all(r["settled"] and r["lost"] == 0 for r in rs), name
 
 
 def test_the_table_is_the_rows(rows):

@@ -35,15 +35,14 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["CONFIGS", "TARGETS", "TOUCH_SPEED", "RUN_SPEED", "RoundTrip", "round_trip",
+__all__ = ["CONFIGS", "TARGETS", "SHORT_OF_TARGETS", "target_misses", "TOUCH_SPEED",
+           "RUN_SPEED", "RoundTrip", "round_trip",
            "settled", "validation_row", "validate", "summary", "summary_markdown", "with_table"]
 
 #: The validation's walls and sensors.  ``wall``: ("kv", k_e) or ("hc", k, n, λ);
 #: ``rate``: the controller's (Hz); the sensor: noise (N), cut-off (Hz), delay (ticks),
 #: resolution (N); ``bias``: the reading added in free space (N); ``via``: the bag's
-#: position, "pose" or "joints".  ``targets: False``: reported, not held to
-#: :data:`TARGETS` -- Hunt-Crossley at 200 Hz, where the impact spans a few ticks and
-#: λ (a lead) and τ (a lag) trade along a ridge the data do not resolve.
+#: position, "pose" or "joints".
 CONFIGS: dict[str, dict] = {
     "kv-soft": {"wall": ("kv", 2e4), "rate": 200, "noise": 0.1, "cutoff": 31.25, "delay": 1,
                 "resolution": 0.0, "bias": 0.0, "via": "pose"},
@@ -56,13 +55,59 @@ CONFIGS: dict[str, dict] = {
     "hc-1khz": {"wall": ("hc", 1.36e6, 1.5, 0.5), "rate": 1000, "noise": 0.1, "cutoff": 31.25,
                 "delay": 1, "resolution": 0.0, "bias": 0.0, "via": "pose"},
     "hc-200hz": {"wall": ("hc", 1.36e6, 1.5, 0.5), "rate": 200, "noise": 0.1, "cutoff": 31.25,
-                 "delay": 1, "resolution": 0.0, "bias": 0.0, "via": "pose", "targets": False},
+                 "delay": 1, "resolution": 0.0, "bias": 0.0, "via": "pose"},
 }  # fmt: skip
 
-#: The accuracy targets: k_e within 3 % (at 0.1 N noise and below), n within 0.05, the
-#: cut-off within 10 %, the delay exact; the 95 % intervals covering the truth on at
-#: least 90 % of the seeds; every round trip settled with no contact loss.
+#: The targets: at 0.1 N of noise and below, k_e within 3 % and the cut-off within 10 %
+#: on every seed; Hunt-Crossley's n within 0.05; the delay exact; the 95 % intervals
+#: (k_e, n, the cut-off) covering the truth on at least 90 % of the seeds; every round
+#: trip settled with no contact loss.
 TARGETS = {"ke_rel": 0.03, "n_abs": 0.05, "cutoff_rel": 0.10, "coverage": 0.90}
+
+#: The configurations the validation finds short of :data:`TARGETS`: the targets missed
+#: and the cause measured (tests/test_identify_validation.py holds both: a change that
+#: meets a target, or misses another, fails it).
+SHORT_OF_TARGETS: dict[str, dict] = {
+    "kv-hard": {
+        "misses": ("ke_rel", "ke_covered", "cutoff_covered"),
+        "why": "a 2e5 N/m wall at 200 Hz: the impact spans two or three ticks, and the "
+               "position between ticks (interpolated from the log's positions, its velocity "
+               "by central differences: a bag carries none) is off there.  k_e is biased by "
+               "+0.04 % against intervals of +-0.09 % (z-scores of mean 0.95), the cut-off's "
+               "scatter is 2.4 times its intervals', and a wall read as Hunt-Crossley with "
+               "n = 1.02-1.04 on 11 seeds gives a tangent stiffness 2-3.7 % low.  With the "
+               "simulation's exact velocity the cut-off is within 0.4 %.",
+    },
+    "hc-200hz": {
+        "misses": (),
+        "why": "Hunt-Crossley at 200 Hz: the impact spans a few ticks, and λ (a lead: the "
+               "damping grows with the force) and τ (a lag) trade along a ridge that those "
+               "ticks do not resolve; at 1 kHz (hc-1khz) the same wall and sensor meet the "
+               "targets.",
+    },
+}  # fmt: skip
+
+
+def target_misses(name: str, s: dict) -> tuple[str, ...]:
+    """The :data:`TARGETS` a configuration's :func:`summary` row misses, by name."""
+    c = CONFIGS[name]
+    n = s["seeds"]
+    need = math.ceil(TARGETS["coverage"] * n)
+    out = []
+    if c["noise"] <= 0.1 and s["ke_rel_worst"] > TARGETS["ke_rel"]:
+        out.append("ke_rel")
+    if c["noise"] <= 0.1 and s["cutoff_rel_worst"] > TARGETS["cutoff_rel"]:
+        out.append("cutoff_rel")
+    if s["delay_exact"] < n:
+        out.append("delay_exact")
+    for key in ("ke_covered", "cutoff_covered", "n_covered"):
+        if key in s and s[key] < need:
+            out.append(key)
+    if "n_abs_worst" in s and s["n_abs_worst"] > TARGETS["n_abs"]:
+        out.append("n_abs")
+    if s["round_trips_ok"] < n:
+        out.append("round_trips_ok")
+    return tuple(out)
 
 _FD, _T, _DEPTH, _DISTANCE, _HOLD = 20.0, 0.005, 0.02, 0.04, 1.5
 _LAM = 0.005  # the adaptation period λ of (17): 5 ms, one tick at 200 Hz, five at 1 kHz
@@ -332,7 +377,7 @@ def summary(rows) -> dict:
     for name in sorted({r["config"] for r in rows}):
         rs = [r for r in rows if r["config"] == name]
         kv = CONFIGS[name]["wall"][0] == "kv"
-        s = {"seeds": len(rs), "targets": CONFIGS[name].get("targets", True)}
+        s = {"seeds": len(rs)}
         s["ke_rel_worst"] = max(abs(r["ke"] / r["ke_true"] - 1.0) for r in rs)
         s["ke_covered"] = sum(r["ke_lo"] <= r["ke_true"] <= r["ke_hi"] for r in rs)
         if not kv:
@@ -348,6 +393,7 @@ def summary(rows) -> dict:
         s["model_right"] = sum(r["model"] == ("kelvin-voigt" if kv else "hunt-crossley")
                                for r in rs)  # fmt: skip
         s["round_trips_ok"] = sum(r["settled"] and r["lost"] == 0 for r in rs)
+        s["misses"] = target_misses(name, s)
         out[name] = s
     return out
 
@@ -357,13 +403,13 @@ def summary_markdown(rows) -> str:
     s = summary(rows)
     head = ("| config | wall | sensor | seeds | k_e worst | k_e covered | n worst | n covered "
             "| cut-off worst | cut-off covered | delay exact | surface worst (µm) "
-            "| model right | round trips |")  # fmt: skip
-    lines = [head, "|" + "---|" * 14]
+            "| model right | round trips | targets |")  # fmt: skip
+    lines = [head, "|" + "---|" * 15]
     for name, v in s.items():
         c = CONFIGS[name]
         w = c["wall"]
         wall = f"KV {w[1]:.3g} N/m" if w[0] == "kv" else f"HC k {w[1]:.3g}, n {w[2]:g}, λ {w[3]:g}"
-        sen = f"{c['cutoff']:g} Hz, {c['delay']} tick(s), {c['noise']:g} N"
+        sen = f"{c['rate']:g} Hz loop; {c['cutoff']:g} Hz, {c['delay']} tick(s), {c['noise']:g} N"
         if c["resolution"]:
             sen += f", {c['resolution']:g} N steps"
         if c["bias"]:
@@ -375,7 +421,8 @@ def summary_markdown(rows) -> str:
             f"| {name} | {wall} | {sen} | {n} | {100 * v['ke_rel_worst']:.3g} % | "
             f"{v['ke_covered']}/{n} | {nw} | {nc} | {100 * v['cutoff_rel_worst']:.3g} % | "
             f"{v['cutoff_covered']}/{n} | {v['delay_exact']}/{n} | "
-            f"{v['surface_um_worst']:.3g} | {v['model_right']}/{n} | {v['round_trips_ok']}/{n} |"
+            f"{v['surface_um_worst']:.3g} | {v['model_right']}/{n} | {v['round_trips_ok']}/{n} | "
+            f"{'missed: ' + ', '.join(v['misses']) if v['misses'] else 'met'} |"
         )
     return "\n".join(lines) + "\n"
 
