@@ -35,9 +35,11 @@ from pathlib import Path
 
 import numpy as np
 
-__all__ = ["CONFIGS", "TARGETS", "SHORT_OF_TARGETS", "target_misses", "TOUCH_SPEED",
-           "RUN_SPEED", "RoundTrip", "round_trip",
-           "settled", "validation_row", "validate", "summary", "summary_markdown", "with_table"]
+__all__ = [
+    "CONFIGS", "TARGETS", "SHORT_OF_TARGETS", "TOUCH_SPEED", "RUN_SPEED", "RoundTrip",
+    "round_trip", "settled", "validation_row", "validate", "read_rows", "summary",
+    "target_misses", "summary_markdown", "with_table",
+]  # fmt: skip
 
 #: The validation's walls and sensors.  ``wall``: ("kv", k_e) or ("hc", k, n, λ);
 #: ``rate``: the controller's (Hz); the sensor: noise (N), cut-off (Hz), delay (ticks),
@@ -360,6 +362,14 @@ def validate(configs=None, seeds=range(100), jobs: int = 1, out: str | Path | No
             if out is not None:
                 with out.open("a") as fh:
                     fh.write(json.dumps(r) + "\n")
+    return sorted(rows, key=lambda r: (r["config"], r["seed"]))
+
+
+def read_rows(path: str | Path, config: str | None = None) -> list[dict]:
+    """The rows of a validation file (JSON lines), in (config, seed) order; one config's
+    only with ``config``."""
+    rows = [json.loads(s) for s in Path(path).read_text().splitlines() if s]
+    rows = [r for r in rows if config is None or r["config"] == config]
     return sorted(rows, key=lambda r: (r["config"], r["seed"]))
 
 
