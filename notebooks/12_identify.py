@@ -115,9 +115,20 @@ print(f"the design's inputs: k_e {ke_lo:#.3g} … {ke_hi:#.3g} N/m, "
       f"sensor {est.sensor().cutoff_hz:.3g} Hz, {est.sensor().delay_samples} tick(s)")
 
 # %% [markdown]
-# The k_e interval is narrow (±0.14 %): on this seed it misses the truth by a hair
-# (its lower end is 0.02 % above 2e4 N/m).  A 95 % interval may miss on one seed in
-# twenty; the design's margin is in η < η*, not in the range's last digit.
+# The k_e interval is narrow (±0.14 %), and on this seed its lower end lies 0.02 % above
+# the truth: a 95 % interval misses on about one seed in twenty.  Over the 100 committed
+# seeds of this configuration (`figures/identify/validation.jsonl`, the validation of
+# the guide's page "know your wall"), it holds the truth on:
+
+# %%
+from pathlib import Path
+
+from fti_analysis.paper.identification import read_rows, summary
+
+ROOT = Path.cwd().parent if Path.cwd().name == "notebooks" else Path.cwd()
+kv_soft = summary(read_rows(ROOT / "figures" / "identify" / "validation.jsonl", "kv-soft"))["kv-soft"]
+print(f"k_e: {kv_soft['ke_covered']} of {kv_soft['seeds']} seeds; the cut-off: "
+      f"{kv_soft['cutoff_covered']} of {kv_soft['seeds']}; the delay exact on {kv_soft['delay_exact']}")
 
 # %% [markdown]
 # ## The design and the production run
@@ -158,8 +169,10 @@ statements = {
     "the delay is the truth's, one tick": fit.delay_samples == delay_true == 1,
     "the cut-off is within 10 % of 31.25 Hz": abs(cut_err) < 0.10,
     "k_e is within 3 % of 2e4 N/m": abs(ke_err) < 0.03,
-    "its 95 % interval is within 0.2 % of the estimate and, on this seed, misses 2e4 N/m by less than 0.05 %":
-        ke_hi / kv.ke - 1 < 0.002 and 1 - ke_lo / kv.ke < 0.002 and 0 < ke_lo / ke_true - 1 < 0.0005,
+    "its 95 % interval is within 0.2 % of the estimate and within 0.05 % of the truth":
+        ke_hi / kv.ke - 1 < 0.002 and 1 - ke_lo / kv.ke < 0.002 and ke_lo / ke_true - 1 < 0.0005,
+    "over the 100 committed seeds the k_e and cut-off intervals hold the truth on at least 90":
+        kv_soft["seeds"] == 100 and kv_soft["ke_covered"] >= 90 and kv_soft["cutoff_covered"] >= 90,
     "the model is Kelvin-Voigt and the surface within 5 um": est.model == "kelvin-voigt" and abs(est.surface - rt.surface) < 5e-6,
     "the design is feasible with 0 < eta < eta*": d.feasible and 0 < d.eta < d.eta_star,
     "the touch's impact peaks at 50..60 N (true force)": 50 < rt.touch.f_press.max() < 60,
