@@ -31,6 +31,9 @@ Kelvin–Voigt, the joint fit's (Student t) for Hunt–Crossley.  Every row
 from ``max_delay`` on enters each fit, so the residual sums of different d and τ
 compare the same samples.
 
+What it needs: the impact resolved by the log.  A hard wall at 200 Hz is met within two
+or three ticks, where the interpolated position is off (a bag carries positions only):
+its cut-off's intervals and k_e's are then too narrow (the validation's ``kv-hard``).
 What it cannot see: a sensor delay smaller than a tick (a simulator that holds the
 force over a substep of h adds about h/2 of lag, which reads as a slightly slower
 filter, h/(2τ) relative), and a filter slower than about 200 ticks or faster than a
@@ -599,9 +602,18 @@ def fit_sensor(t, f, x, xd, contact, *, max_delay: int = 10, confidence: float =
 
     Notes
     -----
-    Accuracy (tests/test_identify_sensor.py): on full-robot logs through a ROS 2
-    bag at 1 kHz with a 31.25 Hz sensor and 0.1 N noise, the cut-off within 10 % and
-    the delay exact, every seed of the validation.
+    Accuracy, against truths the fit does not see:
+
+    * synthetic touches through scipy's ``lsim`` (tests/test_identify_sensor.py):
+      noise-free, the delay exact and the cut-off within 0.5 %; at 0.1 N of noise, on
+      every one of 20 seeds, the delay exact and the cut-off within 10 %, the intervals
+      covering on at least 17;
+    * the Sec. VIII PUMA 560 through ROS 2 bags, 100 seeds a configuration
+      (tests/test_identify_validation.py, the table in docs/guide/identify.md): the
+      delay exact on every seed of every configuration; at 200 Hz on a 2e4 N/m wall
+      (31.25 Hz, one tick, 0.1 N) the cut-off within 7.6 %, its interval covering on
+      96; short of that on a 2e5 N/m wall at 200 Hz (the impact within two or three
+      ticks: the interval covers on 60) and for Hunt–Crossley at 200 Hz.
 
     Examples
     --------
