@@ -81,11 +81,12 @@ SHORT_OF_TARGETS: dict[str, dict] = {
                "simulation's exact velocity the cut-off is within 0.4 %.",
     },
     "hc-200hz": {
-        "misses": (),
+        "misses": ("ke_rel", "cutoff_rel", "ke_covered", "cutoff_covered", "n_covered", "n_abs"),
         "why": "Hunt-Crossley at 200 Hz: the impact spans a few ticks, and λ (a lead: the "
                "damping grows with the force) and τ (a lag) trade along a ridge that those "
-               "ticks do not resolve; at 1 kHz (hc-1khz) the same wall and sensor meet the "
-               "targets.",
+               "ticks do not resolve (n off by up to 0.56, the cut-off by up to 52 %, the "
+               "intervals covering on 71-74 of 100); at 1 kHz (hc-1khz) the same wall and "
+               "sensor meet the targets.",
     },
 }  # fmt: skip
 
