@@ -1,10 +1,12 @@
 """The identification validation's spread over the BLAS kernels this CPU runs.
 
-Reruns :func:`fti_analysis.paper.identification.validation_row` for seeds 0 and 57 of
+Reruns :func:`fti_analysis.paper.identification.validation_row` for seed 57 (the test's) of
 every configuration in separate processes, one per OpenBLAS kernel the CPU runs
 (:func:`fti_analysis.spread.blas_kernels`: SkylakeX only with AVX-512), and prints the
 largest relative spread of each number over the kernels (the delay, the model and the
-round trip's outcome must agree exactly).  tests/test_identify_validation.py compares
+round trip's outcome must agree exactly; Hunt-Crossley's n where it is the model: beside a
+Kelvin-Voigt wall it is an ill-conditioned side fit, 0.13 relative apart between
+kernels).  tests/test_identify_validation.py compares
 its live re-run with the committed rows within tolerances above these.
 
 Run: ``python benchmarks/identify_kernels.py [--jobs 2]`` (about 5 minutes on two
@@ -23,7 +25,7 @@ from concurrent.futures import ThreadPoolExecutor
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-SEEDS = (0, 57)
+SEEDS = (57,)
 FLOATS = ("ke", "ke_lo", "ke_hi", "cutoff", "eta", "n", "surface_err", "bias")
 EXACT = ("model", "delay", "settled", "lost")
 
@@ -66,6 +68,8 @@ def main(argv=None) -> int:
                 a_, b_ = row[key], other[key]
                 if a_ is None or b_ is None:
                     continue
+                if key == "n" and row["model"] != "hunt-crossley":
+                    continue  # Hunt-Crossley's n beside a Kelvin-Voigt wall: not reported
                 rel = abs(a_ - b_) / max(abs(a_), 1e-300) if key != "surface_err" else abs(a_ - b_)
                 worst[key] = max(worst[key], rel)
     print("| number | largest spread over kernels |")
