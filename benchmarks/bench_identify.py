@@ -70,6 +70,7 @@ def main() -> None:
     s = slice(est.segments[0].start, est.segments[0].stop)
     kv = fit_kelvin_voigt(x[s], xd[s], f[s])
     t_hc = best(lambda: fit_hunt_crossley(x[s], xd[s], f[s], kv), 1, 5)
+    raw = fit_hunt_crossley(x[s], xd[s], f[s], kv)
 
     def model(X, k, n_, lam, xs):
         d = np.maximum(X[0] - xs, 1e-300)
@@ -93,7 +94,7 @@ def main() -> None:
           f"{hc.lam:.4f}, surface {hc.surface:.7f} m (truth {XS})")  # fmt: skip
     print(f"Hunt-Crossley fit alone:   {1e3 * t_hc:8.1f} ms   scipy curve_fit (reference): "
           f"{1e3 * t_ref:8.1f} ms   ratio {t_ref / t_hc:.1f}x; "
-          f"n {hc.n:.6f} vs {ref[1]:.6f}")  # fmt: skip
+          f"n {raw.n:.6f} vs {ref[1]:.6f}")  # fmt: skip
     xl, xdl, fl = x[s].tolist(), xd[s].tolist(), f[s].tolist()
 
     def ours():
