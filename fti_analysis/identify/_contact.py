@@ -28,12 +28,13 @@ from the free-space readings first).
 from __future__ import annotations
 
 import math
+import reprlib
 from dataclasses import dataclass, field
 
 import numpy as np
 from numpy.typing import ArrayLike
 
-from .._validation import positive_float
+from .._validation import _as_real_array, as_count, finite_float, positive_float
 
 __all__ = [
     "ContactSegment",
@@ -58,6 +59,13 @@ __all__ = [
 MODEL_CONFIDENCE = 0.99
 #: Fewest free-approach samples that give a bias estimate.
 MIN_BIAS_SAMPLES = 20
+#: The largest magnitude a log's array may hold: the fits square and multiply the
+#: samples, and beyond it their squares overflow (1e150 squared is 1e300).
+MAX_MAGNITUDE = 1e150
+#: A given ``bias`` may exceed the log's largest |force| by this factor at most.
+MAX_BIAS_RATIO = 1e6
+#: The most parameters a :class:`RecursiveLeastSquares` holds (its P has n² entries).
+MAX_RLS_PARAMETERS = 1000
 
 
 def _finite_float(name: str, value) -> float:
@@ -69,21 +77,61 @@ def _finite_float(name: str, value) -> float:
     return v
 
 
+def _brief(value) -> str:
+    """A short repr of ``value`` for a message (with its dtype and shape if an array)."""
+    text = " ".join(reprlib.repr(value).split())
+    if isinstance(value, np.ndarray):
+        return f"{text} (dtype {value.dtype}, shape {value.shape})"
+    return text
+
+
 def _arrays(*named):
-    """The named arrays as 1-D finite floats of one length (``("t", t), ("f", f), ...``)."""
+    """The named arrays as 1-D finite floats of one length (``("t", t), ("f", f), ...``).
+
+    TypeError naming the array for what is not real numbers (complex, strings, None,
+    booleans); ValueError for a NaN or an infinity (its index), for a magnitude beyond
+    :data:`MAX_MAGNITUDE` (the fits' squares would overflow) and for lengths that differ.
+    """
     out = []
     for name, v in named:
-        a = np.asarray(v, dtype=float)
+        try:
+            a = _as_real_array(name, v)
+        except TypeError as exc:  # complex, strings, None, booleans: named, briefly
+            head = str(exc).split(", got ", 1)[0]
+            raise TypeError(f"{head}, got {_brief(v)}") from None
+        except ValueError:  # NaN or infinity (or an int past the float range): find where
+            try:
+                a = np.asarray(v, dtype=float)
+            except OverflowError as exc:
+                raise ValueError(f"{name} holds a number beyond the float range") from exc
         if a.ndim != 1:
             raise ValueError(f"{name} must be 1-D, got shape {a.shape}")
         bad = np.flatnonzero(~np.isfinite(a))
         if bad.size:
             raise ValueError(f"{name} has a non-finite value at index {bad[0]}: {a[bad[0]]!r}")
+        big = np.flatnonzero(np.abs(a) > MAX_MAGNITUDE)
+        if big.size:
+            i = int(big[0])
+            raise ValueError(
+                f"{name} holds {float(a[i])!r} at index {i}: beyond {MAX_MAGNITUDE:g} in "
+                "magnitude the fits' squares overflow (give it in other units)"
+            )
         out.append(a)
     if len({a.size for a in out}) != 1:
         names = ", ".join(n for n, _ in named)
         raise ValueError(f"{names} must have one length, got {[a.size for a in out]}")
     return out
+
+
+def _increasing(t: np.ndarray) -> None:
+    """ValueError naming the first sample where the times ``t`` do not increase."""
+    bad = np.flatnonzero(np.diff(t) <= 0.0)
+    if bad.size:
+        i = int(bad[0]) + 1
+        raise ValueError(
+            f"t must be strictly increasing: t[{i}] = {float(t[i])!r} does not follow "
+            f"t[{i - 1}] = {float(t[i - 1])!r}"
+        )
 
 
 def noise_std(f: ArrayLike) -> float:
@@ -97,7 +145,7 @@ def noise_std(f: ArrayLike) -> float:
     Parameters
     ----------
     f : array_like
-        The force samples (N), at least 3.
+        The force samples (N): at least 3, finite real numbers.
 
     Returns
     -------
@@ -110,7 +158,8 @@ def noise_std(f: ArrayLike) -> float:
     >>> round(noise_std(f), 2)
     0.1
     """
-    d = np.diff(np.asarray(f, dtype=float))
+    (f,) = _arrays(("f", f))
+    d = np.diff(f)
     if d.size < 2:
         raise ValueError(f"f needs at least 3 samples, got {d.size + 1}")
     return float(1.4826 * np.median(np.abs(d - np.median(d))) / math.sqrt(2.0))
@@ -160,8 +209,12 @@ def detect_contact(t: ArrayLike, f: ArrayLike, threshold: float | None = None,
     Raises
     ------
     ValueError
-        For bad arrays, or a log without contact (the message gives the largest force
-        and the threshold).
+        For bad arrays (a NaN, lengths that differ, times that do not increase), a
+        threshold that is not finite, a ``min_samples`` below 1, or a log without
+        contact (the message gives the largest force and the threshold).
+    TypeError
+        Arrays that are not real numbers, a threshold or ``min_samples`` that is not a
+        number.
 
     Examples
     --------
@@ -174,17 +227,15 @@ def detect_contact(t: ArrayLike, f: ArrayLike, threshold: float | None = None,
     t, f = _arrays(("t", t), ("f", f))
     if t.size < 3:
         raise ValueError(f"a log needs at least 3 samples, got {t.size}")
-    if isinstance(min_samples, bool) or not isinstance(min_samples, int) or min_samples < 1:
-        raise ValueError(f"min_samples must be an integer >= 1, got {min_samples!r}")
-    if threshold is None:
+    _increasing(t)
+    min_samples = as_count("min_samples", min_samples)
+    if threshold is not None:
+        thr = finite_float("threshold", threshold)
+    else:
         sigma = noise_std(f)
         q = float(np.quantile(f, 0.01))
         base = float(np.median(f[f <= q + 6.0 * sigma]))  # the free-space cluster
         thr = base + max(6.0 * sigma, 0.02 * (float(f.max()) - base))
-    else:
-        thr = float(threshold)
-        if not math.isfinite(thr):
-            raise ValueError(f"threshold must be a finite force (N), got {threshold!r}")
     on = f > thr
     edges = np.flatnonzero(np.diff(np.concatenate([[False], on, [False]]).astype(np.int8)))
     segs = []
@@ -421,6 +472,25 @@ class HuntCrossleyFit:
         return np.maximum(self.k * d**self.n * (1.0 + self.lam * np.asarray(xd, float)), 0.0)
 
 
+#: The fields of each contact fit that a further fit starts from, and those of them
+#: that must be positive (a stiffness, Hunt-Crossley's exponent).
+_FIELDS = {KelvinVoigtFit: (("ke", "be", "surface"), ("ke",)),
+           HuntCrossleyFit: (("k", "n", "lam", "surface"), ("k", "n"))}  # fmt: skip
+
+
+def _check_fit(name: str, fit: object, kinds: tuple) -> None:
+    """TypeError unless ``fit`` is one of ``kinds``; ValueError naming ``name.field`` for a
+    field that is not a finite real number (or not positive where it must be)."""
+    if not isinstance(fit, kinds):
+        want = " or a ".join(k.__name__ for k in kinds)
+        raise TypeError(f"{name} must be a {want}, got {type(fit).__name__}: {fit!r}")
+    fields, positive = next(v for k, v in _FIELDS.items() if isinstance(fit, k))
+    for field_name in fields:
+        v = finite_float(f"{name}.{field_name}", getattr(fit, field_name))
+        if field_name in positive and not v > 0.0:
+            raise ValueError(f"{name}.{field_name} must be positive, got {v!r}")
+
+
 def _hc_residual(p, x, xd, f, scale):
     # Levenberg-Marquardt's trial steps may overflow d**n (a huge n): an infinite
     # residual, which it rejects -- not a warning for the user
@@ -459,7 +529,8 @@ def fit_hunt_crossley(x: ArrayLike, xd: ArrayLike, f: ArrayLike,
     x, xd, f : array_like
         Position (m), velocity (m/s) and measured force (N) of samples in contact.
     start : KelvinVoigtFit, optional
-        The start (default: :func:`fit_kelvin_voigt` of the same samples).
+        The start (default: :func:`fit_kelvin_voigt` of the same samples): its
+        ``ke`` (> 0), ``be`` and ``surface`` finite.
 
     Returns
     -------
@@ -478,6 +549,8 @@ def fit_hunt_crossley(x: ArrayLike, xd: ArrayLike, f: ArrayLike,
     from scipy.optimize import least_squares
 
     x, xd, f = _arrays(("x", x), ("xd", xd), ("f", f))
+    if start is not None:
+        _check_fit("start", start, (KelvinVoigtFit,))
     if f.size < 8:
         raise ValueError(f"Hunt-Crossley needs at least 8 samples in contact, got {f.size}")
     kv = fit_kelvin_voigt(x, xd, f) if start is None else start
@@ -524,6 +597,11 @@ def fit_hunt_crossley(x: ArrayLike, xd: ArrayLike, f: ArrayLike,
     return HuntCrossleyFit(k, n, lam, xs, cov, math.sqrt(s2), m, rss)
 
 
+#: The types of regressors and outputs :meth:`RecursiveLeastSquares.update` takes as
+#: they are (exactly these: not bool); any other is checked and converted first.
+_PLAIN = frozenset({float, int, np.float64})
+
+
 class RecursiveLeastSquares:
     """Recursive least squares θ ← θ + K (y - φᵀθ), with forgetting, for online fits.
 
@@ -535,13 +613,13 @@ class RecursiveLeastSquares:
     Parameters
     ----------
     n : int
-        The number of parameters, >= 1.
+        The number of parameters, 1 ... :data:`MAX_RLS_PARAMETERS` (1000).
     forgetting : float, optional
         ρ in (0, 1]: the weight of a sample k steps old is ρ^k (default 1: none).
     p0 : float, optional
         The initial covariance scale, > 0 (default 1e8).
     theta0 : sequence of float, optional
-        The initial estimate (default zeros).
+        The initial estimate, n finite numbers (default zeros).
 
     Examples
     --------
@@ -556,8 +634,11 @@ class RecursiveLeastSquares:
 
     def __init__(self, n: int, forgetting: float = 1.0, p0: float = 1e8,
                  theta0=None) -> None:  # fmt: skip
-        if isinstance(n, bool) or not isinstance(n, int) or n < 1:
-            raise ValueError(f"n must be an integer >= 1, got {n!r}")
+        if isinstance(n, bool | np.bool_) or not isinstance(n, int | np.integer):
+            raise TypeError(f"n must be an integer (the number of parameters), got {n!r}")
+        if not 1 <= n <= MAX_RLS_PARAMETERS:
+            raise ValueError(f"n must be 1 ... {MAX_RLS_PARAMETERS} parameters, got {n!r}")
+        n = int(n)
         rho = positive_float("forgetting", forgetting)
         if rho > 1.0:
             raise ValueError(f"forgetting must be in (0, 1], got {forgetting!r}")
@@ -565,9 +646,15 @@ class RecursiveLeastSquares:
         if not math.isfinite(p0):
             raise ValueError(f"p0 must be finite, got {p0!r}")
         self.n, self.forgetting = n, rho
-        self.theta = [0.0] * n if theta0 is None else [float(v) for v in theta0]
-        if len(self.theta) != n or not all(math.isfinite(v) for v in self.theta):
-            raise ValueError(f"theta0 must be {n} finite numbers, got {theta0!r}")
+        if theta0 is None:
+            self.theta = [0.0] * n
+        else:
+            if isinstance(theta0, str | bytes):
+                raise TypeError(f"theta0 must be {n} finite numbers, got {theta0!r}")
+            th = _as_real_array("theta0", theta0)
+            if th.shape != (n,):
+                raise ValueError(f"theta0 must be {n} finite numbers (1-D), got {theta0!r}")
+            self.theta = [float(v) for v in th]
         self.P = [[p0 if i == j else 0.0 for j in range(n)] for i in range(n)]
         self.samples = 0
 
@@ -577,26 +664,90 @@ class RecursiveLeastSquares:
         Parameters
         ----------
         phi : sequence of float
-            The regressors (n of them).
+            The regressors (n of them), finite real numbers.
         y : float
-            The output.
+            The output, a finite real number.
 
         Returns
         -------
         float
+
+        Raises
+        ------
+        TypeError
+            ``phi`` not a sequence of real numbers (a string, booleans, complex
+            numbers, ...), ``y`` not one real number.
+        ValueError
+            ``phi`` of another length or not 1-D, a NaN or an infinity in ``phi`` or
+            ``y``, or a sample so large that the update overflows (the estimate is then
+            left as it was).
         """
-        n, P, th = self.n, self.P, self.theta
-        if len(phi) != n:
-            raise ValueError(f"phi must have {n} entries, got {len(phi)}")
+        n = self.n
+        try:
+            m = len(phi)
+        except TypeError:
+            raise TypeError(f"phi must be a sequence of {n} real numbers, "
+                            f"got {_brief(phi)}") from None  # fmt: skip
+        if m != n:
+            raise ValueError(f"phi must have {n} entries, got {m}")
+        # plain floats (and ints) go straight on, their finiteness checked by the update's
+        # own denominator and residual; anything else is checked and converted first
         if n == 3:
-            return self._update3(phi, y)
+            a, b, c = phi
+            plain = type(a) in _PLAIN and type(b) in _PLAIN and type(c) in _PLAIN
+        else:
+            plain = all(type(v) in _PLAIN for v in phi)
+        if not (plain and type(y) in _PLAIN):
+            phi, y = self._checked(phi, y)
+        try:
+            return self._update3(phi, y) if n == 3 else self._update(phi, y)
+        except OverflowError:  # an int beyond the float range, met before any change
+            self._refuse(phi, y, "input", math.inf)
+
+    def _checked(self, phi, y) -> tuple[list, float]:
+        """``phi`` as n floats and ``y`` as a float, or an error naming the one at fault."""
+        n = self.n
+        if isinstance(phi, str | bytes) or any(
+            isinstance(v, bool | np.bool_ | str | bytes) for v in phi
+        ):  # numpy would read True as 1.0 beside floats
+            raise TypeError(f"phi must be a sequence of {n} real numbers, got {_brief(phi)}")
+        try:
+            arr = _as_real_array("phi", phi)
+        except TypeError as exc:
+            head = str(exc).split(", got ", 1)[0]
+            raise TypeError(f"{head}, got {_brief(phi)}") from None
+        except ValueError:
+            raise ValueError(f"phi must be finite: {_brief(phi)} is not finite (a NaN, an "
+                             "infinity or a number beyond the float range)") from None  # fmt: skip
+        if arr.shape != (n,):
+            raise ValueError(f"phi must be {n} real numbers (1-D), got {_brief(phi)}")
+        try:
+            yv = finite_float("y", y)
+        except TypeError as exc:
+            head = str(exc).split(", got ", 1)[0]
+            raise TypeError(f"{head}, got {_brief(y)}") from None
+        except ValueError:
+            raise ValueError(f"y must be finite: {_brief(y)} is not finite") from None
+        return [float(v) for v in arr], yv
+
+    def _refuse(self, phi, y, what: str, value: float):
+        """The error for a sample the update could not take (the state unchanged)."""
+        self._checked(phi, y)  # a NaN or an infinity in phi or y: named
+        why = ("the sample overflows it (rescale phi and y)" if not math.isfinite(value)
+               else "P is no longer positive definite")  # fmt: skip
+        raise ValueError(f"the update's {what} is {value!r} for phi = {_brief(phi)} and "
+                         f"y = {_brief(y)}: {why}")  # fmt: skip
+
+    def _update(self, phi, y: float) -> float:
+        """:meth:`update` for any n, on checked input."""
+        n, P, th = self.n, self.P, self.theta
         Pphi = [sum(P[i][j] * phi[j] for j in range(n)) for i in range(n)]
         den = self.forgetting + sum(phi[i] * Pphi[i] for i in range(n))
         if not (den > 0.0 and math.isfinite(den)):
-            raise ValueError(f"the update's denominator is {den!r}: phi is not finite")
+            self._refuse(phi, y, "denominator", den)
         e = y - sum(phi[i] * th[i] for i in range(n))
         if not math.isfinite(e):
-            raise ValueError(f"the residual is {e!r}: y or phi is not finite")
+            self._refuse(phi, y, "residual", e)
         K = [v / den for v in Pphi]
         for i in range(n):
             th[i] += K[i] * e
@@ -621,10 +772,10 @@ class RecursiveLeastSquares:
         u2 = P2[0] * a + P2[1] * b + P2[2] * c
         den = self.forgetting + (a * u0 + b * u1 + c * u2)
         if not (den > 0.0 and math.isfinite(den)):
-            raise ValueError(f"the update's denominator is {den!r}: phi is not finite")
+            self._refuse(phi, y, "denominator", den)
         e = y - (a * th[0] + b * th[1] + c * th[2])
         if not math.isfinite(e):
-            raise ValueError(f"the residual is {e!r}: y or phi is not finite")
+            self._refuse(phi, y, "residual", e)
         k0, k1, k2 = u0 / den, u1 / den, u2 / den
         th[0] += k0 * e
         th[1] += k1 * e
@@ -799,6 +950,7 @@ def identify_contact(t: ArrayLike, f: ArrayLike, x: ArrayLike, xd: ArrayLike, *,
         the median reading of the free approach (the samples before the first contact
         whose position is short of Kelvin–Voigt's surface by the largest penetration,
         at least :data:`MIN_BIAS_SAMPLES` of them; else 0, noted).  Give 0 for none.
+        At most :data:`MAX_BIAS_RATIO` (1e6) times the largest |force| of the log.
 
     Returns
     -------
@@ -823,14 +975,24 @@ def identify_contact(t: ArrayLike, f: ArrayLike, x: ArrayLike, xd: ArrayLike, *,
     ('kelvin-voigt', [40000.0, 40000.0])
     """
     t, f, x, xd = _arrays(("t", t), ("f", f), ("x", x), ("xd", xd))
+    _increasing(t)
     c = _confidence(confidence)
+    if not isinstance(hunt_crossley, bool):
+        raise TypeError(f"hunt_crossley must be True or False, got {hunt_crossley!r}")
     if not isinstance(sensor, bool):
         raise TypeError(f"sensor must be True or False, got {sensor!r}")
+    b0 = 0.0 if bias is None else _finite_float("bias", bias)
     segs, thr = detect_contact(t, f, threshold)
     notes = []
     idx = np.concatenate([np.arange(s.start, s.stop) for s in segs])
-    b0 = 0.0 if bias is None else _finite_float("bias", bias)
-    if bias is None:
+    if bias is not None:
+        fmax = float(np.max(np.abs(f)))
+        if abs(b0) > MAX_BIAS_RATIO * fmax:
+            raise ValueError(
+                f"bias = {bias!r} N is beyond {MAX_BIAS_RATIO:g} times the log's largest "
+                f"force ({fmax:.6g} N): not a free-space reading of this log"
+            )
+    else:
         # the free approach: before the first contact and a whole penetration short of
         # Kelvin-Voigt's surface (a soft wall's first touch, below the threshold, and
         # a convex wall's intercept beyond its true surface stay out)

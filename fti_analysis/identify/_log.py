@@ -35,6 +35,7 @@ pandas are optional (the ``identify`` extra) and imported only when used.
 from __future__ import annotations
 
 import csv
+import os
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -91,6 +92,15 @@ def _column(name: str, value: ArrayLike) -> np.ndarray:
         )
     arr.flags.writeable = False
     return arr
+
+
+def _path(value: object) -> Path:
+    """``value`` as a Path: a str or an os.PathLike, or a TypeError naming ``path``."""
+    if isinstance(value, str | os.PathLike):
+        return Path(value)
+    raise TypeError(
+        f"path must be a file path (a str or an os.PathLike), got {type(value).__name__}: {value!r}"
+    )
 
 
 def _unit_sign(name: str, value: object) -> float:
@@ -486,7 +496,10 @@ class ContactLog:
         ValueError
             A missing column (named, with the file's columns listed), a row with the
             wrong number of fields, a cell that is not a number, a NaN or infinity
-            (naming the column and line), and what :class:`ContactLog` refuses.
+            (naming the column and line), a file that is not text (binary), and what
+            :class:`ContactLog` refuses.
+        TypeError
+            A ``path`` that is not a str or an os.PathLike.
 
         Examples
         --------
@@ -498,17 +511,25 @@ class ContactLog:
         >>> log.f, log.x
         (array([1., 2., 3., 4., 4.]), array([1., 2., 3., 4., 4.]))
         """
+        path = _path(path)
         axis_sign = _unit_sign("axis_sign", axis_sign)
         sign = _unit_sign("sign", sign)
         if not isinstance(delimiter, str) or len(delimiter) != 1:
             raise TypeError(f"delimiter must be a single character, got {delimiter!r}")
-        path = Path(path)
         with path.open(newline="") as fh:
-            rows = [
-                (i + 1, row)
-                for i, row in enumerate(csv.reader(fh, delimiter=delimiter))
-                if row and any(cell.strip() for cell in row)
-            ]
+            try:
+                rows = [
+                    (i + 1, row)
+                    for i, row in enumerate(csv.reader(fh, delimiter=delimiter))
+                    if row and any(cell.strip() for cell in row)
+                ]
+            except UnicodeDecodeError as exc:  # a binary file
+                raise ValueError(
+                    f"{path} is not a text CSV file: byte {exc.start} "
+                    f"({exc.object[exc.start : exc.start + 1]!r}) is not {exc.encoding} text"
+                ) from None
+            except csv.Error as exc:
+                raise ValueError(f"{path} is not a readable CSV file: {exc}") from None
         while rows and rows[0][1][0].lstrip().startswith("#"):
             rows.pop(0)
         if not rows:
@@ -691,6 +712,8 @@ class ContactLog:
             a message, joints that match neither by name nor by count, streams that
             overlap in fewer than :data:`MIN_SAMPLES` wrench samples, a path that is
             not a bag.
+        TypeError
+            A ``path`` that is not a str or an os.PathLike.
         FileNotFoundError
             No bag at ``path``.
         ImportError
@@ -714,6 +737,7 @@ class ContactLog:
                 "ContactLog.from_bag needs the rosbags package, which could not be imported "
                 f"({exc}; pip install rosbags, or pip install 'fti-analysis[identify]')"
             ) from exc
+        path = _path(path)
         wrench_topic = _topic("wrench_topic", wrench_topic)
         if (pose_topic is None) == (joint_topic is None):
             raise ValueError(
@@ -742,7 +766,6 @@ class ContactLog:
         if not isinstance(zero_time, bool):
             raise TypeError(f"zero_time must be True or False, got {zero_time!r}")
         names = None if joint_names is None else _joint_names(joint_names, robot)
-        path = Path(path)
         if not path.exists():
             raise FileNotFoundError(f"no bag at {path}")
         try:

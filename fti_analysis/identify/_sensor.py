@@ -49,10 +49,11 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-from .._validation import positive_float
+from .._validation import as_count, nonnegative_float, positive_float
 from ._contact import (
     HuntCrossleyFit,
     KelvinVoigtFit,
+    _check_fit,
     _confidence,
 )
 from ._contact import _t_quantile as _t_ppf
@@ -111,6 +112,13 @@ class SensorFit:
     delay_determined: bool = True
     contact: object = field(default=None, repr=False)
     notes: tuple = ()
+
+    def __post_init__(self) -> None:
+        # a fit made by hand is checked as fit_sensor's own: T > 0, d a count, tau >= 0
+        object.__setattr__(self, "T", positive_float("T", self.T))
+        object.__setattr__(self, "delay_samples",
+                           as_count("delay_samples", self.delay_samples, minimum=0))  # fmt: skip
+        object.__setattr__(self, "tau", nonnegative_float("tau", self.tau))
 
     @property
     def cutoff_hz(self) -> float | None:
@@ -573,7 +581,8 @@ def fit_sensor(t, f, x, xd, contact, *, max_delay: int = 10, confidence: float =
         force (N), position (m) and velocity (m/s) along the axis.
     contact : KelvinVoigtFit or HuntCrossleyFit
         The contact model fitted on the measured force: the start, and the model
-        whose basis the sensor is fitted with.
+        whose basis the sensor is fitted with (its parameters finite, the stiffness
+        and Hunt-Crossley's exponent positive).
     max_delay : int, optional
         The largest delay tried (ticks), 0 ... :data:`MAX_FIT_DELAY`; default 10.
     confidence : float, optional
@@ -594,11 +603,13 @@ def fit_sensor(t, f, x, xd, contact, *, max_delay: int = 10, confidence: float =
     Raises
     ------
     ValueError
-        A log that is not uniformly sampled (naming the first odd tick), too short
-        for ``max_delay``, a ``max_delay`` out of range, or a contact model that does
-        not determine the fit.
+        A log that is not uniformly sampled (naming the first odd tick) or whose
+        times do not increase, too short for ``max_delay``, a ``max_delay`` out of
+        range, a force or position that does not vary, a contact model with a
+        parameter that is not finite, or one that does not determine the fit.
     TypeError
-        A ``contact`` that is not one of the two fits.
+        A ``contact`` that is not one of the two fits, arrays that are not real
+        numbers.
 
     Notes
     -----
@@ -632,9 +643,10 @@ def fit_sensor(t, f, x, xd, contact, *, max_delay: int = 10, confidence: float =
     >>> s.delay_samples, round(s.cutoff_hz), round(s.contact.ke, -1), round(s.contact.be)
     (2, 32, 40000.0, 30)
     """
-    from ._contact import _arrays
+    from ._contact import _arrays, _increasing
 
     t, f, x, xd = _arrays(("t", t), ("f", f), ("x", x), ("xd", xd))
+    _increasing(t)
     if isinstance(max_delay, bool) or not isinstance(max_delay, int | np.integer):
         raise TypeError(f"max_delay must be an int, got {max_delay!r}")
     max_delay = int(max_delay)
@@ -643,8 +655,11 @@ def fit_sensor(t, f, x, xd, contact, *, max_delay: int = 10, confidence: float =
     if f.size < max_delay + 20:
         raise ValueError(f"the sensor fit needs at least max_delay + 20 = {max_delay + 20} "
                          f"samples, got {f.size}")  # fmt: skip
-    if not isinstance(contact, KelvinVoigtFit | HuntCrossleyFit):
-        raise TypeError(f"contact must be a KelvinVoigtFit or a HuntCrossleyFit, got {contact!r}")
+    for name, a in (("f", f), ("x", x)):
+        if a.min() == a.max():
+            raise ValueError(f"{name} does not vary (every sample is {float(a[0])!r}): the "
+                             "contact model does not determine the sensor")  # fmt: skip
+    _check_fit("contact", contact, (KelvinVoigtFit, HuntCrossleyFit))
     level = _confidence(confidence)
     T = _uniform_tick(t)
     window = positive_float("window", window) if window is not None else None
