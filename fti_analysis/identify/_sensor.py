@@ -394,6 +394,21 @@ def _kv_linear(g: _Grid, f: np.ndarray, rows: np.ndarray, d: int, tau: float,
     return fit, tau, math.sqrt(C[3, 3]), rss
 
 
+def _joint_covariance(r: np.ndarray, J: np.ndarray, scale: np.ndarray,
+                      who: str) -> tuple[float, float, np.ndarray]:
+    """A joint fit's residual sum, σ² = RSS/(m - p) and covariance σ² (JᵀJ)⁻¹ in the
+    parameters' own units (J is in the scaled ones)."""
+    rss = float(r @ r)
+    s2 = rss / (r.size - J.shape[1])
+    try:
+        C = s2 * np.linalg.inv(J.T @ J)
+    except np.linalg.LinAlgError:
+        raise ValueError(f"{who} parameters are not determined through the sensor (a "
+                         "singular fit)") from None  # fmt: skip
+    D = np.diag(scale)
+    return rss, s2, D @ C @ D
+
+
 def _kv_joint(g: _Grid, f: np.ndarray, rows: np.ndarray, d: int,
               starts) -> tuple[KelvinVoigtFit, float, float, float]:  # fmt: skip
     """Kelvin–Voigt and τ fitted together through a sensor of delay d (nonlinear LS).
@@ -447,18 +462,8 @@ def _kv_joint(g: _Grid, f: np.ndarray, rows: np.ndarray, d: int,
                             ftol=1e-10, gtol=1e-10, max_nfev=200, bounds=(lo, hi))  # fmt: skip
         if sol is None or one.cost < sol.cost:
             sol = one
-    r = sol.fun
-    J = jac(sol.x)
-    rss = float(r @ r)
     m = rows.size
-    s2 = rss / (m - 4)
-    try:
-        C = s2 * np.linalg.inv(J.T @ J)
-    except np.linalg.LinAlgError:
-        raise ValueError("Kelvin-Voigt's parameters are not determined through the "
-                         "sensor (a singular fit)") from None  # fmt: skip
-    D = np.diag(scale)
-    C = D @ C @ D
+    rss, s2, C = _joint_covariance(sol.fun, jac(sol.x), scale, "Kelvin-Voigt's")
     ke, be, xs, tau = (float(v) for v in sol.x * scale)
     if not ke > 0.0:
         raise ValueError(f"the stiffness fitted through the sensor is not positive "
@@ -551,18 +556,8 @@ def _hc_joint(g: _Grid, f: np.ndarray, rows: np.ndarray, d: int, tau0: float,
             best = sol
     if fix_tau:
         best.x = np.append(best.x, p_tau)
-    r = best.fun
-    J = jac(best.x)
-    rss = float(r @ r)
     m = rows.size
-    s2 = rss / (m - 5)
-    try:
-        C = s2 * np.linalg.inv(J.T @ J)
-    except np.linalg.LinAlgError:
-        raise ValueError("Hunt-Crossley's parameters are not determined through the "
-                         "sensor (a singular fit)") from None  # fmt: skip
-    D = np.diag(scale)
-    C = D @ C @ D
+    rss, s2, C = _joint_covariance(best.fun, jac(best.x), scale, "Hunt-Crossley's")
     k, n, lam, xs, tau = (float(v) for v in best.x * scale)
     if tau <= 1e-6 * T * (1 + 1e-6):
         tau = 0.0
