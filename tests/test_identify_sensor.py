@@ -173,6 +173,15 @@ def test_the_sensor_and_the_design_inputs():
         no.sensor()
 
 
+def test_a_log_whose_time_is_not_in_seconds():
+    """Time in years (x 3e7): the 2-s window would hold no tick; it runs 100 at least."""
+    t, f, x, xd = _touch(5, delay=2, cutoff=30.0)
+    est = identify_contact(t * 3e7, f, x, xd / 3e7, hunt_crossley=False)
+    assert est.kelvin_voigt.ke == pytest.approx(4e4, rel=0.03)
+    assert est.sensor_fit.delay_samples == 2
+    assert est.sensor_fit.cutoff_hz * 3e7 == pytest.approx(30.0, rel=0.1)
+
+
 def test_a_bias_is_removed_from_the_free_approach():
     t, f, x, xd = _touch(4, delay=1, cutoff=40.0)
     est = identify_contact(t, f + 0.4, x, xd)

@@ -66,6 +66,9 @@ UPSAMPLE = 4
 MAX_FIT_DELAY = 64
 # τ searched over [T/20, 200 T] on a log grid, then refined
 _TAU_LO, _TAU_HI, _TAU_GRID = 0.05, 200.0, 25
+#: The fewest ticks the window runs past the last onset, whatever ``window`` says (a log
+#: whose time is not in seconds, or a slow rate, still has a transient to fit).
+_MIN_WINDOW_TICKS = 100
 
 
 @dataclass(frozen=True)
@@ -584,8 +587,8 @@ def fit_sensor(t, f, x, xd, contact, *, max_delay: int = 10, confidence: float =
         The level of the cut-off's interval and of the delay's test (default 0.95).
     window : float or None, optional
         The delay and τ are fitted on the transients only: from 50 ticks before the
-        first crossing of the contact model's surface to ``window`` s (default 2)
-        after the last; then the contact model on the whole log through that sensor
+        first crossing of the contact model's surface to ``window`` s (default 2;
+        at least 100 ticks) after the last; then the contact model on the whole log through that sensor
         (its covariance still the joint one with τ).  None: everything on the whole
         log.  (A window shorter than
         80 % of the log only; ``rss_by_delay`` and the delay's test are the window's.)
@@ -717,7 +720,7 @@ def _span(x: np.ndarray, xs: float, T: float, window: float, max_delay: int):
     if on.size == 0:
         return None
     a = max(int(on[0]) - 50 - max_delay, 0)
-    b = min(int(on[-1]) + int(round(window / T)) + 1, x.size)
+    b = min(int(on[-1]) + max(int(round(window / T)), _MIN_WINDOW_TICKS) + 1, x.size)
     return a, b
 
 
