@@ -47,11 +47,18 @@ def test_from_arrays_holds_read_only_float_copies_and_reports_its_sampling():
     assert set(_log().to_dict()) == {"t", "f", "x", "xd", "x_cmd"}
 
 
-def test_velocity_is_the_logged_xd_else_exact_central_differences_on_uneven_times():
+def test_velocity_is_the_logged_xd_else_the_cubic_splines_derivative():
     t = np.array([0.0, 0.1, 0.25, 0.3, 0.5, 0.55, 0.8])
-    log = ContactLog.from_arrays(t, np.ones(7), 3 * t**2 + t)
-    # numpy.gradient is second-order inside, also for uneven steps: exact on a parabola
-    np.testing.assert_allclose(log.velocity()[1:-1], (6 * t + 1)[1:-1], rtol=1e-12)
+    log = ContactLog.from_arrays(t, np.ones(7), 2 * t**3 + 3 * t**2 + t)
+    # the not-a-knot spline is exact on a cubic, also for uneven steps, ends included
+    np.testing.assert_allclose(log.velocity(), 6 * t**2 + 6 * t + 1, rtol=1e-12)
+    # a ringing at six samples a period: the spline's derivative within the docstring's
+    # (wh)^4/180 (0.67 %, measured 0.76 % inside), central differences 17 % off
+    w, n = 2 * np.pi / 6, 400
+    tt = np.arange(n) * 1.0
+    v = ContactLog.from_arrays(tt, np.ones(n), np.sin(w * tt)).velocity()
+    err = np.max(np.abs(v - w * np.cos(w * tt))[50:-50]) / w
+    assert 0.006 < err < 0.008
     xd = np.linspace(1, 2, 7)
     assert np.array_equal(ContactLog.from_arrays(t, np.ones(7), t, xd=xd).velocity(), xd)
 
