@@ -9,6 +9,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validation import positive_float
+from ._report import _figure_axes
 
 __all__ = ["LawComparison", "compare_laws"]
 
@@ -100,28 +101,34 @@ class LawComparison:
             ) from exc
         return pd.DataFrame(self.table).set_index("label")
 
-    def plot(self, ax=None):
+    def plot(self, ax=None, *, fig=None):
         """The crack's force error and the step of f_d of every feasible design.
 
-        Draws into the two axes ``ax`` (a pair), or into the current figure's, made
-        two side by side; every curve is in the legend.
+        As python-control's plots: draws into the two axes ``ax`` (a pair), else into
+        ``fig``, else into pyplot's current figure (``plt.gcf()``): into its axes if
+        it has exactly two, into two new side-by-side ones if it has none; a current
+        figure with other axes is left alone and a new pyplot figure is made.  Every
+        curve is labelled with its law and in the legend of its panel.
 
         Parameters
         ----------
         ax : sequence of 2 matplotlib Axes, optional
-            Where to draw.
+            Where to draw: the crack and the step.
+        fig : matplotlib.figure.Figure, optional
+            The figure to draw in, when ``ax`` is not given: one without axes, or
+            with exactly two.
 
         Returns
         -------
         matplotlib.figure.Figure
-        """
-        import matplotlib.pyplot as plt
+            The figure drawn in.
 
-        if ax is None:
-            fig = plt.gcf()
-            fig.clf()
-            ax = fig.subplots(1, 2)
-        a0, a1 = ax
+        Raises
+        ------
+        ValueError
+            If ``ax`` is not two Axes, or ``fig`` has axes but not two.
+        """
+        fig, (a0, a1) = _figure_axes(ax, fig, 2, figsize=(11.0, 4.0))
         for label, crack in self.cracks.items():
             a0.plot(crack.t, crack.force_error, lw=1, label=label)
             step = self.designs[label].step_worst
@@ -131,10 +138,11 @@ class LawComparison:
         a0.set_yscale("symlog", linthresh=self.fd)
         a1.set(xlabel="t (s)", ylabel="force / final", title="step of f_d, slowest k_e")
         a1.set_xlim(0.0, max((self.designs[k].step_worst.t[-1] for k in self.cracks), default=1.0))
-        for a in ax:
+        for a in (a0, a1):
             a.grid(True, alpha=0.3)
-        a1.legend(fontsize=7)
-        return a0.figure
+            if self.cracks:
+                a.legend(fontsize=7)
+        return fig
 
     def markdown(self, digits: int = 3) -> str:
         """The table as Markdown, numbers to ``digits`` significant figures.

@@ -453,48 +453,99 @@ class Design:
         out += [f"note: {n}" for n in self.notes]
         return "\n".join(out)
 
-    def plot(self, fig=None):
+    def plot(self, fig=None, *, ax=None):
         """Decay rate and damping over η (left) and the two force steps (right).
+
+        As python-control's plots: draws into ``ax``, else into ``fig``, else into
+        pyplot's current figure (``plt.gcf()``, so that ``plt.savefig`` and
+        ``plt.show`` see it) when it has no axes or exactly two; a current figure with
+        other axes is left alone and a new pyplot figure (10 x 3.8 in) is made.  Every
+        curve (the worst decay rate and damping, ``zeta_min``, η and η*, the steps) is
+        labelled and in a legend.
 
         Parameters
         ----------
         fig : matplotlib.figure.Figure, optional
-            The figure to draw in; default a new 10 x 3.8 in figure.
+            The figure to draw in, without axes (or with exactly two).
+        ax : sequence of 2 matplotlib Axes, optional
+            Where to draw, instead: the η scan (a twin axis is added for the damping)
+            and the steps.
 
         Returns
         -------
         matplotlib.figure.Figure
-        """
-        import matplotlib.pyplot as plt
+            The figure drawn in.
 
-        fig = fig or plt.figure(figsize=(10, 3.8))
-        ax1, ax2 = fig.subplots(1, 2)
+        Raises
+        ------
+        ValueError
+            If ``ax`` is not two Axes, or ``fig`` has axes but not two.
+
+        Examples
+        --------
+        >>> import matplotlib.pyplot as plt
+        >>> fig = ForceLoop(50.0, 1571.0, 0.005).design(1e4, 1e5).plot()
+        >>> fig is plt.gcf(), len(fig.axes)      # the two panels and the damping's twin
+        (True, 3)
+        >>> plt.close(fig)
+        """
+        fig, (ax1, ax2) = _figure_axes(ax, fig, 2, figsize=(10.0, 3.8))
         ax1.plot(self.eta_grid, self.decay_grid, label="worst decay rate (1/s)")
         ax1.set_xlabel("eta")
         ax1.set_ylabel("decay rate (1/s)")
         axz = ax1.twinx()
         axz.plot(self.eta_grid, self.zeta_grid, color="C1", label="worst damping")
-        axz.axhline(self.zeta_min, color="C1", ls=":", lw=1)
+        axz.axhline(self.zeta_min, color="C1", ls=":", lw=1, label=f"zeta_min = {self.zeta_min:g}")
         axz.set_ylabel("damping ratio")
         if self.eta is not None:
             ax1.axvline(self.eta, color="k", ls="--", lw=1, label=f"eta = {self.eta:.3g}")
         ax1.axvline(self.eta_star, color="r", lw=1, label=f"eta* = {self.eta_star:.3g}")
-        ax1.legend(loc="center right", fontsize=8)
+        # one legend for both y axes, on top of the twin (which is drawn over ax1)
+        handles = ax1.get_lines() + axz.get_lines()
+        axz.legend(handles, [h.get_label() for h in handles], loc="center right", fontsize=8)
         for label, ke, s in (
             ("slowest", self.ke_slowest, self.step_slowest),
             ("fastest", self.ke_fastest, self.step_fastest),
         ):
             if s is not None:
                 ax2.plot(s.t, s.force, label=f"{label}: ke = {ke:.3g} N/m")
-        ax2.axhspan(0.98, 1.02, color="0.9")
+        ax2.axhspan(0.98, 1.02, color="0.9", label="+-2 % band")
         ax2.set_xlabel("t (s)")
         ax2.set_ylabel("force / step")
         if self.step_slowest is not None:
             ax2.legend(fontsize=8)
         else:
             ax2.set_title("no recommended eta: no force step", fontsize=9)
-        fig.tight_layout()
         return fig
+
+
+def _figure_axes(ax, fig, n: int, figsize: tuple[float, float]):
+    """The figure and the ``n`` side-by-side axes a ``plot()`` draws in (python-control's rule).
+
+    ``ax`` given: those (they must be ``n``).  Else ``fig``, else pyplot's current
+    figure: its axes if it has exactly ``n``, ``n`` new ones if it has none.  A
+    current figure with other axes is left alone and a new pyplot figure is made; a
+    given ``fig`` with other axes is refused.
+    """
+    if ax is not None:
+        axs = list(np.ravel(np.asarray(ax, dtype=object)))
+        if len(axs) != n:
+            raise ValueError(f"ax must be {n} matplotlib Axes, got {len(axs)}")
+        return axs[0].figure, axs
+    import matplotlib.pyplot as plt
+
+    given = fig is not None
+    if not given:
+        fig = plt.gcf() if plt.get_fignums() else plt.figure(figsize=figsize)
+    axs = fig.get_axes()
+    if len(axs) == n:
+        return fig, axs
+    if axs:
+        if given:
+            raise ValueError(f"fig must have no axes or exactly {n} to draw in, got {len(axs)}")
+        fig = plt.figure(figsize=figsize)
+    fig.set_layout_engine("tight")
+    return fig, list(np.ravel(fig.subplots(1, n)))
 
 
 def _worst(loop: ForceLoop, etas: np.ndarray, kes: np.ndarray, b=None):

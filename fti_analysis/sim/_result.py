@@ -180,39 +180,91 @@ class SimulationResult:
         t = d.pop("t")
         return pd.DataFrame(d, index=pd.Index(t, name="t"))
 
-    def plot(self, ax=None):
+    def plot(self, ax=None, *, fig=None):
         """Pressing force (true, measured, desired), Omega and TCP motion along the force.
+
+        As python-control's plots: draws into ``ax``, else into ``fig``, else into
+        pyplot's current figure (``plt.gcf()``), so that ``plt.savefig`` and
+        ``plt.show`` see it.  A figure without axes gets three stacked ones; a figure
+        with exactly three axes is drawn over (to compare runs); a current figure
+        with other axes is left alone and a new pyplot figure (7 x 6 in) is made.
+        Every curve is labelled and in its panel's legend.
 
         Parameters
         ----------
         ax : sequence of 3 matplotlib Axes, optional
-            Where to draw; default a new Figure (not registered with pyplot).
+            Where to draw: pressing force, Omega, TCP position.
+        fig : matplotlib.figure.Figure, optional
+            The figure to draw in, when ``ax`` is not given: one without axes, or
+            with exactly three.
 
         Returns
         -------
         matplotlib.figure.Figure
-        """
-        if ax is None:
-            from matplotlib.figure import Figure
+            The figure drawn in (the current pyplot figure unless ``ax`` or ``fig``
+            says otherwise).
 
-            fig = Figure(figsize=(7.0, 6.0), layout="constrained")
-            ax = fig.subplots(3, 1, sharex=True)
-        else:
-            fig = ax[0].figure
+        Raises
+        ------
+        ValueError
+            If ``ax`` is not three Axes, or ``fig`` has axes but not three.
+
+        Examples
+        --------
+        >>> import matplotlib.pyplot as plt
+        >>> t = np.linspace(0.0, 1.0, 11)
+        >>> z3 = np.zeros((11, 3))
+        >>> res = SimulationResult(t, z3, z3, z3, z3, z3, z3, 20.0 + 0 * t, 0 * t, t > 0.5)
+        >>> fig = res.plot()
+        >>> fig is plt.gcf(), len(fig.axes)      # plt.savefig(...) now writes it
+        (True, 3)
+        >>> plt.close(fig)
+        """
+        fig, ax = _figure_axes(ax, fig, 3, figsize=(7.0, 6.0), sharex=True)
         t = self.t
         ax[0].plot(t, self.f_press, label="true")
         ax[0].plot(t, self.f_press_meas, lw=0.7, alpha=0.7, label="measured")
         ax[0].plot(t, self.fd, "k--", lw=1.0, label="$f_d$")
         ax[0].set_ylabel("pressing force (N)")
-        ax[0].legend(loc="best")
-        ax[1].plot(t, self.omega)
+        ax[1].plot(t, self.omega, label=r"$\Omega$")
         ax[1].set_ylabel(r"$\Omega$ (m/s)")
-        ax[2].plot(t, 1e3 * (self.x @ np.array(self.direction)))
+        ax[2].plot(t, 1e3 * (self.x @ np.array(self.direction)), label="TCP along n")
         ax[2].set_ylabel("TCP along n (mm)")
         ax[2].set_xlabel("t (s)")
+        for a in ax:
+            a.legend(loc="best", fontsize=8)
         if self.diverged:
             ax[0].set_title(f"diverged at t = {self.t_diverged:.4g} s: {self.reason}")
         return fig
+
+
+def _figure_axes(ax, fig, n: int, figsize: tuple[float, float], **subplots: Any):
+    """The figure and the ``n`` stacked axes a ``plot()`` draws in (python-control's rule).
+
+    ``ax`` given: those (they must be ``n``).  Else ``fig``, else pyplot's current
+    figure: its axes if it has exactly ``n``, ``n`` new ones if it has none.  A
+    current figure with other axes is left alone and a new pyplot figure is made; a
+    given ``fig`` with other axes is refused.
+    """
+    if ax is not None:
+        axs = list(np.ravel(np.asarray(ax, dtype=object)))
+        if len(axs) != n:
+            raise ValueError(f"ax must be {n} matplotlib Axes, got {len(axs)}")
+        return axs[0].figure, axs
+    import matplotlib.pyplot as plt
+
+    given = fig is not None
+    if not given:
+        fig = plt.gcf() if plt.get_fignums() else plt.figure(figsize=figsize)
+    axs = fig.get_axes()
+    if len(axs) == n:
+        return fig, axs
+    if axs:
+        if given:
+            raise ValueError(f"fig must have no axes or exactly {n} to draw in, got {len(axs)}")
+        fig = plt.figure(figsize=figsize)
+    fig.set_layout_engine("constrained")
+    return fig, list(np.ravel(fig.subplots(n, 1, **subplots)))
 
 
 def force_metrics(
