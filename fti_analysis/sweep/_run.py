@@ -494,7 +494,7 @@ def run_sweep(
     *,
     client: object = None,
     store: str | os.PathLike | SweepStore | None = None,
-    progress: bool | Callable[[dict], None] = True,
+    progress: bool | Callable[[dict], None] | None = None,
     workers: int | None = None,
     batch_size: int | None = None,
     version: str | None = None,
@@ -530,9 +530,10 @@ def run_sweep(
         Where rows stream to, and are resumed from (default: kept in memory only).
         When there is anything to compute, it is written to once, as a probe, before
         the first run.
-    progress : bool or callable
-        A progress bar (count, rate, ETA) on stderr, or a function called with each
-        finished row.
+    progress : bool, callable or None
+        None (default): a progress bar (count, rate, ETA) on stderr when stderr is a
+        terminal, none in a pipe, a file or a CI log.  True: the bar even there;
+        False: none.  A callable: called with each finished row, and no bar.
     workers : int, optional
         Processes of the default ``LocalCluster`` (default: the CPU count).
     batch_size : int, optional
@@ -588,8 +589,8 @@ def run_sweep(
             f"client must be None, 'serial', a scheduler address or a distributed.Client, "
             f"got {client!r}"
         )
-    if not (isinstance(progress, bool) or callable(progress)):
-        raise TypeError(f"progress must be a bool or a callable, got {progress!r}")
+    if not (progress is None or isinstance(progress, bool) or callable(progress)):
+        raise TypeError(f"progress must be a bool, None or a callable, got {progress!r}")
     if store is not None and not isinstance(store, SweepStore):
         store = SweepStore(store)
     if version is not None and not isinstance(version, str):
@@ -633,7 +634,7 @@ def run_sweep(
                 progress(r)
         bar.update(len(rows))
 
-    bar = _bar(len(todo), progress is True)
+    bar = _bar(len(todo), _stderr_is_terminal() if progress is None else progress is True)
     try:
         if todo and client == "serial":
             for k, p in todo.items():
@@ -761,6 +762,15 @@ class _NoBar:
 
     def close(self) -> None:
         pass
+
+
+def _stderr_is_terminal() -> bool:
+    """Whether stderr is a terminal (where a progress bar can redraw itself in place)."""
+    isatty = getattr(sys.stderr, "isatty", None)
+    try:
+        return bool(isatty and isatty())
+    except ValueError:  # a closed stderr
+        return False
 
 
 def _bar(total: int, show: bool):
