@@ -1958,13 +1958,89 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+#: The exit status when stdout's reader goes away (``fti-analysis ... | head``): 128 +
+#: SIGPIPE (13), what a shell reports for a C tool that SIGPIPE ends (``yes | head``),
+#: so that ``set -o pipefail`` sees a cut-short command as it does any other, while
+#: nothing is printed.  Returned rather than dying of the signal itself, so that
+#: :func:`main` called from Python never kills its caller.
+_EXIT_BROKEN_PIPE = 128 + 13
+
+
+def _flush_stdout() -> None:
+    """Write out stdout's buffered lines now, where a closed pipe is caught (at the
+    interpreter's exit it would print "Exception ignored ... BrokenPipeError")."""
+    if sys.stdout is not None:
+        sys.stdout.flush()
+
+
+def _stdout_closed() -> bool:
+    """Whether stdout is a pipe (or socket) whose reader has gone.
+
+    A BrokenPipeError in a command is stdout's in practice; this tells it from one of
+    another pipe, which stays an error.  Linux's ``poll`` reports POLLERR on a pipe's
+    write end once no reader is left; where ``poll`` is missing, stdout is assumed.
+    """
+    try:
+        fd = sys.stdout.fileno()
+    except (AttributeError, OSError, ValueError):  # an in-memory stdout: never a pipe
+        return False
+    try:
+        import select
+
+        poller = select.poll()
+    except (ImportError, AttributeError):  # pragma: no cover - Windows
+        return True
+    poller.register(fd, select.POLLOUT)
+    return any(ev & (select.POLLERR | select.POLLHUP) for _, ev in poller.poll(0))
+
+
+def _quiet_exit_on_closed_stdout() -> int:
+    """End the command quietly after stdout's reader left: point stdout at the null
+    device (Python's exit would flush the rest into the closed pipe and complain),
+    return :data:`_EXIT_BROKEN_PIPE`."""
+    import os
+
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+        os.close(devnull)
+    except (AttributeError, OSError, ValueError):  # pragma: no cover - nothing to redirect
+        pass
+    return _EXIT_BROKEN_PIPE
+
+
 def main(argv: Sequence[str] | None = None) -> int:
-    """Run the command line; return the exit status."""
-    parser = build_parser()
-    args = parser.parse_args(argv)
+    """Run the command line; return the exit status.
+
+    0 on success, 1 where a command's check fails (an infeasible design, an unstable
+    range, failed runs), 2 for bad input or a file system failure, 130 on Ctrl-C, and
+    :data:`_EXIT_BROKEN_PIPE` (141), silently, when stdout's reader goes away.
+    """
+    try:
+        parser = build_parser()
+        try:
+            args = parser.parse_args(argv)
+        finally:  # --help and --version print, then exit: their text too
+            _flush_stdout()
+        status = _run(args)
+        _flush_stdout()
+        return status
+    except BrokenPipeError:
+        if not _stdout_closed():
+            raise
+        return _quiet_exit_on_closed_stdout()
+
+
+def _run(args: argparse.Namespace) -> int:
+    """The parsed command, its errors as ``fti-analysis: error: ...`` and status 2."""
     try:
         return args.func(args)
     except (ValueError, TypeError) as exc:
+        print(f"fti-analysis: error: {exc}", file=sys.stderr)
+        return 2
+    except BrokenPipeError as exc:
+        if _stdout_closed():
+            raise  # main ends quietly
         print(f"fti-analysis: error: {exc}", file=sys.stderr)
         return 2
     except OSError as exc:  # a file system failure past the checks: no traceback either
