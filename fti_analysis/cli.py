@@ -135,8 +135,10 @@ def _loop_from_args(args: argparse.Namespace):
         raise ValueError(f"--rate {args.rate!r} Hz with --lam {args.lam!r} s: {exc}") from None
 
 
-def _exact_lines(m: float, b: float, lam: float, ke: tuple[float, float], loop) -> list:
-    """(label, eta*, worst ke, note) for the "sampled" model and the loop as implemented."""
+def _exact_lines(m: float, b: float, lam: float, ke: tuple[float, float], loop,
+                 default_rate: bool = False) -> list:  # fmt: skip
+    """(label, eta*, worst ke, note) for the "sampled" model and the loop as implemented;
+    ``default_rate``: the rate is 1/lam because --rate was not given (the line says so)."""
     from .design._forceloop import _minimise_over
     from .stability import exact_eta_bound
 
@@ -154,7 +156,9 @@ def _exact_lines(m: float, b: float, lam: float, ke: tuple[float, float], loop) 
         ("sampled", "impedance (16) in continuous time, Omega updated every lam", *sampled),
         (
             "digital",
-            f"the loop as implemented: {rate:g} Hz, update {loop.update}, "
+            f"the loop as implemented: {rate:g} Hz"
+            + (" (1/lam: --rate not given)" if default_rate else "")
+            + f", update {loop.update}, "
             f"sensor {loop.sensor.describe()}"
             + (
                 ""
@@ -189,7 +193,7 @@ def _cmd_bounds(args: argparse.Namespace) -> int:
         eta_use = nonnegative_float("--eta", args.eta)
         fd, thr = _approach_args(args.fd, args.contact_threshold)
     eta = taylor_eta_bound(args.m, args.b, args.lam)
-    lines = _exact_lines(args.m, args.b, args.lam, ke, loop)
+    lines = _exact_lines(args.m, args.b, args.lam, ke, loop, default_rate=args.rate is None)
     print("Taylor bound (32): eta < b*lam/(b*lam + m)   [it sees no rate, sensor or ke]")
     print(f"  m = {args.m:g} kg, b = {args.b:g} N s/m, lam = {args.lam:g} s")
     print(f"  eta < {eta:.4f}")
@@ -1366,7 +1370,9 @@ def _loop_arguments(p: argparse.ArgumentParser) -> None:
         type=float,
         default=None,
         metavar="HZ",
-        help="controller rate 1/T [Hz]; lam/T must be a whole number (default: 1/lam)",
+        help="controller rate 1/T [Hz]; lam/T must be a whole number (default: 1/lam, one "
+        f"controller tick per adaptation period: {1 / LAM_PAPER:g} Hz at the default --lam "
+        f"{LAM_PAPER:g} s)",
     )
     p.add_argument(
         "--sensor-cutoff",
@@ -1880,7 +1886,15 @@ def build_parser() -> argparse.ArgumentParser:
     _progress_argument(p)
     p.set_defaults(func=_cmd_claims)
 
-    p = sub.add_parser("errata", help="print the errata of Eqs. (17)-(33) as a markdown table")
+    p = sub.add_parser(
+        "errata",
+        help="print the errata of Eqs. (17)-(33) as a markdown table",
+        description="Compare each equation (17)-(33) as the paper prints it with the "
+        "derivation redone in sympy (fti_analysis.derivation) and print a markdown table "
+        "with one row per mismatch: the equation, the kind of error, whether it is a typo "
+        "only (a misprint whose intended reading the paper's later equations use) and what "
+        "is wrong.  Every row is recomputed on each call.  Takes a few seconds.",
+    )
     _readme_argument(p, "errata")
     p.set_defaults(func=_cmd_errata)
 

@@ -1,4 +1,5 @@
-"""The rough edges a new user met: a closed stdout pipe and run_sweep's bar in pipes."""
+"""The rough edges a new user met: a closed stdout pipe, --rate's default, the commands'
+descriptions and run_sweep's bar in pipes."""
 
 import os
 import subprocess
@@ -7,7 +8,7 @@ from pathlib import Path
 
 import pytest
 
-from fti_analysis.cli import main
+from fti_analysis.cli import build_parser, main
 
 ROOT = Path(__file__).resolve().parents[1]
 
@@ -102,6 +103,72 @@ def test_a_broken_pipe_that_is_not_stdout_stays_an_error(monkeypatch, capsys):
     monkeypatch.setattr(cli, "_cmd_errata", broken)
     assert main(["errata"]) == 2
     assert capsys.readouterr().err == "fti-analysis: error: [Errno 32] Broken pipe\n"
+
+
+# -- --rate's default -------------------------------------------------------------------
+
+
+def _subparsers(parser):
+    sub = next(a for a in parser._actions if a.__class__.__name__ == "_SubParsersAction")
+    return sub.choices
+
+
+@pytest.mark.parametrize("command", ["bounds", "design"])
+def test_the_rate_help_says_it_defaults_to_one_over_lam(command):
+    text = " ".join(_subparsers(build_parser())[command].format_help().split())
+    assert "--rate HZ controller rate 1/T [Hz]" in text
+    assert "(default: 1/lam, one controller tick per adaptation period: 200 Hz at the " \
+           "default --lam 0.005 s)" in text  # fmt: skip
+
+
+def test_bounds_says_when_the_rate_is_the_default_one_over_lam(capsys):
+    assert main(["bounds"]) == 0
+    assert "the loop as implemented: 200 Hz (1/lam: --rate not given), update" in (
+        capsys.readouterr().out
+    )
+    assert main(["bounds", "--rate", "200"]) == 0  # the same rate, given: no note
+    out = capsys.readouterr().out
+    assert "the loop as implemented: 200 Hz, update" in out and "--rate not given" not in out
+
+
+# -- descriptions -----------------------------------------------------------------------
+
+
+def _description(help_text: str) -> str:
+    """The paragraph of a --help between the usage and the first argument group."""
+    blocks = help_text.split("\n\n")
+    text = blocks[1].strip() if len(blocks) > 1 else ""
+    return "" if text.endswith(":") or text.split("\n")[0].endswith(":") else text
+
+
+def test_the_description_check_sees_a_missing_description():
+    import argparse
+
+    p = argparse.ArgumentParser(prog="made-up")
+    p.add_argument("--x", help="an option")
+    assert _description(p.format_help()) == ""
+    p.description = "What it does."
+    assert _description(p.format_help()) == "What it does."
+
+
+def test_every_command_help_has_a_description(capsys):
+    commands = list(_subparsers(build_parser()))
+    assert len(commands) >= 11 and "errata" in commands
+    missing = []
+    for command in commands:
+        with pytest.raises(SystemExit) as info:
+            main([command, "--help"])
+        assert info.value.code == 0
+        if not _description(capsys.readouterr().out):
+            missing.append(command)
+    assert missing == []
+
+
+def test_the_errata_help_says_what_the_table_is(capsys):
+    with pytest.raises(SystemExit):
+        main(["errata", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "Compare each equation (17)-(33) as the paper prints it with the derivation" in text
 
 
 # -- run_sweep's progress bar -----------------------------------------------------------
