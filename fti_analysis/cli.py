@@ -1007,6 +1007,11 @@ def _cmd_figures(args: argparse.Namespace) -> int:
     names = args.names or figure_names()
     needed = runs_needed(names)  # refuses an unknown name
     _readme_file(args.readme, "gallery")
+    if args.readme and args.format != "png":  # the gallery shows the NAME.png files
+        raise ValueError(
+            f"--readme writes a gallery of the PNG files: it needs --format png, got "
+            f"--format {args.format}"
+        )
     cache = _run_cache(args)
     out = _out_folder(args.out, "--out")
 
@@ -1019,7 +1024,7 @@ def _cmd_figures(args: argparse.Namespace) -> int:
             bar.update(1)
             _say(f"  {name}: {path}")
 
-        save_figures(names, out, results=results, progress=done)
+        save_figures(names, out, results=results, progress=done, format=args.format)
     if args.readme:
         from .paper.claims import write_readme_table
         from .paper.figures import gallery_markdown
@@ -1362,6 +1367,10 @@ _PROGRESS = (
     "progress bars go to stderr, only when it is a terminal (none in a pipe, a file or CI logs)"
 )
 _PROGRESS_SENTENCE = _PROGRESS[0].upper() + _PROGRESS[1:]
+
+#: ``paper.figures.DPI``, for the figures' --help, which does not import matplotlib for
+#: it (half a second on every command); tests/test_cli_rough_edges.py checks they agree.
+_FIGURE_DPI = 150
 
 
 def _loop_arguments(p: argparse.ArgumentParser) -> None:
@@ -1829,13 +1838,20 @@ def build_parser() -> argparse.ArgumentParser:
 
     p = sub.add_parser(
         "figures",
-        help="simulate and write the paper's Figs. 1-17 as PNG (one line per figure)",
+        help="simulate and write the paper's Figs. 1-17 as PNG, SVG or PDF (one line per figure)",
         description="Simulate the runs the figures need (or read them from the cache) and "
-        "write each figure as NAME.png: about 20 s for all of them on 2 cores.  One line "
-        "per run and per figure on stdout; " + _PROGRESS + ".",
+        "write each figure as NAME.png (or .svg, .pdf: --format): about 20 s for all of "
+        "them on 2 cores.  One line per run and per figure on stdout; " + _PROGRESS + ".",
     )
     p.add_argument("names", nargs="*", metavar="NAME", help="fig1 ... fig17 (default: all)")
     p.add_argument("--out", default="figures", help="output folder (default: figures/)")
+    p.add_argument(
+        "--format",
+        default="png",
+        choices=("png", "svg", "pdf"),
+        help=f"file format: png at {_FIGURE_DPI} dots per inch, or svg or pdf (vector "
+        "graphics) (default: %(default)s)",
+    )
     _readme_argument(p, "gallery", "also write the gallery")
     _cache_arguments(p)
     _progress_argument(p)

@@ -1,9 +1,11 @@
 """The rough edges a new user met: a closed stdout pipe, --rate's default, the commands'
-descriptions and run_sweep's bar in pipes."""
+descriptions, run_sweep's bar in pipes, the figures' resolution and file formats."""
 
 import os
+import struct
 import subprocess
 import sys
+import xml.etree.ElementTree as ET
 from pathlib import Path
 
 import pytest
@@ -229,3 +231,70 @@ def test_run_sweep_shows_its_bar_on_a_terminal_or_when_forced(monkeypatch, capsy
     monkeypatch.setattr("sys.stderr", off)
     run_sweep(taylor_eta_bound, PARAMS, client="serial", progress=False)  # forced off
     assert off.buffer.getvalue() == ""
+
+
+# -- the figures' resolution and formats ------------------------------------------------
+
+
+def _png_chunks(data: bytes) -> dict[bytes, bytes]:
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    chunks, i = {}, 8
+    while i < len(data):
+        (n,) = struct.unpack(">I", data[i : i + 4])
+        chunks.setdefault(data[i + 4 : i + 8], data[i + 8 : i + 8 + n])
+        i += 12 + n
+    return chunks
+
+
+def test_figures_write_png_at_150_dpi(tmp_path, capsys):
+    from fti_analysis.cli import _FIGURE_DPI
+    from fti_analysis.paper.figures import DPI, make_figure
+
+    assert DPI == _FIGURE_DPI == 150  # the --help's number is the library's
+    assert main(["figures", "fig1", "--out", str(tmp_path), "--no-cache"]) == 0
+    chunks = _png_chunks((tmp_path / "fig1.png").read_bytes())
+    x_ppm, y_ppm, unit = struct.unpack(">IIB", chunks[b"pHYs"])
+    assert unit == 1 and x_ppm == y_ppm and round(x_ppm * 0.0254) == 150  # per metre
+    width, height = struct.unpack(">II", chunks[b"IHDR"][:8])
+    w_in, h_in = make_figure("fig1").get_size_inches()
+    assert (width, height) == (round(150 * w_in), round(150 * h_in))
+
+
+def test_figures_format_svg_writes_svg_files_that_parse(tmp_path, capsys):
+    argv = ["figures", "fig1", "--out", str(tmp_path), "--no-cache", "--format", "svg"]
+    assert main(argv) == 0
+    assert f"  fig1: {tmp_path / 'fig1.svg'}" in capsys.readouterr().out
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["fig1.svg"]
+    root = ET.parse(tmp_path / "fig1.svg").getroot()
+    assert root.tag in ("svg", "{http://www.w3.org/2000/svg}svg")
+    first = (tmp_path / "fig1.svg").read_bytes()
+    assert main(argv) == 0
+    assert (tmp_path / "fig1.svg").read_bytes() == first  # no date, no random ids
+
+
+def test_figures_format_pdf_writes_pdf_files(tmp_path, capsys):
+    argv = ["figures", "fig1", "--out", str(tmp_path), "--no-cache", "--format", "pdf"]
+    assert main(argv) == 0
+    assert (tmp_path / "fig1.pdf").read_bytes()[:5] == b"%PDF-"
+
+
+def test_figures_bad_format_is_an_error_naming_it(tmp_path, capsys):
+    with pytest.raises(SystemExit) as info:
+        main(["figures", "fig1", "--out", str(tmp_path), "--format", "gif"])
+    assert info.value.code == 2
+    assert "argument --format: invalid choice: 'gif'" in capsys.readouterr().err
+    from fti_analysis.paper.figures import save_figures
+
+    with pytest.raises(ValueError, match="format must be one of png, svg, pdf, got 'gif'"):
+        save_figures(["fig1"], tmp_path, format="gif")
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_gallery_needs_png_figures(tmp_path, capsys):
+    readme = tmp_path / "README.md"
+    readme.write_text("<!-- gallery:start -->\n<!-- gallery:end -->\n")
+    out = tmp_path / "out"
+    argv = ["figures", "fig1", "--out", str(out), "--no-cache", "--readme", str(readme)]
+    assert main([*argv, "--format", "svg"]) == 2
+    assert "it needs --format png, got --format svg" in capsys.readouterr().err
+    assert not out.exists()  # refused before anything is written

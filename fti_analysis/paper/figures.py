@@ -11,7 +11,7 @@ from :func:`fti_analysis.paper.runs.results_for`; :data:`FIGURE_RUNS` says which
 returns a matplotlib Figure with the paper's quantities, axes, units, time span and
 legend entries.  Fig. 1, the control structure, is drawn from code.  Figures never
 start simulations: a missing run is a ValueError naming it.  :func:`save_figures`
-writes ``figN.png`` files.
+writes ``figN.png`` files (or ``.svg``, ``.pdf``).
 
 The charts of notebooks 02 (exact stability of the adaptive law) and 05 (the PUMA-model
 loop) are drawn here too, from the results of :mod:`fti_analysis.stability` and
@@ -60,8 +60,16 @@ __all__ = [
     "validation_figure",
 ]
 
-#: Resolution of the saved PNG files (dots per inch).
-DPI = 100
+#: Resolution of the saved PNG files (dots per inch); SVG and PDF are vector graphics.
+DPI = 150
+
+#: The file formats :func:`save_figures` writes, and the metadata each gets so that the
+#: same figure gives the same bytes (no creation date in it).
+_SAVE_METADATA: dict[str, dict] = {
+    "png": {},
+    "svg": {"Date": None},
+    "pdf": {"CreationDate": None},
+}
 
 Results = Mapping[str, ScenarioResult]
 
@@ -973,8 +981,9 @@ def save_figures(
     out: str | Path = "figures",
     results: Mapping | None = None,
     progress: Callable[[str, Path], None] | None = None,
+    format: str = "png",
 ) -> list[Path]:
-    """Write ``<out>/<name>.png`` for each figure (all when ``names`` is None).
+    """Write ``<out>/<name>.<format>`` for each figure (all when ``names`` is None).
 
     Parameters
     ----------
@@ -987,11 +996,22 @@ def save_figures(
         (:func:`runs_needed`, :func:`fti_analysis.paper.runs.results_for`).
     progress : callable, optional
         Called as ``progress(name, path)`` after each figure is written.
+    format : {"png", "svg", "pdf"}
+        The file format: PNG at :data:`DPI` dots per inch (default), or SVG or PDF
+        (vector graphics).
 
     Returns
     -------
     list of Path
+
+    Raises
+    ------
+    ValueError
+        For an unknown figure name, a run missing from ``results`` or an unknown
+        ``format``.
     """
+    if format not in _SAVE_METADATA:
+        raise ValueError(f"format must be one of {', '.join(_SAVE_METADATA)}, got {format!r}")
     names = figure_names() if names is None else list(names)
     results = {} if results is None else results
     for n in names:
@@ -1001,8 +1021,10 @@ def save_figures(
     paths = []
     for n in names:
         fig = make_figure(n, results)
-        path = out / f"{n}.png"
-        fig.savefig(path, dpi=DPI)
+        path = out / f"{n}.{format}"
+        # a fixed salt: the SVG's ids are the same on every call (random by default)
+        with plt.rc_context({"svg.hashsalt": "fti-analysis"}):
+            fig.savefig(path, dpi=DPI, format=format, metadata=_SAVE_METADATA[format])
         plt.close(fig)
         paths.append(path)
         if progress is not None:
