@@ -88,10 +88,26 @@ KAPPA_RANGE = _sampled.KAPPA_RANGE
 QP_BETA_RANGE = (BETA_RANGE[0], 1e3)
 QP_KAPPA_RANGE = (KAPPA_RANGE[0], 1e6)
 
-#: A stable loop counts as "oscillatory" when one of its poles, mapped to s = ln(z)/λ,
-#: has a damping ratio ζ = -Re s/|s| below this: ζ = 0.2 is a step-response
-#: overshoot of about 53 % for a second-order mode, and a negative real pole
-#: z = -r (sample-to-sample ringing, "chattering") gets ζ < 0.2 for r > 0.53.
+#: The one damping threshold of the package: a stable loop is "oscillatory" when one of
+#: its poles, mapped to s = ln(z)/λ, has a damping ratio ζ = -Re s/|s| below this, and
+#: a design meets "not oscillatory" when every pole keeps ζ >= it.  It is the default
+#: ``zeta_min`` of :func:`stability_verdict`, :func:`fti_analysis.closed_loop.loop_verdict`,
+#: :meth:`fti_analysis.design.ForceLoop.design` and the explorer
+#: (:func:`fti_analysis.explore.evaluate`, :class:`~fti_analysis.explore.Explorer`).
+#:
+#: ζ = 0.2 is a step-response overshoot of about 53 % for a second-order mode, and a
+#: negative real pole z = -r (sample-to-sample ringing, "chattering") gets ζ < 0.2 for
+#: r > 0.53.  Why 0.2 and not 0.3 (which the explorer and the design used before): it
+#: separates what the paper calls oscillatory from what it calls good in every model
+#: here (the least damping over each figure's stiffness schedule).  That of the
+#: paper's "oscillatory" rates (Fig. 3's η = 0.75, Fig. 11's η = 0.67; its η = 0.8 is
+#: unstable here) is at most 0.13 (1-D sampled model 0.013-0.023, robot loop at 1 kHz
+#: 0.04-0.05, at 200 Hz 0.10-0.13); that of its good ones (Fig. 3's η = 0.2 and
+#: 0.05, Fig. 8's 0.3, Fig. 12's 0.2) at least 0.21 (sampled 0.36-1, robot loop at
+#: 1 kHz 0.32-0.75, at 200 Hz 0.21-0.25, Fig. 8 at 200 Hz aside: 0.04).  With 0.3 the
+#: 200-Hz robot loop would call Fig. 3's η = 0.2 and 0.05 and Fig. 12's η = 0.2
+#: oscillatory, against the paper, and Fig. 8 at 1 kHz (ζ = 0.317) would keep the
+#: paper's verdict by 0.017 only.
 ZETA_OSCILLATORY = 0.2
 
 
@@ -480,7 +496,8 @@ def stability_verdict(
     model : {"sampled", "digital"}
         Which discrete model.
     zeta_min : float
-        Damping-ratio threshold, default :data:`ZETA_OSCILLATORY` (0.2).
+        Damping-ratio threshold, 0 < zeta_min < 1; default :data:`ZETA_OSCILLATORY`
+        (0.2, the package's one threshold).
 
     Returns
     -------

@@ -20,17 +20,20 @@ from fti_analysis.design import Design, ForceLoop, Remedy, Sensor
 
 JR3 = Sensor(31.25, 1)
 KE = (1e4, 1e5)
+#: The example's damping requirement, passed explicitly: it was the design's default
+#: before the default became stability.ZETA_OSCILLATORY (0.2), and it is the CLI's.
+ZMIN = 0.3
 
 
 @pytest.fixture(scope="module")
 def infeasible() -> Design:
-    return ForceLoop(50.0, 1571.0, 0.005, sensor=JR3).design(*KE)
+    return ForceLoop(50.0, 1571.0, 0.005, sensor=JR3).design(*KE, ZMIN)
 
 
 @pytest.fixture(scope="module")
 def delayed() -> Design:
     """No filter, one tick of delay: a faster rate helps here, a cut-off does not apply."""
-    return ForceLoop(50.0, 1571.0, 0.005, sensor=Sensor(None, 1)).design(*KE)
+    return ForceLoop(50.0, 1571.0, 0.005, sensor=Sensor(None, 1)).design(*KE, ZMIN)
 
 
 def _remedy(d: Design, name: str) -> Remedy:
@@ -68,18 +71,18 @@ def test_the_remedy_b_is_the_smallest_feasible_b_to_its_tolerance(infeasible):
     r = _remedy(infeasible, "b")
     assert r.found and r.current == 1571.0 and r.tol == 1e-3
     assert 2500.0 < r.value < 2600.0 and r.search == (1571.0, 3142.0)
-    at = ForceLoop(50.0, r.value, 0.005, sensor=JR3).design(*KE)
-    below = ForceLoop(50.0, r.value * (1 - r.tol), 0.005, sensor=JR3).design(*KE)
+    at = ForceLoop(50.0, r.value, 0.005, sensor=JR3).design(*KE, ZMIN)
+    below = ForceLoop(50.0, r.value * (1 - r.tol), 0.005, sensor=JR3).design(*KE, ZMIN)
     assert at.feasible and at.eta is not None and at.zeta >= 0.3
     assert not below.feasible and below.eta is None
-    assert r.loop.b == r.value and r.loop.design(*KE).feasible
+    assert r.loop.b == r.value and r.loop.design(*KE, ZMIN).feasible
     # independent of the design's grids: 1 % either side of it, on denser η and k_e grids
     assert _best_worst_damping(ForceLoop(50.0, 1.01 * r.value, 0.005, sensor=JR3)) > 0.3
     assert _best_worst_damping(ForceLoop(50.0, 0.99 * r.value, 0.005, sensor=JR3)) < 0.3
     # the number shown, rounded up to 4 digits, is feasible too
     assert r.value <= r.rounded < r.value * (1 + 1e-3)
     assert r.describe() == "b >= 2551 N s/m (now 1571)"
-    assert ForceLoop(50.0, r.rounded, 0.005, sensor=JR3).design(*KE).feasible
+    assert ForceLoop(50.0, r.rounded, 0.005, sensor=JR3).design(*KE, ZMIN).feasible
 
 
 def test_no_rate_and_no_cutoff_in_the_searched_range_makes_the_example_feasible(infeasible):
@@ -103,9 +106,9 @@ def test_a_faster_rate_is_found_where_the_delay_is_the_cause(delayed):
     assert r.found and 400.0 < r.value < 800.0 and r.current == 200.0
     n = delayed.loop.N
     sensor = Sensor(None, 1)
-    at = ForceLoop(50.0, 1571.0, n / r.value, T=1 / r.value, sensor=sensor).design(*KE)
+    at = ForceLoop(50.0, 1571.0, n / r.value, T=1 / r.value, sensor=sensor).design(*KE, ZMIN)
     v = r.value * (1 - r.tol)
-    below = ForceLoop(50.0, 1571.0, n / v, T=1 / v, sensor=sensor).design(*KE)
+    below = ForceLoop(50.0, 1571.0, n / v, T=1 / v, sensor=sensor).design(*KE, ZMIN)
     assert at.feasible and not below.feasible
     assert r.loop.T == pytest.approx(1 / r.value, rel=1e-12) and r.loop.N == n
     lam_ms = 1e3 * n / r.rounded
@@ -119,14 +122,15 @@ def test_a_faster_rate_is_found_where_the_delay_is_the_cause(delayed):
 def test_a_faster_sensor_is_found_at_1_khz():
     """The benchmark's loop: 1 kHz, N = 5, immediate update, the JR3-like sensor."""
     loop = ForceLoop(50.0, 1571.0, 0.005, T=0.001, update="immediate", sensor=JR3)
-    d = loop.design(*KE)
+    d = loop.design(*KE, ZMIN)
     assert not d.feasible and d.eta is None
     r = _remedy(d, "cutoff_hz")
     assert r.found and 150.0 < r.value < 250.0
     kw = {"T": 0.001, "update": "immediate"}
-    assert ForceLoop(50.0, 1571.0, 0.005, sensor=Sensor(r.value, 1), **kw).design(*KE).feasible
+    at = Sensor(r.value, 1)
+    assert ForceLoop(50.0, 1571.0, 0.005, sensor=at, **kw).design(*KE, ZMIN).feasible
     lower = Sensor(r.value * (1 - r.tol), 1)
-    assert not ForceLoop(50.0, 1571.0, 0.005, sensor=lower, **kw).design(*KE).feasible
+    assert not ForceLoop(50.0, 1571.0, 0.005, sensor=lower, **kw).design(*KE, ZMIN).feasible
 
 
 def test_a_feasible_design_keeps_its_eta_and_has_no_remedies():
@@ -139,7 +143,7 @@ def test_a_feasible_design_keeps_its_eta_and_has_no_remedies():
     for (b, T), eta in before.items():
         sensor = JR3 if T is None else None
         hi = 1e5 if T is None else 5e4
-        d = ForceLoop(50.0, b, 0.005, T=T, sensor=sensor).design(1e4, hi)
+        d = ForceLoop(50.0, b, 0.005, T=T, sensor=sensor).design(1e4, hi, ZMIN)
         assert d.feasible and d.reason is None and d.remedies == ()
         assert d.eta == pytest.approx(eta, rel=1e-6)
         assert d.zeta_best >= d.zeta >= 0.3
@@ -164,7 +168,7 @@ def test_an_infeasible_design_plots_without_a_step(infeasible):
 
 
 def test_unstable_for_every_eta_is_infeasible_with_its_searches_stated():
-    d = ForceLoop(50.0, 1571.0, 0.005, sensor=JR3).design(1e4, 1e6)
+    d = ForceLoop(50.0, 1571.0, 0.005, sensor=JR3).design(1e4, 1e6, ZMIN)
     assert d.eta_star == 0.0 and not d.feasible and d.eta is None
     assert "unstable for every eta" in d.reason
     assert [r.parameter for r in d.remedies] == ["b", "rate_hz", "cutoff_hz"]

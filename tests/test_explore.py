@@ -28,6 +28,7 @@ from fti_analysis.explore import (
 from fti_analysis.paper import experiments as ex
 from fti_analysis.paper import scenarios
 from fti_analysis.sim import simulate
+from fti_analysis.stability import ZETA_OSCILLATORY
 
 CONTROL_NAMES = {
     "m", "b", "ke_min", "ke_max", "ke", "rate_hz", "n_lam", "update", "filter",
@@ -186,7 +187,7 @@ def test_verdict_agrees_with_a_dense_spectral_radius_scan(fig8):
     st = exp.state
     assert st["verdict"] == "oscillatory"
     zeta = np.min(np.asarray(loop.damping(exp.controls["eta"].value, st["ke_range_grid"])))
-    assert st["damping"] == zeta < 0.3 and "zeta = " in st["reason"]
+    assert st["damping"] == zeta < ZETA_OSCILLATORY and "zeta = " in st["reason"]
 
 
 def test_a_value_beyond_a_slider_is_kept_and_widens_its_range_not_clamped():

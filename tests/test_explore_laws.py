@@ -37,6 +37,7 @@ from fti_analysis.explore import (
     evaluate,
 )
 from fti_analysis.explore._views import LoopViews
+from fti_analysis.stability import ZETA_OSCILLATORY
 
 OTHER_LAWS = tuple(law for law in LAWS if law != "jung")
 
@@ -144,7 +145,7 @@ def test_evaluate_gives_the_laws_own_lawloop_numbers(case, law):
         assert s.gain_name in out["reason"]
     else:
         assert rho.max() < 1.0 and out["spectral_radius"] < 1.0
-        assert (out["verdict"] == "oscillatory") == (out["damping"] < 0.3)
+        assert (out["verdict"] == "oscillatory") == (out["damping"] < ZETA_OSCILLATORY)
         assert out["eta_margin"] == pytest.approx(bound / gain, rel=1e-12)
         assert out["delay_margin"] == ref.delay_margin(ke_worst, max_extra=16)
 
@@ -227,14 +228,14 @@ def test_the_law_dropdown_drives_the_explorer_and_each_law_keeps_its_gain():
     ex.law_control.value = "lasky-hsia"
     st = ex.state
     assert st["error"] is None and st["law"] == "lasky-hsia" and st["gain_name"] == "K_I"
-    # the first gain of a law is its design over the range at zeta_min
-    design = _reference("sec7", "lasky-hsia", 0.0).design(4e4, 8e4, 0.3)
+    # the first gain of a law is its design over the range at zeta_min (the default)
+    design = _reference("sec7", "lasky-hsia", 0.0).design(4e4, 8e4, ZETA_OSCILLATORY)
     assert design.feasible
     assert ex.controls["eta"].value == pytest.approx(design.gain, rel=1e-12)
     assert st["settings"].eta == ex.controls["eta"].value
     ref = _reference("sec7", "lasky-hsia", ex.controls["eta"].value)
     assert st["eta_bound"] == pytest.approx(ref.gain_bound_over(4e4, 8e4)[0], rel=1e-12)
-    assert st["verdict"] == "stable"  # the design keeps zeta >= 0.3
+    assert st["verdict"] == "stable"  # the design keeps zeta >= zeta_min
     assert ex.controls["eta"].description == "K_I"
     assert ex.controls["n_lam"].disabled and ex.controls["update"].disabled
     assert "K_I* over the range" in st["message"] and "n/a" in st["message"]
@@ -262,7 +263,7 @@ def test_an_explorer_started_on_another_law_shows_it():
     assert ex._views.curve.get_label() == "exact δ1*(k_e)"
     ex.law_control.value = "jung"  # never shown before: its design, not the δ1 value
     assert ex.state["law"] == "jung" and ex.state["error"] is None
-    d = ForceLoop(1.0, 440.0, 0.005, T=0.001).design(4e4, 8e4, 0.3)
+    d = ForceLoop(1.0, 440.0, 0.005, T=0.001).design(4e4, 8e4, ZETA_OSCILLATORY)
     assert ex.controls["eta"].value == pytest.approx(d.eta, rel=1e-12)
 
 

@@ -17,6 +17,7 @@ from .._validation import (
     samples_per_period,
     scalar_or_array,
 )
+from ..stability import ZETA_OSCILLATORY
 from . import _loopmap
 from ._approach import ApproachResponse
 from ._sensor import MAX_DELAY_SAMPLES, Sensor
@@ -999,7 +1000,7 @@ class ForceLoop:
         self,
         ke_min: float,
         ke_max: float,
-        zeta_min: float = 0.3,
+        zeta_min: float = ZETA_OSCILLATORY,
         *,
         approach_speed: float | None = None,
         fd: float | None = None,
@@ -1035,7 +1036,8 @@ class ForceLoop:
             The stiffness interval k_e (N/m), 0 < ke_min <= ke_max.
         zeta_min : float, optional
             The damping ratio every pole should keep over the interval, in (0, 1);
-            default 0.3.
+            default :data:`~fti_analysis.stability.ZETA_OSCILLATORY` (0.2, the
+            package's threshold of "oscillatory", which was 0.3 here before).
         approach_speed : float, optional
             The speed (m/s) at which the tool meets the surface, > 0.
         fd, contact_threshold : float, optional

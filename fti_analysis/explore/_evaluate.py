@@ -8,6 +8,7 @@ import numpy as np
 
 from .._validation import positive_float
 from ..design import GROUP_RANGE
+from ..stability import ZETA_OSCILLATORY
 from ._settings import LoopSettings
 
 __all__ = [
@@ -113,7 +114,7 @@ def _curve_grid(s: LoopSettings, top: float, bottom: float = 0.0) -> np.ndarray:
 
 def evaluate(
     s: LoopSettings,
-    zeta_min: float = 0.3,
+    zeta_min: float = ZETA_OSCILLATORY,
     response_time: float = 1.0,
     crack_depth: float = 0.02,
     crack_flank: float = 1.0,
@@ -137,7 +138,8 @@ def evaluate(
         The setting.
     zeta_min : float
         Damping ratio below which a stable setting is called oscillatory, 0 < zeta_min
-        < 1 and finite.
+        < 1 and finite; default :data:`~fti_analysis.stability.ZETA_OSCILLATORY` (0.2,
+        as :func:`~fti_analysis.stability.stability_verdict`; 0.3 before).
     response_time : float
         Length of the step response (s), > 0 (at most 2e6 controller ticks).
     crack_depth, crack_flank : float

@@ -11,6 +11,7 @@ from contextlib import contextmanager
 import numpy as np
 
 from ..design import UPDATES
+from ..stability import ZETA_OSCILLATORY
 from ._controls import CountSlider, LogSlider, NumberBox
 from ._evaluate import DELAY_SEARCH, _check_options, evaluate
 from ._settings import (
@@ -140,7 +141,9 @@ class Explorer:
         robot (the button is disabled).
     zeta_min : float
         Damping below which a stable setting is "oscillatory", 0 < zeta_min < 1
-        (default 0.3, as :meth:`fti_analysis.design.ForceLoop.design`).
+        (default :data:`~fti_analysis.stability.ZETA_OSCILLATORY`, 0.2, as
+        :func:`~fti_analysis.stability.stability_verdict` and
+        :meth:`fti_analysis.design.ForceLoop.design`; 0.3 before).
     response_time : float
         Length of the step response (s), > 0.
     crack_depth, crack_flank : float
@@ -198,7 +201,7 @@ class Explorer:
         settings: LoopSettings,
         task: RobotTask | str | None = "puma560",
         *,
-        zeta_min: float = 0.3,
+        zeta_min: float = ZETA_OSCILLATORY,
         response_time: float = 1.0,
         crack_depth: float = 0.02,
         crack_flank: float = 1.0,
