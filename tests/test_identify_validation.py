@@ -78,6 +78,31 @@ def test_the_targets_by_hand(rows):
         assert all(r["settled"] and r["lost"] == 0 for r in rs), name
 
 
+def _covered(r, key):
+    return r[key + "_lo"] <= r[key + "_true"] <= r[key + "_hi"]
+
+
+def test_the_reasons_recorded_short_are_the_rows(rows):
+    """The numbers in SHORT_OF_TARGETS' reasons (and the guide's), recomputed from the rows."""
+    hard = [r for r in rows if r["config"] == "kv-hard"]
+    slow = [r for r in hard if r["impact_speed"] < 0.08]
+    fast = [r for r in hard if r["impact_speed"] >= 0.08]
+    assert (len(slow), len(fast)) == (26, 74)
+    assert all(_covered(r, "ke") and _covered(r, "cutoff") for r in slow)
+    assert sum(_covered(r, "ke") for r in fast) == 63
+    assert sum(_covered(r, "cutoff") for r in fast) == 60
+    kv = [r for r in hard if r["model"] == "kelvin-voigt"]
+    assert len(kv) == 98 and max(abs(r["ke"] / r["ke_true"] - 1) for r in kv) < 0.0018
+    hc = [r for r in hard if r["model"] == "hunt-crossley"]
+    assert all(round(r["n"], 2) == 1.02 for r in hc)
+    assert all(0.0215 <= 1 - r["ke"] / r["ke_true"] < 0.0235 for r in hc)  # 2.2-2.3 %
+    soft = [r for r in rows if r["config"] == "hc-200hz"]
+    assert round(max(abs(r["n"] - r["n_true"]) for r in soft), 2) == 0.64
+    assert round(100 * max(abs(r["cutoff"] / r["cutoff_true"] - 1) for r in soft)) == 54
+    cover = {k: sum(_covered(r, k) for r in soft) for k in ("ke", "n", "cutoff")}
+    assert min(cover.values()) == 66 and max(cover.values()) == 67
+
+
 def test_the_table_is_the_rows(rows):
     table = summary_markdown(rows)
     assert (HERE / "validation.md").read_text() == table

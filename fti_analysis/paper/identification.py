@@ -71,21 +71,21 @@ TARGETS = {"ke_rel": 0.03, "n_abs": 0.05, "cutoff_rel": 0.10, "coverage": 0.90}
 #: meets a target, or misses another, fails it).
 SHORT_OF_TARGETS: dict[str, dict] = {
     "kv-hard": {
-        "misses": ("ke_rel", "ke_covered", "cutoff_covered"),
+        "misses": ("ke_covered", "cutoff_covered"),
         "why": "a 2e5 N/m wall at 200 Hz: the impact spans two or three ticks, and the "
-               "position between ticks (interpolated from the log's positions, its velocity "
-               "by central differences: a bag carries none) is off there.  k_e is biased by "
-               "+0.04 % against intervals of +-0.09 % (z-scores of mean 0.95), the cut-off's "
-               "scatter is 2.4 times its intervals', and a wall read as Hunt-Crossley with "
-               "n = 1.02-1.04 on 11 seeds gives a tangent stiffness 2-3.7 % low.  With the "
-               "simulation's exact velocity the cut-off is within 0.4 %.",
+               "position between ticks is the log's cubic spline (a bag carries no "
+               "velocity), which cannot follow the kinks of the torque held over each "
+               "tick.  The touches below 80 mm/s are covered on 26 of 26 seeds for both "
+               "k_e and the cut-off; the faster ones on 63 and 60 of 74.  k_e is within 0.18 % "
+               "where Kelvin-Voigt is chosen (98 seeds); the 2 read as Hunt-Crossley with "
+               "n = 1.02 give a tangent stiffness 2.2-2.3 % low.",
     },
     "hc-200hz": {
         "misses": ("ke_rel", "cutoff_rel", "ke_covered", "cutoff_covered", "n_covered", "n_abs"),
         "why": "Hunt-Crossley at 200 Hz: the impact spans a few ticks, and λ (a lead: the "
                "damping grows with the force) and τ (a lag) trade along a ridge that those "
-               "ticks do not resolve (n off by up to 0.56, the cut-off by up to 52 %, the "
-               "intervals covering on 71-74 of 100); at 1 kHz (hc-1khz) the same wall and "
+               "ticks do not resolve (n off by up to 0.64, the cut-off by up to 54 %, the "
+               "intervals covering on 66-67 of 100); at 1 kHz (hc-1khz) the same wall and "
                "sensor meet the targets.",
     },
 }  # fmt: skip
