@@ -40,7 +40,8 @@ from typing import Any
 import sympy as sp
 from sympy.printing.pycode import PythonCodePrinter
 
-from .paper.puma560 import D4, LINKS, DHLink, parameter_digest
+from .paper.puma560 import D4, LINKS, parameter_digest
+from .robot.dh import DHLink
 
 __all__ = [
     "derive",
@@ -125,6 +126,28 @@ def _point_jacobian(p: sp.Matrix, sym: _Symbols) -> sp.Matrix:
     return sp.Matrix(3, N, lambda r, k: _dq(p[r], sym, k))
 
 
+def _check_links(links: Sequence[DHLink]) -> None:
+    """ValueError/TypeError unless ``links`` are N revolute standard-DH links without
+    joint offset or flip: the form that :func:`derive` models (``theta_i = q_i``)."""
+    if len(links) != N:
+        raise ValueError(f"links must hold {N} links, got {len(links)}")
+    for i, link in enumerate(links):
+        if not isinstance(link, DHLink):
+            raise TypeError(f"links[{i}] must be a DHLink, got {link!r}")
+        label = f"link {i + 1}" + (f" ({link.name!r})" if link.name else "")
+        for field, value, wanted in (
+            ("convention", link.convention, "standard"),
+            ("joint", link.joint, "revolute"),
+            ("offset", link.offset, 0.0),
+            ("flip", link.flip, False),
+        ):
+            if value != wanted:
+                raise ValueError(
+                    f"{label}: field {field} must be {wanted!r} for the Lagrangian "
+                    f"derivation (standard DH, theta = q), got {value!r}"
+                )
+
+
 def derive(links: Sequence[DHLink] = LINKS, d4: float = D4) -> dict[str, Any]:
     """Derive the kinematics and dynamics symbolically.
 
@@ -143,8 +166,7 @@ def derive(links: Sequence[DHLink] = LINKS, d4: float = D4) -> dict[str, Any]:
         ``Xt`` (tool point), ``Jt`` (tool Jacobian), ``frames`` (origins of frames 0-3
         and the end point, 5 x 3).
     """
-    if len(links) != N:
-        raise ValueError(f"links must hold {N} links, got {len(links)}")
+    _check_links(links)
     sym = _Symbols()
     qd = sp.Matrix(sym.qd)
     T = sp.eye(4)

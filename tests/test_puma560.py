@@ -31,7 +31,7 @@ def test_links_are_the_toolbox_puma560_links_1_to_3():
         )
         assert np.array_equal(inertia, link.I)
         assert ours.Jm == link.Jm and ours.G == link.G
-        assert np.allclose(np.radians(ours.qlim_deg), link.qlim, rtol=1e-15, atol=0)
+        assert np.allclose(ours.qlim, link.qlim, rtol=1e-15, atol=0)
 
 
 def test_wrist_offset_and_gravity_are_the_toolbox_values():

@@ -31,8 +31,9 @@ from .._validation import (
     nonnegative_float,
     positive_float,
 )
+from ..robot.dh import DHLink
 from . import puma560
-from .puma560 import D4, GRAVITY, LINKS, DHLink
+from .puma560 import D4, GRAVITY, LINKS
 
 __all__ = [
     "Arm",
@@ -113,9 +114,10 @@ class Arm:
 
     Parameters
     ----------
-    links : tuple of DHLink, optional
-        Link parameters (default :data:`fti_analysis.paper.puma560.LINKS`).  Other values
-        are derived afresh with sympy on first use (seconds), then cached.
+    links : tuple of fti_analysis.robot.DHLink, optional
+        Link parameters (default :data:`fti_analysis.paper.puma560.LINKS`): standard DH,
+        revolute, without joint offset or flip.  Other values are derived afresh with
+        sympy on first use (seconds), then cached.
     d4 : float, optional
         Offset of the end point (wrist centre) along z3 (m), default ``D4 = 0.4318``.
     tool_mass : float, optional

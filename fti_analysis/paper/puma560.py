@@ -14,12 +14,15 @@ of ``petercorke/robotics-toolbox-python``), which compiles
 * the joint limits of Wang & Chen, IEEE Trans. Robotics and Automation 7(4), 1991.
 
 The numbers below are transcribed from that file (the toolbox is a test-only
-dependency; this package never imports it).  Conventions are the toolbox's:
-standard Denavit-Hartenberg parameters, link frame ``i`` at the distal end of
-link ``i``; the centre of mass ``r`` and the inertia tensor about the centre of
-mass ``I = (Ixx, Iyy, Izz, Ixy, Iyz, Ixz)`` are expressed in link frame ``i``;
-``Jm`` is the motor (armature) inertia and ``G`` the gear ratio, so the armature
-adds ``G**2 * Jm`` to the diagonal of the joint-space inertia.  SI units.
+dependency; this package never imports it).  Each link is a
+:class:`fti_analysis.robot.DHLink` (the machinery's one link type); the conventions
+are the toolbox's: standard Denavit-Hartenberg parameters, link frame ``i`` at the
+distal end of link ``i``, no joint offsets; the centre of mass ``r`` and the inertia
+tensor about the centre of mass ``I = (Ixx, Iyy, Izz, Ixy, Iyz, Ixz)`` are expressed
+in link frame ``i``; ``Jm`` is the motor (armature) inertia and ``G`` the gear ratio,
+so the armature adds ``G**2 * Jm`` to the diagonal of the joint-space inertia.  SI
+units; the joint limits are written in degrees, as the toolbox's source gives them,
+and stored in radians (``numpy.radians``).
 
 The base frame has z up and its origin at the mounting surface (the toolbox
 includes the 26.45 inch pedestal in ``d1``).  The end point of the three-link arm
@@ -31,12 +34,14 @@ from __future__ import annotations
 
 import hashlib
 import math
-from dataclasses import dataclass
+from collections.abc import Sequence
+from dataclasses import dataclass, fields
 
 import numpy as np
 
+from ..robot.dh import DHLink
+
 __all__ = [
-    "DHLink",
     "LINKS",
     "D4",
     "GRAVITY",
@@ -60,42 +65,10 @@ SOURCE = (
 INCH = 0.0254
 
 
-@dataclass(frozen=True)
-class DHLink:
-    """One revolute link in standard Denavit-Hartenberg form with its inertial data.
-
-    Attributes
-    ----------
-    name : str
-        Short name, e.g. ``"waist"``.
-    d, a, alpha : float
-        DH link offset (m), link length (m) and link twist (rad); the joint angle
-        is the variable ``theta``.
-    m : float
-        Link mass (kg).
-    r : tuple of float
-        Centre of mass in link frame ``i`` (m).
-    I : tuple of float
-        Inertia about the centre of mass in link frame ``i``,
-        ``(Ixx, Iyy, Izz, Ixy, Iyz, Ixz)`` (kg m^2).
-    Jm : float
-        Motor armature inertia, at the motor (kg m^2).
-    G : float
-        Gear ratio (motor angle / joint angle).
-    qlim_deg : tuple of float
-        Joint limits ``(min, max)`` in degrees.
-    """
-
-    name: str
-    d: float
-    a: float
-    alpha: float
-    m: float
-    r: tuple[float, float, float]
-    I: tuple[float, float, float, float, float, float]
-    Jm: float
-    G: float
-    qlim_deg: tuple[float, float]
+def _deg(lo: float, hi: float) -> tuple[float, float]:
+    """Joint limits ``(min, max)`` given in degrees, in rad (``numpy.radians``)."""
+    lo_rad, hi_rad = np.radians(np.array([lo, hi], dtype=float)).tolist()
+    return lo_rad, hi_rad
 
 
 #: Links 1-3 of ``roboticstoolbox.models.DH.Puma560`` (values transcribed verbatim).
@@ -112,7 +85,7 @@ LINKS: tuple[DHLink, DHLink, DHLink] = (
         I=(0.0, 0.35, 0.0, 0.0, 0.0, 0.0),
         Jm=200e-6,
         G=-62.6111,
-        qlim_deg=(-160.0, 160.0),
+        qlim=_deg(-160.0, 160.0),
     ),
     DHLink(
         name="shoulder",
@@ -124,7 +97,7 @@ LINKS: tuple[DHLink, DHLink, DHLink] = (
         I=(0.13, 0.524, 0.539, 0.0, 0.0, 0.0),
         Jm=200e-6,
         G=107.815,
-        qlim_deg=(-45.0, 225.0),
+        qlim=_deg(-45.0, 225.0),
     ),
     DHLink(
         name="elbow",
@@ -136,7 +109,7 @@ LINKS: tuple[DHLink, DHLink, DHLink] = (
         I=(0.066, 0.086, 0.0125, 0.0, 0.0, 0.0),
         Jm=200e-6,
         G=-53.7063,
-        qlim_deg=(-225.0, 45.0),
+        qlim=_deg(-225.0, 45.0),
     ),
 )
 
@@ -175,12 +148,12 @@ X_READY = np.array(
 X_READY.flags.writeable = False
 
 
-def qlim(links: tuple[DHLink, ...] = LINKS) -> np.ndarray:
-    """Joint limits in radians, one row ``(min, max)`` per joint.
+def qlim(links: Sequence[DHLink] = LINKS) -> np.ndarray:
+    """Joint limits in radians, one row ``(min, max)`` per joint (each link's ``qlim``).
 
     Parameters
     ----------
-    links : tuple of DHLink, optional
+    links : sequence of fti_analysis.robot.DHLink, optional
         The links (default: PUMA 560 links 1-3).
 
     Returns
@@ -196,15 +169,15 @@ def qlim(links: tuple[DHLink, ...] = LINKS) -> np.ndarray:
            [ -45.,  225.],
            [-225.,   45.]])
     """
-    return np.radians(np.array([link.qlim_deg for link in links], dtype=float))
+    return np.array([link.qlim for link in links], dtype=float)
 
 
-def motor_inertia(links: tuple[DHLink, ...] = LINKS) -> np.ndarray:
+def motor_inertia(links: Sequence[DHLink] = LINKS) -> np.ndarray:
     """Armature inertia reflected to the joints, ``G**2 * Jm`` (kg m^2).
 
     Parameters
     ----------
-    links : tuple of DHLink, optional
+    links : sequence of fti_analysis.robot.DHLink, optional
         The links (default: PUMA 560 links 1-3).
 
     Returns
@@ -220,16 +193,52 @@ def motor_inertia(links: tuple[DHLink, ...] = LINKS) -> np.ndarray:
     return np.array([link.G**2 * link.Jm for link in links])
 
 
-def parameter_digest(links: tuple[DHLink, ...] = LINKS, d4: float = D4) -> str:
+class _Text(str):
+    """A string that is its own ``repr`` (a link's text inside the digested tuple)."""
+
+    def __repr__(self) -> str:
+        return str(self)
+
+
+#: The fields of :class:`~fti_analysis.robot.DHLink` that the digest's text adds only
+#: where they differ from their defaults (the PUMA's links have none of them).
+_EXTRA_FIELDS = ("offset", "convention", "joint", "flip")
+
+
+def _digest_text(link: DHLink) -> _Text:
+    """A link as the digest reads it: the text the links were first digested as.
+
+    The committed module's digest was taken of the links' ``repr`` when they were this
+    module's own dataclass (``name, d, a, alpha, m, r, I, Jm, G`` and the limits in
+    degrees, ``qlim_deg``); the same text keeps that digest valid.  A field of the
+    general link beyond those (:data:`_EXTRA_FIELDS`) is appended where it differs from
+    its default, so that links differing in it never share a digest.
+    """
+    lo, hi = np.degrees(np.array(link.qlim, dtype=float)).tolist()
+    text = (
+        f"DHLink(name={link.name!r}, d={link.d!r}, a={link.a!r}, alpha={link.alpha!r}, "
+        f"m={link.m!r}, r={link.r!r}, I={link.I!r}, Jm={link.Jm!r}, G={link.G!r}, "
+        f"qlim_deg={(lo, hi)!r}"
+    )
+    defaults = {f.name: f.default for f in fields(DHLink)}
+    for name in _EXTRA_FIELDS:
+        if getattr(link, name) != defaults[name]:
+            text += f", {name}={getattr(link, name)!r}"
+    return _Text(text + ")")
+
+
+def parameter_digest(links: Sequence[DHLink] = LINKS, d4: float = D4) -> str:
     """SHA-256 fingerprint of the parameters that the generated code bakes in.
 
     The cached module ``fti_analysis/_generated/puma560_arm3.py`` records the digest
     of the parameters it was generated from; :class:`fti_analysis.paper.arm.Arm` uses it
-    only for links with the same digest and derives the code afresh otherwise.
+    only for links with the same digest and derives the code afresh otherwise.  The
+    text digested is that of the links as first written (:func:`_digest_text`), so the
+    committed digest holds for :data:`LINKS`.
 
     Parameters
     ----------
-    links : tuple of DHLink, optional
+    links : sequence of fti_analysis.robot.DHLink, optional
         The links (default: PUMA 560 links 1-3).
     d4 : float, optional
         Offset of the wrist centre along z3 (m).
@@ -244,7 +253,7 @@ def parameter_digest(links: tuple[DHLink, ...] = LINKS, d4: float = D4) -> str:
     >>> len(parameter_digest())
     64
     """
-    text = repr((tuple(links), float(d4)))
+    text = repr((tuple(_digest_text(link) for link in links), float(d4)))
     return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -274,7 +283,7 @@ WRIST_LINKS: tuple[DHLink, DHLink, DHLink] = (
         I=(1.8e-3, 1.3e-3, 1.8e-3, 0.0, 0.0, 0.0),
         Jm=33e-6,
         G=76.0364,
-        qlim_deg=(-110.0, 170.0),
+        qlim=_deg(-110.0, 170.0),
     ),
     DHLink(
         name="wrist pitch",
@@ -286,7 +295,7 @@ WRIST_LINKS: tuple[DHLink, DHLink, DHLink] = (
         I=(0.3e-3, 0.4e-3, 0.3e-3, 0.0, 0.0, 0.0),
         Jm=33e-6,
         G=71.923,
-        qlim_deg=(-100.0, 100.0),
+        qlim=_deg(-100.0, 100.0),
     ),
     DHLink(
         name="flange roll",
@@ -298,7 +307,7 @@ WRIST_LINKS: tuple[DHLink, DHLink, DHLink] = (
         I=(0.15e-3, 0.15e-3, 0.04e-3, 0.0, 0.0, 0.0),
         Jm=33e-6,
         G=76.686,
-        qlim_deg=(-266.0, 266.0),
+        qlim=_deg(-266.0, 266.0),
     ),
 )
 
@@ -337,7 +346,7 @@ FRICTION6: tuple[MotorFriction, ...] = (
 
 
 def joint_friction6(
-    links: tuple[DHLink, ...] = LINKS6, friction: tuple[MotorFriction, ...] = FRICTION6
+    links: Sequence[DHLink] = LINKS6, friction: tuple[MotorFriction, ...] = FRICTION6
 ) -> tuple[np.ndarray, np.ndarray]:
     """Joint-side Coulomb and viscous friction of the six joints, from the motor data.
 
@@ -350,7 +359,7 @@ def joint_friction6(
 
     Parameters
     ----------
-    links : tuple of DHLink, optional
+    links : sequence of fti_analysis.robot.DHLink, optional
         The links (for the gear ratios; default :data:`LINKS6`).
     friction : tuple of MotorFriction, optional
         Motor friction per joint (default :data:`FRICTION6`).

@@ -113,25 +113,9 @@ def _frozen(values: ArrayLike) -> np.ndarray:
 
 
 def _as_link(i: int, link: object) -> DHLink | FrameLink:
-    """A link of the arm: ours, or a :class:`fti_analysis.paper.puma560.DHLink` (converted)."""
+    """A link of the arm, or a TypeError naming its index."""
     if isinstance(link, DHLink | FrameLink):
         return link
-    from ..paper import puma560
-
-    if isinstance(link, puma560.DHLink):
-        lo, hi = np.radians(np.array(link.qlim_deg, dtype=float)).tolist()
-        return DHLink(
-            d=link.d,
-            a=link.a,
-            alpha=link.alpha,
-            m=link.m,
-            r=link.r,
-            I=link.I,
-            Jm=link.Jm,
-            G=link.G,
-            qlim=(lo, hi),
-            name=link.name,
-        )
     raise TypeError(f"links[{i}] must be a DHLink or a FrameLink, got {link!r}")
 
 
@@ -156,8 +140,7 @@ class SerialArm:
     ----------
     links : sequence of DHLink or FrameLink
         The links from the base out (DH links of either convention and general
-        frame links may be mixed; :class:`fti_analysis.paper.puma560.DHLink` is accepted and
-        read as a standard DH link).  A prismatic joint is refused.
+        frame links may be mixed).  A prismatic joint is refused.
     tool : Tool, optional
         The tool on the flange (mass, centre of mass, TCP); default none: the TCP is
         the origin of the flange frame.
