@@ -112,8 +112,8 @@ def test_the_table_is_the_rows(rows):
 
 # Tolerances of the live re-run against the committed rows, above the spread measured
 # over the kernels Haswell, Sandybridge, Nehalem and Prescott on an AMD EPYC (AVX2),
-# benchmarks/results/identify_kernels.txt: k_e 7.3e-9, the cut-off 5.7e-8 and η 1.5e-8
-# relative, the surface 1.3e-11 m, Hunt-Crossley's n where it is the model 1.4e-8.
+# benchmarks/results/identify_kernels.txt: k_e 3.6e-9, the cut-off 2.8e-8 and η 7.2e-9
+# relative, the surface 6.4e-12 m, Hunt-Crossley's n where it is the model 7.0e-9.
 TOL = {"ke": 1e-6, "cutoff": 1e-5, "eta": 1e-6, "n": 1e-6, "surface_err": 1e-9}
 
 
