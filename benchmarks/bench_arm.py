@@ -122,7 +122,7 @@ def main() -> None:
 
     cold = subprocess_seconds(
         "import time; t = time.perf_counter(); "
-        "from fti_analysis import _arm_codegen; _arm_codegen.generate_source(); "
+        "from fti_analysis.paper import arm; arm.generate_source(); "
         "print(time.perf_counter() - t)",
         repeat=2,
     )

@@ -74,11 +74,11 @@ def test_regenerated_code_equals_the_committed_module():
     # a fresh derivation gives the same numbers; and the same text with the same sympy
     import sympy
 
-    from fti_analysis import _arm_codegen
+    from fti_analysis.paper import arm
 
-    source = _arm_codegen.generate_source()
+    source = arm.generate_source()
     if sympy.__version__ == cached.SYMPY_VERSION:
-        assert source == _arm_codegen.GENERATED_PATH.read_text()
+        assert source == arm.GENERATED_PATH.read_text()
     fresh: dict = {}
     exec(compile(source, "<fresh>", "exec"), fresh)
     rng = np.random.default_rng(5)

@@ -4,6 +4,9 @@ The public names live here; the implementation is in private modules
 (:mod:`~fti_analysis.robot.dh`, :mod:`~fti_analysis.robot.serial`,
 :mod:`~fti_analysis.robot._codegen`, :mod:`~fti_analysis.robot._pinocchio`,
 :mod:`~fti_analysis.robot._inertial`, :mod:`~fti_analysis.robot.interop`).
+:mod:`~fti_analysis.robot._lagrange`, the sympy Lagrangian of a three-link DH arm (the
+symbolic reference, and the generator of the paper's committed three-link kernels), is
+not imported here: it imports sympy.
 
 * :class:`DHLink` (standard or modified DH), :class:`FrameLink` (general joint
   frames), :class:`Tool`, :class:`JointFriction`: frozen data, checked on creation;
