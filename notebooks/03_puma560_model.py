@@ -59,7 +59,7 @@ print(puma560.SOURCE)
 # %%
 header = ["link", "d (m)", "a (m)", "α (deg)", "m (kg)", "r (m)", "Ixx, Iyy, Izz (kg m²)", "G²Jm (kg m²)", "limits (deg)"]
 rows = [
-    (link.name, link.d, link.a, np.degrees(link.alpha), link.m, link.r, link.I[:3], im, link.qlim_deg)
+    (link.name, link.d, link.a, np.degrees(link.alpha), link.m, link.r, link.I[:3], im, np.degrees(link.qlim))
     for link, im in zip(puma560.LINKS, puma560.motor_inertia(), strict=True)
 ]
 display(Markdown(markdown_table(header, rows, ["", ".5f", ".4f", ".1f", ".1f", ".4f", ".4f", ".4f", ".0f"])))
