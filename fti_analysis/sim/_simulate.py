@@ -19,6 +19,8 @@ sample and the result says when and why.
 from __future__ import annotations
 
 import math
+from collections.abc import Callable
+from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import ArrayLike
@@ -151,6 +153,51 @@ def simulate(
     >>> res.diverged, round(float(res.f_press[-1]), 1)
     (False, 20.0)
     """
+    inp = _check_inputs(
+        plant, controller, environment, q0, duration, sensor, n_sub, tau0, qd_max, f_max,
+        progress, record, max_substeps,
+    )  # fmt: skip
+    rhs, state, q, qd, lo, hi = _start(plant, controller, sensor, inp)
+    rows, extra, reason, t_div = _run_periods(
+        rhs, controller, state, inp, q, qd, lo, hi, record, progress
+    )
+    if reason is not None and raise_on_divergence:
+        raise SimulationDiverged(t_div, reason)
+    return _assemble(
+        rows,
+        inp.n,
+        inp.direction,
+        reason,
+        t_div,
+        params,
+        None if record is None else extra,
+    )
+
+
+@dataclass(frozen=True)
+class _Inputs:
+    """The arguments of :func:`simulate`, checked, with their defaults resolved."""
+
+    duration: float
+    n_sub: int
+    qd_max: float
+    f_max: float
+    force: Callable  # the environment's fast force(t, p, v) (env.fast_force)
+    n: int
+    q0: np.ndarray
+    qlim: np.ndarray  # (n, 2), +-inf where the plant has none
+    tau0: np.ndarray
+    T: float
+    direction: tuple
+    steps: int  # samples, t = 0 .. duration
+
+
+def _check_inputs(
+    plant, controller, environment, q0, duration, sensor, n_sub, tau0, qd_max, f_max,
+    progress, record, max_substeps,
+) -> _Inputs:  # fmt: skip
+    """Validate the inputs of :func:`simulate` (in this order: the first bad one is
+    reported) and resolve the defaults (the limits, ``tau0``); nothing runs yet."""
     duration = positive_float("duration", duration)
     n_sub = as_count("n_sub", n_sub, 1)
     qd_max = positive_float("qd_max", qd_max)
@@ -179,7 +226,6 @@ def simulate(
             f"q0 must lie within the joint limits: joint {j + 1} at {q[j]!r} rad is outside "
             f"[{qlim[j, 0]!r}, {qlim[j, 1]!r}]"
         )
-    qd = np.zeros(n)
     if tau0 is None:
         if callable(getattr(plant, "gravity", None)):
             tau0 = np.asarray(plant.gravity(q), dtype=float)
@@ -197,12 +243,35 @@ def simulate(
             "shorten the run or raise max_substeps"
         )
     steps = int(round(duration / T)) + 1
-    rhs = Plant(plant, force, n)
-    q, qd = q.tolist(), [0.0] * n
-    lo, hi = qlim[:, 0].tolist(), qlim[:, 1].tolist()
+    return _Inputs(duration, n_sub, qd_max, f_max, force, n, q, qlim, tau0, T, direction, steps)
+
+
+def _start(plant, controller, sensor, inp: _Inputs) -> tuple:
+    """Set up the run at rest at ``q0``: the plant's right-hand side, the sensor started
+    on the force at t = 0, the controller reset; ``(rhs, state, q, qd, lo, hi)``, the
+    state and the joint limits as lists of floats."""
+    n = inp.n
+    rhs = Plant(plant, inp.force, n)
+    q, qd = inp.q0.tolist(), [0.0] * n
+    lo, hi = inp.qlim[:, 0].tolist(), inp.qlim[:, 1].tolist()
     F0, _ = rhs.force(0.0, q, qd)
-    state = None if sensor is None else sensor.start(F0, T)
-    controller.reset(tau0, qd)
+    state = None if sensor is None else sensor.start(F0, inp.T)
+    controller.reset(inp.tau0, qd)
+    return rhs, state, q, qd, lo, hi
+
+
+def _run_periods(rhs, controller, state, inp: _Inputs, q, qd, lo, hi, record, progress):
+    """The loop: at every sample the divergence tests, the sensor's read, the
+    controller's step and the recorded row, then one period of the plant.
+
+    Returns ``(rows, extra, reason, t_diverged)``: the rows of :func:`_assemble` (one
+    per sample that passed the tests), the ``record`` tuples, and why and when the run
+    stopped (None, None when it ran to the end).  The whole loop is this one function,
+    its names bound to locals: no call per period beyond the plant, the sensor, the
+    controller and the callbacks.
+    """
+    T, n_sub, n, steps = inp.T, inp.n_sub, inp.n, inp.steps
+    qd_max, f_max, duration = inp.qd_max, inp.f_max, inp.duration
     rec: list[tuple] = []
     extra: list[tuple] = []
     reason = None
@@ -269,10 +338,29 @@ def simulate(
                 reason = f"plant integration failed in the period after t = {t:.4f} s: {exc}"
                 t_div = t + T
                 break
-    if reason is not None and raise_on_divergence:
-        raise SimulationDiverged(t_div, reason)
+    return rec, extra, reason, t_div
+
+
+def _assemble(
+    rows,
+    n: int,
+    direction: tuple,
+    reason: str | None,
+    t_diverged: float | None,
+    params: dict | None,
+    extra,
+) -> SimulationResult:
+    """The :class:`SimulationResult` of a run's recorded rows.
+
+    Shared by every backend of the loop.  ``rows``: one row per sample (a sequence of
+    tuples or an array of shape (N, width)), ``width = 1 + 3 n + 12`` columns in the
+    order ``t, q (n), qd (n), tau (n), x (3), f (3), f_meas (3), fd, omega, contact``
+    (``contact`` > 0.5 for true); ``extra``: the rows of ``record`` (tuples of one
+    length), or None without ``record``; ``reason`` and ``t_diverged`` None for a run
+    that did not diverge.
+    """
     width = 1 + 3 * n + 9 + 3
-    a = np.array(rec, dtype=float).reshape(-1, width)
+    a = np.array(rows, dtype=float).reshape(-1, width)
     i = 1 + 3 * n
     return SimulationResult(
         t=a[:, 0],
@@ -287,8 +375,8 @@ def simulate(
         contact=a[:, i + 11] > 0.5,
         direction=direction,
         diverged=reason is not None,
-        t_diverged=t_div,
+        t_diverged=t_diverged,
         reason=reason,
         params=dict(params or {}),
-        extra=None if record is None else np.array(extra, dtype=float).reshape(len(extra), -1),
+        extra=None if extra is None else np.array(extra, dtype=float).reshape(len(extra), -1),
     )
