@@ -32,7 +32,7 @@ from pathlib import Path
 import numpy as np
 
 from .parameters import IMPEDANCE_EXPERIMENT
-from .scenarios import ScenarioResult
+from .scenarios import _KE, ScenarioResult, scenario
 
 __all__ = [
     "Claim",
@@ -288,57 +288,10 @@ def _claim(figure, claim, metric, measured, passed, why_not, values) -> Claim:
     return Claim(figure, claim, metric, measured, bool(passed), verdict, values)
 
 
-def evaluate_claims(
-    results: Mapping, experiments: bool = True, seeds: list[dict] | None = None
-) -> list[Claim]:
-    """Check every claim on the results of the runs (claims never start simulations).
-
-    Parameters
-    ----------
-    results : mapping
-        Run name -> result, holding :data:`CLAIM_RUNS` (and :data:`EXPERIMENT_RUNS`
-        with ``experiments``): :func:`fti_analysis.paper.runs.results_for`.  All at
-        one controller period (``results_for(CLAIM_RUNS, T=0.005)`` for 200 Hz).
-    experiments : bool
-        Also check the claims of the simulated experiments (Figs. 15, 17,
-        :func:`experiment_claims`); False for Sec. VII only.
-    seeds : list of dict, optional
-        The seed distribution of the experiments (rows of
-        :func:`fti_analysis.paper.experiments.seed_distribution`, e.g. the committed
-        ``figures/seeds.csv``); required with ``experiments``.
-
-    Returns
-    -------
-    list of Claim
-
-    Raises
-    ------
-    ValueError
-        For a run missing from ``results``, runs at different controller periods, or
-        ``experiments`` without ``seeds``.
-    """
-    from ..stability import exact_eta_bound
-    from .scenarios import _KE, scenario
-
-    R = results
-    needed = [*CLAIM_RUNS, *(EXPERIMENT_RUNS if experiments else ())]
-    missing = [name for name in needed if name not in R]
-    if missing:
-        raise ValueError(
-            f"the claims need the runs {missing}, not in results: compute them with "
-            "fti_analysis.paper.runs.results_for"
-        )
-    periods = {R[name].params["T"] for name in CLAIM_RUNS}
-    if len(periods) != 1:
-        raise ValueError(f"the Sec. VII runs must share one controller period, got {periods}")
-    if experiments and seeds is None:
-        raise ValueError(
-            "seeds: pass the experiments' seed distribution "
-            "(experiments.seed_distribution, or the committed figures/seeds.csv)"
-        )
+def _fig2_robust_control(R: Mapping) -> list[Claim]:
+    """Fig. 2: the robust position controller against the uncompensated force, and the
+    overshoots at the sudden stiffness changes (49)."""
     out: list[Claim] = []
-
-    # Fig. 2
     tdc, ct = R["fig2_tdc"], R["fig2_ct"]
     a, b = tdc.metrics["rms_error"], ct.metrics["rms_error"]
     out.append(
@@ -367,8 +320,15 @@ def evaluate_claims(
             {"peak_2s": peaks[0], "peak_4s": peaks[1], "steady": quiet},
         )
     )
+    return out
 
-    # Fig. 3
+
+def _fig3_adaptation_gain(R: Mapping) -> list[Claim]:
+    """Fig. 3: eta = 0.75 (the Taylor bound) oscillates, 0.2 tracks best, 0.05 has the
+    smallest impact overshoot."""
+    from ..stability import exact_eta_bound
+
+    out: list[Claim] = []
     f3 = {e: R[f"fig3_eta{e}"] for e in ("0.75", "0.2", "0.05")}
     rc = {e: rms_window(r, _tc(r)) for e, r in f3.items()}
     rg = {e: rings(r) for e, r in f3.items()}
@@ -417,9 +377,14 @@ def evaluate_claims(
             {"overshoot": os_},
         )
     )
+    return out
 
-    # Fig. 4: the same eta = 0.05 run against one with a constant stiffness
-    f4 = f3["0.05"]
+
+def _fig4_fig5_stiffness_and_position(R: Mapping) -> list[Claim]:
+    """Figs. 4, 5: no overshoot from the stiffness changes (50), against the same eta = 0.05
+    run at a constant stiffness; the tool follows the sinusoidal wall and the crack."""
+    out: list[Claim] = []
+    f4 = R["fig3_eta0.05"]
     key = "fig3_eta0.05@ke40000"
     w = f4.t >= _tc(f4) + 0.5
     dke = float(np.max(np.abs(f4.f_press[w] - R[key].f_press[w])))
@@ -451,8 +416,12 @@ def evaluate_claims(
             scenario("fig8").depth,
         )
     )
+    return out
 
-    # Fig. 6
+
+def _fig6_approach_offset(R: Mapping) -> list[Claim]:
+    """Fig. 6: a larger dxe makes contact sooner and (the paper says) overshoots more."""
+    out: list[Claim] = []
     f6 = [R[f"fig6_dxe{d}"] for d in ("0.03", "0.06", "0.1")]
     tcs = [r.metrics["t_contact"] for r in f6]
     ovs = [r.metrics["overshoot"] for r in f6]
@@ -498,8 +467,12 @@ def evaluate_claims(
             {"overshoot": ovs, "v_c": v_c, "v_threshold": v_thr, "zeta": zeta6, "ke": ke6},
         )
     )
+    return out
 
-    # Fig. 7, Fig. 8
+
+def _fig7_fig8_crack_flanks(R: Mapping) -> list[Claim]:
+    """Figs. 7, 8: the force error on the crack flanks without adaptation (b xe') and with it."""
+    out: list[Claim] = []
     f7, f8 = R["fig7"], R["fig8"]
     m7 = [f7.metrics["mean_err_flank1"], f7.metrics["mean_err_flank2"]]
     out.append(
@@ -529,18 +502,24 @@ def evaluate_claims(
             {"mean_err_flanks": m8, "rms_flanks": r8},
         )
     )
+    return out
 
-    # Fig. 9
-    out.append(
+
+def _fig9_burr_position(R: Mapping) -> list[Claim]:
+    """Fig. 9: the tool rides over the burr (position tracking)."""
+    return [
         _position_claim(
             "Fig. 9",
             "position tracking on the burr (eta = 0.2): the tool rides over the burr",
             R["fig12_eta0.2"],
             scenario("fig12_eta0.2").depth,
         )
-    )
+    ]
 
-    # Fig. 10
+
+def _fig10_damping(R: Mapping) -> list[Claim]:
+    """Fig. 10: b = 200 chatters, b = 400 does not, and errs by about b xe' on the burr."""
+    out: list[Claim] = []
     b2, b4 = R["fig10_b200"], R["fig10_b400"]
     out.append(
         _claim(
@@ -571,8 +550,14 @@ def evaluate_claims(
             {"mean_err_flanks": m4},
         )
     )
+    return out
 
-    # Fig. 11
+
+def _fig11_taylor_bound(R: Mapping) -> list[Claim]:
+    """Fig. 11: eta = 0.67 (the Taylor bound) and 0.8 both oscillate, 0.67 less."""
+    from ..stability import exact_eta_bound
+
+    out: list[Claim] = []
     e67, e8, e2 = R["fig11_eta0.67"], R["fig11_eta0.8"], R["fig12_eta0.2"]
     o = [osc_window(r, 2.0, 3.0) for r in (e67, e8, e2)]
     sc11 = scenario("fig11_eta0.8")
@@ -596,8 +581,13 @@ def evaluate_claims(
             {"osc": o, "exact_bound": bound4},
         )
     )
+    return out
 
-    # Fig. 12
+
+def _fig12_burr_adaptation_gain(R: Mapping) -> list[Claim]:
+    """Fig. 12: a larger eta converges faster on the burr but oscillates more; eta = 0.2 is
+    best and much better than no adaptation."""
+    out: list[Claim] = []
     f12 = {e: R[f"fig12_eta{e}"] for e in ("0.05", "0.2", "0.5")}
     conv = {e: r.metrics["rms_flank1"] for e, r in f12.items()}
     osc2 = {e: r.metrics["osc_flank2"] for e, r in f12.items()}
@@ -618,6 +608,7 @@ def evaluate_claims(
             {"rms_flank1": conv, "osc_flank2": osc2},
         )
     )
+    b4 = R["fig10_b400"]  # no adaptation (Fig. 10)
     best12 = min(rc12, key=rc12.get)
     burr_ad = math.hypot(f12["0.2"].metrics["rms_flank1"], f12["0.2"].metrics["rms_flank2"])
     burr_no = math.hypot(b4.metrics["rms_flank1"], b4.metrics["rms_flank2"])
@@ -634,8 +625,12 @@ def evaluate_claims(
             {"rms_contact": rc12},
         )
     )
+    return out
 
-    # Fig. 13
+
+def _fig13_force_step_at_burr(R: Mapping) -> list[Claim]:
+    """Fig. 13: the desired force steps to 40 N when the burr is detected, and is tracked."""
+    out: list[Claim] = []
     f13 = R["fig13"]
     td = f13.params.get("t_burr_detected")
     w = (f13.t >= 5.0) & (f13.t < 6.0 + 1e-9)
@@ -653,8 +648,77 @@ def evaluate_claims(
             {"t_detected": td, "late_error": late},
         )
     )
+    return out
+
+
+#: The claims of Sec. VII, one step per figure (or pair of figures), in figure order.
+_SECTION7 = (
+    _fig2_robust_control,
+    _fig3_adaptation_gain,
+    _fig4_fig5_stiffness_and_position,
+    _fig6_approach_offset,
+    _fig7_fig8_crack_flanks,
+    _fig9_burr_position,
+    _fig10_damping,
+    _fig11_taylor_bound,
+    _fig12_burr_adaptation_gain,
+    _fig13_force_step_at_burr,
+)
+
+
+def _check_runs(results: Mapping, experiments: bool, seeds) -> None:
+    """Refuse results that lack a run the claims need, or mix controller periods, and
+    experiments without their seed distribution."""
+    needed = [*CLAIM_RUNS, *(EXPERIMENT_RUNS if experiments else ())]
+    missing = [name for name in needed if name not in results]
+    if missing:
+        raise ValueError(
+            f"the claims need the runs {missing}, not in results: compute them with "
+            "fti_analysis.paper.runs.results_for"
+        )
+    periods = {results[name].params["T"] for name in CLAIM_RUNS}
+    if len(periods) != 1:
+        raise ValueError(f"the Sec. VII runs must share one controller period, got {periods}")
+    if experiments and seeds is None:
+        raise ValueError(
+            "seeds: pass the experiments' seed distribution "
+            "(experiments.seed_distribution, or the committed figures/seeds.csv)"
+        )
+
+
+def evaluate_claims(
+    results: Mapping, experiments: bool = True, seeds: list[dict] | None = None
+) -> list[Claim]:
+    """Check every claim on the results of the runs (claims never start simulations).
+
+    Parameters
+    ----------
+    results : mapping
+        Run name -> result, holding :data:`CLAIM_RUNS` (and :data:`EXPERIMENT_RUNS`
+        with ``experiments``): :func:`fti_analysis.paper.runs.results_for`.  All at
+        one controller period (``results_for(CLAIM_RUNS, T=0.005)`` for 200 Hz).
+    experiments : bool
+        Also check the claims of the simulated experiments (Figs. 15, 17,
+        :func:`experiment_claims`); False for Sec. VII only.
+    seeds : list of dict, optional
+        The seed distribution of the experiments (rows of
+        :func:`fti_analysis.paper.experiments.seed_distribution`, e.g. the committed
+        ``figures/seeds.csv``); required with ``experiments``.
+
+    Returns
+    -------
+    list of Claim
+
+    Raises
+    ------
+    ValueError
+        For a run missing from ``results``, runs at different controller periods, or
+        ``experiments`` without ``seeds``.
+    """
+    _check_runs(results, experiments, seeds)
+    out = [claim for step in _SECTION7 for claim in step(results)]
     if experiments:
-        out.extend(experiment_claims(R, seeds))
+        out.extend(experiment_claims(results, seeds))
     return out
 
 
