@@ -1372,6 +1372,12 @@ _PROGRESS_SENTENCE = _PROGRESS[0].upper() + _PROGRESS[1:]
 #: it (half a second on every command); tests/test_cli_rough_edges.py checks they agree.
 _FIGURE_DPI = 150
 
+#: ``stability.ZETA_OSCILLATORY``, the package's one threshold of "oscillatory", for the
+#: --zeta-min defaults of design and export, which do not import scipy for it (half a
+#: second on every command); tests/test_cli_rough_edges.py checks they agree.
+_ZETA_OSCILLATORY = 0.2
+_ZETA_DEFAULT = "(default: %(default)s, the package's threshold of 'oscillatory')"
+
 
 def _loop_arguments(p: argparse.ArgumentParser) -> None:
     p.add_argument(
@@ -1581,9 +1587,9 @@ def _export_parser(sub) -> None:
     p.add_argument("--eta", type=float, default=None,
                    help="the rate of (17) [dimensionless], below its certified bound "
                    "(default: designed with --zeta-min)")
-    p.add_argument("--zeta-min", type=float, default=0.3, metavar="ZETA",
+    p.add_argument("--zeta-min", type=float, default=_ZETA_OSCILLATORY, metavar="ZETA",
                    help="least damping ratio of every pole over the range for the designed "
-                   "eta, 0 < zeta-min < 1 [dimensionless] (default: %(default)s)")
+                   f"eta, 0 < zeta-min < 1 [dimensionless] {_ZETA_DEFAULT}")
     p.add_argument("--contact-threshold", type=float, default=1.0, metavar="N",
                    help="contact while the measured force exceeds it [N] (default: 1)")
     p.add_argument("--axis", type=int, default=2, metavar="N",
@@ -1794,10 +1800,10 @@ def build_parser() -> argparse.ArgumentParser:
     p.add_argument(
         "--zeta-min",
         type=float,
-        default=0.3,
+        default=_ZETA_OSCILLATORY,
         metavar="ZETA",
         help="least damping ratio zeta that every pole must keep at the recommended eta, "
-        "0 < zeta-min < 1 [dimensionless] (default: %(default)s)",
+        f"0 < zeta-min < 1 [dimensionless] {_ZETA_DEFAULT}",
     )
     p.add_argument(
         "--json",

@@ -5,6 +5,7 @@ from pathlib import Path
 import pytest
 
 from fti_analysis.cli import main
+from fti_analysis.stability import ZETA_OSCILLATORY
 
 ROOT = Path(__file__).resolve().parents[1]
 README = str(ROOT / "README.md")
@@ -231,7 +232,7 @@ def test_design_approach_speed_prints_the_speed_limit_its_eta_keeps(capsys, one_
     limit = loop.approach_speed_limit(eta, 2e5, 2e5)
     assert printed == pytest.approx(limit, rel=1e-3) and limit > 0.01
     assert loop.approach_response(eta, 2e5, speed=0.01).contact_losses == 0
-    assert loop.damping(eta, 2e5) >= 0.3 - 1e-3  # eta printed to 4 digits
+    assert loop.damping(eta, 2e5) >= ZETA_OSCILLATORY - 1e-3  # eta printed to 4 digits
     # the damping's own recommendation loses contact at 10 mm/s: the design moved eta
     plain = loop.design(2e5, 2e5)
     assert loop.approach_speed_limit(plain.eta, 2e5, 2e5) < 0.01 and eta < plain.eta
@@ -264,7 +265,7 @@ def test_design_approach_speed_infeasible_exits_1_with_a_slower_approach_among_t
     # the best limit: the damped eta the reason names, recomputed
     loop = _kr210_like()
     eta = _number_after(got["reason"], "(eta =")
-    assert loop.damping(eta, 2e5) >= 0.3
+    assert loop.damping(eta, 2e5) >= ZETA_OSCILLATORY
     limit = loop.approach_speed_limit(eta, 2e5, 2e5)
     assert got["approach_speed_limit"] == pytest.approx(limit, rel=1e-3) and limit < 0.04
     assert loop.approach_response(eta, 2e5, speed=0.04).contact_losses >= 1
@@ -295,7 +296,7 @@ def test_design_b_range_and_m_range_search_the_impedance(capsys, one_blas_thread
     chosen = ForceLoop(200.0, b, 0.002, sensor=Sensor(31.25, 1))
     limit = chosen.approach_speed_limit(got["eta"], 2e5, 2e5)
     assert got["approach_speed_limit"] == pytest.approx(limit, rel=1e-3) and limit > 0.04
-    assert chosen.damping(got["eta"], 2e5) >= 0.3
+    assert chosen.damping(got["eta"], 2e5) >= ZETA_OSCILLATORY
     assert main(["design", *KR210_LIKE, "--m-range", "100:300", "--json"]) == 0
     got = json.loads(capsys.readouterr().out)
     rows = got["impedance_search"]

@@ -1,5 +1,6 @@
-"""The rough edges a new user met: a closed stdout pipe, --rate's default, the commands'
-descriptions, run_sweep's bar in pipes, the figures' resolution and file formats."""
+"""The rough edges a new user met: a closed stdout pipe, --rate's default, --zeta-min's
+default, the commands' descriptions, run_sweep's bar in pipes, the figures' resolution and
+file formats."""
 
 import os
 import struct
@@ -131,6 +132,53 @@ def test_bounds_says_when_the_rate_is_the_default_one_over_lam(capsys):
     assert main(["bounds", "--rate", "200"]) == 0  # the same rate, given: no note
     out = capsys.readouterr().out
     assert "the loop as implemented: 200 Hz, update" in out and "--rate not given" not in out
+
+
+# -- --zeta-min's default ---------------------------------------------------------------
+
+
+@pytest.mark.parametrize("command", ["design", "export"])
+def test_the_zeta_min_default_is_the_one_threshold_and_its_help_says_so(command):
+    """design and export default to stability.ZETA_OSCILLATORY (0.2; 0.3 before), as
+    ForceLoop.design and design_bundle do, through a copy in the CLI that does not import
+    scipy for --help."""
+    import inspect
+
+    from fti_analysis.cli import _ZETA_OSCILLATORY
+    from fti_analysis.export import design_bundle, ros2_admittance
+    from fti_analysis.stability import ZETA_OSCILLATORY
+
+    parser = _subparsers(build_parser())[command]
+    (action,) = [a for a in parser._actions if a.dest == "zeta_min"]
+    assert action.default == _ZETA_OSCILLATORY == ZETA_OSCILLATORY == 0.2
+    for func in (design_bundle, ros2_admittance):
+        assert inspect.signature(func).parameters["zeta_min"].default == ZETA_OSCILLATORY
+    text = " ".join(parser.format_help().split())
+    assert "(default: 0.2, the package's threshold of 'oscillatory')" in text
+
+
+def test_the_cli_imports_neither_scipy_nor_stability():
+    code = (
+        "import sys, fti_analysis.cli; "
+        "print(sorted(m for m in ('scipy', 'fti_analysis.stability') if m in sys.modules))"
+    )
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, check=True)
+    assert out.stdout.strip() == "[]"
+
+
+def test_design_at_the_default_zeta_min_is_the_librarys_default_design(capsys):
+    import json
+
+    from fti_analysis.design import ForceLoop, Sensor
+    from fti_analysis.stability import ZETA_OSCILLATORY
+
+    argv = ["design", "--m", "50", "--b", "3142", "--lam", "0.005", "--ke", "1e4:1e5",
+            "--sensor-cutoff", "31.25", "--sensor-delay", "1", "--json"]  # fmt: skip
+    assert main(argv) == 0
+    got = json.loads(capsys.readouterr().out)
+    d = ForceLoop(50.0, 3142.0, 0.005, sensor=Sensor(31.25, 1)).design(1e4, 1e5)
+    assert got["zeta_min"] == d.zeta_min == ZETA_OSCILLATORY
+    assert got["eta"] == pytest.approx(d.eta, rel=1e-9)
 
 
 # -- descriptions -----------------------------------------------------------------------

@@ -20,8 +20,8 @@ from fti_analysis.design import Design, ForceLoop, Remedy, Sensor
 
 JR3 = Sensor(31.25, 1)
 KE = (1e4, 1e5)
-#: The example's damping requirement, passed explicitly: it was the design's default
-#: before the default became stability.ZETA_OSCILLATORY (0.2), and it is the CLI's.
+#: The example's damping requirement, passed explicitly (to the command line too): it was
+#: the design's and the CLI's default before both became stability.ZETA_OSCILLATORY (0.2).
 ZMIN = 0.3
 
 
@@ -185,7 +185,7 @@ _DESIGN = ["design", "--m", "50", "--lam", "0.005", "--rate", "200", "--ke", "1e
 
 
 def test_cli_design_exits_1_with_the_reason_and_the_remedies_when_infeasible(capsys, infeasible):
-    assert main([*_DESIGN, "--b", "1571"]) == 1
+    assert main([*_DESIGN, "--b", "1571", "--zeta-min", str(ZMIN)]) == 1
     cap = capsys.readouterr()
     err = cap.err.splitlines()
     assert err[0] == f"fti-analysis: infeasible design: {infeasible.reason}"
@@ -193,7 +193,7 @@ def test_cli_design_exits_1_with_the_reason_and_the_remedies_when_infeasible(cap
     assert f"fti-analysis:   a larger b: b >= {r.rounded:.4g} N s/m (now 1571)" in err
     assert "fti-analysis:   a faster rate: none up to 1/T = 2e+04 Hz" in err
     assert "recommended eta none: no eta keeps damping >= 0.3" in " ".join(cap.out.split())
-    assert main([*_DESIGN, "--b", "1571", "--json"]) == 1
+    assert main([*_DESIGN, "--b", "1571", "--zeta-min", str(ZMIN), "--json"]) == 1
     cap = capsys.readouterr()
     got = json.loads(cap.out)
     assert got["feasible"] is False and got["eta"] is None

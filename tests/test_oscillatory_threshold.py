@@ -47,6 +47,14 @@ def test_every_verdict_and_the_design_default_to_the_constant(func):
     assert _default(func) == ZETA_OSCILLATORY
 
 
+def test_the_export_and_the_baselines_design_at_the_constant():
+    from fti_analysis.export import design_bundle, ros2_admittance
+    from fti_analysis.paper.baselines import CASES
+
+    assert _default(design_bundle) == _default(ros2_admittance) == ZETA_OSCILLATORY
+    assert {c.zeta_min for c in CASES.values()} == {ZETA_OSCILLATORY}
+
+
 def test_the_robot_loop_verdict_defaults_to_the_constant():
     # Fig. 3's eta = 0.2 ("excellent") on the 200-Hz robot loop, stiff end of (50):
     # damped between the two old thresholds

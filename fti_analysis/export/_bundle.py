@@ -15,6 +15,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 
 from .._validation import as_count, nonnegative_float, positive_float
+from ..stability import ZETA_OSCILLATORY
 from ._c import CFLAGS, ERRORS, CCode, c_controller
 from ._ros2 import Ros2Admittance, ros2_admittance
 
@@ -56,7 +57,7 @@ def design_bundle(
     lam: float | None = None,
     update: str = "literal",
     eta: float | None = None,
-    zeta_min: float = 0.3,
+    zeta_min: float = ZETA_OSCILLATORY,
     sensor_cutoff: float | None = None,
     sensor_delay: int = 0,
     contact_threshold: float = 1.0,
@@ -84,7 +85,8 @@ def design_bundle(
         two loops: the law, and the admittance controller with the offset).
     zeta_min : float, optional
         The least damping ratio of every pole over the range for a designed η (default
-        0.3), 0 < zeta_min < 1.
+        :data:`~fti_analysis.stability.ZETA_OSCILLATORY`, 0.2, the package's threshold
+        of "oscillatory"; 0.3 before), 0 < zeta_min < 1.
     sensor_cutoff : float, optional
         The force sensor's low-pass cut-off (Hz); default none.
     sensor_delay : int, optional

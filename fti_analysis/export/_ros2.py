@@ -40,6 +40,7 @@ from collections.abc import Sequence
 from dataclasses import dataclass
 
 from .._validation import as_count, nonnegative_float, positive_float
+from ..stability import ZETA_OSCILLATORY
 from ._c import CCode, c_controller
 from ._certificate import Certificate, wrap_lines
 
@@ -170,7 +171,7 @@ def ros2_admittance(
     eta: float | None = None,
     lam: float | None = None,
     update: str = "literal",
-    zeta_min: float = 0.3,
+    zeta_min: float = ZETA_OSCILLATORY,
     sensor_cutoff: float | None = None,
     sensor_delay: int = 0,
     damping_ratio: float = 1.0,
@@ -199,7 +200,9 @@ def ros2_admittance(
     update : {"literal", "immediate"}
         The timing of (17).
     zeta_min : float, optional
-        The damping ratio the design keeps at every pole over the range (default 0.3).
+        The damping ratio the design keeps at every pole over the range (default
+        :data:`~fti_analysis.stability.ZETA_OSCILLATORY`, 0.2, the package's threshold
+        of "oscillatory"; 0.3 before).
     sensor_cutoff : float, optional
         The force sensor's low-pass cut-off (Hz), realised by
         ``ft_sensor.filter_coefficient`` (:func:`filter_coefficient`); default none.

@@ -32,6 +32,7 @@ from ..controller.laws import (
     stiffness_for_damping,
 )
 from ..design import LawComparison, LawLoop, Sensor, compare_laws
+from ..stability import ZETA_OSCILLATORY
 from .parameters import B_EXPERIMENT_Z, IMPEDANCE_EXPERIMENT, LAM_PAPER, M_EXPERIMENT, M_SIM
 
 __all__ = ["BaselineCase", "CASES", "robot_axis", "laws", "compare"]
@@ -55,7 +56,9 @@ class BaselineCase:
     ke : (float, float)
         The stiffness range (N/m) the laws are designed for.
     zeta_min : float
-        The damping every design keeps over it.
+        The damping every design keeps over it: in both cases
+        :data:`~fti_analysis.stability.ZETA_OSCILLATORY` (0.2), the package's threshold
+        of "oscillatory".
     fd : float
         The desired force (N).
     crack : (float, float)
@@ -95,14 +98,15 @@ class BaselineCase:
 CASES: dict[str, BaselineCase] = {
     "sec7": BaselineCase(
         "sec7", "Sec. VII crack loop (Fig. 8): 1 kHz, ideal sensor, k_e 4e4..8e4 N/m",
-        M_SIM, 440.0, 300.0, 0.001, LAM_PAPER, Sensor(), (4.0e4, 8.0e4), 0.2, 20.0, (0.02, 1.0),
+        M_SIM, 440.0, 300.0, 0.001, LAM_PAPER, Sensor(), (4.0e4, 8.0e4), ZETA_OSCILLATORY,
+        20.0, (0.02, 1.0),
         "paper.arm.true_arm() at Q_READY along x (Sec. VII-A: 10 kg tool, 8 N m s/rad)",
         "Sec. VII-C, Fig. 8; paper.parameters.DESIGN_POINTS['fig8']",
     ),
     "sec8": BaselineCase(
         "sec8", "Sec. VIII z axis: 200 Hz, JR3-like sensor (31.25 Hz, 1 tick), k_e 1e4..3e4 N/m",
         M_EXPERIMENT, B_EXPERIMENT_Z, IMPEDANCE_EXPERIMENT.k[2], 0.005, LAM_PAPER,
-        Sensor(31.25, 1), (1.0e4, 3.0e4), 0.2, 20.0, (0.02, 4.0),
+        Sensor(31.25, 1), (1.0e4, 3.0e4), ZETA_OSCILLATORY, 20.0, (0.02, 4.0),
         "paper.puma560.true_arm6() at Q_NOMINAL6 along -z (toolbox motor friction)",
         "Sec. VIII: M, B, K of IMPEDANCE_EXPERIMENT; 200 Hz (T_EXPERIMENT)",
     ),
