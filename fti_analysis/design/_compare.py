@@ -218,10 +218,10 @@ def compare_laws(
     --------
     >>> from fti_analysis.controller.laws import JungLaw
     >>> from fti_analysis.design import LawLoop
-    >>> c = compare_laws({"Jung": LawLoop(JungLaw(50.0, 1571.0, 0.0, 0.005))}, 1e4, 1e5, 0.3)
+    >>> c = compare_laws({"Jung": LawLoop(JungLaw(50.0, 1571.0, 0.0, 0.005))}, 1e4, 1e5, 0.2)
     >>> row = c.table[0]
     >>> round(row["gain"], 5), round(row["ke_limit"])
-    (0.00331, 617181)
+    (0.01655, 571099)
     """
     from ._lawloop import LawLoop
 

@@ -984,9 +984,9 @@ class LawLoop:
         Examples
         --------
         >>> from fti_analysis.controller.laws import JungLaw
-        >>> d = LawLoop(JungLaw(50.0, 1571.0, 0.02, 0.005)).design(1e4, 1e5, 0.3)
+        >>> d = LawLoop(JungLaw(50.0, 1571.0, 0.02, 0.005)).design(1e4, 1e5, 0.2)
         >>> d.feasible, round(d.gain, 5), round(d.gain_bound, 4)   # ForceLoop.design's eta
-        (True, 0.00331, 0.1267)
+        (True, 0.01655, 0.1267)
         """
         from ._lawdesign import design_law
 
