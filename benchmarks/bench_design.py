@@ -8,7 +8,7 @@ of delay):
 |---|---|
 | ``eta_bound`` per k_e value | <= 2 ms |
 | ``eta_bound_over`` | <= 50 ms |
-| ``design`` | <= 1 s |
+| ``design`` (ζ >= 0.3: infeasible, its remedies searched) | <= 1 s |
 | a 128 x 128 ``eta_chart`` | <= 5 s |
 
 Beside each, in the same run, the naive reference: a scan of η on 400 points of
@@ -29,6 +29,10 @@ from fti_analysis.design import ForceLoop, Sensor, eta_chart
 
 LOOP = ForceLoop(50.0, 1571.0, 0.005, T=0.001, update="immediate", sensor=Sensor(31.25, 1))
 KE = np.geomspace(1e4, 1e5, 40)
+#: The design's damping requirement, ζ >= 0.3 (the default before it became
+#: stability.ZETA_OSCILLATORY, 0.2): this loop is infeasible there, so the time includes
+#: the search of its three remedies, the slow path (at 0.2 it is feasible).
+ZETA_MIN = 0.3
 
 
 def naive_bound(loop: ForceLoop, ke: float, eta_max: float = 2.0, steps: int = 400) -> float:
@@ -76,15 +80,15 @@ def main() -> None:
     eta_dense = min(naive_bound(LOOP, k) for k in sample_k)
     rows.append(("eta_bound_over 1e4..1e5", t_over, 50e-3, t_naive_over, eta_dense - eta_over))
 
-    t_design = best(lambda: LOOP.design(1e4, 1e5), 1, 3)
+    t_design = best(lambda: LOOP.design(1e4, 1e5, ZETA_MIN), 1, 3)
     rows.append(("design 1e4..1e5", t_design, 1.0, float("nan"), float("nan")))
-    d = LOOP.design(1e4, 1e5)
+    d = LOOP.design(1e4, 1e5, ZETA_MIN)
     if d.feasible:
         print(
             f"design: eta* {d.eta_star:.4f}, recommended eta {d.eta:.4f}, "
             f"b {d.b_range[0]:.0f}..{d.b_range[1]:.0f}"
         )
-    else:  # no eta keeps zeta >= 0.3: the time above includes the search for remedies
+    else:  # no eta keeps zeta >= ZETA_MIN: the time above includes the search for remedies
         remedies = "; ".join(f"{r.label}: {r.describe()}" for r in d.remedies)
         print(f"design: eta* {d.eta_star:.4f}, infeasible (no eta recommended); {remedies}")
 
