@@ -87,7 +87,7 @@ def test_readme_shell_commands_print_the_numbers_it_quotes(capsys):
     assert main(_readme_command("design --m 50 --b 3142")) == 0
     out = " ".join(capsys.readouterr().out.split())
     assert "exact eta* over the range 0.1364" in out and "Taylor bound (32) 0.2391" in out
-    assert "recommended eta 0.007841" in out and "worst damping 0.429 (required 0.3: met)" in out
+    assert "recommended eta 0.007841" in out and "worst damping 0.429 (required 0.2: met)" in out
     assert "round(eta_star, 4) == 0.1364" in README and "round(design.eta, 4) == 0.0078" in README
     # the command-line block's comment on the m = 5 loop at 500 Hz
     argv = "bounds --m 5 --b 800 --lam 0.002 --ke 2e5".split()
@@ -539,14 +539,27 @@ def test_readme_design_numbers_are_computed():
     assert f"(with b = 1571 here: b ≥ {rb.rounded:.4g} N s/m, see" in " ".join(README.split())
     tau = jr3.tau  # the continuous-time loop m s^2 + b s + ke/(tau s + 1) at 1e5 N/m
     s = np.roots([50.0 * tau, 50.0 + 1571.0 * tau, 1571.0, 1e5])
-    assert rr.value is None and rc.value is None and rb.tol == 1e-3
+    zeta_ct = float(np.min(-s.real / np.abs(s)))
+    # a fast enough rate approaches the continuous loop, damped above the default zeta_min
+    # (0.2) but below 0.3, where no rate does
+    assert d1.zeta_min == 0.2 < zeta_ct < 0.3
+    assert rr.value is not None and rc.value is None and rb.tol == rr.tol == 1e-3
+    zmin = f"{d1.zeta_min:g}"
+    b_03, rate_03, cut_03 = real.design(1e4, 1e5, 0.3).remedies  # notebook 08's requirement
+    assert rate_03.value is None and rate_03.search == (200.0, 100 * 200.0)
+    assert cut_03.value is None and b_03.value is not None
     assert (
-        f"its smallest value to {100 * rb.tol:g} %: b ≥ {rb.rounded:.4g} N s/m; no rate up to "
-        f"{rr.search[1] / 1e3:g} kHz (T and λ together, the tick of delay kept: in continuous "
-        f"time the loop with the filter is damped only {np.min(-s.real / np.abs(s)):.3f} at "
-        f"1e5 N/m) and no cut-off up to {rc.search[1] / 1e3:g} kHz"
+        f"its smallest value to {100 * rb.tol:g} %: b ≥ {rb.rounded:.4g} N s/m; a rate "
+        f"1/T ≥ {rr.rounded:.4g} Hz (T and λ together, the tick of delay kept: in continuous "
+        f"time the loop with the filter is damped {zeta_ct:.3f} at 1e5 N/m, above {zmin}; with "
+        f"`zeta_min=0.3`, as notebook 08 asks, only b ≥ {b_03.rounded:.4g} N s/m does, no rate "
+        f"up to {rate_03.search[1] / 1e3:g} kHz) and no cut-off up to {rc.search[1] / 1e3:g} kHz"
     ) in flat
-    assert rb.search[0] == 1571.0 and rr.search == (200.0, 100 * 200.0)
+    assert "designs = {bz: ForceLoop(m, bz, lam, sensor=jr3).design(1e4, 1e5, zeta_min=0.3)" in (
+        ROOT / "notebooks" / "08_design.py"
+    ).read_text(encoding="utf-8")
+    assert f"damping ≥ {zmin} (the default `zeta_min`, `stability.ZETA_OSCILLATORY`;" in flat
+    assert rb.search[0] == 1571.0 and rr.search[0] == 200.0 and rr.search[1] <= 100 * 200.0
     assert rc.search == (31.25, 1000 * 31.25)
     assert "(to 1000× for b and the cut-off, 100× for the rate)" in flat
     at = rb.loop.design(1e4, 1e5)
