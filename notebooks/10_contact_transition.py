@@ -84,12 +84,13 @@ print(f"apparent inertia along -z at q0: {loop.robot_mass:.1f} kg (the model's: 
 # ## 1. The linear design certifies η
 #
 # `design(ke_min, ke_max)` (notebook 08) picks the η with the fastest worst-case decay
-# whose poles all keep a damping ratio ≥ 0.3 over the whole range.
+# whose poles all keep a damping ratio ≥ `zeta_min` over the whole range (by default
+# `stability.ZETA_OSCILLATORY`, 0.2, the package's threshold of "oscillatory").
 
 # %%
 design = loop.design(KE_MIN, KE_MAX)
 print(f"eta* over {KE_MIN:g}..{KE_MAX:g} N/m = {design.eta_star:.4f} (worst at {design.ke_worst:.3g} N/m)")
-print(f"recommended eta = {design.eta:.5f}, worst damping {design.zeta:.3f}: zeta >= 0.3 met = {design.zeta_met}")
+print(f"recommended eta = {design.eta:.5f}, worst damping {design.zeta:.3f}: zeta >= {design.zeta_min:g} met = {design.zeta_met}")
 
 # %% [markdown]
 # ## 2. At the impact speed it leaves the wall
@@ -140,11 +141,11 @@ infeasible
 
 # %% [markdown]
 # With `b_range` the design searches the target damping too, on a 7-point log grid:
-# the b with the fastest worst-case decay among those that keep ζ ≥ 0.3 and contact at
+# the b with the fastest worst-case decay among those that keep ζ ≥ 0.2 and contact at
 # 40 mm/s.  The speed limits are computed from the fastest-decaying b down, until no
-# b left can decay faster than the one found (the empty cells): b = 7746 keeps the
-# damping but not contact (its limit is below 40 mm/s), and the grid's next b, the
-# first above the remedy's, is chosen.  At 40 mm/s on the stiffest wall its response
+# b left can decay faster than the one found (the empty cells): b = 4932 and 7746 keep
+# the damping but not contact (their limits are below 40 mm/s), and the grid's next b,
+# the first above the remedy's, is chosen.  At 40 mm/s on the stiffest wall its response
 # keeps contact.
 
 # %%
@@ -154,7 +155,7 @@ rows = [
      1e3 * r["approach_speed_limit"] if r["approach_speed_limit"] > 0 else None)  # nan: not tried
     for r in redesign.impedance_search
 ]
-display(Markdown(markdown_table(["b (N s/m)", "ζ ≥ 0.3", "η (damping only)", "speed limit (mm/s)"],
+display(Markdown(markdown_table(["b (N s/m)", f"ζ ≥ {redesign.zeta_min:g}", "η (damping only)", "speed limit (mm/s)"],
                                 rows, [".4g", "", ".4g", ".3g"])))
 kept = redesign.loop.approach_response(redesign.eta, redesign.approach_ke, speed=V_IMPACT)
 print(f"chosen b = {redesign.loop.b:.4g} N s/m, eta = {redesign.eta:.5f}, "
@@ -261,8 +262,8 @@ display(Markdown(markdown_table(header, rows, ["", ".5f", ".1f", "", ".2f"])))
 # %%
 remedy = {r.parameter: r for r in infeasible.remedies}
 statements = {
-    "the linear design certifies eta 0.0033..0.0035 with zeta >= 0.3 over 2e4..2e5 N/m":
-        design.zeta_met and 0.0033 < design.eta < 0.0035 and design.eta < design.eta_star,
+    "the linear design certifies eta 0.0033..0.0035 with zeta >= 0.2 over 2e4..2e5 N/m":
+        design.zeta_min == 0.2 and design.zeta_met and 0.0033 < design.eta < 0.0035 and design.eta < design.eta_star,
     "at 40 mm/s on 2e5 N/m it leaves the wall within 0.2 s of the impact, peak 175..190 N":
         hit.contact_losses >= 1 and 0 < first_loss < 0.2 and 175 < hit.peak_force < 190 and hit.outcome == "settles",
     "on 2e4 N/m the same approach keeps contact": soft.contact_losses == 0,

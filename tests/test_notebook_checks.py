@@ -883,7 +883,8 @@ def kr210_infeasible(kr210_loop):
 
 def test_10_linear_design_certifies_eta_0_0033_to_0_0035_with_damping_met(kr210_design):
     d = kr210_design
-    assert d.zeta_met and d.zeta >= 0.3 and 0.0033 < d.eta < 0.0035 and d.eta < d.eta_star
+    assert d.zeta_min == 0.2 and d.zeta_met and d.zeta >= d.zeta_min
+    assert 0.0033 < d.eta < 0.0035 and d.eta < d.eta_star
 
 
 def test_10_at_40_mm_s_the_stiff_wall_throws_the_tool_off_at_the_impact_the_soft_does_not(
