@@ -588,10 +588,10 @@ def fit_sensor(t, f, x, xd, contact, *, max_delay: int = 10, confidence: float =
     window : float or None, optional
         The delay and τ are fitted on the transients only: from 50 ticks before the
         first crossing of the contact model's surface to ``window`` s (default 2;
-        at least 100 ticks) after the last; then the contact model on the whole log through that sensor
-        (its covariance still the joint one with τ).  None: everything on the whole
-        log.  (A window shorter than
-        80 % of the log only; ``rss_by_delay`` and the delay's test are the window's.)
+        at least 100 ticks) after the last; then the contact model on the whole log
+        through that sensor (its covariance still the joint one with τ).  None:
+        everything on the whole log.  (A window shorter than 80 % of the log only;
+        ``rss_by_delay`` and the delay's test are the window's.)
 
     Returns
     -------
