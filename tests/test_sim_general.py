@@ -98,6 +98,18 @@ def test_huge_stiffness_diverges_and_reports_the_errors_of_the_part_that_ran():
         assert math.isfinite(m[key]), key
 
 
+def test_a_run_that_stops_at_its_first_sample_with_a_record_says_why():
+    """The TCP starts inside a wall (its surface 1 m above the experiment's): the force
+    exceeds f_max at t = 0, and the result (with ``record``) is empty, diverged, with its
+    reason (numpy's reshape of no rows raised here before)."""
+    exp = ex.experiment("exp_flat")
+    plant, ctrl, q0 = _general(exp)
+    wall = Wall((0, 0, 1), (0, 0, exp.surface.z0 + 1.0), 1e6)
+    res = simulate(plant, ctrl, wall, q0, 1.0, f_max=500.0, record=lambda t, c: (t, 1.0))
+    assert res.diverged and res.t_diverged == 0.0 and "exceeds" in res.reason
+    assert res.t.size == 0 and res.extra.shape == (0, 0)
+
+
 def test_wall_equals_flatsurface_and_any_normal_pushes_back_along_it():
     surf = FlatSurface(z0=0.4, ke=1e5)
     wall = Wall((0, 0, 1), (0.3, -0.2, 0.4), 1e5)

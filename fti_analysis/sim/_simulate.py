@@ -341,6 +341,13 @@ def _run_periods(rhs, controller, state, inp: _Inputs, q, qd, lo, hi, record, pr
     return rec, extra, reason, t_div
 
 
+def _extra_rows(extra) -> np.ndarray:
+    """The rows of ``record`` as an (N, k) array; (0, 0) where the run stopped before its
+    first sample (``reshape(0, -1)`` cannot infer k)."""
+    a = np.array(extra, dtype=float)
+    return a.reshape(0, 0) if a.size == 0 else a.reshape(len(extra), -1)
+
+
 def _assemble(
     rows,
     n: int,
@@ -378,5 +385,5 @@ def _assemble(
         t_diverged=t_diverged,
         reason=reason,
         params=dict(params or {}),
-        extra=None if extra is None else np.array(extra, dtype=float).reshape(len(extra), -1),
+        extra=None if extra is None else _extra_rows(extra),
     )
