@@ -324,10 +324,10 @@ class ContactLog:
         Notes
         -----
         Choice: the spline, not central differences.  On the validation's 2e5-N/m
-        wall at 200 Hz (``fti_analysis.paper.identification``, 40 seeds) central
-        differences put the filter's time constant outside its 95 % interval on 10
-        seeds and read the wall as Hunt–Crossley on 3; through the spline, on 1
-        and 0.
+        wall at 200 Hz (``fti_analysis.paper.identification``, "kv-hard", 100
+        seeds) the 95 % intervals of k_e and the cut-off covered the truth on 73 and
+        60 seeds through central differences, and the wall read as Hunt–Crossley on
+        11; through the spline on 89 and 86, and on 2.
         """
         if self.xd is not None:
             return np.array(self.xd)
