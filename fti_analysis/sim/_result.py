@@ -239,32 +239,10 @@ class SimulationResult:
 
 
 def _figure_axes(ax, fig, n: int, figsize: tuple[float, float], **subplots: Any):
-    """The figure and the ``n`` stacked axes a ``plot()`` draws in (python-control's rule).
+    """:func:`fti_analysis._plotting.figure_axes`, stacked in a column."""
+    from .._plotting import figure_axes
 
-    ``ax`` given: those (they must be ``n``).  Else ``fig``, else pyplot's current
-    figure: its axes if it has exactly ``n``, ``n`` new ones if it has none.  A
-    current figure with other axes is left alone and a new pyplot figure is made; a
-    given ``fig`` with other axes is refused.
-    """
-    if ax is not None:
-        axs = list(np.ravel(np.asarray(ax, dtype=object)))
-        if len(axs) != n:
-            raise ValueError(f"ax must be {n} matplotlib Axes, got {len(axs)}")
-        return axs[0].figure, axs
-    import matplotlib.pyplot as plt
-
-    given = fig is not None
-    if not given:
-        fig = plt.gcf() if plt.get_fignums() else plt.figure(figsize=figsize)
-    axs = fig.get_axes()
-    if len(axs) == n:
-        return fig, axs
-    if axs:
-        if given:
-            raise ValueError(f"fig must have no axes or exactly {n} to draw in, got {len(axs)}")
-        fig = plt.figure(figsize=figsize)
-    fig.set_layout_engine("constrained")
-    return fig, list(np.ravel(fig.subplots(n, 1, **subplots)))
+    return figure_axes(ax, fig, n, figsize, stacked=True, layout="constrained", **subplots)
 
 
 def force_metrics(
