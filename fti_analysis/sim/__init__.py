@@ -12,6 +12,9 @@ The public names live here; the implementation is in private modules
   ``to_pandas()``, ``plot()``; :class:`SimulationDiverged`; the metrics
   :func:`force_metrics` (settling in a fraction of f_d, the final window) and
   :func:`window_metrics` (errors in newtons over named windows, Sec. VII's);
+* ``simulate(..., backend="compiled")``: the same loop in C, the same floats bit for
+  bit (:mod:`~fti_analysis.sim._compiled`; :class:`CompiledFallbackWarning` where it
+  cannot run), and :class:`RecordFields`, the ``record=`` both loops record;
 * :class:`Plant`, :func:`coulomb_torque`, :func:`plant_friction`: the plant's
   right-hand side and its friction.
 
@@ -29,8 +32,9 @@ Examples
 """
 
 from ._plant import Plant, coulomb_torque, plant_friction
+from ._record import RecordFields
 from ._result import SimulationDiverged, SimulationResult, force_metrics, window_metrics
-from ._simulate import F_MAX, MAX_SUBSTEPS, QD_MAX, simulate
+from ._simulate import BACKENDS, F_MAX, MAX_SUBSTEPS, QD_MAX, CompiledFallbackWarning, simulate
 
 __all__ = [
     "simulate",
@@ -44,4 +48,7 @@ __all__ = [
     "QD_MAX",
     "F_MAX",
     "MAX_SUBSTEPS",
+    "BACKENDS",
+    "CompiledFallbackWarning",
+    "RecordFields",
 ]

@@ -70,6 +70,11 @@ class SimulationResult:
     extra : numpy.ndarray or None, shape (N, k)
         What ``record=`` of :func:`~fti_analysis.sim.simulate` returned at each
         sample; None without it.
+    backend : dict
+        Which loop ran: ``{"name": "python"}`` (with ``"fallback"``, the reason, where
+        the compiled loop was asked for and could not run), or ``{"name":
+        "compiled", "cache", "compile_s", "load_s", "setup_s", "run_s"}``; ``{}`` for a
+        result made otherwise.
 
     Notes
     -----
@@ -93,6 +98,7 @@ class SimulationResult:
     reason: str | None = None
     params: dict = field(default_factory=dict)
     extra: np.ndarray | None = None
+    backend: dict = field(default_factory=dict, compare=False)
 
     def __post_init__(self) -> None:
         names = ["t", "q", "qd", "tau", "x", "f", "f_meas", "fd", "omega", "contact"]

@@ -19,6 +19,7 @@ sample and the result says when and why.
 from __future__ import annotations
 
 import math
+import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -30,7 +31,7 @@ from ..env import fast_force
 from ._plant import Plant
 from ._result import SimulationDiverged, SimulationResult
 
-__all__ = ["simulate", "QD_MAX", "F_MAX", "MAX_SUBSTEPS"]
+__all__ = ["simulate", "QD_MAX", "F_MAX", "MAX_SUBSTEPS", "BACKENDS", "CompiledFallbackWarning"]
 
 #: Divergence bounds (defaults): joint speed (rad/s) and contact force (N).
 QD_MAX = 20.0
@@ -38,6 +39,8 @@ F_MAX = 5_000.0
 #: Most RK4 substeps a run may take (``max_substeps``): minutes of work on this
 #: project's machine (a 6-s Sec. VII run takes 6 000, a 20-s Sec. VIII run 32 000).
 MAX_SUBSTEPS = 2_000_000
+#: The loops :func:`simulate` can run (``backend=``).
+BACKENDS = ("python", "compiled", "auto")
 
 
 def _joints(plant: object) -> int:
@@ -74,6 +77,7 @@ def simulate(
     progress=None,
     record=None,
     max_substeps: int = MAX_SUBSTEPS,
+    backend: str = "python",
 ) -> SimulationResult:
     """Run the force loop from rest at ``q0`` for ``duration`` seconds.
 
@@ -121,6 +125,17 @@ def simulate(
     max_substeps : int
         The most RK4 substeps, ``(duration / T) n_sub``, the run may take (default
         :data:`MAX_SUBSTEPS`): more is refused before anything runs.
+    backend : {"python", "compiled", "auto"}
+        ``"python"`` (default): this module's loop, the reference.  ``"compiled"``: the
+        whole loop in C (:mod:`fti_analysis.sim._compiled`; the optional extra ``fast``
+        and a C compiler), the same floats bit for bit; where the case is not covered
+        (another law, environment or arm backend, a ``record`` that is not a
+        :class:`RecordFields`) or cffi or the compiler is missing, a
+        :class:`CompiledFallbackWarning` says why and the Python loop runs.  ``"auto"``:
+        the compiled loop where it can run, else the Python loop without a warning.  A
+        run the C stops (a divergence, a value Python would refuse) is made again by
+        the Python loop, which gives the reference's reason.  The result's
+        ``backend`` says which ran (and the compile, load and run times).
 
     Returns
     -------
@@ -157,6 +172,17 @@ def simulate(
         plant, controller, environment, q0, duration, sensor, n_sub, tau0, qd_max, f_max,
         progress, record, max_substeps,
     )  # fmt: skip
+    if backend not in BACKENDS:
+        raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    info = {"name": "python"}
+    if backend != "python":
+        out = _try_compiled(plant, controller, environment, sensor, inp, record, progress,
+                            backend)  # fmt: skip
+        if isinstance(out, str):
+            info["fallback"] = out
+        else:
+            rows, extra, info = out
+            return _assemble(rows, inp.n, inp.direction, None, None, params, extra, info)
     rhs, state, q, qd, lo, hi = _start(plant, controller, sensor, inp)
     rows, extra, reason, t_div = _run_periods(
         rhs, controller, state, inp, q, qd, lo, hi, record, progress
@@ -171,7 +197,36 @@ def simulate(
         t_div,
         params,
         None if record is None else extra,
+        info,
     )
+
+
+class CompiledFallbackWarning(UserWarning):
+    """``simulate(..., backend="compiled")`` ran the pure-Python loop instead (why: the
+    message)."""
+
+
+def _try_compiled(plant, controller, environment, sensor, inp, record, progress, backend):
+    """The compiled run's ``(rows, extra, info)``, or the sentence saying why the Python
+    loop runs instead (warned for ``backend="compiled"`` where the case is not covered)."""
+    from ._cbuild import CompiledUnavailable
+    from ._compiled import run_compiled
+
+    try:
+        out = run_compiled(
+            plant, controller, environment, sensor, inp, record, progress,
+            lambda: _start(plant, controller, sensor, inp)[1],
+        )  # fmt: skip
+    except CompiledUnavailable as exc:
+        why = str(exc)
+        if backend == "compiled":
+            warnings.warn(
+                f"{why}; running the pure-Python simulator", CompiledFallbackWarning, stacklevel=3
+            )
+        return why
+    if out is None:
+        return "the compiled loop stopped (a divergence or a value it cannot decide as Python)"
+    return out
 
 
 @dataclass(frozen=True)
@@ -356,6 +411,7 @@ def _assemble(
     t_diverged: float | None,
     params: dict | None,
     extra,
+    backend: dict | None = None,
 ) -> SimulationResult:
     """The :class:`SimulationResult` of a run's recorded rows.
 
@@ -386,4 +442,5 @@ def _assemble(
         reason=reason,
         params=dict(params or {}),
         extra=None if extra is None else _extra_rows(extra),
+        backend=dict(backend or {}),
     )
