@@ -14,6 +14,7 @@ uncertainty of Sec. VII-A: a 10 kg tool and joint friction
 
 from __future__ import annotations
 
+import inspect
 import math
 from collections.abc import Callable, Sequence
 from functools import lru_cache
@@ -80,6 +81,18 @@ def _functions(links: tuple[DHLink, ...], d4: float) -> dict[str, Callable[..., 
 
         namespace = compile_functions(links, d4)
     return {name: namespace[name] for name in _FUNCTIONS}
+
+
+@lru_cache(maxsize=8)
+def _kernel_source(name: str, links: tuple[DHLink, ...], d4: float) -> str:
+    """The Python source of one generated function of :func:`_functions` (for the compiled
+    simulator): read from the committed module, or derived afresh as
+    :func:`~fti_analysis.robot._lagrange.compile_functions` derived it (slow)."""
+    if puma560.parameter_digest(links, d4) == _cached.PARAMETER_DIGEST:
+        return inspect.getsource(getattr(_cached, name))
+    from ..robot._lagrange import generate_source as generate
+
+    return generate(links, d4)
 
 
 #: Where the committed kernels of :data:`~fti_analysis.paper.puma560.LINKS` live.
@@ -624,7 +637,48 @@ class Arm:
             r = evaluate(q, qd)
             return r[24:27], None, r[12:21], r[21:24]
 
+        # the memo, read and set from outside (the compiled simulator starts from it and
+        # leaves on it the state its run ends with: fti_analysis.sim._ckernels)
+        def get_memo() -> tuple:
+            return (a0, a1, a2), (b0, b1, b2), last
+
+        def set_memo(q, qd, r) -> None:
+            nonlocal a0, a1, a2, b0, b1, b2, last
+            a0, a1, a2 = q
+            b0, b1, b2 = qd
+            last = tuple(r)
+
+        for f in (terms, kin):
+            f.get_memo, f.set_memo, f.kernel = get_memo, set_memo, (terms_raw, p)
         return terms, kin
+
+    def _c_kernel_spec(self, functions: tuple[Callable, Callable]) -> dict[str, Any]:
+        """What :func:`fti_analysis.sim._ckernels.c_kernel` needs to write this arm's
+        kernel in C: the Python source of the fused kernel (``terms_fkine`` or
+        ``terms_fkine_at_wrist``), its runtime tuple ``p``, the slices of its 27 outputs
+        that ``terms`` and ``kin`` return, and the memo of ``functions`` (a pair from
+        :meth:`unchecked_functions`)."""
+        from ..sim._cbuild import CompiledUnavailable
+
+        terms, kin = functions
+        raw = self._f["terms_fkine"]
+        if getattr(terms, "kernel", None) != (raw, self._p) or getattr(
+            kin, "get_memo", None
+        ) is not getattr(terms, "get_memo", None):
+            raise CompiledUnavailable(
+                "the compiled simulator runs an Arm's own unchecked_functions(); the "
+                "functions given are not a pair from it"
+            )
+        return {
+            "source": _kernel_source(raw.__name__, self.links, self.d4),
+            "name": raw.__name__,
+            "n": 3,
+            "rows": 3,
+            "p": self._p,
+            "slices": {"D": (0, 9), "h": (9, 12), "J": (12, 21), "jdqd": (21, 24), "p": (24, 27)},
+            "get_memo": terms.get_memo,
+            "set_memo": terms.set_memo,
+        }
 
     def forward_dynamics(
         self, q: ArrayLike, qd: ArrayLike, tau: ArrayLike, tau_ext: ArrayLike | None = None
