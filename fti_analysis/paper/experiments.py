@@ -445,13 +445,15 @@ def build(exp: Experiment, law=None) -> tuple[SerialArm, ForceTrackingController
     return plant, ctrl, q0
 
 
-def _reference_and_orientation_error(t: float, ctrl) -> tuple[float, ...]:
-    """What a Sec. VIII run records beside the general signals: X_r and e_o."""
-    return (*ctrl.reference.floats(t)[0], *ctrl.eo)
 
 
 def run_experiment(
-    exp: Experiment | str, *, q0_perturbation: ArrayLike | None = None, law=None, **changes
+    exp: Experiment | str,
+    *,
+    q0_perturbation: ArrayLike | None = None,
+    law=None,
+    backend: str = "python",
+    **changes,
 ) -> ExperimentResult:
     """Simulate a scenario and attach the metrics of Sec. VIII.
 
@@ -465,6 +467,8 @@ def run_experiment(
         (``benchmarks/bench_spread.py``).
     law : fti_analysis.controller.laws.ForceLaw, optional
         The controller's force-axis law (see :func:`build`).
+    backend : {"python", "compiled", "auto"}
+        The simulator's loop (:func:`fti_analysis.sim.simulate`): the same numbers.
     **changes
         Fields to change (see :func:`experiment`), only with a name.
 
@@ -478,7 +482,7 @@ def run_experiment(
         exp = experiment(exp, **changes)
     elif changes:
         raise ValueError("changes are accepted only with a scenario name")
-    res = simulate_experiment(exp, q0_perturbation=q0_perturbation, law=law)
+    res = simulate_experiment(exp, q0_perturbation=q0_perturbation, law=law, backend=backend)
     res.metrics = experiment_metrics(res, exp.t_move, exp.t_end)
     return res
 
@@ -489,6 +493,7 @@ def simulate_experiment(
     *,
     q0_perturbation: ArrayLike | None = None,
     law=None,
+    backend: str = "python",
 ) -> ExperimentResult:
     """Simulate a scenario (no metrics): the general controller and simulator of
     :func:`build`, recording X_r and e_o; ``duration`` shortens the run (s, > 0).
@@ -504,6 +509,8 @@ def simulate_experiment(
     law : fti_analysis.controller.laws.ForceLaw, optional
         The controller's force-axis law (see :func:`build`); ``params`` then records
         it, and None for ``eta`` and ``lam``.
+    backend : {"python", "compiled", "auto"}
+        The simulator's loop (:func:`fti_analysis.sim.simulate`): the same numbers.
 
     Returns
     -------
@@ -516,7 +523,7 @@ def simulate_experiment(
     >>> float(res.t[-1]), bool(res.contact.any())     # still in the air at 0.5 s
     (0.5, False)
     """
-    from ..sim import simulate
+    from ..sim import RecordFields, simulate
 
     if not isinstance(exp, Experiment):
         raise TypeError(f"exp must be an Experiment, got {exp!r}")
@@ -545,7 +552,8 @@ def simulate_experiment(
         sensor=exp.sensor,
         n_sub=exp.n_sub,
         params=params,
-        record=_reference_and_orientation_error,
+        record=RecordFields("xr", "eo"),  # X_r and e_o
+        backend=backend,
     )
     return experiment_result(sim, exp.surface)
 

@@ -63,7 +63,7 @@ from ..controller import (
     ImpedanceGains,
     TravelReference,
 )
-from ..sim import SimulationResult, simulate, window_metrics
+from ..sim import RecordFields, SimulationResult, simulate, window_metrics
 from .environment import (
     _SHAPES,
     KE_BURR,
@@ -311,8 +311,8 @@ def scenario_result(sim: SimulationResult, wall: Wall, xe_est: float) -> Scenari
     )
 
 
-def _tool_velocity(t: float, controller: ForceTrackingController) -> tuple:
-    return controller.xd
+#: What a Sec. VII run records beside the general signals: the controller's TCP velocity.
+_TOOL_VELOCITY = RecordFields("xd")
 
 
 def _z_ref(t: float, z_start: float) -> float:
@@ -547,6 +547,7 @@ def run(
     q0_perturbation: ArrayLike | None = None,
     progress=None,
     law=None,
+    backend: str = "python",
     **overrides,
 ) -> ScenarioResult:
     """Simulate one scenario and attach its metrics.
@@ -577,6 +578,8 @@ def run(
         ``eta`` and ``lam`` are then unused (the law has its own; ``params`` records
         the law and None for them).  Default: the paper's (41)/(17) with the
         scenario's ``eta`` and ``lam``.
+    backend : {"python", "compiled", "auto"}
+        The simulator's loop (:func:`fti_analysis.sim.simulate`): the same numbers.
     **overrides
         Fields of :class:`Scenario` to replace, e.g. ``T=0.005`` or ``eta=0.1``.
 
@@ -662,7 +665,8 @@ def run(
         params=params,
         raise_on_divergence=raise_on_divergence,
         progress=progress,
-        record=_tool_velocity,
+        record=_TOOL_VELOCITY,
+        backend=backend,
     )
     res = scenario_result(sim, wall, ref.xe_est)
     if sc.fd_step is not None:
