@@ -359,3 +359,103 @@ class Environment:
 
         force.velocity = False  # the simulator need not compute the TCP velocity
         return force
+
+    def _c_force(self) -> tuple[str, tuple[float, ...]]:
+        """The C twin of :meth:`fast` for the compiled simulator: ``(source, P)``.
+
+        ``source`` defines ``env_force(P, t, p, v, F)`` (see
+        :mod:`fti_analysis.sim._cenv`), the same operations in the same order as
+        :meth:`fast`, :meth:`Wall.xe` and the schedule's ``__call__``; its branches are
+        the wall's shape and the schedule's class, the numbers are in ``P``: the wall's
+        ``x0`` (flat) or ``x0, z0, length, depth``, then ``m, t_1..t_m, ke_0..ke_m``
+        (StepStiffness) or ``k0, k1, w`` (SineStiffness).
+
+        Raises
+        ------
+        CompiledUnavailable
+            For a subclass of this class, of :class:`Wall` or of a schedule (it may
+            change the force), or a schedule holding numbers other than Python ints
+            and floats.
+        """
+        from ..sim._cbuild import CompiledUnavailable
+        from ..sim._cenv import ENV_HELPERS_C
+
+        wall, ke = self.wall, self.stiffness
+        kinds = (StepStiffness, SineStiffness)
+        if type(self) is not Environment or type(wall) is not Wall or type(ke) not in kinds:
+            raise CompiledUnavailable(
+                "the compiled simulator covers paper.environment.Environment with a Wall "
+                "and a StepStiffness or SineStiffness themselves; got "
+                f"{type(self).__qualname__}({type(wall).__qualname__}, "
+                f"{type(ke).__qualname__})"
+            )
+        if wall.shape == "flat":
+            P = [wall.x0]
+            xe = "    xe = P[0];\n"
+        else:
+            P = [wall.x0, wall.z0, wall.length, wall.depth]
+            s = (
+                "        if (P[2] == 0.0)\n            return 1;\n"
+                "        s = (p[2] - P[1]) / P[2];\n"
+            )
+            if wall.shape == "sine":  # math.sin(inf) raises ValueError
+                xe = (
+                    "    {\n        double s, arg;\n"
+                    + s
+                    + f"        arg = 2.0 * {math.pi!r} * s;\n"
+                    "        if (isinf(arg))\n            return 1;\n"
+                    "        xe = P[0] + 0.5 * P[3] * sin(arg);\n    }\n"
+                )
+            else:
+                sign = "1.0" if wall.shape == "crack" else "-1.0"
+                xe = (
+                    "    {\n        double s;\n"
+                    + s
+                    + f"        xe = P[0] + {sign} * P[3] * env_pymax(0.0, 1.0 - fabs(s - 1.0));\n"
+                    "    }\n"
+                )
+        o = len(P)
+        try:
+            if type(ke) is StepStiffness:
+                times = tuple(ke.switch_times)
+                if not all(_c_number(x) for x in times):
+                    raise TypeError
+                P += [len(times), *times, *(float(v) for v in ke.values)]
+                kes = (
+                    f"    {{\n        long m = (long)P[{o}], i = 0, j;\n"
+                    f"        for (j = 0; j < m; j++)\n"
+                    f"            if (t >= P[{o} + 1 + j])\n                i++;\n"
+                    f"        ke = P[{o} + 1 + m + i];\n    }}\n"
+                )
+            else:  # math.sin(inf) raises ValueError
+                if not all(_c_number(x) for x in (ke.k0, ke.k1, ke.w)):
+                    raise TypeError
+                P += [ke.k0, ke.k1, ke.w]
+                kes = (
+                    f"    {{\n        double arg = P[{o + 2}] * t;\n"
+                    "        if (isinf(arg))\n            return 1;\n"
+                    f"        ke = P[{o}] + P[{o + 1}] * sin(arg);\n    }}\n"
+                )
+            P = tuple(float(x) for x in P)
+        except (TypeError, OverflowError):
+            raise CompiledUnavailable(
+                f"the compiled simulator needs a stiffness schedule of Python floats; got {ke!r}"
+            ) from None
+        source = (
+            ENV_HELPERS_C
+            + "static int env_force(const double *P, double t, const double *p, "
+            + "const double *v, double *F)\n{\n"
+            + "    double xe, ke, pe, fe;\n    (void)v;\n"
+            + xe
+            + kes
+            + "    pe = p[0] - xe;\n    fe = (pe > 0.0) ? ke * pe : 0.0;\n"
+            + "    if (!isfinite(fe))\n        return 1;\n"
+            + "    F[0] = fe;\n    F[1] = 0.0;\n    F[2] = 0.0;\n    return 0;\n}\n"
+        )
+        return source, P
+
+
+def _c_number(x: object) -> bool:
+    """A Python float, or an int a double holds exactly: compared and multiplied in C as
+    Python does (not a numpy scalar of another precision)."""
+    return type(x) in (float, np.float64) or (type(x) is int and abs(x) <= 2**53)
