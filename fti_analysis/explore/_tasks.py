@@ -263,6 +263,7 @@ class ArmTask(RobotTask):
             sensor=sensor,
             n_sub=self.n_sub,
             progress=progress,
+            backend="auto",  # the compiled loop where it runs: the same numbers, sooner
         )
         notes = []
         if not math.isclose(s.ke, self.ke, rel_tol=1e-9):
@@ -344,8 +345,9 @@ class ScenarioTask(RobotTask):
         g = sc.gains
         gains = replace(g, m=(s.m, *g.m[1:]), b=(s.b, *g.b[1:]))
         res = scenarios.run(
-            sc, gains=gains, eta=s.eta, T=s.T, lam=s.lam, fd=s.fd, progress=progress
-        )
+            sc, gains=gains, eta=s.eta, T=s.T, lam=s.lam, fd=s.fd, progress=progress,
+            backend="auto",
+        )  # fmt: skip
         notes = []
         if s.update != "literal":
             notes.append("the Sec. VII controller updates (17) literally; 'immediate' is ignored")

@@ -139,7 +139,9 @@ def experiment_row(experiment: str, seed: int = 0, **fields: float) -> dict:
     from .experiments import run_experiment
 
     exp = _experiment_of(experiment, seed, fields)
-    res = run_experiment(exp)
+    # the compiled loop where it runs (fti_analysis.sim.simulate, backend="auto"): the
+    # same floats as the Python loop, so the rows do not depend on which ran
+    res = run_experiment(exp, backend="auto")
     m = res.metrics
     out = {
         "overshoot_pct": m["overshoot_pct"],
