@@ -19,6 +19,7 @@ sample and the result says when and why.
 from __future__ import annotations
 
 import math
+import os
 import warnings
 from collections.abc import Callable
 from dataclasses import dataclass
@@ -132,7 +133,9 @@ def simulate(
         (another law, environment or arm backend, a ``record`` that is not a
         :class:`RecordFields`) or cffi or the compiler is missing, a
         :class:`CompiledFallbackWarning` says why and the Python loop runs.  ``"auto"``:
-        the compiled loop where it can run, else the Python loop without a warning.  A
+        the compiled loop where it can run, else the Python loop without a warning
+        (the Python loop where the environment variable ``FTI_ANALYSIS_SIM_BACKEND`` is
+        ``python``: for a comparison, or to rule the compiled loop out).  A
         run the C stops (a divergence, a value Python would refuse) is made again by
         the Python loop, which gives the reference's reason.  The result's
         ``backend`` says which ran (and the compile, load and run times).
@@ -174,6 +177,8 @@ def simulate(
     )  # fmt: skip
     if backend not in BACKENDS:
         raise ValueError(f"backend must be one of {BACKENDS}, got {backend!r}")
+    if backend == "auto" and os.environ.get("FTI_ANALYSIS_SIM_BACKEND") == "python":
+        backend = "python"
     info = {"name": "python"}
     if backend != "python":
         out = _try_compiled(plant, controller, environment, sensor, inp, record, progress,
