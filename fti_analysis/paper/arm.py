@@ -76,11 +76,19 @@ def _functions(links: tuple[DHLink, ...], d4: float) -> dict[str, Callable[..., 
     """The compiled functions: the cached module, or a fresh derivation (slow)."""
     if puma560.parameter_digest(links, d4) == _cached.PARAMETER_DIGEST:
         namespace: dict[str, Any] = vars(_cached)
-    else:
-        from ..robot._lagrange import compile_functions
-
-        namespace = compile_functions(links, d4)
+    else:  # robot._lagrange.compile_functions, with the source kept for _kernel_source
+        source = _derived_source(links, d4)
+        namespace = {}
+        exec(compile(source, "<fti_analysis arm codegen>", "exec"), namespace)  # noqa: S102
     return {name: namespace[name] for name in _FUNCTIONS}
+
+
+@lru_cache(maxsize=8)
+def _derived_source(links: tuple[DHLink, ...], d4: float) -> str:
+    """The generated module's source for links other than the committed ones (slow)."""
+    from ..robot._lagrange import generate_source as generate
+
+    return generate(links, d4)
 
 
 @lru_cache(maxsize=8)
@@ -90,9 +98,7 @@ def _kernel_source(name: str, links: tuple[DHLink, ...], d4: float) -> str:
     :func:`~fti_analysis.robot._lagrange.compile_functions` derived it (slow)."""
     if puma560.parameter_digest(links, d4) == _cached.PARAMETER_DIGEST:
         return inspect.getsource(getattr(_cached, name))
-    from ..robot._lagrange import generate_source as generate
-
-    return generate(links, d4)
+    return _derived_source(links, d4)
 
 
 #: Where the committed kernels of :data:`~fti_analysis.paper.puma560.LINKS` live.
@@ -654,10 +660,27 @@ class Arm:
 
     def _c_kernel_spec(self, functions: tuple[Callable, Callable]) -> dict[str, Any]:
         """What :func:`fti_analysis.sim._ckernels.c_kernel` needs to write this arm's
-        kernel in C: the Python source of the fused kernel (``terms_fkine`` or
-        ``terms_fkine_at_wrist``), its runtime tuple ``p``, the slices of its 27 outputs
-        that ``terms`` and ``kin`` return, and the memo of ``functions`` (a pair from
-        :meth:`unchecked_functions`)."""
+        kernel in C (the compiled simulator; private).
+
+        Parameters
+        ----------
+        functions : (terms, kin)
+            A pair from :meth:`unchecked_functions` (the memo is that pair's).
+
+        Returns
+        -------
+        dict
+            ``source``: the Python source holding the fused kernel ``name``
+            (``terms_fkine`` or ``terms_fkine_at_wrist``); ``n`` and ``rows`` (3, 3);
+            ``p``: its runtime tuple; ``slices``: where ``D``, ``h``, ``J``, ``jdqd`` and
+            ``p`` lie in its 27 outputs; ``get_memo()`` -> ``(q, qd, r)`` and
+            ``set_memo(q, qd, r)``, the memo of ``functions``.
+
+        Raises
+        ------
+        CompiledUnavailable
+            When ``functions`` is not a pair from this arm's :meth:`unchecked_functions`.
+        """
         from ..sim._cbuild import CompiledUnavailable
 
         terms, kin = functions
