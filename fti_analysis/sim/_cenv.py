@@ -18,7 +18,19 @@ wall's shape).
   :class:`~fti_analysis.env.SurfaceEnvironment`), dispatched by exact type (a subclass
   may override the force), and for any object with a duck-typed ``_c_force()`` method
   returning ``(source, P)`` (the catalogue's Sec. VII environment has one: this module
-  does not import the catalogue).
+  does not import the catalogue).  ``P``:
+
+  ===================  ===========================================================
+  Wall                 ``n0 n1 n2 c0 c1 c2 ke damping`` (normal, point)
+  HuntCrossleyWall     ``n0 n1 n2 c0 c1 c2 k n lam``
+  FlatSurface          ``z0 ke mu v_eps TANH_SMALL``
+  CurvedSheet          ``x_crest z_axis radius ke mu v_eps TANH_SMALL``
+  paper Environment    ``x0`` (flat) or ``x0 z0 length depth``, then
+                       ``m t_1..t_m ke_0..ke_m`` (StepStiffness) or ``k0 k1 w``
+  ===================  ===========================================================
+
+  The text's branches: ``damping == 0``, ``lam == 0``, ``mu == 0``, the wall's shape,
+  the schedule's class.  ``F`` is undefined after a nonzero return.
 * :func:`c_sensor` -> :class:`CSensor`, defining::
 
       static int sensor_advance(const double *P, double *S, const double *f);
@@ -624,7 +636,7 @@ def c_sensor(state: SensorState, T: float, n_sub: int, reads: int) -> CSensor:
             f"(its SensorState); got a {type(state).__qualname__}"
         )
     reads = int(reads)
-    h = T / n_sub
+    h = float(T / n_sub)
     if h != state._h_last:
         a = 1.0 if state._tau == 0.0 else -math.expm1(-h / state._tau)
     else:
