@@ -14,6 +14,7 @@ from fti_analysis.controller import (
     BurrForceStep,
     ConstantForce,
     ForceTrackingController,
+    ImpedanceGains,
     TravelReference,
     TraverseReference,
 )
@@ -408,6 +409,20 @@ def test_puma_pose_task_approach_reference(puma_run):
     assert total == 2 * (len(seq) + 60)
 
 
+def test_puma_position_task_six_joints(puma_run):
+    """The position task (3 rows) on six joints: the redundant resolution, J 6 x 6."""
+    arm, _, seq = puma_run
+    T0 = arm.fkine(Q_NOMINAL6)
+    ref = ApproachReference(T0[:3, 3], T0[:3, :3], (0, 0, -1), 0.01, 0.5)
+    gains = ImpedanceGains(b=(400, 400, 300), k=(300, 300, 200), k_contact=(300, 300, 0))
+    for kw in ({"damping": 0.02}, {"inner": "ct", "null_damping": 0.0}):
+        ctrl = ForceTrackingController(arm, gains, ref, (0, 0, -1), fd=20.0, eta=0.3, **kw)
+        ctrl.reset(arm.gravity(Q_NOMINAL6), [0.0] * 6)
+        cs, steps = _compare(ctrl, seq + _perturbed(seq, 4, 40, (0, 0, -1), 1.0))
+        assert steps == len(seq) + 40 and ctrl.rows == 3
+        _check_write_back(ctrl, cs)
+
+
 def test_puma_experiment_traverse_reference(puma_run):
     from fti_analysis.paper.experiments import build, experiment
 
@@ -506,11 +521,20 @@ def test_sec7_position_task(sec7_run, inner, update, profile):
         fd = ConstantForce(20.0) if profile == "constant" else 20.0
     ctrl = make(fd, inner=inner, update=update, eta=0.3)
     ctrl.reset(plant.gravity(q0), [0.0] * 3)
-    cs, steps = _compare(ctrl, seq + _perturbed(seq, 3, 100, (1, 0, 0), 0.0))
-    assert steps == len(seq) + 100
+    half = len(seq) // 2
+    cs, steps = _compare(ctrl, seq[:half])
+    # X0 read from a controller in mid-run (contact, Omega, the profile's record, the
+    # kernel's memo) is the state the C run had reached (but xr, no Python attribute: 0.0)
+    cs2 = _CStep(ctrl)
+    xr = cs.cc.offsets["xr"]
+    assert _same(cs2.X[xr : xr + 3], [0.0] * 3)
+    cs2.X[xr : xr + 3] = cs.X[xr : xr + 3]
+    assert _same(cs2.X, cs.X) and _same(cs2.MM, cs.MM)
+    cs2, steps2 = _compare(ctrl, seq[half:] + _perturbed(seq, 3, 100, (1, 0, 0), 0.0), cs2)
+    assert steps + steps2 == len(seq) + 100
     if profile == "burr":
         assert fd.t_detected is not None  # the detection ran (and matched)
-    _check_write_back(ctrl, cs)
+    _check_write_back(ctrl, cs2)
 
 
 # --- the references on their own, at many times
@@ -521,7 +545,7 @@ def test_references_floats(puma_run, sec7_run):
 
     _, make6, _ = puma_run
     _, make3, _, _ = sec7_run
-    ctrls = [make6(fd=20.0), build(experiment("exp_flat"))[1], make3(20.0)]
+    ctrls = [make6(fd=20.0), build(experiment("exp_flat"))[1], make3(ConstantForce(20.0))]
     rng = np.random.default_rng(5)
     for ctrl in ctrls:
         cs = _CStep(ctrl)
@@ -566,7 +590,7 @@ def test_singular_jacobian_is_nonzero(puma_run, sec7_run):
 def test_non_finite_torque_is_nonzero(puma_run, sec7_run):
     arm, make6, seq = puma_run
     for F in ((0.0, 0.0, -math.inf), (0.0, math.nan, 0.0)):
-        ctrl = make6(fd=20.0, eta=0.3, inner="ct")
+        ctrl = make6(fd=20.0, eta=0.3, inner="ct", update="immediate")
         ctrl.reset(arm.gravity(Q_NOMINAL6), [0.0] * 6)
         with pytest.raises((FloatingPointError, ValueError)):
             make6(fd=20.0, inner="ct").step(0.0, list(Q_NOMINAL6), [0.0] * 6, F)
