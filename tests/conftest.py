@@ -18,22 +18,28 @@ settings.load_profile("fti")
 @pytest.fixture(scope="session")
 def experiment_runs():
     """The two simulated experiments of Sec. VIII and their runs with the other
-    sensor-noise seeds the tests re-run (a few seconds each), run once per session and shared
-    by the tests of experiments, claims and figures."""
+    sensor-noise seeds the tests re-run, run once per session and shared by the tests of
+    experiments, claims and figures.
+
+    Through the compiled loop (``backend="auto"``: 0.2 s a run against 7 s in Python),
+    whose floats are the Python loop's bit for bit: ``tests/test_sim_compiled.py``
+    compares both experiments with Python runs of their own."""
     from fti_analysis.paper.claims import EXPERIMENT_SEEDS, seed_key
     from fti_analysis.paper.experiments import EXPERIMENTS, run_experiment, variant
 
-    out = {name: run_experiment(name) for name in EXPERIMENTS}
+    out = {name: run_experiment(name, backend="auto") for name in EXPERIMENTS}
     for name in EXPERIMENTS:
         for seed in EXPERIMENT_SEEDS:
-            out[seed_key(name, seed)] = run_experiment(variant(name, "seed", seed))
+            out[seed_key(name, seed)] = run_experiment(variant(name, "seed", seed), backend="auto")
     return out
 
 
 @pytest.fixture(scope="session")
 def section7_runs():
-    """Every Sec. VII scenario the claims and the figures need, run once per session."""
+    """Every Sec. VII scenario the claims and the figures need, run once per session, through
+    the compiled loop (``backend="auto"``; ``tests/test_sim_compiled.py`` compares each
+    with a Python run of its own)."""
     from fti_analysis.paper.claims import CLAIM_RUNS
     from fti_analysis.paper.runs import results_for
 
-    return results_for(CLAIM_RUNS)
+    return results_for(CLAIM_RUNS, backend="auto")

@@ -13,7 +13,7 @@ from fti_analysis.controller.laws import JungLaw
 from fti_analysis.paper import baselines
 from fti_analysis.paper import baselines_robot as br
 from fti_analysis.paper.claims import rms_window
-from fti_analysis.paper.experiments import experiment, run_experiment, simulate_experiment
+from fti_analysis.paper.experiments import experiment, simulate_experiment
 from fti_analysis.paper.parameters import DESIGN_POINTS
 from fti_analysis.paper.scenarios import run
 from fti_analysis.sim import SimulationDiverged
@@ -99,7 +99,7 @@ def test_the_burr_paper_row_is_the_fig12_run_bit_for_bit(burr, table):
 
 
 @pytest.mark.parametrize("name", ["exp_flat", "exp_curved"])
-def test_the_sec8_paper_rows_are_the_experiments(table, name):
+def test_the_sec8_paper_rows_are_the_experiments(table, name, experiment_runs):
     """The hook keeps the six-axis run bit for bit; the committed rows are the runs' metrics."""
     exp = experiment(name)
     if name == "exp_flat":
@@ -107,7 +107,7 @@ def test_the_sec8_paper_rows_are_the_experiments(table, name):
         a, b = simulate_experiment(exp, 1.5, law=law), simulate_experiment(exp, 1.5)
         assert np.array_equal(a.f_press, b.f_press) and np.array_equal(a.tau, b.tau)
         assert a.params["law"] == repr(law) and b.params["eta"] == exp.eta
-    ref = run_experiment(name)
+    ref = experiment_runs[name]
     row, m = table[("sec8", name, br.PAPER_LABEL)], ref.metrics
     tc = m["t_contact"]
     peak = float(np.max(ref.f_press[(ref.t >= tc) & (ref.t < tc + 0.5)]))

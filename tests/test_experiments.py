@@ -36,7 +36,7 @@ ROOT = Path(__file__).resolve().parents[1]
 @pytest.fixture(scope="module")
 def runs(experiment_runs):
     out = dict(experiment_runs)
-    out["curved_eta0"] = run_experiment(variant("exp_curved", "eta", 0.0))
+    out["curved_eta0"] = run_experiment(variant("exp_curved", "eta", 0.0), backend="auto")
     return out
 
 
@@ -233,7 +233,8 @@ ASSERTED = [
 
 @pytest.fixture(scope="module")
 def asserted_rows():
-    return {(n, f, v): run_experiment(variant(n, f, v)) for n, f, v in ASSERTED}
+    # the compiled loop where it runs (the Python loop's floats: tests/test_sim_compiled.py)
+    return {(n, f, v): run_experiment(variant(n, f, v), backend="auto") for n, f, v in ASSERTED}
 
 
 @pytest.mark.parametrize("name,field,value", ASSERTED)

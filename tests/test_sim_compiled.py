@@ -3,12 +3,14 @@
 The reference is the pure-Python loop: every array of every run is compared as its bit
 pattern (``view(np.uint64)``: -0.0 against 0.0 and NaN count), for
 
-* the 19 Sec. VII runs the claims use (the shared ``section7_runs``, Python), each made
-  again through the compiled loop, with their metrics and parameters;
-* both 20-s Sec. VIII experiments (``experiment_runs``), JR3-like sensor with noise;
+* the 19 Sec. VII runs the claims use, with their metrics and parameters;
+* both 20-s Sec. VIII experiments, JR3-like sensor with noise;
 * a seven-joint arm (roboticstoolbox's Panda, the code-generating backend) with
   asymmetric Coulomb friction, a sensor with noise, a three-sample delay and
   quantisation, null-space damping and the computed-torque inner loop.
+
+The session's shared runs (``section7_runs``, ``experiment_runs`` in ``conftest.py``) are
+compiled runs (``backend="auto"``), so the Python references here are run here.
 
 A run the C cannot finish as Python would (a divergence) is made again by the Python
 loop, which gives its reason; a case the C does not cover runs the Python loop with a
@@ -57,8 +59,11 @@ def _same(a, b, what: str) -> None:
 
 def test_every_section7_run_is_the_python_run_bit_for_bit(section7_runs):
     for name in CLAIM_RUNS:
-        res = run(name, backend="compiled")
-        _same(res, section7_runs[name], name)
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", CompiledFallbackWarning)
+            res = run(name, backend="compiled")
+        _same(res, run(name, backend="python"), name)
+        _same(section7_runs[name], res, name)  # the session's runs are these
 
 
 def test_both_section8_experiments_are_the_python_runs_bit_for_bit(experiment_runs):
@@ -66,7 +71,8 @@ def test_both_section8_experiments_are_the_python_runs_bit_for_bit(experiment_ru
         with warnings.catch_warnings():
             warnings.simplefilter("error", CompiledFallbackWarning)
             res = ex.run_experiment(name, backend="compiled")
-        _same(res, experiment_runs[name], name)
+        _same(res, ex.run_experiment(name, backend="python"), name)
+        _same(experiment_runs[name], res, name)
 
 
 def _panda():

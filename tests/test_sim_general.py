@@ -55,9 +55,9 @@ def _wall(exp):
     return Wall((0.0, 0.0, 1.0), (0.0, 0.0, exp.surface.z0), exp.surface.ke)
 
 
-def test_general_stack_repeats_run_experiment_exp_flat_and_its_metrics():
+def test_general_stack_repeats_run_experiment_exp_flat_and_its_metrics(experiment_runs):
     exp = ex.experiment("exp_flat")
-    ref = ex.run_experiment("exp_flat")
+    ref = experiment_runs["exp_flat"]  # run_experiment's (the compiled loop's, the same floats)
     plant, ctrl, q0 = _general(exp)
     # the bare FlatSurface is accepted too (wrapped in SurfaceEnvironment)
     res = simulate(plant, ctrl, exp.surface, q0, exp.duration, sensor=exp.sensor)

@@ -18,7 +18,6 @@ from fti_analysis.paper.experiments import (
     EXPERIMENTS,
     SETTLING_REASONS,
     read_sensitivity,
-    run_experiment,
     seed_statistics,
     sensitivity_markdown,
     write_sensitivity,
@@ -32,8 +31,8 @@ HOLD = 0.5  # s inside the band before the traverse for a run to count as settle
 
 
 @pytest.fixture(scope="module")
-def nominal():
-    return {name: run_experiment(name) for name in EXPERIMENTS}
+def nominal(experiment_runs):
+    return {name: experiment_runs[name] for name in EXPERIMENTS}
 
 
 def _walk_back(t, f, fd, tc, t_end_of_hold, band):
@@ -193,7 +192,7 @@ def test_montecarlo_row_passes_the_typed_metrics_on_unchanged(monkeypatch):
                "settling_reason": SETTLING_REASONS["outside"], "band_motion_pct": 14.0,
                "rms_motion": 0.7}  # fmt: skip
     fake = SimpleNamespace(metrics=metrics, diverged=False)
-    monkeypatch.setattr(ex, "run_experiment", lambda exp: fake)
+    monkeypatch.setattr(ex, "run_experiment", lambda exp, **kw: fake)
     row = montecarlo.experiment_row("exp_curved", seed=3)
     assert {k: row[k] for k in metrics} == metrics
     assert type(row["unstable"]) is bool and type(row["diverged"]) is bool
