@@ -452,7 +452,7 @@ def run_experiment(
     *,
     q0_perturbation: ArrayLike | None = None,
     law=None,
-    backend: str = "python",
+    backend: str = "auto",
     **changes,
 ) -> ExperimentResult:
     """Simulate a scenario and attach the metrics of Sec. VIII.
@@ -467,8 +467,9 @@ def run_experiment(
         (``benchmarks/bench_spread.py``).
     law : fti_analysis.controller.laws.ForceLaw, optional
         The controller's force-axis law (see :func:`build`).
-    backend : {"python", "compiled", "auto"}
-        The simulator's loop (:func:`fti_analysis.sim.simulate`): the same numbers.
+    backend : {"auto", "python", "compiled"}
+        The simulator's loop (:func:`fti_analysis.sim.simulate`), the same numbers:
+        default the compiled loop where it runs.
     **changes
         Fields to change (see :func:`experiment`), only with a name.
 
@@ -493,7 +494,7 @@ def simulate_experiment(
     *,
     q0_perturbation: ArrayLike | None = None,
     law=None,
-    backend: str = "python",
+    backend: str = "auto",
 ) -> ExperimentResult:
     """Simulate a scenario (no metrics): the general controller and simulator of
     :func:`build`, recording X_r and e_o; ``duration`` shortens the run (s, > 0).
@@ -509,8 +510,9 @@ def simulate_experiment(
     law : fti_analysis.controller.laws.ForceLaw, optional
         The controller's force-axis law (see :func:`build`); ``params`` then records
         it, and None for ``eta`` and ``lam``.
-    backend : {"python", "compiled", "auto"}
-        The simulator's loop (:func:`fti_analysis.sim.simulate`): the same numbers.
+    backend : {"auto", "python", "compiled"}
+        The simulator's loop (:func:`fti_analysis.sim.simulate`), the same numbers:
+        default the compiled loop where it runs.
 
     Returns
     -------

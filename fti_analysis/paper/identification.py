@@ -150,7 +150,7 @@ def _run(arm, q0, wall, speed, eta, sensor, T=_T):
     ref = ApproachReference(T0[:3, 3], T0[:3, :3], (0, 0, -1), _DISTANCE, ta)
     ctrl = ForceTrackingController(arm, IMPEDANCE_EXPERIMENT, ref, (0, 0, -1), fd=_FD, T=T,
                                    lam=_LAM, eta=eta)  # fmt: skip
-    return simulate(arm, ctrl, wall, q0, 0.5 * ta + _HOLD, sensor=sensor)
+    return simulate(arm, ctrl, wall, q0, 0.5 * ta + _HOLD, sensor=sensor, backend="auto")
 
 
 @dataclass(frozen=True)

@@ -547,7 +547,7 @@ def run(
     q0_perturbation: ArrayLike | None = None,
     progress=None,
     law=None,
-    backend: str = "python",
+    backend: str = "auto",
     **overrides,
 ) -> ScenarioResult:
     """Simulate one scenario and attach its metrics.
@@ -578,8 +578,9 @@ def run(
         ``eta`` and ``lam`` are then unused (the law has its own; ``params`` records
         the law and None for them).  Default: the paper's (41)/(17) with the
         scenario's ``eta`` and ``lam``.
-    backend : {"python", "compiled", "auto"}
-        The simulator's loop (:func:`fti_analysis.sim.simulate`): the same numbers.
+    backend : {"auto", "python", "compiled"}
+        The simulator's loop (:func:`fti_analysis.sim.simulate`), the same numbers:
+        default the compiled loop where it runs.
     **overrides
         Fields of :class:`Scenario` to replace, e.g. ``T=0.005`` or ``eta=0.1``.
 
