@@ -224,9 +224,19 @@ def montecarlo(
     from .runs import sweep
 
     params = montecarlo_params(experiment, vary, n, seed)
+    _build_before_the_workers(experiment)
     return sweep(
         experiment_row, params, client=client, workers=workers, store=store, progress=progress
     )
+
+
+def _build_before_the_workers(experiment: str) -> None:
+    """Compile the run's C once here (a 10-ms run) so that the workers find it on disk and
+    only open it, instead of compiling it each, at once; nothing where it cannot compile."""
+    from .experiments import experiment as named
+    from .experiments import simulate_experiment
+
+    simulate_experiment(named(experiment), 0.01, backend="auto")
 
 
 def montecarlo_markdown(rows, experiment: str, vary: Mapping, seed: int) -> str:
