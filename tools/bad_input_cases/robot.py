@@ -438,3 +438,12 @@ def _sensor_controller_env_sim(add) -> None:
                                                        "complex")})  # fmt: skip
     _each(add, "simulate sensor=", SIM + "_out = simulate(arm, ctrl, wall, Q_NOMINAL6, 0.05, "
           "sensor=@BAD@).f", "sensor", values={k: BAD[k] for k in ("nan", "str", "list")})
+    _each(add, "simulate backend=", SIM + "_out = simulate(arm, ctrl, wall, Q_NOMINAL6, 0.05, "
+          "backend=@BAD@).f", "backend", values={k: BAD[k] for k in ("nan", "str", "None", "list")})
+    for f in ("duration", "n_sub", "f_max"):  # the compiled loop's input: checked first, the same
+        call = ("_out = simulate(arm, ctrl, wall, Q_NOMINAL6, {duration}, n_sub={n_sub}, "
+                "f_max={f_max}, backend='compiled').f").format(**(sim | {f: "@BAD@"}))
+        _each(add, f"simulate compiled {f}=", SIM + call, f, values=most)
+    _each(add, "RecordFields names=", "from fti_analysis.sim import RecordFields\n"
+          "_out = RecordFields(@BAD@).width", "names",
+          values={k: BAD[k] for k in ("nan", "str", "None", "list")})  # fmt: skip
