@@ -20,6 +20,18 @@ whose test Python makes with its own ``math.hypot``), the C stops with a nonzero
 and the whole run is made again by the pure-Python loop, so that the reason, the time and
 the numbers of a diverging run are the reference's own.  The numeric parameters are data,
 not text, so runs that differ only in them (a Monte Carlo) share one library.
+
+Why C through cffi and not numba: the equality with CPython rests on documented compiler
+flags (:data:`~fti_analysis.sim._cbuild.SIM_CFLAGS`: no contraction into fused
+multiply-adds, library calls kept as libm calls).  numba has no switch for the second:
+LLVM rewrites ``x ** 2.0`` as ``x * x`` (155 of 200 000 arguments differed from CPython's
+``pow`` on this project's machine) and an integer power as repeated products (``s ** 3``:
+23 754 of 100 000), and the references' minimum-jerk profile uses both.  The generators
+already print C-valid expressions, gcc builds a six-axis library in about a second (numba
+took 1.7 s to compile the kernels alone, and again in every Dask worker), a library on disk
+is opened in milliseconds, and the project already compiles and loads its exported C with
+cffi.  The cost is a C compiler at run time (Debian's gcc); without one, or without cffi
+(the extra ``fast``), the Python loop runs.
 """
 
 from __future__ import annotations
