@@ -544,7 +544,10 @@ def test_09_flat_preset_eta_star_below_taylor_and_its_robot_run_holds_fd(monkeyp
     run = exf.run_robot(wait=True)
     gaps = np.diff([t for t, _ in exf.progress_log])
     late = run.force[run.t >= 5.0] - run.fd[run.t >= 5.0]
-    assert len(gaps) > 10 and gaps.max() < 1.0, gaps.max()
+    # the start and the end reported, never a second without a report (the run is compiled
+    # where it can be, a fraction of a second: then the two reports are all there is)
+    assert exf.progress_log[0][1] == 0.0 and exf.progress_log[-1][1] == 1.0
+    assert gaps.max() < 1.0, gaps.max()
     assert not run.diverged and np.max(np.abs(late)) < 2.0
 
 

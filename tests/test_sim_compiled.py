@@ -35,6 +35,24 @@ from fti_analysis.sensor import ForceSensor
 from fti_analysis.sim import CompiledFallbackWarning, RecordFields, simulate
 
 
+@pytest.fixture
+def compiled_runs(monkeypatch):
+    """How each simulate() of the test ended: "compiled", or the reason the Python loop ran
+    (a catalogue result does not say which loop made it)."""
+    from fti_analysis.sim import _simulate
+
+    seen = []
+    real = _simulate._try_compiled
+
+    def spy(*args, **kwargs):
+        out = real(*args, **kwargs)
+        seen.append(out if isinstance(out, str) else "compiled")
+        return out
+
+    monkeypatch.setattr(_simulate, "_try_compiled", spy)
+    return seen
+
+
 def _bits(a) -> np.ndarray:
     a = np.ascontiguousarray(np.asarray(a, dtype=np.float64))
     return a.view(np.uint64)
@@ -57,20 +75,23 @@ def _same(a, b, what: str) -> None:
             assert x == y, (what, f.name)
 
 
-def test_every_section7_run_is_the_python_run_bit_for_bit(section7_runs):
+def test_every_section7_run_is_the_python_run_bit_for_bit(section7_runs, compiled_runs):
     for name in CLAIM_RUNS:
         with warnings.catch_warnings():
             warnings.simplefilter("error", CompiledFallbackWarning)
             res = run(name, backend="compiled")
+        assert compiled_runs[-1] == "compiled", (name, compiled_runs[-1])
         _same(res, run(name, backend="python"), name)
         _same(section7_runs[name], res, name)  # the session's runs are these
 
 
-def test_both_section8_experiments_are_the_python_runs_bit_for_bit(experiment_runs):
+def test_both_section8_experiments_are_the_python_runs_bit_for_bit(experiment_runs,
+                                                                   compiled_runs):  # fmt: skip
     for name in ("exp_flat", "exp_curved"):
         with warnings.catch_warnings():
             warnings.simplefilter("error", CompiledFallbackWarning)
             res = ex.run_experiment(name, backend="compiled")
+        assert compiled_runs[-1] == "compiled", (name, compiled_runs[-1])
         _same(res, ex.run_experiment(name, backend="python"), name)
         _same(experiment_runs[name], res, name)
 
@@ -106,7 +127,9 @@ def test_a_seven_joint_arm_with_friction_sensor_and_null_space_is_bit_for_bit():
     assert cc.backend["name"] == "compiled", cc.backend
     assert py.contact.any() and not py.diverged
     _same(cc, py, "panda")
-    assert cc_state == py_state  # the controller left as the Python steps leave it
+    # the controller left as the Python steps leave it, bit for bit
+    assert _bits(np.hstack([np.ravel(v) for v in cc_state])).tolist() == _bits(
+        np.hstack([np.ravel(v) for v in py_state])).tolist()  # fmt: skip
 
 
 def test_a_diverging_run_is_made_again_by_python_with_its_reason():
@@ -137,7 +160,7 @@ def test_an_uncovered_case_warns_and_runs_python_and_auto_is_silent():
         simulate(plant, ctrl, exp.surface, q0, 0.05, backend="numba")
 
 
-def test_progress_sees_every_sample_and_a_second_run_opens_the_same_library():
+def test_progress_sees_every_sample_once_and_a_second_run_opens_the_same_library():
     exp = ex.experiment("exp_flat")
     seen = []
     plant, ctrl, q0 = ex.build(exp)
@@ -146,9 +169,20 @@ def test_progress_sees_every_sample_and_a_second_run_opens_the_same_library():
     assert a.backend["name"] == "compiled"
     assert seen == [k * 0.005 for k in range(201)]
     plant, ctrl, q0 = ex.build(exp)
-    b = simulate(plant, ctrl, exp.surface, q0, 1.0, sensor=exp.sensor, backend="compiled")
-    assert b.backend["cache"] == "process" and b.backend["compile_s"] == 0.0
-    _same(a, b, "again")
+    b = simulate(plant, ctrl, exp.surface, q0, 1.0, sensor=exp.sensor)
+    _same(a, b, "python")
+    assert b.backend == {"name": "python"}
+    plant, ctrl, q0 = ex.build(exp)
+    c = simulate(plant, ctrl, exp.surface, q0, 1.0, sensor=exp.sensor, backend="compiled")
+    assert c.backend["cache"] == "process" and c.backend["compile_s"] == 0.0
+    # a run the C stops after reporting 256 samples: the Python rerun reports the rest only
+    seen.clear()
+    plant, ctrl, q0 = ex.build(exp)
+    wall = Wall((0, 0, 1), plant.fkine(q0)[:3, 3] - (0, 0, 0.015), 1e9)  # diverges at 1.4 s
+    d = simulate(plant, ctrl, wall, q0, 4.0, backend="compiled",
+                 progress=lambda t, d: seen.append(t))  # fmt: skip
+    assert d.diverged and d.backend["name"] == "python" and len(d.t) > 256
+    assert seen == list(d.t)
 
 
 def test_record_fields_are_what_the_callbacks_recorded():
@@ -160,8 +194,57 @@ def test_record_fields_are_what_the_callbacks_recorded():
         RecordFields("xd", "xd")
     exp = ex.experiment("exp_flat")
     plant, ctrl, q0 = ex.build(exp)
-    res = simulate(plant, ctrl, exp.surface, q0, 0.2, record=rec)
+    res = simulate(plant, ctrl, exp.surface, q0, 0.2, record=rec, backend="compiled")
     plant, ctrl, q0 = ex.build(exp)
     old = simulate(plant, ctrl, exp.surface, q0, 0.2,
                    record=lambda t, c: (*c.reference.floats(t)[0], *c.eo))  # fmt: skip
+    assert res.backend["name"] == "compiled" and old.backend["name"] == "python"
     assert np.array_equal(_bits(res.extra), _bits(old.extra))
+
+
+class _Counting(Wall):
+    """A wall that counts its calls: a state the fallback must not disturb."""
+
+    calls = 0
+
+    def force(self, t, p, v):
+        type(self).calls += 1
+        return Wall.fast(self)(t, p, v)
+
+    fast = None  # the simulator then calls force()
+
+
+def test_what_the_compiled_loop_does_not_cover_runs_python_untouched():
+    """A custom environment, a step set on the controller, a RecordFields subclass, a tiny
+    f_max: each is refused before anything starts, and the Python run is the plain one."""
+    exp = ex.experiment("exp_flat")
+
+    class MilliFields(RecordFields):
+        def __call__(self, t, controller):
+            return tuple(1e3 * v for v in super().__call__(t, controller))
+
+    cases = {
+        "wall": dict(environment=_Counting((0, 0, 1), (0, 0, exp.surface.z0), 1e5)),
+        "step": dict(patch=True),
+        "record": dict(record=MilliFields("xd")),
+        "f_max": dict(f_max=1e-300),
+    }
+    for what, case in cases.items():
+        out = []
+        for backend in ("python", "compiled"):
+            plant, ctrl, q0 = ex.build(exp)
+            if case.get("patch"):
+                step = ctrl.step
+                ctrl.step = lambda t, q, qd, F, _s=step: tuple(0.9 * v for v in _s(t, q, qd, F))
+            _Counting.calls = 0
+            with warnings.catch_warnings(record=True) as caught:
+                warnings.simplefilter("always")
+                res = simulate(plant, ctrl, case.get("environment", exp.surface), q0, 0.3,
+                               record=case.get("record"), f_max=case.get("f_max", 5000.0),
+                               backend=backend)  # fmt: skip
+            out.append((res, _Counting.calls, caught))
+        (py, py_calls, _), (cc, cc_calls, caught) = out
+        assert cc.backend["name"] == "python", what
+        assert [type(w.message) for w in caught] == [CompiledFallbackWarning], what
+        assert py_calls == cc_calls, what
+        _same(cc, py, what)

@@ -15,12 +15,17 @@ A library's name holds a hash of its source, the compiler's path and version and
 flags, so an unchanged source is compiled once per machine (written to a temporary
 name and renamed: concurrent builds, e.g. Dask workers, are safe), and opened once per
 process.
+
+Assumed: gcc or clang on a machine whose ``double`` arithmetic has no excess precision
+(x86-64, aarch64; the source refuses to compile where ``FLT_EVAL_METHOD`` is not 0, e.g.
+x87), and a ``long`` of at least 32 bits.
 """
 
 from __future__ import annotations
 
 import hashlib
 import os
+import shutil
 import subprocess
 import tempfile
 import time
@@ -52,14 +57,29 @@ class BuildInfo:
 
 
 def cache_dir() -> Path:
-    """The per-user folder of compiled libraries (``$FTI_ANALYSIS_C_CACHE`` if set)."""
+    """The per-user folder of compiled libraries (``$FTI_ANALYSIS_C_CACHE`` if set).
+
+    Made with mode 0700; a folder that another user owns, or that others may write, is
+    refused (CompiledUnavailable): its libraries would be loaded into this process.
+    """
     env = os.environ.get("FTI_ANALYSIS_C_CACHE")
     if env:
         d = Path(env)
     else:
         uid = os.getuid() if hasattr(os, "getuid") else "user"
         d = Path(tempfile.gettempdir()) / f"fti-analysis-sim-{uid}"
-    d.mkdir(parents=True, exist_ok=True)
+    try:
+        d.mkdir(mode=0o700, parents=True, exist_ok=True)
+        st = d.stat()
+    except OSError as exc:
+        raise CompiledUnavailable(
+            f"the compiled simulator's cache folder {str(d)!r}: {exc}"
+        ) from None
+    if hasattr(os, "getuid") and (st.st_uid != os.getuid() or st.st_mode & 0o022):
+        raise CompiledUnavailable(
+            f"the compiled simulator's cache folder {str(d)!r} is another user's or writable by "
+            "others (set FTI_ANALYSIS_C_CACHE to a folder of your own)"
+        )
     return d
 
 
@@ -76,6 +96,25 @@ def _compiler(cc: str | None) -> tuple[str, str]:
 
 
 _OPEN: dict[str, tuple] = {}
+
+
+def _compile(compiler: str, source: str, prefix: str, d: Path, lib_path: Path) -> None:
+    """Compile into a private temporary folder, rename into place, remove the folder."""
+    src_dir = Path(tempfile.mkdtemp(prefix=f"{prefix}-", dir=d))
+    try:
+        c_file = src_dir / f"{prefix}.c"
+        c_file.write_text(source)
+        tmp = src_dir / lib_path.name
+        cmd = [compiler, *SIM_CFLAGS, *_LINK, "-o", str(tmp), str(c_file), "-lm"]
+        proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
+        if proc.returncode != 0:
+            raise CompiledUnavailable(
+                f"{' '.join(cmd)} failed with status {proc.returncode}:\n"
+                f"{proc.stderr[-4000:]}{proc.stdout[-2000:]}"
+            )
+        os.replace(tmp, lib_path)
+    finally:
+        shutil.rmtree(src_dir, ignore_errors=True)
 
 
 def build_library(source: str, cdef: str, prefix: str, *, cc: str | None = None) -> tuple:
@@ -115,26 +154,18 @@ def build_library(source: str, cdef: str, prefix: str, *, cc: str | None = None)
     lib_path = d / f"lib{prefix}-{key}.so"
     compile_s = 0.0
     cache = "disk"
-    if not lib_path.exists():
-        cache = "compiled"
+    try:
+        if not lib_path.exists():
+            cache = "compiled"
+            t0 = time.perf_counter()
+            _compile(compiler, source, prefix, d, lib_path)
+            compile_s = time.perf_counter() - t0
         t0 = time.perf_counter()
-        src_dir = Path(tempfile.mkdtemp(prefix=f"{prefix}-", dir=d))
-        c_file = src_dir / f"{prefix}.c"
-        c_file.write_text(source)
-        tmp = src_dir / lib_path.name
-        cmd = [compiler, *SIM_CFLAGS, *_LINK, "-o", str(tmp), str(c_file), "-lm"]
-        proc = subprocess.run(cmd, capture_output=True, text=True, check=False)
-        if proc.returncode != 0:
-            raise CompiledUnavailable(
-                f"{' '.join(cmd)} failed with status {proc.returncode}:\n"
-                f"{proc.stderr[-4000:]}{proc.stdout[-2000:]}"
-            )
-        os.replace(tmp, lib_path)
-        compile_s = time.perf_counter() - t0
-    t0 = time.perf_counter()
-    ffi = cffi.FFI()
-    ffi.cdef(cdef)
-    lib = ffi.dlopen(str(lib_path))
+        ffi = cffi.FFI()
+        ffi.cdef(cdef)
+        lib = ffi.dlopen(str(lib_path))
+    except OSError as exc:
+        raise CompiledUnavailable(f"the compiled simulator's library {lib_path}: {exc}") from None
     info = BuildInfo(str(lib_path), cache, compile_s, time.perf_counter() - t0)
     _OPEN[key] = (ffi, lib, info)
     return ffi, lib, info

@@ -41,7 +41,7 @@ import time
 import numpy as np
 
 from ._cbuild import CompiledUnavailable, build_library
-from ._record import RECORD_FIELDS
+from ._record import RECORD_FIELDS, RecordFields
 
 __all__ = ["run_compiled"]
 
@@ -67,7 +67,7 @@ static int fti_sample(const double *KP, double *MP, const double *PE, double t,
 int fti_sim_run(const double *KP, double *MP, const double *KM, double *MM,
                 const double *PE, const double *PF, const double *PS, double *S,
                 const double *noise, const double *PC, double *X, const double *LIM,
-                const long *XI, long n_extra, double *q, double *qd, double T, long n_sub,
+                const int64_t *XI, long n_extra, double *q, double *qd, double T, long n_sub,
                 long k0, long k1, long steps, double *rec, double *extra) {
     const double *lo = LIM, *hi = LIM + FTI_N;
     const double qd_max = LIM[2 * FTI_N], f_near = LIM[2 * FTI_N + 1];
@@ -83,7 +83,16 @@ int fti_sim_run(const double *KP, double *MP, const double *KM, double *MM,
         }
         if (m > qd_max) return 2;
         if (!isfinite(F[0]) || !isfinite(F[1]) || !isfinite(F[2])) return 2;
-        if (sqrt(F[0] * F[0] + F[1] * F[1] + F[2] * F[2]) > f_near) return 2;
+        {   /* |F| scaled by its largest component (no underflow of the squares), against
+               f_max (1 - 1e-9): a candidate, which Python decides with math.hypot */
+            double a0 = fabs(F[0]), a1 = fabs(F[1]), a2 = fabs(F[2]);
+            double mx = a0 > a1 ? a0 : a1;
+            if (a2 > mx) mx = a2;
+            if (mx > 0.0) {
+                double b0 = a0 / mx, b1 = a1 / mx, b2 = a2 / mx;
+                if (mx * sqrt(b0 * b0 + b1 * b1 + b2 * b2) > f_near) return 2;
+            }
+        }
         for (int j = 0; j < FTI_N; j++) if (!(lo[j] <= q[j] && q[j] <= hi[j])) return 2;
 #if FTI_SENSOR
         if (sensor_read(PS, S, noise, k, Fm)) return 1;
@@ -118,24 +127,63 @@ _CDEF = """
 int fti_sim_run(const double *KP, double *MP, const double *KM, double *MM,
                 const double *PE, const double *PF, const double *PS, double *S,
                 const double *noise, const double *PC, double *X, const double *LIM,
-                const long *XI, long n_extra, double *q, double *qd, double T, long n_sub,
+                const int64_t *XI, long n_extra, double *q, double *qd, double T, long n_sub,
                 long k0, long k1, long steps, double *rec, double *extra);
 """
 
 
-def _parts(plant, controller, environment, sensor_state, inp, n_reads):
-    """The C parts of one run (CompiledUnavailable for a case they do not cover)."""
+#: Methods that, set on an instance, would replace what the C runs (the run goes to Python).
+_METHODS = {
+    "controller": ("step", "reset", "_desired", "_command"),
+    "law": ("adapt", "reset", "step"),
+    "reference": ("floats", "__call__"),
+    "environment": ("force", "fast", "depth"),
+    "sensor": ("start",),
+}
+
+
+def _covered(plant, controller, environment, sensor, record, inp):
+    """The parts that need no run state, once every object is known to be covered (before
+    anything is started: a case the C does not cover runs the Python loop untouched)."""
+    from ..sensor import ForceSensor
     from ._cctrl import c_controller
-    from ._cenv import c_environment, c_sensor
+    from ._cenv import c_environment
     from ._ckernels import c_kernel
 
+    if record is not None and type(record) is not RecordFields:
+        raise CompiledUnavailable(
+            "the compiled simulator records only fti_analysis.sim.RecordFields "
+            f"(controller fields {sorted(RECORD_FIELDS)}), got record={record!r}"
+        )
+    if sensor is not None and type(sensor) is not ForceSensor:
+        raise CompiledUnavailable(
+            f"the compiled simulator covers fti_analysis.sensor.ForceSensor, got {sensor!r}"
+        )
+    objects = {
+        "controller": controller,
+        "law": getattr(controller, "law", None),
+        "reference": getattr(controller, "reference", None),
+        "environment": environment,
+        "sensor": sensor,
+    }
+    for role, obj in objects.items():
+        own = getattr(obj, "__dict__", {})
+        patched = [name for name in _METHODS[role] if callable(own.get(name))]
+        if patched:
+            raise CompiledUnavailable(
+                f"the {role}'s {', '.join(patched)} is set on the instance (the compiled "
+                "simulator runs the class's own)"
+            )
+    if not inp.f_max >= 1e-290:
+        raise CompiledUnavailable(
+            f"the compiled simulator's force test needs f_max >= 1e-290 N, got {inp.f_max!r}"
+        )
     functions = plant.unchecked_functions()
     kp = c_kernel(plant, "plant", functions)
     km = c_kernel(controller.model, "model", (controller._terms, controller._kin))
     env = c_environment(environment)
-    cs = None if sensor_state is None else c_sensor(sensor_state, inp.T, inp.n_sub, n_reads)
-    ctrl = c_controller(controller, km)
-    return functions, kp, km, env, cs, ctrl
+    c_controller(controller, km)  # its type, law, profile and reference covered
+    return functions, kp, km, env
 
 
 def _source(n, kp, km, env, cs, ctrl, closed, coulomb, needs_v) -> str:
@@ -147,6 +195,11 @@ def _source(n, kp, km, env, cs, ctrl, closed, coulomb, needs_v) -> str:
     head = [
         "#include <math.h>",
         "#include <stddef.h>",
+        "#include <stdint.h>",
+        "#include <float.h>",
+        "#if !defined(FLT_EVAL_METHOD) || FLT_EVAL_METHOD != 0",
+        '#error "double arithmetic with excess precision (x87): not the floats of CPython"',
+        "#endif",
         f"#define FTI_N {n}",
         f"#define FTI_WIDTH {width}",
         f"#define FTI_SENSOR {0 if cs is None else 1}",
@@ -205,17 +258,16 @@ def run_compiled(plant, controller, environment, sensor, inp, record, progress, 
     CompiledUnavailable
         For a case the compiled parts do not cover, or without cffi or a compiler.
     """
+    from ._cctrl import c_controller
+    from ._cenv import c_sensor
     from ._plant import plant_friction
 
-    if record is not None and not getattr(record, "_compiled_fields", None):
-        raise CompiledUnavailable(
-            "the compiled simulator records only fti_analysis.sim.RecordFields "
-            f"(controller fields {sorted(RECORD_FIELDS)}), got record={record!r}"
-        )
     t_setup = time.perf_counter()
     n, steps = inp.n, inp.steps
+    functions, kp, km, env = _covered(plant, controller, environment, sensor, record, inp)
     state = start()
-    functions, kp, km, env, cs, ctrl = _parts(plant, controller, environment, state, inp, steps)
+    cs = None if state is None else c_sensor(state, inp.T, inp.n_sub, steps)
+    ctrl = c_controller(controller, km)  # the state after the reset
     if kp.n != n or km.n != n:
         raise CompiledUnavailable(f"the arm kernels are for {kp.n} joints, the plant has {n}")
     cp, cn, vv = plant_friction(plant, n)
@@ -251,7 +303,7 @@ def run_compiled(plant, controller, environment, sensor, inp, record, progress, 
     extra = np.empty((steps, max(n_extra, 1)))
     buf = ffi.from_buffer
     args = [buf("double[]", a) for a in (KP, MP, KM, MM, PE, PF, PS, S, noise, PC, X, LIM)]
-    xi = ffi.cast("long *", XI.ctypes.data)
+    xi = ffi.cast("int64_t *", XI.ctypes.data)
     qa, qda = buf("double[]", q), buf("double[]", qd)
     reca, extraa = buf("double[]", rec), buf("double[]", extra)
     chunk = steps if progress is None else _CHUNK
@@ -263,8 +315,15 @@ def run_compiled(plant, controller, environment, sensor, inp, record, progress, 
         if status != 0:
             return None
         if progress is not None:
-            for k in range(k0, k1):
-                progress(k * T, duration)
+            try:
+                for k in range(k0, k1):
+                    progress(k * T, duration)
+            except BaseException:
+                # progress stops the run: the controller is left as after this chunk's last
+                # step (up to _CHUNK samples past the one progress stopped at)
+                ctrl.write_back(controller, X)
+                km.memo_write_back(MM)
+                raise
     ctrl.write_back(controller, X)
     km.memo_write_back(MM)
     info = {

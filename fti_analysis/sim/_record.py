@@ -36,9 +36,6 @@ class RecordFields:
     (RecordFields('xr', 'eo'), 6)
     """
 
-    #: the compiled loop records these (any other callable runs the Python loop)
-    _compiled_fields = True
-
     def __init__(self, *names: str) -> None:
         if not names:
             raise ValueError(f"RecordFields needs at least one of {sorted(RECORD_FIELDS)}")

@@ -181,10 +181,25 @@ def simulate(
         backend = "python"
     info = {"name": "python"}
     if backend != "python":
-        out = _try_compiled(plant, controller, environment, sensor, inp, record, progress,
+        reported = [-math.inf]  # the last sample the compiled loop reported to progress
+        tracked = None
+        if progress is not None:
+
+            def tracked(t, d, _progress=progress):
+                _progress(t, d)
+                reported[0] = t
+
+        out = _try_compiled(plant, controller, environment, sensor, inp, record, tracked,
                             backend)  # fmt: skip
         if isinstance(out, str):
             info["fallback"] = out
+            if reported[0] > -math.inf:
+                # the Python loop runs again from t = 0: progress sees each sample once
+                t_last = reported[0]
+
+                def progress(t, d, _progress=progress):  # noqa: F811
+                    if t > t_last:
+                        _progress(t, d)
         else:
             rows, extra, info = out
             return _assemble(rows, inp.n, inp.direction, None, None, params, extra, info)
