@@ -108,7 +108,7 @@ def _montecarlo(backend: str) -> tuple[float, int]:
 def main() -> None:
     rounds = int(sys.argv[1]) if len(sys.argv) > 1 else 5
     print(f"machine: {os.cpu_count()} cores, load average {os.getloadavg()[0]:.2f} at the start")
-    py8, cc8 = _pair(_sim8, max(2, rounds // 2), "exp_flat, 20 s, six-axis (simulate)")
+    py8, cc8 = _pair(_sim8, max(2, rounds // 2), "exp_flat, 20 s, six-axis (simulate_experiment)")
     _pair(_sim7_only, rounds, "fig8, 6 s, three-link (simulate)")
     _pair(_sim7, rounds, "fig8, 6 s, three-link (scenarios.run, with its metrics)")
     steps8 = 4001
