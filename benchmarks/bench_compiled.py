@@ -99,8 +99,10 @@ def _montecarlo(backend: str) -> tuple[float, int]:
     # Python loop (the workers inherit the variable)
     env = dict(os.environ, FTI_ANALYSIS_SIM_BACKEND="python" if backend == "python" else "")
     out = subprocess.run(
-        [sys.executable, "-c", _MC, backend], capture_output=True, text=True, check=True, env=env
+        [sys.executable, "-c", _MC, backend], capture_output=True, text=True, check=False, env=env
     )
+    if out.returncode != 0:
+        raise RuntimeError(f"the {backend} Monte Carlo failed:\n{out.stderr[-3000:]}")
     wall, n = out.stdout.split()[-2:]
     return float(wall), int(n)
 
