@@ -7,8 +7,10 @@ fresh subprocesses (``python -c "...cli.main(['figures', '--out', dir])"`` with 
 tree on ``PYTHONPATH``), ``REPEATS`` times each, and prints the best wall time of
 each and the ratio.  It also checks that both wrote the same 17 files.
 
-Run: ``python benchmarks/bench_figures.py [OLD_COMMIT]`` (default: 08778e2, the
-commit before the Sec. VIII runs moved onto the general stack); the output is
+Run: ``python benchmarks/bench_figures.py [OLD_COMMIT]`` (default: bdcd74e, the
+commit before the compiled simulator; before it 08778e2, the commit before the Sec. VIII
+runs moved onto the general stack, which the redesign onto one architecture was measured
+against: new / old 0.80); the output is
 committed in ``benchmarks/results/bench_figures.txt``.
 """
 
@@ -22,7 +24,7 @@ import time
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[1]
-OLD = "08778e2"
+OLD = "bdcd74e"
 REPEATS = 3
 
 

@@ -21,6 +21,7 @@ in the ``dev`` extra and on CI.
 from __future__ import annotations
 
 import dataclasses
+import re
 import warnings
 
 import numpy as np
@@ -248,3 +249,47 @@ def test_what_the_compiled_loop_does_not_cover_runs_python_untouched():
         assert [type(w.message) for w in caught] == [CompiledFallbackWarning], what
         assert py_calls == cc_calls, what
         _same(cc, py, what)
+
+
+def _bench_table(out: str) -> str:
+    """The sweeps guide's table of benchmarks/results/bench_compiled.txt."""
+    rows = ["| run | Python | compiled | speed-up | target |", "|---|---|---|---|---|"]
+    pat = r"{}: python ([0-9.]+) s \(median [0-9.]+\), compiled ([0-9.]+) ms .*?; ([0-9.]+)x"
+    for label, what, target in (
+        ("exp_flat, 20 s, six-axis (simulate_experiment)", "a 20-s Sec. VIII run (six axes)",
+         20),
+        ("fig8, 6 s, three-link (simulate)", "a 6-s Sec. VII run, `simulate`", 20),
+        ("fig8, 6 s, three-link (scenarios.run, with its metrics)",
+         "the same, `scenarios.run` (metrics included)", 20),
+    ):  # fmt: skip
+        py, cc, x = re.search(pat.format(re.escape(label)), out).groups()
+        rows.append(f"| {what} | {float(py):.2f} s | {float(cc):.1f} ms | {x}× | ≥ {target}× |")
+    py, cc, x = re.search(
+        r"end to end: python ([0-9.]+) s, compiled ([0-9.]+) s; ([0-9.]+)x", out
+    ).groups()
+    rows.append(f"| a 40-run Monte Carlo of `exp_flat` on 2 workers, end to end | {py} s | "
+                f"{cc} s | {x}× | ≥ 15× |")  # fmt: skip
+    cold = dict(re.findall(r"cold: (\w+) \(\d joints\): compiled, compile ([0-9.]+) s", out))
+    warm = re.findall(r"warm: \w+ \(\d joints\): disk, compile 0.00 s, open ([0-9.]+) ms", out)
+    return "\n".join(rows) + (
+        f"\n\nCompiling is apart: {cold['exp_flat']} s for the six-axis library and "
+        f"{cold['fig8']} s for the three-link one on an empty cache; a library on disk opens in "
+        f"{min(map(float, warm)):.0f}–{max(map(float, warm)):.0f} ms. Libraries are kept in "
+        "`$TMPDIR/fti-analysis-sim-<uid>` (or `$FTI_ANALYSIS_C_CACHE`), named by a hash of "
+        "their source, the compiler and the flags; the parameters are data, so a Monte Carlo "
+        "shares one library, which `montecarlo` builds before its workers start."
+    )
+
+
+def test_the_sweeps_guide_quotes_the_committed_benchmark():
+    from pathlib import Path
+
+    root = Path(__file__).resolve().parents[1]
+    out = (root / "benchmarks" / "results" / "bench_compiled.txt").read_text(encoding="utf-8")
+    guide = (root / "docs" / "guide" / "sweeps.md").read_text(encoding="utf-8")
+    block = guide.split("<!-- compiled-bench:start -->\n")[1]
+    block = block.split("<!-- compiled-bench:end -->")[0]
+    assert block.strip() == _bench_table(out)
+    # the targets of the issue's table, met on the committed run
+    speedups = [float(x) for x in re.findall(r"; ([0-9.]+)x", out)]
+    assert len(speedups) == 4 and min(speedups[:3]) >= 20 and speedups[3] >= 15
