@@ -13,7 +13,10 @@ Then the robot run of Sec. VIII's experiment (20 s of the six-axis arm): its wal
 time and the largest gap between two progress-bar updates (target: <= 1 s).
 
 Run: ``python benchmarks/bench_explore.py``; the output is committed in
-``benchmarks/results/bench_explore.txt``.
+``benchmarks/results/bench_explore.txt``.  ``--robot`` runs the robot run alone, its output
+committed in ``benchmarks/results/bench_explore_robot.txt``: the explorer's robot runs became
+compiled (``simulate(..., backend="auto")``) after the slider moves were measured, and the
+slider part does not depend on them.
 """
 
 from __future__ import annotations
@@ -115,6 +118,11 @@ def main() -> None:
         f"largest median per move: {1e3 * worst_median:.1f} ms (target <= 150 ms): "
         f"{'met' if worst_median <= 0.150 else 'MISSED'}"
     )
+    robot()
+
+
+def robot() -> None:
+    """The robot run of the ``exp_flat`` preset: its wall time and progress gaps."""
     ex = Explorer.preset("exp_flat")
     t0 = time.perf_counter()
     run = ex.run_robot(wait=True)
@@ -128,4 +136,6 @@ def main() -> None:
 
 
 if __name__ == "__main__":
-    main()
+    import sys
+
+    robot() if "--robot" in sys.argv[1:] else main()

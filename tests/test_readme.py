@@ -784,11 +784,16 @@ def test_readme_explorer_benchmark_numbers_are_the_committed_benchmark_output():
     full = np.median([float(r[-2].removesuffix("x")) for r in rows])
     fresh = np.median([float(r[-1].removesuffix("x")) for r in rows])
     assert f"a full redraw is a median {full:.0f}× slower, a fresh figure {fresh:.0f}×" in text
-    robot = re.search(r"(\d+\.\d) s wall, \d+ progress updates, largest gap (\d\.\d\d) s", out)
+    robot_out = (ROOT / "benchmarks" / "results" / "bench_explore_robot.txt").read_text(
+        encoding="utf-8"
+    )  # the robot run measured alone (compiled), after the slider moves
+    robot = re.search(r"(\d+\.\d) s wall, \d+ progress updates, largest gap (\d\.\d\d) s",
+                      robot_out)  # fmt: skip
     assert (
-        f"takes about {float(robot[1]):.0f} s with a progress update at least every "
+        f"takes about {float(robot[1]):.1f} s with a progress update at least every "
         f"{robot[2]} s" in text
     )
+    assert "(target <= 1 s): met" in robot_out
     assert "target <= 150 ms): met" in out and "(target <= 1 s): met" in out
 
 
