@@ -5,9 +5,10 @@ pattern (``view(np.uint64)``: -0.0 against 0.0 and NaN count), for
 
 * the 19 Sec. VII runs the claims use, with their metrics and parameters;
 * both 20-s Sec. VIII experiments, JR3-like sensor with noise;
-* a seven-joint arm (roboticstoolbox's Panda, the code-generating backend) with
-  asymmetric Coulomb friction, a sensor with noise, a three-sample delay and
-  quantisation, null-space damping and the computed-torque inner loop.
+* a seven-joint URDF robot (roboticstoolbox's Panda written as a URDF and read back with
+  the code-generating backend) with asymmetric Coulomb friction, a sensor with noise, a
+  three-sample delay and quantisation, null-space damping and the computed-torque inner
+  loop.
 
 The session's shared runs (``section7_runs``, ``experiment_runs`` in ``conftest.py``) are
 compiled runs (``backend="auto"``), so the Python references here are run here.
@@ -97,21 +98,26 @@ def test_both_section8_experiments_are_the_python_runs_bit_for_bit(experiment_ru
         _same(experiment_runs[name], res, name)
 
 
-def _panda():
+def _panda(tmp_path):
     import roboticstoolbox as rtb
 
     from fti_analysis.robot import JointFriction, Tool, from_roboticstoolbox
+    from fti_analysis.robot.interop import from_urdf, to_urdf
 
-    base = from_roboticstoolbox(rtb.models.DH.Panda())
+    dh = from_roboticstoolbox(rtb.models.DH.Panda())
+    dh = dh.replace(tool=Tool(tcp=(0.0, 0.0, 0.1), mass=0.5))
+    arm = from_urdf(to_urdf(dh, tmp_path / "panda.urdf"), "tcp", backend="codegen",
+                    armature=dh.armature)  # fmt: skip
     friction = [JointFriction(1.0 + 0.2 * j, 0.3, 0.7 + 0.1 * j) for j in range(7)]
-    return base.replace(tool=Tool(tcp=(0.0, 0.0, 0.1), mass=0.5), friction=friction)
+    return arm.replace(friction=friction)
 
 
-def test_a_seven_joint_arm_with_friction_sensor_and_null_space_is_bit_for_bit():
+def test_a_seven_joint_urdf_arm_with_friction_sensor_and_null_space_is_bit_for_bit(tmp_path):
     from fti_analysis.controller import ApproachReference
     from fti_analysis.paper.parameters import IMPEDANCE_EXPERIMENT
 
-    arm = _panda()
+    arm = _panda(tmp_path)
+    assert arm.n == 7 and type(arm.links[0]).__name__ == "FrameLink"  # read from the URDF
     q0 = np.array([0.0, -0.3, 0.0, -2.2, 0.0, 2.0, 0.8])
     T0 = arm.fkine(q0)
     wall = Wall((0, 0, 1), T0[:3, 3] - (0, 0, 0.004), ke=3e4)
