@@ -299,3 +299,14 @@ def test_the_sweeps_guide_quotes_the_committed_benchmark():
     # the targets of the table, met on the committed run
     speedups = [float(x) for x in re.findall(r"; ([0-9.]+)x", out)]
     assert len(speedups) == 4 and min(speedups[:3]) >= 20 and speedups[3] >= 15
+
+
+def test_without_cffi_the_message_names_the_extra(monkeypatch):
+    import sys
+
+    monkeypatch.setitem(sys.modules, "cffi", None)  # import cffi raises ImportError
+    exp = ex.experiment("exp_flat")
+    plant, ctrl, q0 = ex.build(exp)
+    with pytest.warns(CompiledFallbackWarning, match=r"pip install 'fti-analysis\[fast\]'"):
+        res = simulate(plant, ctrl, exp.surface, q0, 0.05, backend="compiled")
+    assert res.backend["name"] == "python" and "cffi" in res.backend["fallback"]
