@@ -1282,7 +1282,9 @@ def _cmd_montecarlo(args: argparse.Namespace) -> int:
     table = montecarlo_markdown(res.rows, args.experiment, vary, seed)
     print(table)
     (out / f"{stem}.md").write_text(table + "\n", encoding="utf-8")
-    montecarlo_figure(res.rows).savefig(out / f"{stem}.png", dpi=120)
+    from .paper.figures import DPI
+
+    montecarlo_figure(res.rows).savefig(out / f"{stem}.png", dpi=DPI)  # as the figures
     _say(
         f"written {out / (stem + '.md')} and {out / (stem + '.png')} "
         f"({res.computed} runs computed, {res.reused} from the store)"

@@ -592,22 +592,7 @@ def test_the_help_says_what_each_symbol_of_the_paper_is():
 # -- progress ---------------------------------------------------------------------------
 
 
-class _Terminal:
-    """A stderr that says it is a terminal and keeps what is written."""
-
-    def __init__(self):
-        import io
-
-        self.buffer = io.StringIO()
-
-    def write(self, text):
-        return self.buffer.write(text)
-
-    def flush(self):
-        pass
-
-    def isatty(self):
-        return True
+from _terminal import Terminal as _Terminal  # noqa: E402  (shared by the CLI tests)
 
 
 def test_figures_show_a_progress_bar_on_a_terminal_only(tmp_path, capsys, monkeypatch):

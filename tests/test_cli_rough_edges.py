@@ -226,22 +226,7 @@ def test_the_errata_help_says_what_the_table_is(capsys):
 PARAMS = [{"m": 1.0, "b": b, "lam": 0.005} for b in (200.0, 600.0)]
 
 
-class _Terminal:
-    """A stderr that says it is a terminal and keeps what is written."""
-
-    def __init__(self):
-        import io
-
-        self.buffer = io.StringIO()
-
-    def write(self, text):
-        return self.buffer.write(text)
-
-    def flush(self):
-        pass
-
-    def isatty(self):
-        return True
+from _terminal import Terminal as _Terminal  # noqa: E402  (shared by the CLI tests)
 
 
 def test_run_sweep_shows_no_bar_when_stderr_is_not_a_terminal(capsys):
