@@ -17,7 +17,9 @@ GUIDE = {
     for name in GUIDE_PAGES
 }
 DOCS = "\n\n".join([README, *GUIDE.values()])  # the README and the whole guide
-SOURCES = {"README.md": README, **{f"docs/guide/{n}.md": g for n, g in GUIDE.items()}}
+LANDING = (ROOT / "docs" / "index.md").read_text(encoding="utf-8")  # the site's front page
+SOURCES = {"README.md": README, "docs/index.md": LANDING,
+           **{f"docs/guide/{n}.md": g for n, g in GUIDE.items()}}  # fmt: skip
 BLOCKS = [
     (name, block)
     for name, text in SOURCES.items()
