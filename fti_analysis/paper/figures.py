@@ -824,7 +824,7 @@ def _data_fig14(results: Results | None = None) -> FigureData:
 def _data_fig15(results: Results) -> FigureData:
     return _experiment_data(
         "fig15",
-        "Fig. 15. Flat surface, eta = 0.001 (simulation, not the measured data)",
+        "Fig. 15. Flat surface, $\\eta$ = 0.001 (simulation, not the measured data)",
         results["exp_flat"],
     )
 
@@ -838,7 +838,7 @@ def _data_fig16(results: Results | None = None) -> FigureData:
 def _data_fig17(results: Results) -> FigureData:
     return _experiment_data(
         "fig17",
-        "Fig. 17. Curved sheet, eta = 0.02 (simulation, not the measured data)",
+        "Fig. 17. Curved sheet, $\\eta$ = 0.02 (simulation, not the measured data)",
         results["exp_curved"],
     )
 
