@@ -139,7 +139,7 @@ def _exact_lines(m: float, b: float, lam: float, ke: tuple[float, float], loop,
                  default_rate: bool = False) -> list:  # fmt: skip
     """(label, eta*, worst ke, note) for the "sampled" model and the loop as implemented;
     ``default_rate``: the rate is 1/lam because --rate was not given (the line says so)."""
-    from .design._forceloop import _minimise_over
+    from .design import minimise_over
     from .stability import exact_eta_bound
 
     lo, hi = ke
@@ -147,7 +147,7 @@ def _exact_lines(m: float, b: float, lam: float, ke: tuple[float, float], loop,
         sampled = (float(exact_eta_bound(m, b, lo, lam, "sampled")), lo)
     else:
         grid = np.geomspace(lo, hi, 65)
-        sampled = _minimise_over(
+        sampled = minimise_over(
             lambda k: np.asarray(exact_eta_bound(m, b, k, lam, "sampled")), grid
         )
     digital = loop.eta_bound_over(lo, hi)
@@ -471,7 +471,7 @@ def _cmd_check_admittance(args: argparse.Namespace) -> int:
     import json
 
     from .controller.laws._ros2_params import AXES
-    from .design._report import _num
+    from .design import json_number as _num
 
     ke = _parse_ke(args.ke)
     _, law, loop = _admittance_law_from_args(args)
@@ -652,7 +652,7 @@ def _round_out(v: float, digits: int, up: bool) -> float:
 def _identify_report(args: argparse.Namespace, log, est) -> dict:
     """What ``identify`` prints: every number of the estimate, JSON-ready (None for an
     absent value or a NaN, "inf" for an infinity)."""
-    from .design._report import _num
+    from .design import json_number as _num
 
     c = est.confidence
     kv = est.kelvin_voigt

@@ -70,9 +70,15 @@ from ._validation import (
     positive_float,
     samples_per_period,
 )
-from .analysis import LoopMap, TdcEigenvalues, eta_bound_scan, loop_state_names
-from .analysis._loop import FD_STEP, _scales
-from .analysis._loop import _jacobian as loop_jacobian
+from .analysis import (
+    LoopMap,
+    TdcEigenvalues,
+    eta_bound_scan,
+    loop_jacobian,
+    loop_state_names,
+    loop_state_scales,
+)
+from .analysis._loop import FD_STEP
 
 __all__ = [
     "STATE_NAMES",
@@ -102,7 +108,7 @@ STATE_NAMES: tuple[str, ...] = loop_state_names(3)
 #: rad/s, m/s, N (:data:`fti_analysis.analysis._loop.STATE_SCALES`).  The joint scale
 #: 1e-4 rad moves the wrist centre by ~60 µm, well inside the 0.25-0.6 mm penetration
 #: of the operating points (contact is kept).
-_SCALE = _scales(3)
+_SCALE = loop_state_scales(3)
 #: Relative step of the central differences (times ``_SCALE``).
 _FD_STEP = FD_STEP
 
@@ -860,7 +866,7 @@ def loop_verdict(
     >>> loop_verdict(lin, 0.2), loop_verdict(lin, 0.75)   # Fig. 3 at 1 kHz
     ('stable', 'oscillatory')
     """
-    from .stability import ZETA_OSCILLATORY, _min_damping
+    from .stability import ZETA_OSCILLATORY, min_damping_ratio
 
     _check_lin(lin)
     zmin = ZETA_OSCILLATORY if zeta_min is None else positive_float("zeta_min", zeta_min)
@@ -872,7 +878,7 @@ def loop_verdict(
         z = np.delete(z, np.argmin(np.abs(z - 1.0)))
     if np.max(np.abs(z)) >= 1.0:
         return "unstable"
-    return "oscillatory" if _min_damping(lin.force_poles(eta)) < zmin else "stable"
+    return "oscillatory" if min_damping_ratio(lin.force_poles(eta)) < zmin else "stable"
 
 
 def worst_verdict(lins: Sequence[LoopLinearization], eta: float | None = None) -> str:

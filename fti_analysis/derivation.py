@@ -57,11 +57,39 @@ __all__ = [
     "eta_bound_expr",
     "taylor_crossing_frequency",
     "derivation_steps",
+    "require",
 ]
 
 
-def _require(condition: object, what: str, *detail: object) -> None:
-    """Raise if a step of the derivation does not check out (never stripped by ``-O``)."""
+def require(condition: object, what: str, *detail: object) -> None:
+    """Raise if a step of the derivation does not check out (never stripped by ``-O``).
+
+    The checks of this module and of :mod:`fti_analysis.errata` are explicit raises,
+    not ``assert`` statements, so that ``python -O`` runs them too.
+
+    Parameters
+    ----------
+    condition : object
+        Truthy when the step checks out.
+    what : str
+        The condition as written, for the message.
+    *detail : object
+        At most one object shown (``repr``) after ``what``.
+
+    Raises
+    ------
+    RuntimeError
+        If ``condition`` is falsy: ``"fti_analysis.derivation: derivation check failed:
+        <what> (<detail>)"``.
+
+    Examples
+    --------
+    >>> require(1 + 1 == 2, "1 + 1 == 2")
+    >>> require(1 == 2, "1 == 2", "detail")
+    Traceback (most recent call last):
+    ...
+    RuntimeError: fti_analysis.derivation: derivation check failed: 1 == 2 ('detail')
+    """
     if not condition:
         extra = f" ({detail[0]!r})" if detail else ""
         raise RuntimeError(f"{__name__}: derivation check failed: {what}{extra}")
@@ -304,7 +332,7 @@ def eq16() -> DerivedEquation:
     """
     base = eq14().equation
     lhs = m * ep(t).diff(t, 2) + b * (ep(t).diff(t) + Omega(t))
-    _require(
+    require(
         sp.expand(lhs - base.lhs - b * Omega(t)) == 0,
         "sp.expand(lhs - base.lhs - b * Omega(t)) == 0",
     )
@@ -496,7 +524,7 @@ def eq22(k_samples: int | None = None) -> DerivedEquation:
         )
     closed = _series_symbolic()
     # Induction.  Base: k = 2 gives the identity.
-    _require(
+    require(
         sp.expand(closed.subs(k, 2).doit() - b * Omega(t - lam)) == 0,
         "sp.expand(closed.subs(k, 2).doit() - b * Omega(t - lam)) == 0",
     )
@@ -506,7 +534,7 @@ def eq22(k_samples: int | None = None) -> DerivedEquation:
     rec = _recursion()
     tau = sp.expand(t - (k - 1) * lam)
     step = sp.expand(step.subs(Omega(tau), rec(tau) / b))
-    _require(step == 0, "step == 0", step)
+    require(step == 0, "step == 0", step)
     return DerivedEquation(
         "(22)",
         sp.Eq(b * Omega(t - lam), closed),
@@ -537,17 +565,17 @@ def eq23(k_samples: int | None = None) -> DerivedEquation:
     res = sp.expand(
         res.replace(Omega, lambda arg: 0 if sp.expand(arg - start) == 0 else Omega(arg))
     )
-    _require(not res.has(Omega), "not res.has(Omega)")  # initial Ω(t - (k-1)λ) is zero
+    require(not res.has(Omega), "not res.has(Omega)")  # initial Ω(t - (k-1)λ) is zero
     if k_samples is None:
         # merge η k_e ε(t - λ) into the sum over i = 2..k-1
         from sympy.simplify.simplify import sum_combine
 
         first = sp.Sum(eps(t - i * lam), (i, 1, 1))
         rest = [tm for tm in sp.Add.make_args(res) if tm.has(sp.Sum)]
-        _require(len(rest) == 1, "len(rest) == 1")
+        require(len(rest) == 1, "len(rest) == 1")
         coeff, tail = rest[0].as_independent(sp.Sum)
         merged = sum_combine([first, tail])
-        _require(
+        require(
             isinstance(merged, sp.Sum) and merged.limits[0][1:] == (1, k - 1),
             "isinstance(merged, sp.Sum) and merged.limits[0][1:] == (1, k - 1)",
         )
@@ -617,7 +645,7 @@ def eq25(k_samples: int | None = None) -> DerivedEquation:
     res = sp.expand(res)
     a_coeff = res.coeff(eps(s))
     b_coeff = res.coeff(E(s))
-    _require(
+    require(
         sp.expand(res - a_coeff * eps(s) - b_coeff * E(s)) == 0,
         "sp.expand(res - a_coeff * eps(s) - b_coeff * E(s)) == 0",
     )
@@ -668,10 +696,10 @@ def eq27() -> DerivedEquation:
     term = sp.exp(-lam * s * n)
     ratio_q = sp.exp(sp.expand(sp.log(term.subs(n, n + 1) / term), force=True))
     first = term.subs(n, 1)
-    _require(sp.expand(first - ratio_q) == 0, "sp.expand(first - ratio_q) == 0")  # term = q**n
+    require(sp.expand(first - ratio_q) == 0, "sp.expand(first - ratio_q) == 0")  # term = q**n
     q = sp.Dummy("q")
     summed = sp.Sum(q**n, (n, 1, sp.oo)).doit()
-    _require(isinstance(summed, sp.Piecewise), "isinstance(summed, sp.Piecewise)")
+    require(isinstance(summed, sp.Piecewise), "isinstance(summed, sp.Piecewise)")
     value, cond = summed.args[0]
     value = value.subs(q, ratio_q)
     cond = cond.subs(q, ratio_q)  # |e^{-λs}| < 1
@@ -701,10 +729,10 @@ def eq28() -> DerivedEquation:
     char = eq26().equation.lhs
     total = eq27()
     sums = list(char.atoms(sp.Sum))
-    _require(len(sums) == 1, "len(sums) == 1")
+    require(len(sums) == 1, "len(sums) == 1")
     (idx, lo, hi) = sums[0].limits[0]
     infinite = sp.Sum(sums[0].function.subs(idx, n), (n, lo, sp.oo))
-    _require(
+    require(
         infinite == total.equation.lhs and hi == k - 1,
         "infinite == total.equation.lhs and hi == k - 1",
     )
@@ -744,12 +772,12 @@ def quasi_polynomial() -> sp.Expr:
     char_z = char.subs(zs, z)
     num, den = sp.fraction(sp.together(char_z))
     scale = sp.Poly(den, z).LC() / -1  # den = scale*(z - 1)*(-1)  -> normalise to 1 - z
-    _require(sp.expand(den - scale * (1 - z)) == 0, "sp.expand(den - scale * (1 - z)) == 0")
+    require(sp.expand(den - scale * (1 - z)) == 0, "sp.expand(den - scale * (1 - z)) == 0")
     num = sp.Poly(sp.expand(num / scale), z)
     c0, c1 = num.coeff_monomial(1), num.coeff_monomial(z)
-    _require(num.degree() == 1, "num.degree() == 1")
+    require(num.degree() == 1, "num.degree() == 1")
     qp = c0 * (1 - zs) + sp.factor(c0 + c1) * zs
-    _require(
+    require(
         sp.expand(qp - num.as_expr().subs(z, zs)) == 0,
         "sp.expand(qp - num.as_expr().subs(z, zs)) == 0",
     )
@@ -775,11 +803,11 @@ def taylor_polynomial() -> sp.Expr:
     taylor = zs.series(s, 0, 2).removeO()  # 1 - λs
     approx = char.subs(zs, taylor)
     num, den = sp.fraction(sp.together(approx))
-    _require(sp.expand(den - lam * s) == 0, "sp.expand(den - lam * s) == 0")
+    require(sp.expand(den - lam * s) == 0, "sp.expand(den - lam * s) == 0")
     poly = sp.Poly(sp.expand(num), s)
     cubic = sum((sp.factor(c) * s**p for (p,), c in poly.terms()), sp.S.Zero)
     # the same cubic from the cleared quasi-polynomial
-    _require(
+    require(
         sp.expand(quasi_polynomial().subs(zs, taylor) - cubic) == 0,
         "sp.expand(quasi_polynomial().subs(zs, taylor) - cubic) == 0",
     )
@@ -830,7 +858,7 @@ def eq31() -> DerivedEquation:
         (c_1 > 0, c_0 > 0) with c_1, c_0 the s¹ and s⁰ entries of (30).
     """
     conds = routh_conditions(taylor_polynomial().subs(eta, eta_real), s)
-    _require(
+    require(
         conds[0] == sp.S.true and conds[1] == sp.S.true,
         "conds[0] == sp.S.true and conds[1] == sp.S.true",
     )  # λm > 0, bλ > 0
@@ -881,7 +909,7 @@ def eta_bound_expr() -> sp.Expr:
     """
     sol = eq32().equation
     uppers = [a.rhs for a in sol.args if isinstance(a, sp.StrictLessThan) and a.rhs != 0]
-    _require(len(uppers) == 1, "len(uppers) == 1")
+    require(len(uppers) == 1, "len(uppers) == 1")
     return uppers[0]
 
 
@@ -907,11 +935,11 @@ def taylor_crossing_frequency() -> sp.Expr:
 
     at_bound = taylor_polynomial().subs(eta, eta_bound_expr())
     table = routh_table(at_bound, s)
-    _require(len(table.auxiliary) == 1, "len(table.auxiliary) == 1")
+    require(len(table.auxiliary) == 1, "len(table.auxiliary) == 1")
     aux = table.auxiliary[0][1]
     w = sp.Symbol("omega", positive=True)
     sols = sp.solve(sp.expand(aux.subs(s, sp.I * w)), w)
-    _require(len(sols) == 1, "len(sols) == 1")
+    require(len(sols) == 1, "len(sols) == 1")
     return sp.simplify(sols[0])
 
 
@@ -938,7 +966,7 @@ def eq33() -> DerivedEquation:
     ratio = (m * s**2 + b * s) * (1 - zs) / qp
     # same ratio as (25) with the sum (27)
     char_inf = eq28().equation.lhs / eps(s)
-    _require(
+    require(
         sp.cancel(sp.together(ratio - (m * s**2 + b * s) / char_inf)) == 0,
         "sp.cancel(sp.together(ratio - (m * s**2 + b * s) / char_inf)) == 0",
     )
@@ -948,7 +976,7 @@ def eq33() -> DerivedEquation:
     # finite k: the delay sum at s = 0 is k - 1
     num_k, den_k = sp.fraction(ratio_k)
     den_k0 = den_k.subs(s, 0).doit()
-    _require(
+    require(
         num_k.subs(s, 0) == 0 and sp.expand(den_k0 - ke * (1 + (k - 1) * eta)) == 0,
         "num_k.subs(s, 0) == 0 and sp.expand(den_k0 - ke * (1 + (k - 1) * eta)) == 0",
     )

@@ -23,7 +23,7 @@ from typing import Any
 import sympy as sp
 
 from . import derivation as d
-from .derivation import _require
+from .derivation import require
 
 __all__ = [
     "Erratum",
@@ -291,7 +291,7 @@ def errata() -> tuple[Erratum, ...]:
     combined = d.residual(d.eq16().equation).subs(Omega(t), p["(17)"].rhs)
     combined = combined.replace(fe, lambda arg: -ke * e(arg))
     sol_h = sp.solve(sp.expand(combined - d.residual(p["(18)"])), h)
-    _require(sol_h == [b], "sol_h == [b]", sol_h)
+    require(sol_h == [b], "sol_h == [b]", sol_h)
     recs.append(
         Erratum(
             "(17)",
@@ -304,7 +304,7 @@ def errata() -> tuple[Erratum, ...]:
         )
     )
     # (19): reference in the text, and the constant-stiffness assumption
-    _require(_comparisons()["(19)"], '_comparisons()["(19)"]')
+    require(_comparisons()["(19)"], '_comparisons()["(19)"]')
     recs.append(
         Erratum(
             "(19)",
@@ -330,7 +330,7 @@ def errata() -> tuple[Erratum, ...]:
     )
     # (20): missing k_e on bΩ(t-λ)
     _require_mismatch("(20)")
-    _require(_comparisons()["(21)"], '_comparisons()["(21)"]')
+    require(_comparisons()["(21)"], '_comparisons()["(21)"]')
     recs.append(
         Erratum(
             "(20)",
@@ -384,7 +384,7 @@ def errata() -> tuple[Erratum, ...]:
     )
     # (27): convergence condition
     for key in ("(25)", "(26)", "(27)", "(28)"):
-        _require(_comparisons()[key], "_comparisons()[key]", key)
+        require(_comparisons()[key], "_comparisons()[key]", key)
     _require_mismatch("(27) condition")
     recs.append(
         Erratum(
@@ -399,7 +399,7 @@ def errata() -> tuple[Erratum, ...]:
         )
     )
     # (29): validity of the Taylor step
-    _require(_comparisons()["(29)"], '_comparisons()["(29)"]')
+    require(_comparisons()["(29)"], '_comparisons()["(29)"]')
     _require_mismatch("(29) condition")
     recs.append(
         Erratum(
@@ -414,7 +414,7 @@ def errata() -> tuple[Erratum, ...]:
         )
     )
     # (33): what the -1 is, and when the final-value theorem applies
-    _require(
+    require(
         _comparisons()["(31)"] and _comparisons()["(32)"] and _comparisons()["(33)"],
         '_comparisons()["(31)"] and _comparisons()["(32)"] and _comparisons()["(33)"]',
     )
@@ -486,7 +486,7 @@ def check_printed() -> list[Check]:
         if label == "(30)":
             out.append(Check(label, "not in text", how[label]))
             continue
-        _require(label in comp, "label in comp")
+        require(label in comp, "label in comp")
         status = "erratum" if label in wrong else "matches"
         out.append(Check(label, status, how[label]))
     return out

@@ -38,16 +38,17 @@ from ._validation import (
     positive_float,
 )
 
-__all__ = ["ForceSensor", "SensorState", "MAX_DELAY_SAMPLES", "MIN_RESOLUTION"]
+__all__ = ["ForceSensor", "SensorState", "MAX_DELAY_SAMPLES", "MIN_RESOLUTION", "NOISE_BLOCK"]
 
 #: Longest delay of a reading (control periods): the design layer's limit too.
 MAX_DELAY_SAMPLES = 256
 #: Smallest non-zero quantisation step (N): a reading divided by a smaller one overflows.
 MIN_RESOLUTION = 1e-9
 
-# Noise is drawn from the Generator in blocks of this many 3-axis samples.  Fixed, so
-# that a seed and a number of reads determine the readings.
-_NOISE_BLOCK = 1024
+#: Noise is drawn from the Generator in blocks of this many 3-axis samples.  Fixed, so
+#: that a seed and a number of reads determine the readings (the compiled loop of
+#: :mod:`fti_analysis.sim` draws the same blocks).
+NOISE_BLOCK = 1024
 
 
 @dataclass(frozen=True)
@@ -251,7 +252,7 @@ class SensorState:
         self._line: deque[tuple[float, float, float]] = deque([f0] * d)
         self._rng = np.random.default_rng(sensor.seed)
         self._noise: list[list[float]] = []
-        self._i_noise = _NOISE_BLOCK
+        self._i_noise = NOISE_BLOCK
         self._std = sensor.noise_std
         self._res = sensor.resolution
 
@@ -307,8 +308,8 @@ class SensorState:
             )
         std = self._std
         if std > 0.0:
-            if self._i_noise == _NOISE_BLOCK:
-                self._noise = (std * self._rng.standard_normal((_NOISE_BLOCK, 3))).tolist()
+            if self._i_noise == NOISE_BLOCK:
+                self._noise = (std * self._rng.standard_normal((NOISE_BLOCK, 3))).tolist()
                 self._i_noise = 0
             e = self._noise[self._i_noise]
             self._i_noise += 1

@@ -50,6 +50,7 @@ __all__ = [
     "QP_BETA_RANGE",
     "QP_KAPPA_RANGE",
     "ZETA_OSCILLATORY",
+    "min_damping_ratio",
     "closed_loop_poles",
     "spectral_radius",
     "exact_eta_bound",
@@ -540,11 +541,33 @@ def stability_verdict(
         z = np.delete(z, np.argmin(np.abs(z - 1.0)))
     if np.max(np.abs(z)) >= 1.0:
         return "unstable"
-    return "oscillatory" if _min_damping(z) < zmin else "stable"
+    return "oscillatory" if min_damping_ratio(z) < zmin else "stable"
 
 
-def _min_damping(z: np.ndarray) -> float:
-    """Smallest damping ratio of the poles z (inside the circle), via s = ln z."""
+def min_damping_ratio(z: ArrayLike) -> float:
+    """Smallest damping ratio of the discrete poles ``z`` (inside the circle), via s = ln z.
+
+    Each pole's ζ is ``-ln|z| / hypot(ln|z|, |arg z|)``; a pole on the positive real
+    axis counts as ζ = 1 and one at the origin is left out.  This is the damping that
+    :func:`stability_verdict` compares with ``zeta_min`` (the period is the unit: ζ is
+    scale-free).
+
+    Parameters
+    ----------
+    z : array_like of complex, 1-D
+        The poles, all with ``|z| < 1`` (one loop's poles, not a batch of them).
+
+    Returns
+    -------
+    float
+        The smallest ζ; 1.0 when no pole is left.
+
+    Examples
+    --------
+    >>> round(min_damping_ratio([0.5 + 0.5j, 0.5 - 0.5j, 0.2]), 4)
+    0.4037
+    """
+    z = np.asarray(z)
     r = np.abs(z)
     zeta = []
     for zi, ri in zip(z, r, strict=True):

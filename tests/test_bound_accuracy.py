@@ -432,7 +432,7 @@ def test_eta_bound_over_catches_a_minimum_its_scan_missed(monkeypatch):
 
     loop = ForceLoop(50.0, 1571.0, 0.005, sensor=Sensor(31.25, 1))
     true_eta, true_ke = loop.eta_bound_over(1e4, 1e5)
-    real = _forceloop._minimise_over
+    real = _forceloop.minimise_over
     calls = []
 
     def wrong_first(func, grid):
@@ -440,7 +440,7 @@ def test_eta_bound_over_catches_a_minimum_its_scan_missed(monkeypatch):
         eta, ke = real(func, grid)
         return (1.05 * eta, ke) if len(calls) == 1 else (eta, ke)
 
-    monkeypatch.setattr(_forceloop, "_minimise_over", wrong_first)
+    monkeypatch.setattr(_forceloop, "minimise_over", wrong_first)
     eta, ke = loop.eta_bound_over(1e4, 1e5)
     assert len(calls) == 2  # the check ran a second search
     assert abs(eta / true_eta - 1.0) <= ACCURACY and abs(ke / true_ke - 1.0) < 1e-6

@@ -234,8 +234,8 @@ def test_derivation_checks_raise_even_under_python_O():
     import sys
 
     code = (
-        "from fti_analysis.derivation import _require\n"
-        "try:\n    _require(1 == 2, '1 == 2', 'detail')\n"
+        "from fti_analysis.derivation import require\n"
+        "try:\n    require(1 == 2, '1 == 2', 'detail')\n"
         "except RuntimeError as e:\n    print('raised:', e)\n"
     )
     out = subprocess.run([sys.executable, "-O", "-c", code], capture_output=True, text=True)

@@ -17,8 +17,8 @@ from fti_analysis.explore import Explorer, LoopSettings, evaluate
 from fti_analysis.paper.parameters import DESIGN_POINTS
 from fti_analysis.stability import (
     ZETA_OSCILLATORY,
-    _min_damping,
     closed_loop_poles,
+    min_damping_ratio,
     stability_verdict,
 )
 
@@ -59,7 +59,7 @@ def test_the_robot_loop_verdict_defaults_to_the_constant():
     # Fig. 3's eta = 0.2 ("excellent") on the 200-Hz robot loop, stiff end of (50):
     # damped between the two old thresholds
     lin = cl.linearize(cl.operating_point("fig3_eta0.2", T=0.005, ke=45_000.0))
-    zeta = _min_damping(lin.force_poles(0.2))
+    zeta = min_damping_ratio(lin.force_poles(0.2))
     assert ZETA_OSCILLATORY < zeta < 0.3
     assert cl.loop_verdict(lin, 0.2) == "stable" == cl.loop_verdict(lin, 0.2, ZETA_OSCILLATORY)
     assert cl.loop_verdict(lin, 0.2, 0.3) == "oscillatory"
@@ -88,14 +88,14 @@ def _sampled_damping(name, eta):
     for ke in np.linspace(*p.ke, 11):
         z = closed_loop_poles(eta, p.m, p.b, ke, p.lam)
         assert np.max(np.abs(z)) < 1.0, (name, eta, ke)
-        zetas.append(_min_damping(z))
+        zetas.append(min_damping_ratio(z))
     return min(zetas)
 
 
 def _robot_damping(name, eta, T):
     kes = DESIGN_POINTS[name].ke
     lins = [cl.linearize(cl.operating_point(ROBOT[name], T=T, ke=ke)) for ke in kes]
-    return min(_min_damping(lin.force_poles(eta)) for lin in lins)
+    return min(min_damping_ratio(lin.force_poles(eta)) for lin in lins)
 
 
 def test_the_threshold_separates_the_papers_oscillatory_rates_from_its_good_ones():

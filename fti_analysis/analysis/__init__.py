@@ -13,7 +13,15 @@ The paper's three-link loop (:mod:`fti_analysis.closed_loop`) is this analysis o
 catalogue's operating points.
 """
 
-from ._loop import LoopMap, RobotLoop, eta_bound_scan, loop_state_names, robot_loop
+from ._loop import (
+    LoopMap,
+    RobotLoop,
+    eta_bound_scan,
+    loop_jacobian,
+    loop_state_names,
+    loop_state_scales,
+    robot_loop,
+)
 from ._pose import TdcEigenvalues, apparent_inertia, pose_force_loop, tdc_eigenvalues
 
 __all__ = [
@@ -22,6 +30,8 @@ __all__ = [
     "LoopMap",
     "eta_bound_scan",
     "loop_state_names",
+    "loop_state_scales",
+    "loop_jacobian",
     "TdcEigenvalues",
     "tdc_eigenvalues",
     "apparent_inertia",

@@ -48,7 +48,15 @@ from .._validation import (
     positive_float,
 )
 
-__all__ = ["RobotLoop", "robot_loop", "loop_state_names", "eta_bound_scan", "LoopMap"]
+__all__ = [
+    "RobotLoop",
+    "robot_loop",
+    "loop_state_names",
+    "loop_state_scales",
+    "loop_jacobian",
+    "eta_bound_scan",
+    "LoopMap",
+]
 
 #: Scale of each state block for finite differences: rad, rad/s, N m, rad/s, m/s, N.
 #: 1e-4 rad moves a TCP 0.6 m out by ~60 um, inside a typical penetration f_d/k_e.
@@ -83,7 +91,27 @@ def loop_state_names(n: int) -> tuple[str, ...]:
     return tuple(f"{b}{j + 1}" for b in blocks for j in range(n)) + ("omega", "err_prev")
 
 
-def _scales(n: int) -> np.ndarray:
+def loop_state_scales(n: int) -> np.ndarray:
+    """The finite-difference scale of each of the ``4 n + 2`` loop states, in order.
+
+    :data:`STATE_SCALES` spread over the states of :func:`loop_state_names`: rad, rad/s,
+    N m, rad/s per joint, then m/s (``omega``) and N (``err_prev``).
+
+    Parameters
+    ----------
+    n : int
+        Number of joints.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(4 n + 2,)``.
+
+    Examples
+    --------
+    >>> loop_state_scales(1).tolist()
+    [0.0001, 0.001, 0.1, 0.001, 1e-05, 1.0]
+    """
     s = STATE_SCALES
     return np.array([s[0]] * n + [s[1]] * n + [s[2]] * n + [s[3]] * n + [s[4], s[5]])
 
@@ -372,14 +400,14 @@ def robot_loop(
         _, _, J, _ = lmap.plant.kin(q.tolist(), zero)
         tau = np.array(h) + np.array(J[: 3 * n]).reshape(3, n).T @ np.array(F)
         x0 = np.concatenate([q, np.zeros(n), tau, np.zeros(n), [0.0, 0.0]])
-        scale = _scales(n)
+        scale = loop_state_scales(n)
         for adapt in (True, False):
             r = (lmap(x0, adapt) - x0) / scale
             if np.max(np.abs(r)) > 1e-5:
                 raise ValueError(f"the rest point is not a fixed point (residual {np.max(r):.3g})")
-        A0 = _jacobian(lmap, x0, scale, True, 0.0)
-        A0e = _jacobian(lmap, x0, scale, True, 1.0)
-        A1 = _jacobian(lmap, x0, scale, False, None)
+        A0 = loop_jacobian(lmap, x0, scale, True, 0.0)
+        A0e = loop_jacobian(lmap, x0, scale, True, 1.0)
+        A1 = loop_jacobian(lmap, x0, scale, False, None)
     finally:
         controller.set_state(*saved)
     return RobotLoop(
@@ -397,8 +425,32 @@ def robot_loop(
     )
 
 
-def _jacobian(lmap: LoopMap, x0: np.ndarray, scale: np.ndarray, adapt: bool, eta) -> np.ndarray:
-    """Central-difference Jacobian of one period at x0."""
+def loop_jacobian(
+    lmap: LoopMap, x0: np.ndarray, scale: np.ndarray, adapt: bool, eta: float | None
+) -> np.ndarray:
+    """Central-difference Jacobian of one period of the loop at the state ``x0``.
+
+    Column i is ``(lmap(x0 + h e_i) - lmap(x0 - h e_i)) / (2 h)`` with
+    ``h = FD_STEP * scale[i]``.
+
+    Parameters
+    ----------
+    lmap : LoopMap
+        One controller period, ``lmap(x, adapt, eta)``.
+    x0 : numpy.ndarray
+        The state to linearize at, shape ``(m,)``.
+    scale : numpy.ndarray
+        Scale of each state, shape ``(m,)`` (:func:`loop_state_scales`).
+    adapt : bool
+        Whether the period is an adaptation sample.
+    eta : float or None
+        The update rate of that period; None keeps the controller's.
+
+    Returns
+    -------
+    numpy.ndarray
+        Shape ``(m, m)``.
+    """
     m = x0.size
     A = np.empty((m, m))
     for i in range(m):

@@ -38,11 +38,12 @@ from ._forceloop import (
     CrackResponse,
     ForceLoop,
     StepResponse,
+    minimise_over,
 )
 from ._lawapproach import LawApproach
 from ._lawdesign import LawDesign
 from ._lawloop import LawLoop
-from ._report import Design, Remedy
+from ._report import Design, Remedy, json_number
 from ._sensor import MAX_DELAY_SAMPLES, Sensor
 
 __all__ = [
@@ -70,4 +71,6 @@ __all__ = [
     "MAX_POINTS",
     "ACCURACY",
     "MAX_CHART_POINTS",
+    "minimise_over",
+    "json_number",
 ]

@@ -32,6 +32,7 @@ __all__ = [
     "ETA_MAX",
     "MAX_POINTS",
     "ACCURACY",
+    "minimise_over",
 ]
 
 #: The update timings of (17): see :class:`ForceLoop`.
@@ -456,7 +457,7 @@ class ForceLoop:
         >>> round(ForceLoop(50.0, 1571.0, 0.005).damping(0.02, 1e5), 3)
         0.27
         """
-        return scalar_or_array(_min_damping(self.poles(eta, ke)))
+        return scalar_or_array(_min_damping_batch(self.poles(eta, ke)))
 
     def eta_bound(self, ke: ArrayLike) -> float | np.ndarray:
         """The exact η*: every pole strictly inside |z| = 1 for 0 < η < η*.
@@ -1063,8 +1064,15 @@ class ForceLoop:
         )  # fmt: skip
 
 
-def _min_damping(z: np.ndarray) -> np.ndarray:
-    """ζ of the least damped pole, s = ln z (the period is the unit; ζ is scale-free)."""
+def _min_damping_batch(z: np.ndarray) -> np.ndarray:
+    """ζ of the least damped pole, s = ln z (the period is the unit; ζ is scale-free).
+
+    Vectorised over a batch of pole sets (the minimum is over the last axis), with the
+    complex ``np.log``.  Not :func:`fti_analysis.stability.min_damping_ratio`, which takes
+    one set of poles: that one counts every pole on the positive real axis as ζ = 1,
+    where this one gives -1 for one outside the circle, and their ζ may differ in the
+    last bit (``np.log(z).real`` against ``math.log(abs(z))``).
+    """
     r = np.abs(z)
     with np.errstate(divide="ignore", invalid="ignore"):
         s = np.log(np.where(r > 0, z, 1.0))
@@ -1073,17 +1081,41 @@ def _min_damping(z: np.ndarray) -> np.ndarray:
     return np.min(zeta, axis=-1)
 
 
-def _minimise_over(
+def minimise_over(
     func, grid: np.ndarray, ztol: float = 1e-12, end_probe: bool = False
 ) -> tuple[float, float]:
     """min of func on [grid[0], grid[-1]]: scan, then Brent around every local minimum.
 
-    ``ztol``: where func reaches 0, the bisection of that stiffness in log k_e stops at
-    this width.  ``end_probe``: a local minimum of the scan at an end of the grid is
-    first probed 1e-6 (in log k_e) inside; if func is not lower there the end is taken
-    (its scan value is exact) without Brent on the end cell, whose iterations crawl to
-    the boundary.  :class:`ForceLoop` uses neither (its numbers unchanged);
-    :class:`LawLoop` both (``ztol`` 1e-8, the accuracy of Brent's location).
+    The search behind the η* of a stiffness interval (:meth:`ForceLoop.eta_bound_over`,
+    which also verifies it; the command line's ``"sampled"`` line uses it alone).
+
+    Parameters
+    ----------
+    func : callable
+        ``func(ke)`` of a 1-D array of stiffnesses, a non-negative bound per stiffness.
+    grid : numpy.ndarray
+        Increasing positive stiffnesses of the scan (geometric in practice).
+    ztol : float
+        Where func reaches 0, the bisection of that stiffness in log k_e stops at this
+        width.
+    end_probe : bool
+        A local minimum of the scan at an end of the grid is first probed 1e-6 (in
+        log k_e) inside; if func is not lower there the end is taken (its scan value is
+        exact) without Brent on the end cell, whose iterations crawl to the boundary.
+        :class:`ForceLoop` uses neither option (its numbers unchanged); :class:`LawLoop`
+        both (``ztol`` 1e-8, the accuracy of Brent's location).
+
+    Returns
+    -------
+    (float, float)
+        The minimum and the stiffness where it is reached (0.0 and the first stiffness
+        from which func is 0, when it reaches 0).
+
+    Examples
+    --------
+    >>> eta, ke = minimise_over(lambda k: (np.log(k) - 2.0) ** 2 + 1.0, np.geomspace(1, 100, 9))
+    >>> round(eta, 6), round(ke, 4)
+    (1.0, 7.3891)
     """
     from scipy.optimize import minimize_scalar
 
@@ -1131,13 +1163,13 @@ def certified_minimum(
 ) -> tuple[float, float]:
     """min over [lo, hi] of a bound ``func(ke)``, verified a posteriori.
 
-    The scan and Brent of :func:`_minimise_over` (``search``: its options), then the
+    The scan and Brent of :func:`minimise_over` (``search``: its options), then the
     loop is checked stable,
     ``rho(bound (1 - ACCURACY), ke) < 1``, on a grid four times finer than the scan; a
     stiffness where it is not is a minimum the scan missed, searched in its cell.
     """
     grid = np.geomspace(lo, hi, num)
-    eta, ke = _minimise_over(func, grid, **search)
+    eta, ke = minimise_over(func, grid, **search)
     if not 0.0 < eta < math.inf:
         return eta, ke
     fine = np.geomspace(lo, hi, 4 * (num - 1) + 1)
@@ -1148,7 +1180,7 @@ def certified_minimum(
             return eta, ke
         i = int(bad[np.argmin(func(fine[bad]))])
         cell = fine[max(i - 1, 0) : i + 2]
-        eta2, ke2 = _minimise_over(func, np.geomspace(cell[0], cell[-1], 5), **search)
+        eta2, ke2 = minimise_over(func, np.geomspace(cell[0], cell[-1], 5), **search)
         if not eta2 < eta:
             break
         eta, ke = eta2, ke2

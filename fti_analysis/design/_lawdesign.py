@@ -8,7 +8,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .._validation import positive_float
-from ._forceloop import StepResponse, _min_damping
+from ._forceloop import StepResponse, _min_damping_batch
 
 __all__ = ["LawDesign", "design_law"]
 
@@ -87,7 +87,7 @@ def _worst(st, m0, g, gains: np.ndarray, period: float):
     rho = np.max(np.abs(z), axis=-1)
     with np.errstate(divide="ignore"):
         decay = -np.log(np.max(rho, axis=-1)) / period
-    zeta = np.min(_min_damping(z), axis=-1)
+    zeta = np.min(_min_damping_batch(z), axis=-1)
     return decay, zeta, rho
 
 
@@ -108,7 +108,7 @@ def design_law(loop, ke_min: float, ke_max: float, zeta_min: float) -> LawDesign
     if law.gain_name is None:
         z = np.linalg.eigvals(st.period_matrix_at(law, kes))
         rho = np.max(np.abs(z), axis=-1)
-        zeta = float(np.min(_min_damping(z)))
+        zeta = float(np.min(_min_damping_batch(z)))
         stable = bool(np.all(rho < 1.0))
         ok = stable and zeta >= zmin
         with np.errstate(divide="ignore"):

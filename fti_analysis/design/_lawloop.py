@@ -41,7 +41,7 @@ from ._forceloop import (
     GROUP_RANGE,
     CrackResponse,
     StepResponse,
-    _min_damping,
+    _min_damping_batch,
     _step_metrics,
     certified_minimum,
     doubling_limit,
@@ -546,7 +546,7 @@ class LawLoop:
         -------
         float or numpy.ndarray
         """
-        return scalar_or_array(_min_damping(self.poles(ke, gain)))
+        return scalar_or_array(_min_damping_batch(self.poles(ke, gain)))
 
     def gain_bound(self, ke: ArrayLike) -> float | np.ndarray:
         """The exact bound of the law's gain: every pole inside |z| = 1 for 0 < gain < bound.

@@ -10,10 +10,10 @@ import numpy as np
 
 from .._validation import positive_float
 from . import _loopmap
-from ._forceloop import ForceLoop, StepResponse, _min_damping
+from ._forceloop import ForceLoop, StepResponse, _min_damping_batch
 from ._sensor import Sensor
 
-__all__ = ["Design", "Remedy"]
+__all__ = ["Design", "Remedy", "json_number"]
 
 #: Update rates tried on (0, η*) for the recommendation, then refined around the
 #: best of them on a grid this many times finer.
@@ -179,14 +179,33 @@ class Remedy:
             "current": self.current,
             "value": self.value,
             "rounded": self.rounded,
-            "search": [_num(self.search[0]), _num(self.search[1])],
+            "search": [json_number(self.search[0]), json_number(self.search[1])],
             "tol": self.tol,
             "text": self.describe(),
         }
 
 
-def _num(v):
-    """A number for JSON: None for None and nan, "inf"/"-inf" for infinities."""
+def json_number(v):
+    """A number for JSON: None for None and nan, "inf"/"-inf" for infinities.
+
+    The convention of :meth:`Design.as_dict` and of the command line's ``--json``
+    output (JSON has no NaN or infinity).
+
+    Parameters
+    ----------
+    v : float, int or None
+        The number.
+
+    Returns
+    -------
+    float, int, str or None
+        ``v`` itself when finite.
+
+    Examples
+    --------
+    >>> json_number(1.5), json_number(float("nan")), json_number(float("-inf"))
+    (1.5, None, '-inf')
+    """
     if v is None or (isinstance(v, float) and math.isnan(v)):
         return None
     return v if math.isfinite(v) else str(v)
@@ -320,7 +339,10 @@ class Design:
             return (
                 None
                 if s is None
-                else {"overshoot_pct": _num(s.overshoot), "settling_s": _num(s.settling)}
+                else {
+                    "overshoot_pct": json_number(s.overshoot),
+                    "settling_s": json_number(s.settling),
+                }
             )
 
         return {
@@ -338,28 +360,28 @@ class Design:
             },
             "ke_range": [self.ke_min, self.ke_max],
             "zeta_min": self.zeta_min,
-            "eta_star": _num(self.eta_star),
+            "eta_star": json_number(self.eta_star),
             "ke_worst": self.ke_worst,
             "taylor_bound": self.taylor,
             "feasible": self.feasible,
-            "eta": _num(self.eta),
-            "decay_rate_per_s": _num(self.decay_rate),
-            "zeta": _num(self.zeta),
-            "zeta_best": _num(self.zeta_best),
+            "eta": json_number(self.eta),
+            "decay_rate_per_s": json_number(self.decay_rate),
+            "zeta": json_number(self.zeta),
+            "zeta_best": json_number(self.zeta_best),
             "zeta_met": self.zeta_met,
-            "b_range": [_num(self.b_range[0]), _num(self.b_range[1])],
-            "ke_slowest": _num(self.ke_slowest),
-            "ke_fastest": _num(self.ke_fastest),
+            "b_range": [json_number(self.b_range[0]), json_number(self.b_range[1])],
+            "ke_slowest": json_number(self.ke_slowest),
+            "ke_fastest": json_number(self.ke_fastest),
             "step_slowest": step(self.step_slowest),
             "step_fastest": step(self.step_fastest),
             "reason": self.reason,
             "remedies": [r.as_dict() for r in self.remedies],
             "notes": list(self.notes),
-            "approach_speed": _num(self.approach_speed),
-            "approach_speed_limit": _num(self.approach_speed_limit),
-            "approach_ke": _num(self.approach_ke),
+            "approach_speed": json_number(self.approach_speed),
+            "approach_speed_limit": json_number(self.approach_speed_limit),
+            "approach_ke": json_number(self.approach_ke),
             "impedance_search": [
-                {k: (_num(v) if isinstance(v, float) else v) for k, v in row.items()}
+                {k: (json_number(v) if isinstance(v, float) else v) for k, v in row.items()}
                 for row in self.impedance_search
             ],
         }
@@ -533,7 +555,7 @@ def _worst(loop: ForceLoop, etas: np.ndarray, kes: np.ndarray, b=None):
     rho = np.max(np.abs(z), axis=-1)
     with np.errstate(divide="ignore"):
         decay = -np.log(np.max(rho, axis=-1)) / loop.lam
-    zeta = np.min(_min_damping(z), axis=-1)
+    zeta = np.min(_min_damping_batch(z), axis=-1)
     return decay, zeta, rho
 
 

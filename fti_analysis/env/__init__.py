@@ -29,7 +29,7 @@ Examples
 
 from ._environment import Environment, FastEnvForce, SurfaceEnvironment, Wall, fast_force
 from ._hunt_crossley import HuntCrossleyWall
-from ._surfaces import CurvedSheet, FastForce, FlatSurface
+from ._surfaces import TANH_SMALL, CurvedSheet, FastForce, FlatSurface
 
 __all__ = [
     "Environment",
@@ -41,4 +41,5 @@ __all__ = [
     "FastForce",
     "fast_force",
     "FastEnvForce",
+    "TANH_SMALL",
 ]

@@ -67,14 +67,15 @@ from .._validation import (
     scalar_or_array,
 )
 
-__all__ = ["FlatSurface", "CurvedSheet", "FastForce"]
+__all__ = ["FlatSurface", "CurvedSheet", "FastForce", "TANH_SMALL"]
 
 #: Signature of the hot-loop force function returned by ``fast()``.
 FastForce = Callable[[float, float, float, float, float, float], tuple[float, float, float]]
 
-# Below this |v_t| / v_eps the friction factor tanh(s) / s is replaced by its limit 1
-# (relative error s**2 / 3 < 1e-16): avoids 0 / 0 at rest, keeps the force continuous.
-_TANH_SMALL = 1e-8
+#: Below this |v_t| / v_eps the friction factor tanh(s) / s is replaced by its limit 1
+#: (relative error s**2 / 3 < 1e-16): avoids 0 / 0 at rest, keeps the force continuous.
+#: The compiled loop of :mod:`fti_analysis.sim` uses the same threshold.
+TANH_SMALL = 1e-8
 
 
 def _point(name: str, p: ArrayLike) -> np.ndarray:
@@ -101,7 +102,7 @@ def _friction(mu: float, fn: float, v_t: np.ndarray, v_eps: float) -> np.ndarray
         s = float(np.linalg.norm(v_t)) / v_eps
     if s == math.inf:  # |v_t| or |v_t| / v_eps overflows: tanh is 1, friction mu fn along v_t
         return mu * fn * np.array(_unit(*v_t.tolist()))
-    c = mu * fn / v_eps if s < _TANH_SMALL else mu * fn * math.tanh(s) / (s * v_eps)
+    c = mu * fn / v_eps if s < TANH_SMALL else mu * fn * math.tanh(s) / (s * v_eps)
     return c * v_t
 
 
@@ -270,7 +271,7 @@ class FlatSurface:
                 return zero
             fn = ke * d
             s = sqrt(vx * vx + vy * vy) / v_eps
-            if s < _TANH_SMALL:
+            if s < TANH_SMALL:
                 c = mu * fn / v_eps
             elif s < inf:
                 c = mu * fn * tanh(s) / (s * v_eps)
@@ -515,7 +516,7 @@ class CurvedSheet:
             tx = vx - vn * nx
             tz = vz - vn * nz
             s = sqrt(tx * tx + vy * vy + tz * tz) / v_eps
-            if s < _TANH_SMALL:
+            if s < TANH_SMALL:
                 c = mu * fn / v_eps
             elif s < inf:
                 c = mu * fn * tanh(s) / (s * v_eps)

@@ -63,8 +63,8 @@ import numpy as np
 
 from ..env._environment import SurfaceEnvironment, Wall, fast_force
 from ..env._hunt_crossley import HuntCrossleyWall
-from ..env._surfaces import _TANH_SMALL, CurvedSheet, FlatSurface
-from ..sensor import _NOISE_BLOCK, MAX_DELAY_SAMPLES, SensorState
+from ..env._surfaces import TANH_SMALL, CurvedSheet, FlatSurface
+from ..sensor import MAX_DELAY_SAMPLES, NOISE_BLOCK, SensorState
 from ._cbuild import CompiledUnavailable
 
 __all__ = [
@@ -390,7 +390,7 @@ def _floats(values) -> tuple[float, ...]:
 
 def _surface(surface) -> tuple[str, tuple[float, ...]]:
     if type(surface) is FlatSurface:
-        P = _floats((surface.z0, surface.ke, surface.mu, surface.v_eps, _TANH_SMALL))
+        P = _floats((surface.z0, surface.ke, surface.mu, surface.v_eps, TANH_SMALL))
         return (_FLAT_C if surface.mu == 0.0 else _FLAT_MU_C), P
     if type(surface) is CurvedSheet:
         P = _floats(
@@ -401,7 +401,7 @@ def _surface(surface) -> tuple[str, tuple[float, ...]]:
                 surface.ke,
                 surface.mu,
                 surface.v_eps,
-                _TANH_SMALL,
+                TANH_SMALL,
             )
         )
         return (_CURVED_C if surface.mu == 0.0 else _CURVED_MU_C), P
@@ -593,18 +593,18 @@ class CSensor:
         state.reads = self._reads0 + n
         std = self.P[1]
         if std > 0.0 and n > 0:
-            avail = _NOISE_BLOCK - self._i_noise0
+            avail = NOISE_BLOCK - self._i_noise0
             if n <= avail:
                 state._i_noise = self._i_noise0 + n
             else:
                 extra = n - avail
-                blocks = -(-extra // _NOISE_BLOCK)
+                blocks = -(-extra // NOISE_BLOCK)
                 rng = copy.deepcopy(self._rng0)
                 for _ in range(blocks):
-                    block = std * rng.standard_normal((_NOISE_BLOCK, 3))
+                    block = std * rng.standard_normal((NOISE_BLOCK, 3))
                 state._rng.bit_generator.state = rng.bit_generator.state
                 state._noise = block.tolist()
-                state._i_noise = extra - (blocks - 1) * _NOISE_BLOCK
+                state._i_noise = extra - (blocks - 1) * NOISE_BLOCK
 
 
 def c_sensor(state: SensorState, T: float, n_sub: int, reads: int) -> CSensor:
@@ -653,15 +653,15 @@ def c_sensor(state: SensorState, T: float, n_sub: int, reads: int) -> CSensor:
     if std > 0.0 and reads > 0:
         parts = []
         have = 0
-        if i0 < _NOISE_BLOCK:
+        if i0 < NOISE_BLOCK:
             rest = np.array(state._noise[i0:], dtype=float).reshape(-1, 3)
             parts.append(rest)
             have = len(rest)
         rng = copy.deepcopy(rng0)
         while have < reads:
-            block = std * rng.standard_normal((_NOISE_BLOCK, 3))
+            block = std * rng.standard_normal((NOISE_BLOCK, 3))
             parts.append(block)
-            have += _NOISE_BLOCK
+            have += NOISE_BLOCK
         noise = np.ascontiguousarray(np.concatenate(parts)[:reads], dtype=np.float64)
     else:
         noise = np.zeros((max(reads, 0), 3))
