@@ -178,12 +178,11 @@ def _covered(plant, controller, environment, sensor, record, inp):
         raise CompiledUnavailable(
             f"the compiled simulator's force test needs f_max >= 1e-290 N, got {inp.f_max!r}"
         )
-    functions = plant.unchecked_functions()
-    kp = c_kernel(plant, "plant", functions)
+    kp = c_kernel(plant, "plant", plant.unchecked_functions())
     km = c_kernel(controller.model, "model", (controller._terms, controller._kin))
     env = c_environment(environment)
     c_controller(controller, km)  # its type, law, profile and reference covered
-    return functions, kp, km, env
+    return kp, km, env
 
 
 def _source(n, kp, km, env, cs, ctrl, closed, coulomb, needs_v) -> str:
@@ -264,7 +263,7 @@ def run_compiled(plant, controller, environment, sensor, inp, record, progress, 
 
     t_setup = time.perf_counter()
     n, steps = inp.n, inp.steps
-    functions, kp, km, env = _covered(plant, controller, environment, sensor, record, inp)
+    kp, km, env = _covered(plant, controller, environment, sensor, record, inp)
     state = start()
     cs = None if state is None else c_sensor(state, inp.T, inp.n_sub, steps)
     ctrl = c_controller(controller, km)  # the state after the reset
@@ -334,5 +333,4 @@ def run_compiled(plant, controller, environment, sensor, inp, record, progress, 
         "setup_s": t_run - t_setup,
         "run_s": time.perf_counter() - t_run,
     }
-    del functions
     return rec, (extra[:, :n_extra] if record is not None else None), info

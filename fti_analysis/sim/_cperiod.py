@@ -151,8 +151,9 @@ def _names(t: ast.expr) -> list[str]:
 
 
 class _Translator:
-    def __init__(self, n: int) -> None:
+    def __init__(self, n: int, needs_v: bool) -> None:
         self.n = n
+        self.needs_v = needs_v
         self.doubles: set[str] = set()
         self.out: list[str] = []
 
@@ -189,7 +190,7 @@ class _Translator:
                                    "return 1;")  # fmt: skip
                     return
                 if fn == "contact":
-                    v = "v" if "v" in self.used_v else "pp_zero3"
+                    v = "v" if self.needs_v else "pp_zero3"
                     self.emit(ind, f"if (env_force(PE, {args[0]}, p, {v}, {names[0]})) return 1;")
                     return
                 if fn == "coulomb_torque":
@@ -332,8 +333,7 @@ def c_period_source(n: int, closed: bool, coulomb: bool, needs_v: bool) -> str:
     tree = ast.parse(_source(n, closed, coulomb, needs_v))
     make = tree.body[0]
     period = next(s for s in make.body if isinstance(s, ast.FunctionDef))
-    tr = _Translator(n)
-    tr.used_v = {"v"} if needs_v else set()
+    tr = _Translator(n, needs_v)
     head = []
     # vv0.., cp0.., cn0.. from the friction array PF = (viscous, cp, cn)
     for k, prefix in enumerate(("vv", "cp", "cn")):
